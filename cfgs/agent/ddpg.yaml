@@ -1,0 +1,20 @@
+# n-step DDPG, DrQ-v2 style (paper Table 1). obs_shape/action_shape/obs_type/device come at runtime.
+_target_: rot.agents.DDPGAgent
+lr: 1e-4
+feature_dim: 50
+hidden_dim: 1024
+critic_target_tau: 0.01
+num_expl_steps: 0             # ROT: 0 (OT/DAC: 2000)
+stddev_schedule: 0.1          # ROT: 0.1 (OT/DAC: linear(1,0.1,500000))
+stddev_clip: 0.3
+augmentation_pad: 4           # random shift for pixels (features: none)
+bc:
+  regularize: ${bc_regularize}
+  weight_type: ${bc_weight_type}   # qfilter | linear | fixed
+  # alpha * gaussian_nll(sigma) is what the 2022 ROT code optimised and what produced the published
+  # curves; its gradient equals (alpha / (2 sigma^2)) * mse = 1.5 * mse for alpha=0.03, sigma=0.1.
+  # The paper's literal "0.03 * squared error" is bc.loss=mse bc.alpha=0.03.
+  alpha: 0.03
+  loss: gaussian_nll               # gaussian_nll | mse
+  sigma: 0.1
+  linear_schedule: linear(1.0,0.1,20000)   # for weight_type=linear (agent steps)

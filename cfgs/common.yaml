@@ -1,0 +1,16 @@
+# Keys shared by every script (composed into each via its defaults list).
+seed: 1
+device: auto                 # auto | cpu | cuda
+obs_type: features           # features | pixels
+num_demos: 1
+demo_dir: expert_demos       # relative paths are from the repository root
+demo_path: null              # default: <demo_dir>/<suite>/<task>/demos.npz
+weights_dir: weights
+bc_checkpoint: null          # default: <weights_dir>/<suite>_<obs_type>/<task>/seed<seed>/bc.pt
+eval_seed_offset: 1000       # eval env seed = seed + offset (its episodes are fixed per run)
+num_eval_episodes: 10
+save_video: false
+use_tensorboard: true
+batch_size: 256
+bc_regularize: true
+bc_weight_type: qfilter

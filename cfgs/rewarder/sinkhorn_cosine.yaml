@@ -1,0 +1,10 @@
+# Sinkhorn OT reward on the target feature processor (paper Sec. 4, Appendix B/C, Table 1).
+_target_: rot.rewarders.OTRewarder
+cost: cosine
+epsilon: 0.01
+num_iters: 100
+scale: 1.0
+auto_scale: true          # after the first episode: scale = scale_factor / |sum_t r_t|
+scale_factor: 10
+target_update_frames: 20000
+encode_batch_size: 512

@@ -1,0 +1,6 @@
+# Meta-World v3 (paper Appendix D): action repeat 2, 84x84 pixels, frame stack 3.
+name: metaworld
+action_repeat: 2
+frame_stack: 3
+img_size: 84
+strict_success_steps: 10   # the 2022 ROT code's criterion: success on more than 10 agent steps

@@ -1,0 +1,5 @@
+name: button_press_topdown
+suite: metaworld
+env_name: button-press-topdown-v3
+episode_frames: 125   # physics steps per episode (paper Appendix D)
+camera: corner

@@ -1,0 +1,5 @@
+name: door_unlock
+suite: metaworld
+env_name: door-unlock-v3
+episode_frames: 125   # physics steps per episode (paper Appendix D)
+camera: corner

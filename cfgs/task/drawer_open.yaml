@@ -1,0 +1,5 @@
+name: drawer_open
+suite: metaworld
+env_name: drawer-open-v3
+episode_frames: 125   # physics steps per episode (paper Appendix D)
+camera: corner

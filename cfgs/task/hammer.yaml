@@ -1,0 +1,5 @@
+name: hammer
+suite: metaworld
+env_name: hammer-v3
+episode_frames: 125   # physics steps per episode (paper Appendix D)
+camera: corner

@@ -1,0 +1,28 @@
+# Phase 2: ROT finetuning (paper Algorithm 1). Defaults follow the paper's Table 1.
+defaults:
+  - common
+  - suite: metaworld
+  - task: drawer_close
+  - agent: ddpg
+  - rewarder: sinkhorn_cosine
+  - _self_
+
+load_bc: true
+num_train_frames: 50000
+num_seed_frames: 12000        # no updates before this (the BC policy acts, with exploration noise)
+agent_update_every_steps: 2
+eval_every_frames: 5000
+save_every_frames: 10000
+log_every_frames: 2000
+replay_buffer_size: 150000
+nstep: 3
+discount: 0.99
+
+hydra:
+  run:
+    dir: runs/train_rot/${suite.name}_${task.name}_${obs_type}/${now:%Y%m%d_%H%M%S}_s${seed}
+  sweep:
+    dir: runs/multirun/${now:%Y%m%d_%H%M%S}
+    subdir: ${hydra.job.num}_${task.name}_s${seed}
+  job:
+    chdir: false

@@ -1,0 +1,293 @@
+"""n-step DDPG (DrQ-v2) with an optional BC regularizer weighted by soft Q-filtering (ROT).
+
+One agent class for every method: BC pretraining (``bc_update``), plain DDPG/DrQ-v2, and ROT
+finetuning (``load_bc`` + ``bc.regularize``). Methods differ by config, not by copied classes.
+"""
+
+from __future__ import annotations
+
+import copy
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+from torch import nn
+
+from rot.agents import losses
+from rot.networks import Actor, Critic, RandomShiftsAug, make_encoder
+from rot.replay import Batch
+from rot.schedules import parse_schedule
+
+
+@dataclass
+class BCConfig:
+    """BC regularizer settings (``cfg.agent.bc``)."""
+
+    regularize: bool = False
+    weight_type: str = "qfilter"  # qfilter | linear | fixed
+    alpha: float = 0.03
+    loss: str = "gaussian_nll"  # gaussian_nll | mse
+    sigma: float = 0.1
+    linear_schedule: str = "linear(1.0,0.1,20000)"
+
+    def __post_init__(self) -> None:
+        if self.weight_type not in losses.BC_WEIGHT_TYPES:
+            raise ValueError(
+                f"bc weight_type {self.weight_type!r} unknown; known: {losses.BC_WEIGHT_TYPES}"
+            )
+        if self.loss not in losses.BC_LOSSES:
+            raise ValueError(f"bc loss {self.loss!r} unknown; known: {losses.BC_LOSSES}")
+        parse_schedule(self.linear_schedule)
+
+
+@dataclass
+class ExpertBatch:
+    """Expert (observation, action) pairs. obs: ``(B, *obs_shape)``; action: ``(B, A)`` float32."""
+
+    obs: torch.Tensor
+    action: torch.Tensor
+
+
+def _set_requires_grad(module: nn.Module, flag: bool) -> None:
+    for p in module.parameters():
+        p.requires_grad_(flag)
+
+
+def _make_adam(params, lr: float) -> torch.optim.Optimizer:
+    params = list(params)
+    if not params:
+        return None
+    try:
+        return torch.optim.Adam(params, lr=lr, fused=True)
+    except (RuntimeError, TypeError):  # pragma: no cover - device without fused Adam
+        return torch.optim.Adam(params, lr=lr, foreach=True)
+
+
+class DDPGAgent:
+    """DrQ-v2 actor-critic with optional BC regularization.
+
+    Args:
+        obs_shape: ``(9, 84, 84)`` pixels or ``(d,)`` features.
+        action_shape: ``(A,)``; actions in [-1, 1].
+        obs_type: ``pixels`` or ``features``.
+        device: torch device.
+        lr, feature_dim, hidden_dim, critic_target_tau, num_expl_steps, stddev_schedule,
+        stddev_clip, augmentation_pad: DrQ-v2 hyperparameters (paper Table 1).
+        bc: the BC regularizer (``BCConfig`` or its dict).
+    """
+
+    def __init__(
+        self,
+        obs_shape: tuple[int, ...],
+        action_shape: tuple[int, ...],
+        obs_type: str,
+        device: str | torch.device,
+        lr: float = 1e-4,
+        feature_dim: int = 50,
+        hidden_dim: int = 1024,
+        critic_target_tau: float = 0.01,
+        num_expl_steps: int = 0,
+        stddev_schedule: str | float = 0.1,
+        stddev_clip: float = 0.3,
+        augmentation_pad: int = 4,
+        bc: BCConfig | dict | None = None,
+    ) -> None:
+        self.obs_shape = tuple(obs_shape)
+        self.action_shape = tuple(action_shape)
+        self.obs_type = obs_type
+        self.device = torch.device(device)
+        self.critic_target_tau = critic_target_tau
+        self.num_expl_steps = num_expl_steps
+        self.stddev_schedule = stddev_schedule
+        self._stddev = parse_schedule(stddev_schedule)
+        self.stddev_clip = stddev_clip
+        self.bc = bc if isinstance(bc, BCConfig) else BCConfig(**(bc or {}))
+        self._bc_schedule = parse_schedule(self.bc.linear_schedule)
+        action_dim = self.action_shape[0]
+
+        self.encoder = make_encoder(obs_type, self.obs_shape).to(self.device)
+        repr_dim = self.encoder.repr_dim
+        self.actor = Actor(repr_dim, action_dim, feature_dim, hidden_dim).to(self.device)
+        self.critic = Critic(repr_dim, action_dim, feature_dim, hidden_dim).to(self.device)
+        self.critic_target = copy.deepcopy(self.critic)
+        _set_requires_grad(self.critic_target, False)
+        self.aug = RandomShiftsAug(augmentation_pad if obs_type == "pixels" else 0)
+
+        self.encoder_opt = _make_adam(self.encoder.parameters(), lr)
+        self.actor_opt = _make_adam(self.actor.parameters(), lr)
+        self.critic_opt = _make_adam(self.critic.parameters(), lr)
+        # Frozen copy of the BC policy (soft Q-filter); set by load_bc.
+        self.bc_encoder: nn.Module | None = None
+        self.bc_actor: nn.Module | None = None
+        self.train(True)
+
+    # ------------------------------------------------------------------ acting
+    def train(self, training: bool = True) -> None:
+        for m in (self.encoder, self.actor, self.critic):
+            m.train(training)
+
+    def _obs_tensor(self, obs: np.ndarray | torch.Tensor) -> torch.Tensor:
+        obs = torch.as_tensor(obs, device=self.device)
+        if tuple(obs.shape[-len(self.obs_shape):]) != self.obs_shape:
+            raise ValueError(f"observation shape {tuple(obs.shape)} != agent's {self.obs_shape}")
+        return obs.float()
+
+    @torch.no_grad()
+    def act(self, obs: np.ndarray, step: int, eval_mode: bool) -> np.ndarray:
+        """One action ``(A,)`` in [-1, 1] for one observation ``obs_shape``.
+
+        ``eval_mode``: the mean; otherwise a clipped-normal sample with the scheduled std, or a
+        uniform action during the first ``num_expl_steps`` steps.
+        """
+        h = self.encoder(self._obs_tensor(obs).unsqueeze(0))
+        std = self._stddev(step)
+        dist = self.actor(h, std)
+        if eval_mode:
+            action = dist.mean
+        else:
+            action = dist.sample(clip=None)
+            if step < self.num_expl_steps:
+                action.uniform_(-1.0, 1.0)
+        return action[0].cpu().numpy()
+
+    def feature_processor(self) -> nn.Module:
+        """The online feature processor ``f_phi`` whose target copy the OT rewarder uses:
+        encoder + actor trunk (for features the encoder is the identity)."""
+        return nn.Sequential(self.encoder, self.actor.trunk)
+
+    # ------------------------------------------------------------------ BC (phase 1)
+    def bc_update(self, expert: ExpertBatch) -> dict[str, float]:
+        """One supervised step of encoder + actor on expert pairs (paper Eq. 1, MSE on the mean)."""
+        obs = self.aug(expert.obs.float())
+        mean = self.actor.mean(self.encoder(obs))
+        loss = losses.bc_loss(mean, expert.action, "mse", self.bc.sigma)
+        for opt in (self.encoder_opt, self.actor_opt):
+            if opt is not None:
+                opt.zero_grad(set_to_none=True)
+        loss.backward()
+        for opt in (self.encoder_opt, self.actor_opt):
+            if opt is not None:
+                opt.step()
+        return {"bc/pretrain_loss": float(loss.detach())}
+
+    def load_bc(self, state: dict) -> None:
+        """Initialize encoder + actor from a BC checkpoint's agent state and keep a frozen copy."""
+        self.encoder.load_state_dict(state["encoder"])
+        self.actor.load_state_dict(state["actor"])
+        self.bc_encoder = copy.deepcopy(self.encoder).eval()
+        self.bc_actor = copy.deepcopy(self.actor).eval()
+        _set_requires_grad(self.bc_encoder, False)
+        _set_requires_grad(self.bc_actor, False)
+
+    # ------------------------------------------------------------------ RL (phase 2)
+    def update(self, batch: Batch, expert: ExpertBatch | None, step: int) -> dict[str, float]:
+        """One critic and one actor step on a replay batch (and an expert batch for BC).
+
+        Returns float metrics (one host sync for all of them).
+        """
+        obs = self.aug(batch.obs.float())
+        next_obs = self.aug(batch.next_obs.float())
+        h = self.encoder(obs)
+        with torch.no_grad():
+            h_next = self.encoder(next_obs)
+        metrics = self.update_critic(h, batch.action, batch.reward, batch.discount, h_next, step)
+        metrics.update(self.update_actor(h.detach(), obs, expert, step))
+        self.soft_update_target()
+        keys = list(metrics)
+        values = torch.stack([metrics[k].float() for k in keys]).tolist()
+        return dict(zip(keys, values, strict=True))
+
+    def update_critic(self, h, action, reward, discount, h_next, step) -> dict[str, torch.Tensor]:
+        with torch.no_grad():
+            next_action = self.actor(h_next, self._stddev(step)).sample(clip=self.stddev_clip)
+            target_q1, target_q2 = self.critic_target(h_next, next_action)
+            target = losses.td_target(reward, discount, target_q1, target_q2)
+        q1, q2 = self.critic(h, action)
+        loss, metrics = losses.critic_loss(q1, q2, target)
+        if self.encoder_opt is not None:
+            self.encoder_opt.zero_grad(set_to_none=True)
+        self.critic_opt.zero_grad(set_to_none=True)
+        loss.backward()
+        self.critic_opt.step()
+        if self.encoder_opt is not None:
+            self.encoder_opt.step()
+        return metrics
+
+    def update_actor(
+        self, h: torch.Tensor, obs_aug: torch.Tensor, expert: ExpertBatch | None, step: int
+    ) -> dict[str, torch.Tensor]:
+        """Actor step on detached features ``h`` ``(B, repr_dim)``; ``obs_aug`` is the augmented
+        raw observation the frozen BC policy reads for the Q-filter."""
+        std = self._stddev(step)
+        action = self.actor(h, std).sample(clip=self.stddev_clip)
+        # The critic is only differentiated w.r.t. the action: no wasted weight gradients.
+        _set_requires_grad(self.critic, False)
+        try:
+            q1, q2 = self.critic(h, action)
+            q = torch.min(q1, q2)
+            bc, weight = None, 0.0
+            if self.bc.regularize:
+                if expert is None:
+                    raise ValueError("bc.regularize=true needs an expert batch")
+                with torch.no_grad():
+                    h_expert = self.encoder(self.aug(expert.obs.float()))
+                bc = losses.bc_loss(self.actor.mean(h_expert), expert.action, self.bc.loss,
+                                    self.bc.sigma)
+                weight = self._bc_weight(h, obs_aug, q, step)
+            loss, metrics = losses.actor_loss(q, bc, weight, self.bc.alpha, self.bc.weight_type)
+            self.actor_opt.zero_grad(set_to_none=True)
+            loss.backward()
+            self.actor_opt.step()
+        finally:
+            _set_requires_grad(self.critic, True)
+        metrics["train/actor_std"] = torch.tensor(std)
+        return metrics
+
+    def _bc_weight(self, h, obs_aug, q_policy, step) -> torch.Tensor | float:
+        if self.bc.weight_type == "linear":
+            return self._bc_schedule(step)
+        if self.bc.weight_type == "fixed":
+            return 1.0
+        if self.bc_actor is None:
+            raise ValueError("bc weight_type=qfilter needs the BC policy: load_bc=true")
+        with torch.no_grad():
+            bc_action = self.bc_actor.mean(self.bc_encoder(obs_aug))
+            q_bc = torch.min(*self.critic(h, bc_action))
+        return losses.qfilter_weight(q_policy.detach(), q_bc)
+
+    @torch.no_grad()
+    def soft_update_target(self) -> None:
+        src = list(self.critic.parameters())
+        dst = list(self.critic_target.parameters())
+        torch._foreach_lerp_(dst, src, self.critic_target_tau)
+
+    # ------------------------------------------------------------------ state
+    def state_dict(self) -> dict:
+        state = {
+            "encoder": self.encoder.state_dict(),
+            "actor": self.actor.state_dict(),
+            "critic": self.critic.state_dict(),
+            "critic_target": self.critic_target.state_dict(),
+            "actor_opt": self.actor_opt.state_dict(),
+            "critic_opt": self.critic_opt.state_dict(),
+        }
+        if self.encoder_opt is not None:
+            state["encoder_opt"] = self.encoder_opt.state_dict()
+        if self.bc_actor is not None:
+            state["bc_encoder"] = self.bc_encoder.state_dict()
+            state["bc_actor"] = self.bc_actor.state_dict()
+        return state
+
+    def load_state_dict(self, state: dict) -> None:
+        self.encoder.load_state_dict(state["encoder"])
+        self.actor.load_state_dict(state["actor"])
+        self.critic.load_state_dict(state["critic"])
+        self.critic_target.load_state_dict(state["critic_target"])
+        self.actor_opt.load_state_dict(state["actor_opt"])
+        self.critic_opt.load_state_dict(state["critic_opt"])
+        if self.encoder_opt is not None and "encoder_opt" in state:
+            self.encoder_opt.load_state_dict(state["encoder_opt"])
+        if "bc_actor" in state:
+            self.load_bc({"encoder": state["bc_encoder"], "actor": state["bc_actor"]})
+            self.encoder.load_state_dict(state["encoder"])
+            self.actor.load_state_dict(state["actor"])

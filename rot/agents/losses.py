@@ -1,0 +1,102 @@
+"""Small pure loss functions of the DDPG + BC objective (paper Eq. 1-4 and Appendix C)."""
+
+from __future__ import annotations
+
+import math
+
+import torch
+import torch.nn.functional as F
+
+BC_LOSSES = ("gaussian_nll", "mse")
+BC_WEIGHT_TYPES = ("qfilter", "linear", "fixed")
+
+
+def td_target(
+    reward: torch.Tensor, discount: torch.Tensor, next_q1: torch.Tensor, next_q2: torch.Tensor
+) -> torch.Tensor:
+    """Clipped double-Q n-step target ``y = R + gamma^n * min(Q1', Q2')``.
+
+    Args:
+        reward: ``(B, 1)`` discounted n-step return ``sum_i gamma^i r_{t+i}``.
+        discount: ``(B, 1)`` bootstrap factor ``gamma^n`` (0 at terminal states).
+        next_q1, next_q2: ``(B, 1)`` target-critic values at ``(s_{t+n}, a_{t+n})``.
+    Returns:
+        ``(B, 1)``.
+    """
+    return reward + discount * torch.min(next_q1, next_q2)
+
+
+def critic_loss(
+    q1: torch.Tensor, q2: torch.Tensor, target: torch.Tensor
+) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
+    """``MSE(Q1, y) + MSE(Q2, y)``; all ``(B, 1)``, target detached by the caller."""
+    loss = F.mse_loss(q1, target) + F.mse_loss(q2, target)
+    return loss, {"train/critic_loss": loss.detach(), "train/critic_q1": q1.detach().mean(),
+                  "train/critic_target_q": target.detach().mean()}  # fmt: skip
+
+
+def bc_loss(
+    mean_action: torch.Tensor, expert_action: torch.Tensor, kind: str, sigma: float
+) -> torch.Tensor:
+    """Behaviour-cloning loss, summed over action dims and averaged over the batch.
+
+    ``mse``: ``|a_e - pi(s_e)|^2`` (paper Eq. 1). ``gaussian_nll``: ``-log N(a_e; pi(s_e), sigma^2)``
+    ``= |a_e - pi(s_e)|^2 / (2 sigma^2) + A (log sigma + log(2 pi)/2)``, what the 2022 ROT code
+    optimised; so ``alpha * gaussian_nll`` has the gradient of ``alpha / (2 sigma^2) * mse``
+    (alpha=0.03, sigma=0.1: 1.5 x mse).
+
+    Args:
+        mean_action: ``(B, A)`` the policy's mean action on expert observations.
+        expert_action: ``(B, A)``.
+    """
+    sq = (mean_action - expert_action).pow(2).sum(-1)
+    if kind == "mse":
+        return sq.mean()
+    if kind == "gaussian_nll":
+        a = mean_action.shape[-1]
+        const = a * (math.log(sigma) + 0.5 * math.log(2 * math.pi))
+        return (sq / (2 * sigma**2)).mean() + const
+    raise ValueError(f"unknown bc loss {kind!r}; known: {BC_LOSSES}")
+
+
+def qfilter_weight(q_policy: torch.Tensor, q_bc: torch.Tensor) -> torch.Tensor:
+    """Soft Q-filter ``lambda = mean_batch 1[Q(s, pi_BC(s)) > Q(s, pi(s))]`` (paper Eq. 3).
+
+    Args:
+        q_policy, q_bc: ``(B, 1)`` critic values of the current and the BC policy's actions.
+    Returns:
+        scalar in [0, 1], no gradient.
+    """
+    return (q_bc > q_policy).float().mean().detach()
+
+
+def actor_loss(
+    q_policy: torch.Tensor,
+    bc: torch.Tensor | None,
+    weight: torch.Tensor | float,
+    alpha: float,
+    weight_type: str,
+) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
+    """ROT actor loss ``(1 - lambda) * (-Q(s, pi(s))) + alpha * lambda * BC`` (paper Eq. 2).
+
+    ``weight_type=fixed`` ignores lambda, as the paper's fixed-weight ablation: ``-Q + alpha * BC``.
+    With ``bc=None`` (no regularizer) it is DDPG's ``-Q``.
+
+    Args:
+        q_policy: ``(B, 1)`` min of the twin critics at the policy's action.
+        bc: scalar BC loss on an expert batch, or None.
+        weight: lambda in [0, 1] (qfilter or schedule value).
+    """
+    q_term = -q_policy.mean()
+    if bc is None:
+        return q_term, {"train/actor_loss": q_term.detach(), "train/actor_q": -q_term.detach()}
+    if weight_type == "fixed":
+        q_coef, bc_coef = 1.0, alpha
+    elif weight_type in ("qfilter", "linear"):
+        q_coef, bc_coef = 1.0 - weight, alpha * weight
+    else:
+        raise ValueError(f"unknown bc weight type {weight_type!r}; known: {BC_WEIGHT_TYPES}")
+    loss = q_coef * q_term + bc_coef * bc
+    weight_t = torch.as_tensor(weight, dtype=loss.dtype, device=loss.device)
+    return loss, {"train/actor_loss": loss.detach(), "train/actor_q": -q_term.detach(),
+                  "bc/loss": bc.detach(), "bc/lambda": weight_t.detach()}  # fmt: skip

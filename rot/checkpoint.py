@@ -1,0 +1,50 @@
+"""Checkpoints: a dict of state_dicts + counters + the resolved config, written atomically and
+read with ``torch.load(weights_only=True)``."""
+
+from __future__ import annotations
+
+import os
+import shutil
+from pathlib import Path
+
+import torch
+
+FORMAT_VERSION = 1
+
+
+def save(path: str | Path, state: dict) -> None:
+    """Write ``state`` to ``path`` via a temporary file and an atomic rename."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + ".tmp")
+    torch.save({"format_version": FORMAT_VERSION, **state}, tmp)
+    os.replace(tmp, path)
+
+
+def load(path: str | Path, map_location="cpu") -> dict:
+    """Load a checkpoint written by :func:`save` (tensors and plain containers only)."""
+    path = Path(path)
+    if path.is_dir():
+        path = path / "state.pt"
+    if not path.is_file():
+        raise FileNotFoundError(f"checkpoint {path} not found")
+    try:
+        state = torch.load(path, map_location=map_location, weights_only=True)
+    except Exception as e:  # noqa: BLE001 - any unpickling failure is a bad file
+        raise ValueError(f"{path}: not a readable checkpoint ({type(e).__name__}: {e})") from e
+    if not isinstance(state, dict) or state.get("format_version") != FORMAT_VERSION:
+        raise ValueError(f"{path}: not a rot checkpoint of format {FORMAT_VERSION}")
+    return state
+
+
+def save_run_checkpoint(run_dir: Path, frame: int, state: dict) -> Path:
+    """``checkpoints/<frame>/state.pt``, then ``checkpoints/last`` points at it (atomic swap)."""
+    ckpt_dir = run_dir / "checkpoints"
+    target = ckpt_dir / str(frame)
+    save(target / "state.pt", state)
+    tmp_link = ckpt_dir / "last.tmp"
+    if tmp_link.is_symlink() or tmp_link.exists():
+        tmp_link.unlink() if tmp_link.is_symlink() else shutil.rmtree(tmp_link)
+    os.symlink(str(frame), tmp_link)
+    os.replace(tmp_link, ckpt_dir / "last")
+    return target

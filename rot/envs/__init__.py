@@ -1,0 +1,50 @@
+"""Environment factories, one per suite, imported lazily so ``import rot`` stays light."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from rot.envs.base import OBS_TYPES, Env, SuiteEnv, TimeStep, stack_frames
+
+
+def _make_metaworld(task_cfg, seed: int, img_size: int) -> SuiteEnv:
+    from rot.envs.metaworld import MetaWorldEnv
+
+    return MetaWorldEnv(task_cfg.env_name, seed=seed, camera=task_cfg.camera, img_size=img_size)
+
+
+SUITES: dict[str, Callable[..., SuiteEnv]] = {"metaworld": _make_metaworld}
+
+
+def make_env(
+    suite_cfg, task_cfg, obs_type: str, seed: int, record_pixels: bool = False
+) -> Env:
+    """Build the environment for ``suite``/``task`` from their configs.
+
+    Args:
+        suite_cfg: ``cfg.suite`` (name, action_repeat, frame_stack, img_size).
+        task_cfg: ``cfg.task`` (name, suite, env_name, episode_frames, camera, ...).
+        obs_type: ``features`` or ``pixels``.
+        seed: environment seed.
+        record_pixels: render frames even for ``features`` (demo collection, videos).
+    """
+    if suite_cfg.name not in SUITES:
+        raise ValueError(f"unknown suite {suite_cfg.name!r}; known: {sorted(SUITES)}")
+    if task_cfg.suite != suite_cfg.name:
+        raise ValueError(
+            f"task {task_cfg.name!r} belongs to suite {task_cfg.suite!r}, not {suite_cfg.name!r}"
+        )
+    if obs_type not in OBS_TYPES:
+        raise ValueError(f"obs_type must be one of {OBS_TYPES}, got {obs_type!r}")
+    suite_env = SUITES[suite_cfg.name](task_cfg, seed, suite_cfg.img_size)
+    return Env(
+        suite_env,
+        obs_type=obs_type,
+        action_repeat=suite_cfg.action_repeat,
+        episode_frames=task_cfg.episode_frames,
+        frame_stack=suite_cfg.frame_stack,
+        record_pixels=record_pixels,
+    )
+
+
+__all__ = ["Env", "SuiteEnv", "TimeStep", "OBS_TYPES", "make_env", "stack_frames", "SUITES"]

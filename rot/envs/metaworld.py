@@ -1,0 +1,75 @@
+"""Meta-World v3 tasks (scripted experts, 39-dim state, corner cameras)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from rot.envs.base import SuiteEnv
+from rot.envs.render import FastRenderer
+
+
+class MetaWorldEnv(SuiteEnv):
+    """One Meta-World v3 task; each reset draws one of the task's 50 variations (as MT1 does).
+
+    Args:
+        env_name: Meta-World id, e.g. ``drawer-close-v3``.
+        seed: fixes the 50 variations and the sequence in which resets draw them.
+        camera: camera name; the ``corner*`` cameras render upside down and are rotated here.
+        img_size: square frame size.
+    """
+
+    def __init__(self, env_name: str, seed: int, camera: str = "corner", img_size: int = 84):
+        try:
+            import metaworld
+        except ImportError as e:  # pragma: no cover - dependency of the package
+            raise ImportError("suite=metaworld needs the 'metaworld' package") from e
+        if env_name not in metaworld.ALL_V3_ENVIRONMENTS:
+            raise ValueError(
+                f"unknown Meta-World env {env_name!r}; known: {sorted(metaworld.ALL_V3_ENVIRONMENTS)}"
+            )
+        benchmark = metaworld.MT1(env_name, seed=seed)
+        self._env = benchmark.train_classes[env_name]()
+        self._env.seed(seed)
+        self._tasks = benchmark.train_tasks
+        self._rng = np.random.default_rng(seed)
+        self.env_name = env_name
+        self.features_dim = int(self._env.observation_space.shape[0])
+        self.action_dim = int(self._env.action_space.shape[0])
+        self._renderer = FastRenderer(
+            self._env.model, img_size, camera, rotate_180=camera.startswith("corner")
+        )
+        self.task_index = -1
+
+    def reset(self) -> np.ndarray:
+        self.task_index = int(self._rng.integers(len(self._tasks)))
+        self._env.set_task(self._tasks[self.task_index])
+        obs, _ = self._env.reset()
+        self._obs = obs
+        return obs.astype(np.float32)
+
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool]:
+        obs, reward, _, _, info = self._env.step(np.clip(action, -1.0, 1.0))
+        self._obs = obs
+        return obs.astype(np.float32), float(reward), bool(info["success"])
+
+    def expert_action(self) -> np.ndarray:
+        """The scripted expert's action for the current state."""
+        if not hasattr(self, "_policy"):
+            from metaworld.policies import ENV_POLICY_MAP
+
+            self._policy = ENV_POLICY_MAP[self.env_name]()
+        return np.clip(self._policy.get_action(self._obs), -1.0, 1.0).astype(np.float32)
+
+    def render(self) -> np.ndarray:
+        return self._renderer.render(self._env.data)
+
+    def get_rng_state(self) -> dict:
+        return {"task_rng": self._rng.bit_generator.state}
+
+    def set_rng_state(self, state: dict) -> None:
+        if "task_rng" in state:
+            self._rng.bit_generator.state = state["task_rng"]
+
+    def close(self) -> None:
+        self._renderer.close()
+        self._env.close()

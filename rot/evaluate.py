@@ -1,0 +1,49 @@
+"""Evaluation rollouts: mean env return and success rates."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from rot.envs import Env
+from rot.video import VideoRecorder
+
+
+def evaluate(agent, env: Env, num_episodes: int, step: int, strict_success_steps: int = 10,
+             video: VideoRecorder | None = None, video_name: str = "eval") -> dict[str, float]:  # fmt: skip
+    """Run ``num_episodes`` deterministic episodes (policy mean).
+
+    ``success_rate``: the episode succeeded at any step (Meta-World's convention);
+    ``success_rate_strict``: success held on more than ``strict_success_steps`` agent steps (the
+    2022 ROT code's criterion). The first episode is recorded to ``video`` if given.
+    """
+    returns, success, strict, lengths = [], [], [], []
+    agent.train(False)
+    try:
+        for ep in range(num_episodes):
+            ts = env.reset()
+            if video is not None and ep == 0:
+                video.reset()
+                video.record(env.render())
+            total, n_success, length = 0.0, 0, 0
+            while not ts.last:
+                ts = env.step(agent.act(ts.observation, step, eval_mode=True))
+                total += ts.reward
+                n_success += ts.success
+                length += 1
+                if video is not None and ep == 0:
+                    video.record(env.render())
+            returns.append(total)
+            success.append(n_success > 0)
+            strict.append(n_success > strict_success_steps)
+            lengths.append(length)
+    finally:
+        agent.train(True)
+    if video is not None:
+        video.save(video_name)
+    return {
+        "eval/episode_reward": float(np.mean(returns)),
+        "eval/success_rate": float(np.mean(success)),
+        "eval/success_rate_strict": float(np.mean(strict)),
+        "eval/episode_length": float(np.mean(lengths)),
+        "eval/num_episodes": float(num_episodes),
+    }

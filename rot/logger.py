@@ -1,0 +1,81 @@
+"""CSV + TensorBoard logging with namespaced keys (``train/``, ``eval/``, ``ot/``, ``bc/``,
+``time/``) and one-line console summaries."""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+
+class CSVLog:
+    """Append-only CSV. A row with keys not seen before rewrites the file with the union header
+    (rare: e.g. update metrics appear once the seed frames are over)."""
+
+    def __init__(self, path: Path) -> None:
+        self.path = path
+        self._fields: list[str] | None = None
+        if path.exists() and path.stat().st_size > 0:
+            with path.open() as f:
+                self._fields = next(csv.reader(f), None)
+
+    def write(self, row: dict[str, float]) -> None:
+        if self._fields is not None and not set(row) <= set(self._fields):
+            with self.path.open(newline="") as f:
+                old_rows = list(csv.DictReader(f))
+            self._fields += [k for k in row if k not in self._fields]
+            tmp = self.path.with_suffix(".csv.tmp")
+            with tmp.open("w", newline="") as f:
+                writer = csv.DictWriter(f, fieldnames=self._fields)
+                writer.writeheader()
+                writer.writerows(old_rows)
+            tmp.replace(self.path)
+        new = self._fields is None
+        if new:
+            self._fields = list(row)
+        with self.path.open("a", newline="") as f:
+            writer = csv.DictWriter(f, fieldnames=self._fields)
+            if new:
+                writer.writeheader()
+            writer.writerow(row)
+
+
+class Logger:
+    """Writes ``train.csv``, ``eval.csv`` and TensorBoard events under ``run_dir``.
+
+    Rows are dicts of namespaced keys; ``frame`` and ``step`` are always written (frames =
+    env steps = agent steps x action repeat).
+    """
+
+    def __init__(self, run_dir: str | Path, use_tensorboard: bool = True) -> None:
+        self.run_dir = Path(run_dir)
+        self.run_dir.mkdir(parents=True, exist_ok=True)
+        self._csv = {name: CSVLog(self.run_dir / f"{name}.csv") for name in ("train", "eval")}
+        self._tb = None
+        if use_tensorboard:
+            from torch.utils.tensorboard import SummaryWriter
+
+            self._tb = SummaryWriter(str(self.run_dir / "tb"))
+
+    def log(self, kind: str, frame: int, step: int, metrics: dict[str, float]) -> None:
+        """Log ``metrics`` (namespaced keys) to ``<kind>.csv`` and TensorBoard."""
+        row = {"frame": frame, "step": step}
+        prefix = f"{kind}/"
+        row.update({(k[len(prefix):] if k.startswith(prefix) else k): v for k, v in metrics.items()})
+        self._csv[kind].write(row)
+        if self._tb is not None:
+            for k, v in metrics.items():
+                key = k if "/" in k else f"{kind}/{k}"
+                self._tb.add_scalar(key, v, frame)
+
+    def close(self) -> None:
+        if self._tb is not None:
+            self._tb.close()
+
+
+def summary_line(kind: str, frame: int, metrics: dict[str, float], keys: list[str]) -> str:
+    parts = [f"{kind:5s} frame {frame:>8d}"]
+    for k in keys:
+        if k in metrics:
+            v = metrics[k]
+            parts.append(f"{k.split('/')[-1]} {v:.3g}" if isinstance(v, float) else f"{k} {v}")
+    return " | ".join(parts)

@@ -1,0 +1,116 @@
+"""Optimal-transport core: cost matrices and a batched, numerically safe Sinkhorn.
+
+Pure torch, no agent state. Every function is batched over leading dimensions.
+"""
+
+from __future__ import annotations
+
+import math
+
+import torch
+
+__all__ = ["cosine_cost", "euclidean_cost", "sinkhorn", "ot_rewards"]
+
+
+def cosine_cost(x: torch.Tensor, y: torch.Tensor, eps: float = 1e-8) -> torch.Tensor:
+    """Cosine distance ``1 - <x, y> / (|x| |y|)``.
+
+    Args:
+        x: ``(..., n, d)``.
+        y: ``(..., m, d)``.
+    Returns:
+        ``(..., n, m)`` costs in ``[0, 2]``.
+    """
+    xn = x / x.norm(dim=-1, keepdim=True).clamp_min(eps)
+    yn = y / y.norm(dim=-1, keepdim=True).clamp_min(eps)
+    return (1.0 - xn @ yn.transpose(-1, -2)).clamp_(0.0, 2.0)
+
+
+def euclidean_cost(x: torch.Tensor, y: torch.Tensor) -> torch.Tensor:
+    """Euclidean distance ``|x_i - y_j|``.
+
+    Args:
+        x: ``(..., n, d)``.
+        y: ``(..., m, d)``.
+    Returns:
+        ``(..., n, m)``.
+    """
+    return torch.cdist(x, y)
+
+
+def _log_half_step(log_scale_other: torch.Tensor, neg_cost: torch.Tensor, log_marginal: float,
+                   dim: int) -> torch.Tensor:
+    # log of (marginal / (K @ exp(log_scale_other))) with K = exp(neg_cost), in the log domain.
+    return log_marginal - torch.logsumexp(neg_cost + log_scale_other, dim=dim)
+
+
+def sinkhorn(
+    cost: torch.Tensor,
+    epsilon: float = 0.01,
+    num_iters: int = 100,
+    absorb_threshold: float = 1e4,
+) -> torch.Tensor:
+    """Entropic OT plan with uniform marginals, iterated as POT's ``ot.sinkhorn``.
+
+    Each iteration scales columns (``v = b / K^T u``) then rows (``u = a / K v``), so after the last
+    half-step every row carries exactly ``1/n`` of the mass. The first iteration runs in the log
+    domain; its dual potentials ``f, g`` are then absorbed into a stabilized kernel
+    ``K~ = exp((f_i + g_j - C_ij) / eps)`` (entries <= 1/n, so nothing overflows, and what underflows
+    carries no mass). Later iterations are cheap float matrix-vector products on ``K~``; whenever a
+    scaling leaves ``[1/absorb_threshold, absorb_threshold]`` it is absorbed into the potentials and the
+    kernel is rebuilt (Schmitzer 2019). Mathematically the iterates equal plain Sinkhorn-Knopp, but a
+    plain float32 kernel ``exp(-C/eps)`` underflows for ``C/eps > ~87`` (cosine costs reach 2 at
+    eps=0.01) and loses the plan's mass; this does not.
+
+    Args:
+        cost: ``(..., n, m)`` cost matrices.
+        epsilon: entropic regularization.
+        num_iters: Sinkhorn iterations (>= 1).
+        absorb_threshold: bound on the scalings before they are absorbed into the potentials.
+    Returns:
+        plan: ``(..., n, m)``, rows summing to ``1/n`` and columns (approximately) to ``1/m``.
+    """
+    if num_iters < 1:
+        raise ValueError(f"num_iters must be >= 1, got {num_iters}")
+    if epsilon <= 0:
+        raise ValueError(f"epsilon must be > 0, got {epsilon}")
+    n, m = cost.shape[-2], cost.shape[-1]
+    log_a, log_b = -math.log(n), -math.log(m)
+    neg = -cost / epsilon  # (..., n, m)
+    # Iteration 1 in the log domain, starting from u = a (POT's start; any constant gives the same).
+    f = torch.full(cost.shape[:-1], log_a, dtype=cost.dtype, device=cost.device)  # (..., n)
+    g = _log_half_step(f.unsqueeze(-1), neg, log_b, dim=-2)  # (..., m)
+    f = _log_half_step(g.unsqueeze(-2), neg, log_a, dim=-1)  # (..., n)
+    if num_iters == 1:
+        return torch.exp(neg + f.unsqueeze(-1) + g.unsqueeze(-2))
+    a, b = 1.0 / n, 1.0 / m
+    kernel = torch.exp(neg + f.unsqueeze(-1) + g.unsqueeze(-2))
+    u = torch.ones_like(f)
+    v = torch.ones_like(g)
+    lo, hi = 1.0 / absorb_threshold, absorb_threshold
+    tiny = torch.finfo(cost.dtype).tiny
+    for _ in range(num_iters - 1):
+        v = b / (kernel.transpose(-1, -2) @ u.unsqueeze(-1)).squeeze(-1).clamp_min(tiny)
+        u = a / (kernel @ v.unsqueeze(-1)).squeeze(-1).clamp_min(tiny)
+        # One fused bound check per iteration (a host sync, ~microseconds).
+        if bool(((u > hi) | (u < lo)).any() | ((v > hi) | (v < lo)).any()):
+            f = f + torch.log(u)
+            g = g + torch.log(v)
+            u = torch.ones_like(f)
+            v = torch.ones_like(g)
+            kernel = torch.exp(neg + f.unsqueeze(-1) + g.unsqueeze(-2))
+    return u.unsqueeze(-1) * kernel * v.unsqueeze(-2)
+
+
+def ot_rewards(cost: torch.Tensor, plan: torch.Tensor) -> torch.Tensor:
+    """Per-step OT reward ``r_t = -sum_j C_tj P_tj`` (unscaled).
+
+    Computed as ``(P * C).sum(-1)``, O(n m); ``diag(P @ C^T)`` would be O(n^2 m).
+
+    Args:
+        cost: ``(..., n, m)``.
+        plan: ``(..., n, m)``.
+    Returns:
+        ``(..., n)`` rewards (<= 0 for non-negative costs).
+    """
+    return -(plan * cost).sum(-1)

@@ -1,0 +1,147 @@
+"""In-memory replay of whole episodes with n-step returns and sample-time frame stacking.
+
+Every observation is stored once (pixels unstacked, uint8) in a ring of slots; an episode of ``T``
+steps takes ``T+1`` consecutive slots. A sample picks a slot ``k`` holding ``o_t`` (t < T), gathers
+``o_t``'s frame stack from the slots before it, the ``m = min(n, T - t)`` rewards after it and
+``o_{t+m}``; the episode's last transitions thus get shorter (but correct) n-step returns.
+No disk round trip, no worker processes.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+import torch
+
+from rot.episode import Episode
+
+
+class Batch(NamedTuple):
+    """A replay batch on the agent's device.
+
+    obs, next_obs: ``(B, k*3, H, W)`` uint8 or ``(B, d)`` float32; action: ``(B, A)``;
+    reward: ``(B, 1)`` n-step discounted return; discount: ``(B, 1)`` bootstrap factor gamma^m.
+    """
+
+    obs: torch.Tensor
+    action: torch.Tensor
+    reward: torch.Tensor
+    discount: torch.Tensor
+    next_obs: torch.Tensor
+
+
+class ReplayBuffer:
+    """Ring buffer of episode slots.
+
+    Args:
+        capacity: number of observation slots (about one transition each).
+        obs_shape: unstacked observation shape, ``(3, H, W)`` or ``(d,)``.
+        obs_dtype: ``np.uint8`` for pixels, ``np.float32`` for features.
+        action_dim: A.
+        nstep, discount: n-step return settings.
+        frame_stack: frames stacked at sample time (1 for features).
+        device: where batches go.
+        seed: sampling RNG seed.
+    """
+
+    def __init__(self, capacity: int, obs_shape: tuple[int, ...], obs_dtype, action_dim: int,
+                 nstep: int, discount: float, frame_stack: int = 1, device="cpu",
+                 seed: int = 0) -> None:  # fmt: skip
+        if nstep < 1:
+            raise ValueError(f"nstep must be >= 1, got {nstep}")
+        self.capacity = int(capacity)
+        self.obs_shape = tuple(obs_shape)
+        self.nstep, self.gamma = nstep, discount
+        self.frame_stack = frame_stack
+        self.device = torch.device(device)
+        self.obs = np.empty((self.capacity, *self.obs_shape), dtype=obs_dtype)
+        self.action = np.zeros((self.capacity, action_dim), dtype=np.float32)
+        self.reward = np.zeros(self.capacity, dtype=np.float32)
+        self.not_done = np.ones(self.capacity, dtype=np.float32)  # 0 where o_{t+1} is terminal
+        self.pos = np.zeros(self.capacity, dtype=np.int64)  # t within its episode
+        self.remaining = np.zeros(self.capacity, dtype=np.int64)  # T - t (0: last observation)
+        self.valid = np.zeros(self.capacity, dtype=bool)  # slot k starts a sampleable transition
+        self.head = 0
+        self.size = 0
+        self.num_episodes = 0
+        self.num_transitions_added = 0
+        self.rng = np.random.default_rng(seed)
+        self._valid_idx = np.zeros(0, dtype=np.int64)
+        self._gammas = discount ** np.arange(nstep, dtype=np.float64)
+
+    def __len__(self) -> int:
+        return len(self._valid_idx)
+
+    def add_episode(self, episode: Episode, obs_type: str, terminal: bool = False) -> None:
+        """Store an episode whose ``rewards`` are set (raises otherwise)."""
+        if episode.rewards is None:
+            raise ValueError("episode has no rewards: relabel it with a rewarder first")
+        obs = episode.observations(obs_type)
+        t = len(episode)
+        if t + 1 > self.capacity:
+            raise ValueError(f"episode of {t} steps does not fit a replay of {self.capacity}")
+        if tuple(obs.shape[1:]) != self.obs_shape:
+            raise ValueError(f"episode observations {obs.shape[1:]} != replay's {self.obs_shape}")
+        slots = (self.head + np.arange(t + 1)) % self.capacity
+        self.obs[slots] = obs
+        self.action[slots[:-1]] = episode.actions
+        self.reward[slots[:-1]] = episode.rewards
+        self.not_done[slots] = 1.0
+        if terminal:
+            self.not_done[slots[-2]] = 0.0
+        self.pos[slots] = np.arange(t + 1)
+        self.remaining[slots] = t - np.arange(t + 1)
+        self.valid[slots] = True
+        self.valid[slots[-1]] = False
+        # Slots just after the new episode lost the history their frame stack looks back on.
+        for d in range(1, self.frame_stack):
+            after = (slots[-1] + d) % self.capacity
+            if self.pos[after] >= d:  # its stack reaches back into the new episode
+                self.valid[after] = False
+        self.head = int((slots[-1] + 1) % self.capacity)
+        self.size = min(self.size + t + 1, self.capacity)
+        self.num_episodes += 1
+        self.num_transitions_added += t
+        self._valid_idx = np.flatnonzero(self.valid[: self.size])
+
+    def _stack(self, idx: np.ndarray) -> np.ndarray:
+        """Frame-stacked observations of slots ``idx`` (first frame repeated at episode start)."""
+        if self.frame_stack == 1:
+            return self.obs[idx]
+        back = np.arange(self.frame_stack - 1, -1, -1)  # k-1 .. 0
+        offsets = np.minimum(back[None, :], self.pos[idx][:, None])  # (B, k)
+        slots = (idx[:, None] - offsets) % self.capacity
+        frames = self.obs[slots]  # (B, k, C, H, W)
+        return frames.reshape(len(idx), -1, *self.obs_shape[1:])
+
+    def sample_indices(self, batch_size: int) -> np.ndarray:
+        if len(self._valid_idx) == 0:
+            raise ValueError("replay is empty")
+        return self._valid_idx[self.rng.integers(len(self._valid_idx), size=batch_size)]
+
+    def nstep_returns(self, idx: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """For start slots ``idx`` ``(B,)``: ``(return (B,), bootstrap gamma^m * not_done (B,),
+        next slot (B,))`` with ``m = min(nstep, remaining)`` steps."""
+        steps = np.minimum(self.nstep, self.remaining[idx])  # (B,)
+        ks = np.arange(self.nstep)
+        slots = (idx[:, None] + ks[None, :]) % self.capacity  # (B, n)
+        inside = ks[None, :] < steps[:, None]
+        alive = np.cumprod(np.where(inside, self.not_done[slots], 1.0), axis=1)
+        # reward r_{t+i} counts if every earlier transition in the window was non-terminal.
+        alive_before = np.concatenate([np.ones((len(idx), 1)), alive[:, :-1]], axis=1)
+        ret = (self.reward[slots] * self._gammas[None, :] * inside * alive_before).sum(1)
+        bootstrap = self.gamma**steps * alive[:, -1]
+        return ret.astype(np.float32), bootstrap.astype(np.float32), (idx + steps) % self.capacity
+
+    def sample(self, batch_size: int) -> Batch:
+        idx = self.sample_indices(batch_size)
+        ret, bootstrap, next_idx = self.nstep_returns(idx)
+        dev = self.device
+        return Batch(
+            obs=torch.from_numpy(self._stack(idx)).to(dev, non_blocking=True),
+            action=torch.from_numpy(self.action[idx]).to(dev, non_blocking=True),
+            reward=torch.from_numpy(ret).unsqueeze(1).to(dev, non_blocking=True),
+            discount=torch.from_numpy(bootstrap).unsqueeze(1).to(dev, non_blocking=True),
+            next_obs=torch.from_numpy(self._stack(next_idx)).to(dev, non_blocking=True),
+        )

@@ -1,0 +1,186 @@
+"""Sinkhorn OT rewarder: relabels a finished episode against the closest expert demo.
+
+Sits between episode and replay (paper Algorithm 1): it reads the episode's observations through a
+*target* copy of the agent's feature processor, computes one batched Sinkhorn over all demos, and
+returns the per-step rewards of the demo whose total reward is highest.
+"""
+
+from __future__ import annotations
+
+import copy
+
+import numpy as np
+import torch
+from torch import nn
+
+from rot import ot
+from rot.episode import Episode
+
+COSTS = {"cosine": ot.cosine_cost, "euclidean": ot.euclidean_cost}
+
+
+class OTRewarder:
+    """Entropic-OT trajectory matching reward.
+
+    Args:
+        demo_obs: ``(N, T_e+1, *obs_shape)`` expert observations as the agent sees them
+            (features, or frame-stacked uint8 pixels).
+        feature_processor: the agent's online ``f_phi`` (encoder + trunk); a frozen target copy
+            is taken now and refreshed every ``target_update_frames`` frames.
+        obs_type: ``features`` or ``pixels`` (which observations of an episode to read).
+        frame_stack: frames stacked for pixels.
+        device: where the features and Sinkhorn run.
+        cost: ``cosine`` or ``euclidean``.
+        epsilon, num_iters: Sinkhorn settings.
+        scale: reward multiplier (replaced after the first episode when ``auto_scale``).
+        auto_scale: after the first episode set ``scale = scale_factor / |sum_t r_t|``.
+        scale_factor: target magnitude of the first episode's return.
+        target_update_frames: refresh the target feature processor after this many frames.
+        encode_batch_size: chunk size when encoding observations.
+    """
+
+    def __init__(
+        self,
+        demo_obs: np.ndarray,
+        feature_processor: nn.Module,
+        obs_type: str,
+        frame_stack: int,
+        device,
+        cost: str = "cosine",
+        epsilon: float = 0.01,
+        num_iters: int = 100,
+        scale: float = 1.0,
+        auto_scale: bool = True,
+        scale_factor: float = 10.0,
+        target_update_frames: int = 20000,
+        encode_batch_size: int = 512,
+    ) -> None:
+        if cost not in COSTS:
+            raise ValueError(f"unknown OT cost {cost!r}; known: {sorted(COSTS)}")
+        self.device = torch.device(device)
+        self.demo_obs = torch.as_tensor(np.asarray(demo_obs), device=self.device)
+        self.obs_type = obs_type
+        self.frame_stack = frame_stack
+        self.cost_fn = COSTS[cost]
+        self.epsilon, self.num_iters = epsilon, num_iters
+        self.scale = float(scale)
+        self.auto_scale = auto_scale
+        self.scale_factor = scale_factor
+        self.target_update_frames = target_update_frames
+        self.encode_batch_size = encode_batch_size
+        self.scale_set = not auto_scale
+        self.frames_since_refresh = 0
+        self.num_refreshes = 0
+        self.target = self._frozen_copy(feature_processor)
+        self._demo_features: torch.Tensor | None = None  # cache, valid until the next refresh
+
+    @staticmethod
+    def _frozen_copy(module: nn.Module) -> nn.Module:
+        target = copy.deepcopy(module).eval()
+        for p in target.parameters():
+            p.requires_grad_(False)
+        return target
+
+    def refresh(self, feature_processor: nn.Module) -> None:
+        """Copy the online weights into the target and drop the cached demo features."""
+        self.target.load_state_dict(feature_processor.state_dict())
+        self._demo_features = None
+        self.frames_since_refresh = 0
+        self.num_refreshes += 1
+
+    @torch.no_grad()
+    def encode(self, obs: torch.Tensor) -> torch.Tensor:
+        """``(T, *obs_shape) -> (T, feature_dim)`` through the target feature processor."""
+        chunks = [self.target(obs[i : i + self.encode_batch_size].float())
+                  for i in range(0, len(obs), self.encode_batch_size)]  # fmt: skip
+        return torch.cat(chunks)
+
+    def demo_features(self) -> torch.Tensor:
+        """``(N, T_e+1, feature_dim)``, cached until the target changes."""
+        if self._demo_features is None:
+            n, t = self.demo_obs.shape[:2]
+            flat = self.demo_obs.reshape(n * t, *self.demo_obs.shape[2:])
+            self._demo_features = self.encode(flat).reshape(n, t, -1)
+        return self._demo_features
+
+    @torch.no_grad()
+    def rewards(self, obs: torch.Tensor) -> tuple[torch.Tensor, dict[str, float]]:
+        """Unscaled OT rewards of each observation against each demo.
+
+        Args:
+            obs: ``(T+1, *obs_shape)`` agent observations.
+        Returns:
+            ``(N, T+1)`` rewards ``-sum_j C_tj P_tj`` per demo.
+        """
+        x = self.encode(obs)  # encoded once, not once per demo
+        y = self.demo_features()
+        cost = self.cost_fn(x.unsqueeze(0).expand(len(y), -1, -1), y)  # (N, T+1, T_e+1)
+        plan = ot.sinkhorn(cost, epsilon=self.epsilon, num_iters=self.num_iters)
+        return ot.ot_rewards(cost, plan)
+
+    def relabel(
+        self, episode: Episode, feature_processor: nn.Module, frames: int
+    ) -> dict[str, float]:
+        """Set ``episode.rewards`` ``(T,)`` (transition t earns the reward of ``o_{t+1}``).
+
+        ``frames``: the episode's frames, counted since the last target refresh; once
+        ``target_update_frames`` are reached the target is refreshed from ``feature_processor``
+        before this episode is scored. Returns ``ot/`` metrics.
+        """
+        self.frames_since_refresh += frames
+        if self.frames_since_refresh >= self.target_update_frames:
+            self.refresh(feature_processor)
+        obs_np = episode.observations(self.obs_type)
+        if self.obs_type == "pixels":
+            from rot.envs.base import stack_frames
+
+            obs_np = stack_frames(obs_np, self.frame_stack)
+        obs = torch.as_tensor(obs_np, device=self.device)
+        per_demo = self.rewards(obs)  # (N, T+1)
+        totals = per_demo[:, 1:].sum(-1)
+        best = int(torch.argmax(totals))
+        raw = per_demo[best, 1:]
+        if not self.scale_set:
+            total = float(raw.sum().abs())
+            self.scale = self.scale_factor / total if total > 1e-8 else 1.0
+            self.scale_set = True
+        rewards = (self.scale * raw).cpu().numpy().astype(np.float32)
+        if not np.all(np.isfinite(rewards)):
+            raise FloatingPointError(f"OT rewards are not finite: {rewards}")
+        episode.rewards = rewards
+        return {"ot/scale": self.scale, "ot/demo": float(best),
+                "ot/mean_reward": float(rewards.mean()), "ot/return": float(rewards.sum()),
+                "ot/refreshes": float(self.num_refreshes)}  # fmt: skip
+
+    def state_dict(self) -> dict:
+        return {"target": self.target.state_dict(), "scale": self.scale,
+                "scale_set": self.scale_set, "frames_since_refresh": self.frames_since_refresh,
+                "num_refreshes": self.num_refreshes}  # fmt: skip
+
+    def load_state_dict(self, state: dict) -> None:
+        self.target.load_state_dict(state["target"])
+        self.scale = float(state["scale"])
+        self.scale_set = bool(state["scale_set"])
+        self.frames_since_refresh = int(state["frames_since_refresh"])
+        self.num_refreshes = int(state["num_refreshes"])
+        self._demo_features = None
+
+
+class EnvRewarder:
+    """Keeps the environment reward (DrQ-v2 with task reward). Takes the OTRewarder's arguments
+    so that ``rewarder=env`` is a config override; it ignores them."""
+
+    def __init__(self, **_: object) -> None:
+        pass
+
+    def relabel(
+        self, episode: Episode, feature_processor: nn.Module, frames: int
+    ) -> dict[str, float]:
+        episode.rewards = episode.env_rewards.astype(np.float32)
+        return {}
+
+    def state_dict(self) -> dict:
+        return {}
+
+    def load_state_dict(self, state: dict) -> None:
+        pass

@@ -1,0 +1,20 @@
+"""Phase 1: BC pretraining. ``python scripts/pretrain_bc.py suite=metaworld task=drawer_close ...``"""
+
+import hydra
+from hydra.core.hydra_config import HydraConfig
+from omegaconf import DictConfig
+
+
+@hydra.main(config_path="../cfgs", config_name="pretrain_bc", version_base="1.3")
+def main(cfg: DictConfig) -> float:
+    from rot.utils import setup_rendering
+
+    setup_rendering()
+    from rot.bc import pretrain_bc
+
+    _, metrics = pretrain_bc(cfg, HydraConfig.get().runtime.output_dir)
+    return metrics["eval/success_rate"]
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,113 @@
+"""Replay: n-step returns by hand, frame stacking, episode ends, ring overwrite."""
+
+import numpy as np
+import pytest
+
+from rot.episode import Episode
+from rot.replay import ReplayBuffer
+
+
+def _episode(t, obs_dim=2, start=0.0, rewards=None):
+    feats = (start + np.arange(t + 1, dtype=np.float32))[:, None].repeat(obs_dim, 1)
+    return Episode(features=feats, pixels=None, actions=np.full((t, 1), start, np.float32),
+                   env_rewards=np.zeros(t, np.float32), successes=np.zeros(t, bool),
+                   rewards=np.arange(1, t + 1, dtype=np.float32) if rewards is None else rewards)  # fmt: skip
+
+
+def test_nstep_return_by_hand():
+    rb = ReplayBuffer(100, (2,), np.float32, 1, nstep=3, discount=0.9)
+    rb.add_episode(_episode(5), "features")  # rewards 1..5, obs 0..5
+    idx = np.array([0, 1, 2, 3, 4])
+    ret, boot, nxt = rb.nstep_returns(idx)
+    # t=0: 1 + .9*2 + .81*3 ; t=2: 3 + .9*4 + .81*5 ; t=3: 4 + .9*5 (2 steps left) ; t=4: 5
+    np.testing.assert_allclose(ret, [1 + 1.8 + 2.43, 2 + 2.7 + 3.24, 3 + 3.6 + 4.05, 4 + 4.5, 5],
+                               rtol=1e-6)  # fmt: skip
+    np.testing.assert_allclose(boot, [0.729, 0.729, 0.729, 0.81, 0.9], rtol=1e-6)
+    np.testing.assert_array_equal(nxt, [3, 4, 5, 5, 5])
+    batch = rb.sample(64)
+    # every sample: next_obs index = obs + steps, and reward/discount consistent with that
+    o, n = batch.obs[:, 0].numpy(), batch.next_obs[:, 0].numpy()
+    assert np.all(n - o == np.minimum(3, 5 - o))
+
+
+def test_terminal_stops_bootstrap_and_rewards():
+    rb = ReplayBuffer(100, (2,), np.float32, 1, nstep=3, discount=0.5)
+    rb.add_episode(_episode(4), "features", terminal=True)  # o_4 terminal
+    ret, boot, _ = rb.nstep_returns(np.array([0, 1, 2, 3]))
+    np.testing.assert_allclose(ret, [1 + 1.0 + 0.75, 2 + 1.5 + 1.0, 3 + 2.0, 4.0])
+    # t=0 ends at o_3 (not terminal): bootstrap 0.5^3; every later window reaches terminal o_4
+    np.testing.assert_allclose(boot, [0.125, 0.0, 0.0, 0.0])
+
+
+def test_last_observation_never_sampled_and_episodes_kept_apart():
+    rb = ReplayBuffer(100, (2,), np.float32, 1, nstep=3, discount=0.99, seed=1)
+    rb.add_episode(_episode(3, start=0.0), "features")
+    rb.add_episode(_episode(3, start=100.0), "features")
+    assert len(rb) == 6  # 2 episodes x 3 transitions
+    b = rb.sample(500)
+    o, n = b.obs[:, 0].numpy(), b.next_obs[:, 0].numpy()
+    assert set(np.unique(o)) == {0, 1, 2, 100, 101, 102}
+    assert np.all((o < 50) == (n < 50))  # next obs from the same episode
+
+
+def test_frame_stack_repeats_first_frame():
+    t = 4
+    frames = np.arange(t + 1, dtype=np.uint8)[:, None, None, None] * np.ones((1, 3, 2, 2), np.uint8)
+    ep = Episode(features=np.zeros((t + 1, 1), np.float32), pixels=frames,
+                 actions=np.zeros((t, 1), np.float32), env_rewards=np.zeros(t, np.float32),
+                 successes=np.zeros(t, bool), rewards=np.zeros(t, np.float32))  # fmt: skip
+    rb = ReplayBuffer(50, (3, 2, 2), np.uint8, 1, nstep=1, discount=0.99, frame_stack=3)
+    rb.add_episode(ep, "pixels")
+    stacked = rb._stack(np.arange(t + 1))[:, ::3, 0, 0]  # one channel per stacked frame
+    np.testing.assert_array_equal(stacked, [[0, 0, 0], [0, 0, 1], [0, 1, 2], [1, 2, 3], [2, 3, 4]])
+
+
+def test_ring_overwrite_invalidates_broken_stacks():
+    rb = ReplayBuffer(10, (3, 1, 1), np.uint8, 1, nstep=1, discount=0.99, frame_stack=3)
+
+    def ep(v):
+        px = np.full((5, 3, 1, 1), v, np.uint8)
+        return Episode(np.zeros((5, 1), np.float32), px, np.zeros((4, 1), np.float32),
+                       np.zeros(4, np.float32), np.zeros(4, bool), np.zeros(4, np.float32))
+
+    rb.add_episode(ep(1), "pixels")  # slots 0-4
+    rb.add_episode(ep(2), "pixels")  # slots 5-9
+    rb.add_episode(ep(3), "pixels")  # slots 0-4 again; slots 5, 6 of ep 2 stay valid (pos 0, 1)?
+    # slot 5 is ep2's t=0 (looks back 0): valid; slot 6 (t=1) looks back into slot 5: valid;
+    # nothing of ep2 looks back across into ep3 except via slot 5-1=4 which ep2 never reads.
+    for _ in range(5):
+        b = rb.sample(256)
+        frames = b.obs.numpy().reshape(256, 3, 3)[:, :, 0]
+        assert np.all(frames == frames[:, :1])  # every stack comes from a single episode
+    rb.add_episode(ep(4), "pixels")  # slots 5-9: ep 3 intact, ep 2 gone
+    b = rb.sample(256)
+    frames = b.obs.numpy().reshape(256, 3, 3)[:, :, 0]
+    assert set(np.unique(frames)) == {3, 4}
+
+
+def test_wrap_mid_episode_invalidates_stale_tail():
+    rb = ReplayBuffer(7, (3, 1, 1), np.uint8, 1, nstep=1, discount=0.99, frame_stack=3)
+
+    def ep(v, t):
+        px = np.full((t + 1, 3, 1, 1), v, np.uint8)
+        return Episode(np.zeros((t + 1, 1), np.float32), px, np.zeros((t, 1), np.float32),
+                       np.zeros(t, np.float32), np.zeros(t, bool), np.zeros(t, np.float32))
+
+    rb.add_episode(ep(1, 5), "pixels")  # slots 0-5 (pos 0..5)
+    rb.add_episode(ep(2, 2), "pixels")  # slots 6, 0, 1 -> ep1's slots 2, 3 lose their history
+    assert not rb.valid[2] and not rb.valid[3]
+    b = rb.sample(512)
+    frames = b.obs.numpy().reshape(512, 3, 3)[:, :, 0]
+    assert np.all(frames == frames[:, :1])
+
+
+def test_errors():
+    rb = ReplayBuffer(10, (2,), np.float32, 1, nstep=3, discount=0.99)
+    with pytest.raises(ValueError, match="empty"):
+        rb.sample(4)
+    ep = _episode(3)
+    ep.rewards = None
+    with pytest.raises(ValueError, match="rewarder"):
+        rb.add_episode(ep, "features")
+    with pytest.raises(ValueError, match="does not fit"):
+        rb.add_episode(_episode(20), "features")
