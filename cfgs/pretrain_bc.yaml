@@ -6,8 +6,8 @@ defaults:
   - agent: ddpg
   - _self_
 
-bc_steps: 4000
-eval_every_steps: 2000
+bc_steps: 2000
+eval_every_steps: 1000
 log_every_steps: 100
 
 hydra:

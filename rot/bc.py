@@ -10,7 +10,7 @@ from omegaconf import DictConfig
 from rot import checkpoint, factory
 from rot.demos import ExpertSampler
 from rot.evaluate import evaluate
-from rot.logger import Logger, summary_line
+from rot.logger import Logger
 from rot.utils import resolve_device, rng_state, set_seed
 
 
@@ -28,8 +28,10 @@ def pretrain_bc(cfg: DictConfig, run_dir: str | Path) -> tuple[Path, dict[str, f
         demos = factory.load_task_demos(cfg, train_env)
         agent = factory.make_agent(cfg, train_env, device)
         sampler = ExpertSampler(demos, cfg.obs_type, cfg.suite.frame_stack, device, seed=cfg.seed)
-        print(f"BC on {len(demos)} demo(s), {len(sampler)} (obs, action) pairs, "
-              f"{cfg.bc_steps} steps", flush=True)  # fmt: skip
+        print(
+            f"BC on {len(demos)} demo(s), {len(sampler)} (obs, action) pairs, {cfg.bc_steps} steps",
+            flush=True,
+        )
         eval_rng = eval_env.suite_env.get_rng_state()
         metrics: dict[str, float] = {}
         start = time.perf_counter()
@@ -40,17 +42,30 @@ def pretrain_bc(cfg: DictConfig, run_dir: str | Path) -> tuple[Path, dict[str, f
                 logger.log("train", 0, step, train)
             if step % cfg.eval_every_steps == 0 or step == cfg.bc_steps:
                 eval_env.suite_env.set_rng_state(eval_rng)
-                metrics = evaluate(agent, eval_env, cfg.num_eval_episodes, step,
-                                   cfg.suite.strict_success_steps)  # fmt: skip
+                metrics = evaluate(
+                    agent, eval_env, cfg.num_eval_episodes, step, cfg.suite.strict_success_steps
+                )
                 metrics.update({f"bc/{k.split('/')[-1]}": v for k, v in train.items()})
                 logger.log("eval", 0, step, metrics)
-                print(summary_line(f"bc {step}", 0, metrics,
-                                   ["bc/pretrain_loss", "eval/success_rate", "eval/episode_reward"]),
-                      flush=True)  # fmt: skip
+                print(
+                    f"bc step {step:>6d} | loss {train['bc/pretrain_loss']:.3g} | success_rate "
+                    f"{metrics['eval/success_rate']:.2f} | episode_reward "
+                    f"{metrics['eval/episode_reward']:.1f} | "
+                    f"{step / (time.perf_counter() - start):.1f} steps/s",
+                    flush=True,
+                )
         path = factory.bc_checkpoint_file(cfg)
-        checkpoint.save(path, {"kind": "bc", "meta": factory.meta(cfg, agent),
-                               "config": factory.config_yaml(cfg), "agent": agent.state_dict(),
-                               "eval": metrics, "rng": rng_state()})  # fmt: skip
+        checkpoint.save(
+            path,
+            {
+                "kind": "bc",
+                "meta": factory.meta(cfg, agent),
+                "config": factory.config_yaml(cfg),
+                "agent": agent.state_dict(),
+                "eval": metrics,
+                "rng": rng_state(),
+            },
+        )
         print(f"BC checkpoint written to {path}", flush=True)
         return path, metrics
     finally:

@@ -37,23 +37,27 @@ def collect_demos(cfg: DictConfig, out: Path) -> Demos:
         finally:
             env.close()
         ok = bool(episode.successes.any())
-        print(f"attempt {attempt} seed {seed}: return {episode.env_rewards.sum():.1f} "
-              f"success {ok}", flush=True)  # fmt: skip
+        print(
+            f"attempt {attempt} seed {seed}: return {episode.env_rewards.sum():.1f} success {ok}",
+            flush=True,
+        )
         if ok:
             kept.append(episode)
             seeds.append(seed)
     if len(kept) < cfg.num_demos:
         raise RuntimeError(
             f"only {len(kept)} of {cfg.num_demos} successful {cfg.task.name} demos in "
-            f"{cfg.max_attempts} attempts; raise max_attempts")  # fmt: skip
+            f"{cfg.max_attempts} attempts; raise max_attempts"
+        )
     demos = Demos(
-        suite=cfg.suite.name, task=cfg.task.name,
+        suite=cfg.suite.name,
+        task=cfg.task.name,
         features=np.stack([e.features for e in kept]),
         actions=np.stack([e.actions for e in kept]),
         rewards=np.stack([e.env_rewards for e in kept]),
         successes=np.stack([e.successes for e in kept]),
         seeds=np.asarray(seeds, dtype=np.int64),
         pixels=np.stack([e.pixels for e in kept]) if cfg.record_pixels else None,
-    )  # fmt: skip
+    )
     save_demos(out, demos)
     return demos

@@ -29,8 +29,16 @@ import numpy as np
 from rot.envs.base import stack_frames
 
 SCHEMA_VERSION = 1
-_REQUIRED = ("schema_version", "suite", "task", "features", "actions", "rewards", "successes",
-             "seeds")  # fmt: skip
+_REQUIRED = (
+    "schema_version",
+    "suite",
+    "task",
+    "features",
+    "actions",
+    "rewards",
+    "successes",
+    "seeds",
+)
 
 
 class DemoError(ValueError):
@@ -64,7 +72,9 @@ class Demos:
     def select(self, num: int) -> Demos:
         """The first ``num`` demos."""
         if num > len(self):
-            raise DemoError(f"asked for {num} demos of {self.suite}/{self.task}, file has {len(self)}")
+            raise DemoError(
+                f"asked for {num} demos of {self.suite}/{self.task}, file has {len(self)}"
+            )
         kw = {f.name: getattr(self, f.name) for f in fields(self)}
         for k in ("features", "actions", "rewards", "successes", "seeds", "pixels"):
             if kw[k] is not None:
@@ -174,10 +184,15 @@ def load_demos(
         raise DemoError(f"{path}: not a readable demo file ({type(e).__name__}: {e})") from e
     validate(arrays, str(path))
     demos = Demos(
-        suite=str(arrays["suite"]), task=str(arrays["task"]), features=arrays["features"],
-        actions=arrays["actions"], rewards=arrays["rewards"], successes=arrays["successes"],
-        seeds=arrays["seeds"], pixels=arrays.get("pixels"),
-    )  # fmt: skip
+        suite=str(arrays["suite"]),
+        task=str(arrays["task"]),
+        features=arrays["features"],
+        actions=arrays["actions"],
+        rewards=arrays["rewards"],
+        successes=arrays["successes"],
+        seeds=arrays["seeds"],
+        pixels=arrays.get("pixels"),
+    )
     if suite is not None and demos.suite != suite:
         raise DemoError(f"{path}: demos are for suite {demos.suite!r}, not {suite!r}")
     if task is not None and demos.task != task:
@@ -204,8 +219,9 @@ class ExpertSampler:
 
         obs = demos.observations(obs_type, frame_stack)[:, :-1]  # (N, T, ...)
         self.obs = torch.as_tensor(obs.reshape(-1, *obs.shape[2:]), device=device)
-        self.action = torch.as_tensor(demos.actions.reshape(-1, demos.actions.shape[-1]),
-                                      device=device)  # fmt: skip
+        self.action = torch.as_tensor(
+            demos.actions.reshape(-1, demos.actions.shape[-1]), device=device
+        )
         self.generator = torch.Generator(device="cpu").manual_seed(seed)
 
     def __len__(self) -> int:

@@ -8,8 +8,15 @@ from rot.envs import Env
 from rot.video import VideoRecorder
 
 
-def evaluate(agent, env: Env, num_episodes: int, step: int, strict_success_steps: int = 10,
-             video: VideoRecorder | None = None, video_name: str = "eval") -> dict[str, float]:  # fmt: skip
+def evaluate(
+    agent,
+    env: Env,
+    num_episodes: int,
+    step: int,
+    strict_success_steps: int = 10,
+    video: VideoRecorder | None = None,
+    video_name: str = "eval",
+) -> dict[str, float]:
     """Run ``num_episodes`` deterministic episodes (policy mean).
 
     ``success_rate``: the episode succeeded at any step (Meta-World's convention);

@@ -22,19 +22,22 @@ def evaluate_checkpoint(cfg: DictConfig, out_dir: str | Path) -> dict[str, float
     seed = cfg.seed if cfg.seed is not None else run_cfg.seed + run_cfg.eval_seed_offset
     set_seed(seed)
     device = resolve_device(cfg.device)
-    env = make_env(run_cfg.suite, run_cfg.task, run_cfg.obs_type, seed=seed,
-                   record_pixels=cfg.save_video)  # fmt: skip
+    env = make_env(
+        run_cfg.suite, run_cfg.task, run_cfg.obs_type, seed=seed, record_pixels=cfg.save_video
+    )
     try:
         agent = factory.make_agent(run_cfg, env, device)
         agent.load_state_dict(state["agent"])
         out_dir = Path(out_dir)
         video = VideoRecorder(out_dir / "videos") if cfg.save_video else None
         step = int(state.get("counters", {}).get("step", 0))
-        metrics = evaluate(agent, env, cfg.num_eval_episodes, step,
-                           run_cfg.suite.strict_success_steps, video)  # fmt: skip
+        metrics = evaluate(
+            agent, env, cfg.num_eval_episodes, step, run_cfg.suite.strict_success_steps, video
+        )
     finally:
         env.close()
     out_dir.mkdir(parents=True, exist_ok=True)
-    (out_dir / "eval.json").write_text(json.dumps(
-        {"checkpoint": str(cfg.checkpoint), "seed": seed, **metrics}, indent=2))  # fmt: skip
+    (out_dir / "eval.json").write_text(
+        json.dumps({"checkpoint": str(cfg.checkpoint), "seed": seed, **metrics}, indent=2)
+    )
     return metrics

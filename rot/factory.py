@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
 from hydra.utils import instantiate
 from omegaconf import DictConfig, OmegaConf
 
@@ -17,8 +16,13 @@ from rot.envs import Env, make_env
 def make_train_eval_envs(cfg: DictConfig, record_eval_pixels: bool = False) -> tuple[Env, Env]:
     """Training env (seed ``cfg.seed``) and eval env (seed ``cfg.seed + cfg.eval_seed_offset``)."""
     train_env = make_env(cfg.suite, cfg.task, cfg.obs_type, seed=cfg.seed)
-    eval_env = make_env(cfg.suite, cfg.task, cfg.obs_type, seed=cfg.seed + cfg.eval_seed_offset,
-                        record_pixels=record_eval_pixels)  # fmt: skip
+    eval_env = make_env(
+        cfg.suite,
+        cfg.task,
+        cfg.obs_type,
+        seed=cfg.seed + cfg.eval_seed_offset,
+        record_pixels=record_eval_pixels,
+    )
     return train_env, eval_env
 
 
@@ -30,14 +34,23 @@ def demo_file(cfg: DictConfig) -> Path:
 
 def load_task_demos(cfg: DictConfig, env: Env) -> Demos:
     """The first ``cfg.num_demos`` demos of the task, checked against the env's shapes."""
-    demos = load_demos(demo_file(cfg), num_demos=cfg.num_demos, suite=cfg.suite.name,
-                       task=cfg.task.name, require_pixels=cfg.obs_type == "pixels")  # fmt: skip
+    demos = load_demos(
+        demo_file(cfg),
+        num_demos=cfg.num_demos,
+        suite=cfg.suite.name,
+        task=cfg.task.name,
+        require_pixels=cfg.obs_type == "pixels",
+    )
     where = demo_file(cfg)
     if demos.actions.shape[-1] != env.action_shape[0]:
-        raise ValueError(f"{where}: action dim {demos.actions.shape[-1]} != env's {env.action_shape}")
+        raise ValueError(
+            f"{where}: action dim {demos.actions.shape[-1]} != env's {env.action_shape}"
+        )
     if demos.features.shape[-1] != env.suite_env.features_dim:
-        raise ValueError(f"{where}: features dim {demos.features.shape[-1]} != env's "
-                         f"{env.suite_env.features_dim}")  # fmt: skip
+        raise ValueError(
+            f"{where}: features dim {demos.features.shape[-1]} != env's "
+            f"{env.suite_env.features_dim}"
+        )
     return demos
 
 
@@ -49,16 +62,22 @@ def observation_shape(cfg: DictConfig, env: Env) -> tuple[int, ...]:
 
 
 def make_agent(cfg: DictConfig, env: Env, device) -> DDPGAgent:
-    return instantiate(cfg.agent, obs_shape=observation_shape(cfg, env),
-                       action_shape=env.action_shape, obs_type=cfg.obs_type, device=device,
-                       _convert_="all")  # fmt: skip
+    return instantiate(
+        cfg.agent,
+        obs_shape=observation_shape(cfg, env),
+        action_shape=env.action_shape,
+        obs_type=cfg.obs_type,
+        device=device,
+        _convert_="all",
+    )
 
 
 def bc_checkpoint_file(cfg: DictConfig) -> Path:
     if cfg.get("bc_checkpoint"):
         return paths.resolve(cfg.bc_checkpoint)
-    return paths.bc_checkpoint_path(cfg.weights_dir, cfg.suite.name, cfg.task.name, cfg.obs_type,
-                                    cfg.seed)  # fmt: skip
+    return paths.bc_checkpoint_path(
+        cfg.weights_dir, cfg.suite.name, cfg.task.name, cfg.obs_type, cfg.seed
+    )
 
 
 def load_bc_into(agent: DDPGAgent, cfg: DictConfig) -> Path:
@@ -73,12 +92,18 @@ def load_bc_into(agent: DDPGAgent, cfg: DictConfig) -> Path:
         )
     state = checkpoint.load(path)
     meta = state.get("meta", {})
-    expect = {"suite": cfg.suite.name, "task": cfg.task.name, "obs_type": cfg.obs_type,
-              "obs_shape": list(agent.obs_shape), "action_shape": list(agent.action_shape)}
+    expect = {
+        "suite": cfg.suite.name,
+        "task": cfg.task.name,
+        "obs_type": cfg.obs_type,
+        "obs_shape": list(agent.obs_shape),
+        "action_shape": list(agent.action_shape),
+    }
     for k, v in expect.items():
         if meta.get(k) != v:
-            raise ValueError(f"BC checkpoint {path} was trained for {k}={meta.get(k)!r}, "
-                             f"this run needs {v!r}")  # fmt: skip
+            raise ValueError(
+                f"BC checkpoint {path} was trained for {k}={meta.get(k)!r}, this run needs {v!r}"
+            )
     try:
         agent.load_bc(state["agent"])
     except RuntimeError as e:  # shape mismatch (e.g. another hidden_dim)
@@ -88,19 +113,28 @@ def load_bc_into(agent: DDPGAgent, cfg: DictConfig) -> Path:
 
 def make_rewarder(cfg: DictConfig, demos: Demos, agent: DDPGAgent, device):
     demo_obs = demos.observations(cfg.obs_type, cfg.suite.frame_stack)
-    return instantiate(cfg.rewarder, demo_obs=demo_obs, feature_processor=agent.feature_processor(),
-                       obs_type=cfg.obs_type, frame_stack=cfg.suite.frame_stack, device=device,
-                       _convert_="all")  # fmt: skip
+    return instantiate(
+        cfg.rewarder,
+        demo_obs=demo_obs,
+        feature_processor=agent.feature_processor(),
+        obs_type=cfg.obs_type,
+        frame_stack=cfg.suite.frame_stack,
+        device=device,
+        _convert_="all",
+    )
 
 
 def meta(cfg: DictConfig, agent: DDPGAgent) -> dict:
     """What a checkpoint was trained for (checked when it is loaded)."""
-    return {"suite": cfg.suite.name, "task": cfg.task.name, "obs_type": cfg.obs_type,
-            "obs_shape": list(agent.obs_shape), "action_shape": list(agent.action_shape),
-            "seed": int(cfg.seed)}  # fmt: skip
+    return {
+        "suite": cfg.suite.name,
+        "task": cfg.task.name,
+        "obs_type": cfg.obs_type,
+        "obs_shape": list(agent.obs_shape),
+        "action_shape": list(agent.action_shape),
+        "seed": int(cfg.seed),
+    }
 
 
 def config_yaml(cfg: DictConfig) -> str:
     return OmegaConf.to_yaml(cfg, resolve=True)
-
-

@@ -60,7 +60,9 @@ class Logger:
         """Log ``metrics`` (namespaced keys) to ``<kind>.csv`` and TensorBoard."""
         row = {"frame": frame, "step": step}
         prefix = f"{kind}/"
-        row.update({(k[len(prefix):] if k.startswith(prefix) else k): v for k, v in metrics.items()})
+        row.update(
+            {(k[len(prefix) :] if k.startswith(prefix) else k): v for k, v in metrics.items()}
+        )
         self._csv[kind].write(row)
         if self._tb is not None:
             for k, v in metrics.items():

@@ -33,11 +33,15 @@ class PixelEncoder(nn.Module):
             raise ValueError(f"PixelEncoder expects (C, H, W) observations, got {obs_shape}")
         c, h, w = obs_shape
         self.convnet = nn.Sequential(
-            nn.Conv2d(c, num_filters, 3, stride=2), nn.ReLU(),
-            nn.Conv2d(num_filters, num_filters, 3, stride=1), nn.ReLU(),
-            nn.Conv2d(num_filters, num_filters, 3, stride=1), nn.ReLU(),
-            nn.Conv2d(num_filters, num_filters, 3, stride=1), nn.ReLU(),
-        )  # fmt: skip
+            nn.Conv2d(c, num_filters, 3, stride=2),
+            nn.ReLU(),
+            nn.Conv2d(num_filters, num_filters, 3, stride=1),
+            nn.ReLU(),
+            nn.Conv2d(num_filters, num_filters, 3, stride=1),
+            nn.ReLU(),
+            nn.Conv2d(num_filters, num_filters, 3, stride=1),
+            nn.ReLU(),
+        )
         side_h, side_w = (h - 3) // 2 + 1 - 6, (w - 3) // 2 + 1 - 6
         self.repr_dim = num_filters * side_h * side_w
         self.apply(weight_init)
@@ -70,10 +74,12 @@ def trunk(repr_dim: int, feature_dim: int) -> nn.Sequential:
 
 def mlp(in_dim: int, hidden_dim: int, out_dim: int) -> nn.Sequential:
     return nn.Sequential(
-        nn.Linear(in_dim, hidden_dim), nn.ReLU(inplace=True),
-        nn.Linear(hidden_dim, hidden_dim), nn.ReLU(inplace=True),
+        nn.Linear(in_dim, hidden_dim),
+        nn.ReLU(inplace=True),
+        nn.Linear(hidden_dim, hidden_dim),
+        nn.ReLU(inplace=True),
         nn.Linear(hidden_dim, out_dim),
-    )  # fmt: skip
+    )
 
 
 class TruncatedNormal(torch.distributions.Normal):
@@ -87,9 +93,15 @@ class TruncatedNormal(torch.distributions.Normal):
         clamped = torch.clamp(x, self.low + self.eps, self.high - self.eps)
         return x - x.detach() + clamped.detach()
 
-    def sample(self, clip: float | None = None, sample_shape=torch.Size()) -> torch.Tensor:
-        eps = torch.randn(self._extended_shape(sample_shape), dtype=self.loc.dtype,
-                          device=self.loc.device) * self.scale
+    def sample(self, clip: float | None = None, sample_shape=()) -> torch.Tensor:
+        eps = (
+            torch.randn(
+                self._extended_shape(torch.Size(sample_shape)),
+                dtype=self.loc.dtype,
+                device=self.loc.device,
+            )
+            * self.scale
+        )
         if clip is not None:
             eps = torch.clamp(eps, -clip, clip)
         return self._clamp(self.loc + eps)
@@ -146,13 +158,15 @@ class RandomShiftsAug(nn.Module):
             raise ValueError(f"RandomShiftsAug expects square frames, got {h}x{w}")
         x = F.pad(x, (self.pad,) * 4, mode="replicate")
         eps = 1.0 / (h + 2 * self.pad)
-        arange = torch.linspace(-1.0 + eps, 1.0 - eps, h + 2 * self.pad, device=x.device,
-                                dtype=x.dtype)[:h]
+        arange = torch.linspace(
+            -1.0 + eps, 1.0 - eps, h + 2 * self.pad, device=x.device, dtype=x.dtype
+        )[:h]
         arange = arange.unsqueeze(0).repeat(h, 1).unsqueeze(2)
         base_grid = torch.cat([arange, arange.transpose(1, 0)], dim=2).unsqueeze(0)
         base_grid = base_grid.repeat(n, 1, 1, 1)
-        shift = torch.randint(0, 2 * self.pad + 1, size=(n, 1, 1, 2), device=x.device,
-                              dtype=x.dtype)
+        shift = torch.randint(
+            0, 2 * self.pad + 1, size=(n, 1, 1, 2), device=x.device, dtype=x.dtype
+        )
         shift *= 2.0 / (h + 2 * self.pad)
         return F.grid_sample(x, base_grid + shift, padding_mode="zeros", align_corners=False)
 

@@ -38,8 +38,9 @@ def euclidean_cost(x: torch.Tensor, y: torch.Tensor) -> torch.Tensor:
     return torch.cdist(x, y)
 
 
-def _log_half_step(log_scale_other: torch.Tensor, neg_cost: torch.Tensor, log_marginal: float,
-                   dim: int) -> torch.Tensor:
+def _log_half_step(
+    log_scale_other: torch.Tensor, neg_cost: torch.Tensor, log_marginal: float, dim: int
+) -> torch.Tensor:
     # log of (marginal / (K @ exp(log_scale_other))) with K = exp(neg_cost), in the log domain.
     return log_marginal - torch.logsumexp(neg_cost + log_scale_other, dim=dim)
 
@@ -55,12 +56,12 @@ def sinkhorn(
     Each iteration scales columns (``v = b / K^T u``) then rows (``u = a / K v``), so after the last
     half-step every row carries exactly ``1/n`` of the mass. The first iteration runs in the log
     domain; its dual potentials ``f, g`` are then absorbed into a stabilized kernel
-    ``K~ = exp((f_i + g_j - C_ij) / eps)`` (entries <= 1/n, so nothing overflows, and what underflows
-    carries no mass). Later iterations are cheap float matrix-vector products on ``K~``; whenever a
-    scaling leaves ``[1/absorb_threshold, absorb_threshold]`` it is absorbed into the potentials and the
-    kernel is rebuilt (Schmitzer 2019). Mathematically the iterates equal plain Sinkhorn-Knopp, but a
-    plain float32 kernel ``exp(-C/eps)`` underflows for ``C/eps > ~87`` (cosine costs reach 2 at
-    eps=0.01) and loses the plan's mass; this does not.
+    ``K~ = exp((f_i + g_j - C_ij) / eps)`` (entries <= 1/n, so nothing overflows, and what
+    underflows carries no mass). Later iterations are cheap float matrix-vector products on ``K~``;
+    whenever a scaling leaves ``[1/absorb_threshold, absorb_threshold]`` it is absorbed into the
+    potentials and the kernel is rebuilt (Schmitzer 2019). Mathematically the iterates equal plain
+    Sinkhorn-Knopp, but a plain float32 kernel ``exp(-C/eps)`` underflows for ``C/eps > ~87``
+    (cosine costs reach 2 at eps=0.01) and loses the plan's mass; this does not.
 
     Args:
         cost: ``(..., n, m)`` cost matrices.

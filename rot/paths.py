@@ -18,7 +18,8 @@ def demo_path(demo_dir: str | Path, suite: str, task: str) -> Path:
     return resolve(demo_dir) / suite / task / "demos.npz"
 
 
-def bc_checkpoint_path(weights_dir: str | Path, suite: str, task: str, obs_type: str,
-                       seed: int) -> Path:  # fmt: skip
+def bc_checkpoint_path(
+    weights_dir: str | Path, suite: str, task: str, obs_type: str, seed: int
+) -> Path:
     """``<weights_dir>/<suite>_<obs_type>/<task>/seed<seed>/bc.pt``."""
     return resolve(weights_dir) / f"{suite}_{obs_type}" / task / f"seed{seed}" / "bc.pt"

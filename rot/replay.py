@@ -45,9 +45,18 @@ class ReplayBuffer:
         seed: sampling RNG seed.
     """
 
-    def __init__(self, capacity: int, obs_shape: tuple[int, ...], obs_dtype, action_dim: int,
-                 nstep: int, discount: float, frame_stack: int = 1, device="cpu",
-                 seed: int = 0) -> None:  # fmt: skip
+    def __init__(
+        self,
+        capacity: int,
+        obs_shape: tuple[int, ...],
+        obs_dtype,
+        action_dim: int,
+        nstep: int,
+        discount: float,
+        frame_stack: int = 1,
+        device="cpu",
+        seed: int = 0,
+    ) -> None:
         if nstep < 1:
             raise ValueError(f"nstep must be >= 1, got {nstep}")
         self.capacity = int(capacity)

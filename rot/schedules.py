@@ -20,7 +20,9 @@ def parse_schedule(spec: str | float):
         pass
     match = _LINEAR.match(spec)
     if not match:
-        raise ValueError(f"bad schedule {spec!r}: expected a number or 'linear(init,final,duration)'")
+        raise ValueError(
+            f"bad schedule {spec!r}: expected a number or 'linear(init,final,duration)'"
+        )
     init, final, duration = (float(g) for g in match.groups())
     if duration <= 0:
         raise ValueError(f"bad schedule {spec!r}: duration must be > 0")

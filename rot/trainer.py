@@ -7,7 +7,6 @@ from collections import defaultdict
 from pathlib import Path
 
 import numpy as np
-import torch
 from omegaconf import DictConfig
 
 from rot import checkpoint, factory
@@ -38,8 +37,9 @@ class Trainer:
         self.demos = factory.load_task_demos(cfg, self.train_env)
         self.agent = factory.make_agent(cfg, self.train_env, self.device)
         self.bc_path = factory.load_bc_into(self.agent, cfg) if cfg.load_bc else None
-        self.expert = ExpertSampler(self.demos, cfg.obs_type, cfg.suite.frame_stack, self.device,
-                                    seed=cfg.seed)  # fmt: skip
+        self.expert = ExpertSampler(
+            self.demos, cfg.obs_type, cfg.suite.frame_stack, self.device, seed=cfg.seed
+        )
         self.rewarder = factory.make_rewarder(cfg, self.demos, self.agent, self.device)
         unstacked = (3, cfg.suite.img_size, cfg.suite.img_size)
         pixels = cfg.obs_type == "pixels"
@@ -48,10 +48,12 @@ class Trainer:
             obs_shape=unstacked if pixels else self.train_env.observation_shape,
             obs_dtype=np.uint8 if pixels else np.float32,
             action_dim=self.train_env.action_shape[0],
-            nstep=cfg.nstep, discount=cfg.discount,
+            nstep=cfg.nstep,
+            discount=cfg.discount,
             frame_stack=cfg.suite.frame_stack if pixels else 1,
-            device=self.device, seed=cfg.seed,
-        )  # fmt: skip
+            device=self.device,
+            seed=cfg.seed,
+        )
         self.logger = Logger(self.run_dir, use_tensorboard=cfg.use_tensorboard)
         self.video = VideoRecorder(self.run_dir / "videos") if cfg.save_video else None
         self.action_repeat = cfg.suite.action_repeat
@@ -65,15 +67,27 @@ class Trainer:
 
     def eval(self) -> dict[str, float]:
         self.eval_env.suite_env.set_rng_state(self._eval_rng)  # same eval episodes every time
-        metrics = evaluate(self.agent, self.eval_env, self.cfg.num_eval_episodes, self.step,
-                           self.cfg.suite.strict_success_steps, self.video,
-                           f"eval_{self.frame}")  # fmt: skip
+        metrics = evaluate(
+            self.agent,
+            self.eval_env,
+            self.cfg.num_eval_episodes,
+            self.step,
+            self.cfg.suite.strict_success_steps,
+            self.video,
+            f"eval_{self.frame}",
+        )
         metrics["eval/episode"] = float(self.episode)
         self._last_eval_frame = self.frame
         self.logger.log("eval", self.frame, self.step, metrics)
-        print(summary_line("eval", self.frame, metrics,
-                           ["eval/success_rate", "eval/success_rate_strict", "eval/episode_reward"]),
-              flush=True)  # fmt: skip
+        print(
+            summary_line(
+                "eval",
+                self.frame,
+                metrics,
+                ["eval/success_rate", "eval/success_rate_strict", "eval/episode_reward"],
+            ),
+            flush=True,
+        )
         return metrics
 
     def save(self) -> Path:
@@ -110,16 +124,22 @@ class Trainer:
                 if ts.last:
                     t0 = time.perf_counter()
                     episode = builder.build()
-                    ot_metrics = self.rewarder.relabel(episode, self.agent.feature_processor(),
-                                                       frames=len(episode) * self.action_repeat)
+                    ot_metrics = self.rewarder.relabel(
+                        episode,
+                        self.agent.feature_processor(),
+                        frames=len(episode) * self.action_repeat,
+                    )
                     timers["rewarder"] += time.perf_counter() - t0
                     self.replay.add_episode(episode, cfg.obs_type)
                     self.episode += 1
-                    row = {"train/episode": float(self.episode),
-                           "train/episode_reward": float(episode.env_rewards.sum()),
-                           "train/episode_length": float(len(episode)),
-                           "train/success": float(episode.successes.any()),
-                           "train/buffer_size": float(len(self.replay)), **ot_metrics}  # fmt: skip
+                    row = {
+                        "train/episode": float(self.episode),
+                        "train/episode_reward": float(episode.env_rewards.sum()),
+                        "train/episode_length": float(len(episode)),
+                        "train/success": float(episode.successes.any()),
+                        "train/buffer_size": float(len(self.replay)),
+                        **ot_metrics,
+                    }
                     if update_count:
                         row.update({k: v / update_count for k, v in update_sums.items()})
                     now = time.perf_counter()
@@ -128,9 +148,21 @@ class Trainer:
                     row.update({f"time/{k}": v for k, v in timers.items()})
                     self.logger.log("train", self.frame, self.step, row)
                     if self.frame >= next_log:
-                        print(summary_line("train", self.frame, row,
-                                           ["train/episode", "ot/return", "train/success",
-                                            "bc/lambda", "time/fps"]), flush=True)  # fmt: skip
+                        print(
+                            summary_line(
+                                "train",
+                                self.frame,
+                                row,
+                                [
+                                    "train/episode",
+                                    "ot/return",
+                                    "train/success",
+                                    "bc/lambda",
+                                    "time/fps",
+                                ],
+                            ),
+                            flush=True,
+                        )
                         next_log += cfg.log_every_frames
                     last_time, last_frame = now, self.frame
                     update_sums.clear()
@@ -158,7 +190,8 @@ class Trainer:
                         self.save()
                         raise FloatingPointError(
                             f"non-finite update metrics at step {self.step} (frame {self.frame}):"
-                            f" {bad}; last checkpoint saved in {self.run_dir / 'checkpoints'}")
+                            f" {bad}; last checkpoint saved in {self.run_dir / 'checkpoints'}"
+                        )
                     for k, v in metrics.items():
                         update_sums[k] += v
                     update_count += 1
@@ -178,5 +211,3 @@ class Trainer:
         self.logger.close()
         self.train_env.close()
         self.eval_env.close()
-
-

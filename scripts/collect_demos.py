@@ -12,11 +12,16 @@ def main(cfg: DictConfig) -> None:
     from rot import paths
     from rot.collect import collect_demos
 
-    out = paths.resolve(cfg.out) if cfg.out else paths.demo_path("expert_demos", cfg.suite.name,
-                                                                 cfg.task.name)  # fmt: skip
+    out = (
+        paths.resolve(cfg.out)
+        if cfg.out
+        else paths.demo_path("expert_demos", cfg.suite.name, cfg.task.name)
+    )
     demos = collect_demos(cfg, out)
-    print(f"wrote {len(demos)} demos ({demos.actions.shape[1]} steps each, success rate "
-          f"{demos.success_rate():.2f}, mean return {demos.rewards.sum(1).mean():.1f}) to {out}")
+    print(
+        f"wrote {len(demos)} demos ({demos.actions.shape[1]} steps each, success rate "
+        f"{demos.success_rate():.2f}, mean return {demos.rewards.sum(1).mean():.1f}) to {out}"
+    )
 
 
 if __name__ == "__main__":

@@ -1,4 +1,7 @@
-"""Phase 1: BC pretraining. ``python scripts/pretrain_bc.py suite=metaworld task=drawer_close ...``"""
+"""Phase 1: BC pretraining.
+
+``python scripts/pretrain_bc.py suite=metaworld task=drawer_close ...``
+"""
 
 import hydra
 from hydra.core.hydra_config import HydraConfig

@@ -15,8 +15,11 @@ def main(cfg: DictConfig) -> float:
     run_dir = HydraConfig.get().runtime.output_dir
     print(f"run dir: {run_dir}", flush=True)
     metrics = Trainer(cfg, run_dir).train()
-    print(f"final eval: success_rate {metrics['eval/success_rate']:.2f} "
-          f"episode_reward {metrics['eval/episode_reward']:.1f}", flush=True)  # fmt: skip
+    print(
+        f"final eval: success_rate {metrics['eval/success_rate']:.2f} "
+        f"episode_reward {metrics['eval/episode_reward']:.1f}",
+        flush=True,
+    )
     return metrics["eval/success_rate"]
 
 

@@ -18,8 +18,9 @@ def test_plan_matches_pot_sinkhorn_knopp(n, m, eps, num_iters):
     # Costs in [0, 1] with eps >= 0.05: POT's plain kernel does not underflow in float64.
     cost = torch.rand(n, m, dtype=torch.float64)
     plan = sinkhorn(cost.float(), epsilon=eps, num_iters=num_iters)
-    ref = pot.sinkhorn(_uniform(n), _uniform(m), cost.numpy(), eps, numItermax=num_iters,
-                       stopThr=0.0)  # fmt: skip
+    ref = pot.sinkhorn(
+        _uniform(n), _uniform(m), cost.numpy(), eps, numItermax=num_iters, stopThr=0.0
+    )
     np.testing.assert_allclose(plan.double().numpy(), ref, rtol=1e-4, atol=1e-9)
 
 
@@ -30,8 +31,9 @@ def test_plan_matches_pot_log_domain_at_eps_001_cosine_range(num_iters):
     cost = 2.0 * torch.rand(63, 63, dtype=torch.float64)
     plan = sinkhorn(cost.float(), epsilon=0.01, num_iters=num_iters)
     with pytest.warns(UserWarning) if num_iters < 1000 else _null():
-        ref = pot.bregman.sinkhorn_log(_uniform(63), _uniform(63), cost.numpy(), 0.01,
-                                       numItermax=num_iters, stopThr=0.0)  # fmt: skip
+        ref = pot.bregman.sinkhorn_log(
+            _uniform(63), _uniform(63), cost.numpy(), 0.01, numItermax=num_iters, stopThr=0.0
+        )
     np.testing.assert_allclose(plan.double().numpy(), ref, rtol=1e-3, atol=1e-7)
     # rewards are what matter downstream
     r = ot_rewards(cost.float(), plan).double().numpy()
@@ -81,8 +83,12 @@ def test_cosine_and_euclidean_cost_by_hand():
     expected = torch.tensor([[1 - s, 2.0], [1 - s, 1.0]], dtype=torch.float32)
     torch.testing.assert_close(c, expected)
     e = euclidean_cost(x, y)
-    torch.testing.assert_close(e, torch.tensor([[1.0, 4.0], [np.sqrt(2), np.sqrt(13)]], dtype=torch.float32),
-                               rtol=1e-5, atol=1e-5)  # fmt: skip
+    torch.testing.assert_close(
+        e,
+        torch.tensor([[1.0, 4.0], [np.sqrt(2), np.sqrt(13)]], dtype=torch.float32),
+        rtol=1e-5,
+        atol=1e-5,
+    )
 
 
 def test_rewards_equal_diag_formulation():

@@ -9,9 +9,14 @@ from rot.replay import ReplayBuffer
 
 def _episode(t, obs_dim=2, start=0.0, rewards=None):
     feats = (start + np.arange(t + 1, dtype=np.float32))[:, None].repeat(obs_dim, 1)
-    return Episode(features=feats, pixels=None, actions=np.full((t, 1), start, np.float32),
-                   env_rewards=np.zeros(t, np.float32), successes=np.zeros(t, bool),
-                   rewards=np.arange(1, t + 1, dtype=np.float32) if rewards is None else rewards)  # fmt: skip
+    return Episode(
+        features=feats,
+        pixels=None,
+        actions=np.full((t, 1), start, np.float32),
+        env_rewards=np.zeros(t, np.float32),
+        successes=np.zeros(t, bool),
+        rewards=np.arange(1, t + 1, dtype=np.float32) if rewards is None else rewards,
+    )
 
 
 def test_nstep_return_by_hand():
@@ -20,8 +25,9 @@ def test_nstep_return_by_hand():
     idx = np.array([0, 1, 2, 3, 4])
     ret, boot, nxt = rb.nstep_returns(idx)
     # t=0: 1 + .9*2 + .81*3 ; t=2: 3 + .9*4 + .81*5 ; t=3: 4 + .9*5 (2 steps left) ; t=4: 5
-    np.testing.assert_allclose(ret, [1 + 1.8 + 2.43, 2 + 2.7 + 3.24, 3 + 3.6 + 4.05, 4 + 4.5, 5],
-                               rtol=1e-6)  # fmt: skip
+    np.testing.assert_allclose(
+        ret, [1 + 1.8 + 2.43, 2 + 2.7 + 3.24, 3 + 3.6 + 4.05, 4 + 4.5, 5], rtol=1e-6
+    )
     np.testing.assert_allclose(boot, [0.729, 0.729, 0.729, 0.81, 0.9], rtol=1e-6)
     np.testing.assert_array_equal(nxt, [3, 4, 5, 5, 5])
     batch = rb.sample(64)
@@ -53,9 +59,14 @@ def test_last_observation_never_sampled_and_episodes_kept_apart():
 def test_frame_stack_repeats_first_frame():
     t = 4
     frames = np.arange(t + 1, dtype=np.uint8)[:, None, None, None] * np.ones((1, 3, 2, 2), np.uint8)
-    ep = Episode(features=np.zeros((t + 1, 1), np.float32), pixels=frames,
-                 actions=np.zeros((t, 1), np.float32), env_rewards=np.zeros(t, np.float32),
-                 successes=np.zeros(t, bool), rewards=np.zeros(t, np.float32))  # fmt: skip
+    ep = Episode(
+        features=np.zeros((t + 1, 1), np.float32),
+        pixels=frames,
+        actions=np.zeros((t, 1), np.float32),
+        env_rewards=np.zeros(t, np.float32),
+        successes=np.zeros(t, bool),
+        rewards=np.zeros(t, np.float32),
+    )
     rb = ReplayBuffer(50, (3, 2, 2), np.uint8, 1, nstep=1, discount=0.99, frame_stack=3)
     rb.add_episode(ep, "pixels")
     stacked = rb._stack(np.arange(t + 1))[:, ::3, 0, 0]  # one channel per stacked frame
@@ -67,8 +78,14 @@ def test_ring_overwrite_invalidates_broken_stacks():
 
     def ep(v):
         px = np.full((5, 3, 1, 1), v, np.uint8)
-        return Episode(np.zeros((5, 1), np.float32), px, np.zeros((4, 1), np.float32),
-                       np.zeros(4, np.float32), np.zeros(4, bool), np.zeros(4, np.float32))
+        return Episode(
+            np.zeros((5, 1), np.float32),
+            px,
+            np.zeros((4, 1), np.float32),
+            np.zeros(4, np.float32),
+            np.zeros(4, bool),
+            np.zeros(4, np.float32),
+        )
 
     rb.add_episode(ep(1), "pixels")  # slots 0-4
     rb.add_episode(ep(2), "pixels")  # slots 5-9
@@ -90,8 +107,14 @@ def test_wrap_mid_episode_invalidates_stale_tail():
 
     def ep(v, t):
         px = np.full((t + 1, 3, 1, 1), v, np.uint8)
-        return Episode(np.zeros((t + 1, 1), np.float32), px, np.zeros((t, 1), np.float32),
-                       np.zeros(t, np.float32), np.zeros(t, bool), np.zeros(t, np.float32))
+        return Episode(
+            np.zeros((t + 1, 1), np.float32),
+            px,
+            np.zeros((t, 1), np.float32),
+            np.zeros(t, np.float32),
+            np.zeros(t, bool),
+            np.zeros(t, np.float32),
+        )
 
     rb.add_episode(ep(1, 5), "pixels")  # slots 0-5 (pos 0..5)
     rb.add_episode(ep(2, 2), "pixels")  # slots 6, 0, 1 -> ep1's slots 2, 3 lose their history

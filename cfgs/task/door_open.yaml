@@ -2,4 +2,4 @@ name: door_open
 suite: metaworld
 env_name: door-open-v3
 episode_frames: 125   # physics steps per episode (paper Appendix D)
-camera: corner
+camera: corner3   # as the 2022 ROT code

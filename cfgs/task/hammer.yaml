@@ -2,4 +2,4 @@ name: hammer
 suite: metaworld
 env_name: hammer-v3
 episode_frames: 125   # physics steps per episode (paper Appendix D)
-camera: corner
+camera: corner3   # as the 2022 ROT code

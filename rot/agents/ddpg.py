@@ -128,7 +128,7 @@ class DDPGAgent:
 
     def _obs_tensor(self, obs: np.ndarray | torch.Tensor) -> torch.Tensor:
         obs = torch.as_tensor(obs, device=self.device)
-        if tuple(obs.shape[-len(self.obs_shape):]) != self.obs_shape:
+        if tuple(obs.shape[-len(self.obs_shape) :]) != self.obs_shape:
             raise ValueError(f"observation shape {tuple(obs.shape)} != agent's {self.obs_shape}")
         return obs.float()
 
@@ -231,8 +231,9 @@ class DDPGAgent:
                     raise ValueError("bc.regularize=true needs an expert batch")
                 with torch.no_grad():
                     h_expert = self.encoder(self.aug(expert.obs.float()))
-                bc = losses.bc_loss(self.actor.mean(h_expert), expert.action, self.bc.loss,
-                                    self.bc.sigma)
+                bc = losses.bc_loss(
+                    self.actor.mean(h_expert), expert.action, self.bc.loss, self.bc.sigma
+                )
                 weight = self._bc_weight(h, obs_aug, q, step)
             loss, metrics = losses.actor_loss(q, bc, weight, self.bc.alpha, self.bc.weight_type)
             self.actor_opt.zero_grad(set_to_none=True)

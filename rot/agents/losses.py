@@ -31,8 +31,11 @@ def critic_loss(
 ) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
     """``MSE(Q1, y) + MSE(Q2, y)``; all ``(B, 1)``, target detached by the caller."""
     loss = F.mse_loss(q1, target) + F.mse_loss(q2, target)
-    return loss, {"train/critic_loss": loss.detach(), "train/critic_q1": q1.detach().mean(),
-                  "train/critic_target_q": target.detach().mean()}  # fmt: skip
+    return loss, {
+        "train/critic_loss": loss.detach(),
+        "train/critic_q1": q1.detach().mean(),
+        "train/critic_target_q": target.detach().mean(),
+    }
 
 
 def bc_loss(
@@ -40,7 +43,8 @@ def bc_loss(
 ) -> torch.Tensor:
     """Behaviour-cloning loss, summed over action dims and averaged over the batch.
 
-    ``mse``: ``|a_e - pi(s_e)|^2`` (paper Eq. 1). ``gaussian_nll``: ``-log N(a_e; pi(s_e), sigma^2)``
+    ``mse``: ``|a_e - pi(s_e)|^2`` (paper Eq. 1).
+    ``gaussian_nll``: ``-log N(a_e; pi(s_e), sigma^2)``
     ``= |a_e - pi(s_e)|^2 / (2 sigma^2) + A (log sigma + log(2 pi)/2)``, what the 2022 ROT code
     optimised; so ``alpha * gaussian_nll`` has the gradient of ``alpha / (2 sigma^2) * mse``
     (alpha=0.03, sigma=0.1: 1.5 x mse).
@@ -98,5 +102,9 @@ def actor_loss(
         raise ValueError(f"unknown bc weight type {weight_type!r}; known: {BC_WEIGHT_TYPES}")
     loss = q_coef * q_term + bc_coef * bc
     weight_t = torch.as_tensor(weight, dtype=loss.dtype, device=loss.device)
-    return loss, {"train/actor_loss": loss.detach(), "train/actor_q": -q_term.detach(),
-                  "bc/loss": bc.detach(), "bc/lambda": weight_t.detach()}  # fmt: skip
+    return loss, {
+        "train/actor_loss": loss.detach(),
+        "train/actor_q": -q_term.detach(),
+        "bc/loss": bc.detach(),
+        "bc/lambda": weight_t.detach(),
+    }

@@ -16,9 +16,7 @@ def _make_metaworld(task_cfg, seed: int, img_size: int) -> SuiteEnv:
 SUITES: dict[str, Callable[..., SuiteEnv]] = {"metaworld": _make_metaworld}
 
 
-def make_env(
-    suite_cfg, task_cfg, obs_type: str, seed: int, record_pixels: bool = False
-) -> Env:
+def make_env(suite_cfg, task_cfg, obs_type: str, seed: int, record_pixels: bool = False) -> Env:
     """Build the environment for ``suite``/``task`` from their configs.
 
     Args:

@@ -25,7 +25,8 @@ class MetaWorldEnv(SuiteEnv):
             raise ImportError("suite=metaworld needs the 'metaworld' package") from e
         if env_name not in metaworld.ALL_V3_ENVIRONMENTS:
             raise ValueError(
-                f"unknown Meta-World env {env_name!r}; known: {sorted(metaworld.ALL_V3_ENVIRONMENTS)}"
+                f"unknown Meta-World env {env_name!r}; "
+                f"known: {sorted(metaworld.ALL_V3_ENVIRONMENTS)}"
             )
         benchmark = metaworld.MT1(env_name, seed=seed)
         self._env = benchmark.train_classes[env_name]()

@@ -91,8 +91,10 @@ class OTRewarder:
     @torch.no_grad()
     def encode(self, obs: torch.Tensor) -> torch.Tensor:
         """``(T, *obs_shape) -> (T, feature_dim)`` through the target feature processor."""
-        chunks = [self.target(obs[i : i + self.encode_batch_size].float())
-                  for i in range(0, len(obs), self.encode_batch_size)]  # fmt: skip
+        chunks = [
+            self.target(obs[i : i + self.encode_batch_size].float())
+            for i in range(0, len(obs), self.encode_batch_size)
+        ]
         return torch.cat(chunks)
 
     def demo_features(self) -> torch.Tensor:
@@ -148,14 +150,22 @@ class OTRewarder:
         if not np.all(np.isfinite(rewards)):
             raise FloatingPointError(f"OT rewards are not finite: {rewards}")
         episode.rewards = rewards
-        return {"ot/scale": self.scale, "ot/demo": float(best),
-                "ot/mean_reward": float(rewards.mean()), "ot/return": float(rewards.sum()),
-                "ot/refreshes": float(self.num_refreshes)}  # fmt: skip
+        return {
+            "ot/scale": self.scale,
+            "ot/demo": float(best),
+            "ot/mean_reward": float(rewards.mean()),
+            "ot/return": float(rewards.sum()),
+            "ot/refreshes": float(self.num_refreshes),
+        }
 
     def state_dict(self) -> dict:
-        return {"target": self.target.state_dict(), "scale": self.scale,
-                "scale_set": self.scale_set, "frames_since_refresh": self.frames_since_refresh,
-                "num_refreshes": self.num_refreshes}  # fmt: skip
+        return {
+            "target": self.target.state_dict(),
+            "scale": self.scale,
+            "scale_set": self.scale_set,
+            "frames_since_refresh": self.frames_since_refresh,
+            "num_refreshes": self.num_refreshes,
+        }
 
     def load_state_dict(self, state: dict) -> None:
         self.target.load_state_dict(state["target"])

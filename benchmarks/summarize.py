@@ -1,0 +1,52 @@
+"""Summarize eval.csv files of ROT runs: success per eval frame, frames to 90% success, wall-clock.
+
+Usage: python benchmarks/summarize.py runs/bench/drawer_close_features/rot_s*
+"""
+
+from __future__ import annotations
+
+import csv
+import sys
+from pathlib import Path
+
+
+def frames_to(rows: list[dict], threshold: float) -> int | None:
+    for r in rows:
+        if float(r["success_rate"]) >= threshold:
+            return int(r["frame"])
+    return None
+
+
+def main(run_dirs: list[str], threshold: float = 0.9) -> None:
+    runs = []
+    for d in map(Path, run_dirs):
+        with open(d / "eval.csv") as f:
+            rows = list(csv.DictReader(f))
+        with open(d / "train.csv") as f:
+            train = list(csv.DictReader(f))
+        wall = float(train[-1]["time/total"]) if train else float("nan")
+        runs.append((d, rows, wall, train))
+    frames = sorted({int(r["frame"]) for _, rows, _, _ in runs for r in rows})
+    print("| eval frame | " + " | ".join(d.name for d, *_ in runs) + " |")
+    print("|---|" + "---|" * len(runs))
+    for fr in frames:
+        cells = []
+        for _, rows, _, _ in runs:
+            match = [r for r in rows if int(r["frame"]) == fr]
+            cells.append(f"{float(match[0]['success_rate']):.2f}" if match else "")
+        label = f"{fr} (BC)" if fr == 0 else str(fr)
+        print(f"| {label} | " + " | ".join(cells) + " |")
+    print()
+    print("| run | BC success (frame 0) | frames to >= 90% | best | final | wall-clock (s) |")
+    print("|---|---|---|---|---|---|")
+    for d, rows, wall, _ in runs:
+        f90 = frames_to(rows, threshold)
+        succ = [float(r["success_rate"]) for r in rows]
+        print(
+            f"| {d.name} | {succ[0]:.2f} | {f90 if f90 is not None else 'not reached'} | "
+            f"{max(succ):.2f} | {succ[-1]:.2f} | {wall:.0f} |"
+        )
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])

@@ -1,0 +1,149 @@
+"""Agent contract: shapes, update metrics, gradient isolation, frozen BC copy, save/load."""
+
+import copy
+
+import numpy as np
+import pytest
+import torch
+
+from rot.agents import DDPGAgent, ExpertBatch
+from rot.replay import Batch
+
+
+def _agent(obs_type="features", **kw):
+    shape = (9, 84, 84) if obs_type == "pixels" else (6,)
+    kw.setdefault("bc", {"regularize": True, "weight_type": "qfilter"})
+    return DDPGAgent(shape, (2,), obs_type, "cpu", hidden_dim=32, feature_dim=8, **kw)
+
+
+def _batch(agent, b=16):
+    if agent.obs_type == "pixels":
+        obs = torch.randint(0, 255, (b, *agent.obs_shape), dtype=torch.uint8)
+        nxt = torch.randint(0, 255, (b, *agent.obs_shape), dtype=torch.uint8)
+    else:
+        obs, nxt = torch.randn(b, *agent.obs_shape), torch.randn(b, *agent.obs_shape)
+    return Batch(obs, torch.rand(b, 2) * 2 - 1, torch.randn(b, 1), torch.full((b, 1), 0.97), nxt)
+
+
+def _expert(agent, b=16):
+    return ExpertBatch(_batch(agent, b).obs, torch.rand(b, 2) * 2 - 1)
+
+
+@pytest.mark.parametrize("obs_type", ["features", "pixels"])
+def test_update_contract_and_frozen_bc(obs_type):
+    agent = _agent(obs_type)
+    agent.load_bc(
+        copy.deepcopy({"encoder": agent.encoder.state_dict(), "actor": agent.actor.state_dict()})
+    )
+    assert all(not p.requires_grad for p in agent.bc_actor.parameters())
+    assert all(not p.requires_grad for p in agent.bc_encoder.parameters())
+    frozen = copy.deepcopy(agent.bc_actor.state_dict())
+    before = {k: v.clone() for k, v in agent.actor.state_dict().items()}
+    critic_before = {k: v.clone() for k, v in agent.critic.state_dict().items()}
+    target_before = {k: v.clone() for k, v in agent.critic_target.state_dict().items()}
+    for step in range(3):
+        metrics = agent.update(_batch(agent), _expert(agent), step)
+    for key in ("train/critic_loss", "train/actor_loss", "bc/lambda", "bc/loss", "train/actor_q"):
+        assert key in metrics and isinstance(metrics[key], float) and np.isfinite(metrics[key])
+    assert 0.0 <= metrics["bc/lambda"] <= 1.0
+    assert any(not torch.equal(before[k], v) for k, v in agent.actor.state_dict().items())
+    assert any(not torch.equal(critic_before[k], v) for k, v in agent.critic.state_dict().items())
+    assert any(
+        not torch.equal(target_before[k], v) for k, v in agent.critic_target.state_dict().items()
+    )
+    for k, v in agent.bc_actor.state_dict().items():
+        assert torch.equal(frozen[k], v)
+    # the critic is trainable again after the actor step
+    assert all(p.requires_grad for p in agent.critic.parameters())
+
+
+def test_actor_loss_leaves_critic_without_gradients():
+    agent = _agent()
+    agent.load_bc({"encoder": agent.encoder.state_dict(), "actor": agent.actor.state_dict()})
+    b = _batch(agent)
+    for p in agent.critic.parameters():
+        p.grad = None
+    agent.update_actor(agent.encoder(b.obs), b.obs, _expert(agent), step=0)
+    assert all(p.grad is None for p in agent.critic.parameters())
+    assert any(p.grad is not None for p in agent.actor.parameters())
+    assert all(p.grad is None for p in agent.bc_actor.parameters())
+
+
+def test_pixel_critic_step_trains_encoder_actor_step_does_not():
+    agent = _agent("pixels")
+    agent.load_bc({"encoder": agent.encoder.state_dict(), "actor": agent.actor.state_dict()})
+    b = _batch(agent)
+    enc_before = {k: v.clone() for k, v in agent.encoder.state_dict().items()}
+    h = agent.encoder(agent.aug(b.obs.float()))
+    agent.update_actor(h.detach(), b.obs.float(), _expert(agent), step=0)
+    assert all(torch.equal(enc_before[k], v) for k, v in agent.encoder.state_dict().items())
+    agent.update(b, _expert(agent), step=0)
+    assert any(not torch.equal(enc_before[k], v) for k, v in agent.encoder.state_dict().items())
+
+
+def test_qfilter_lambda_on_constructed_critic():
+    """A critic that prefers the BC action on exactly half the states gives lambda = 0.5."""
+    agent = _agent(bc={"regularize": True, "weight_type": "qfilter"})
+    agent.load_bc({"encoder": agent.encoder.state_dict(), "actor": agent.actor.state_dict()})
+
+    class Critic(torch.nn.Module):
+        def forward(self, h, a):  # Q = +a0 on states with h0 > 0, -a0 elsewhere
+            q = torch.where(h[:, :1] > 0, a[:, :1], -a[:, :1])
+            return q, q
+
+    agent.critic = Critic()
+    h = torch.cat([torch.ones(8, 6), -torch.ones(8, 6)])
+    q_pi = torch.zeros(16, 1)
+    # BC action a0 = tanh(...) fixed by the frozen actor; make it positive by construction
+    with torch.no_grad():
+        agent.bc_actor.policy[-1].weight.zero_()
+        agent.bc_actor.policy[-1].bias.fill_(1.0)
+    lam = agent._bc_weight(h, h, q_pi, step=0)
+    assert float(lam) == pytest.approx(0.5)
+
+
+def test_linear_and_fixed_weights():
+    agent = _agent(
+        bc={"regularize": True, "weight_type": "linear", "linear_schedule": "linear(1.0,0.0,100)"}
+    )
+    assert agent._bc_weight(None, None, None, 25) == pytest.approx(0.75)
+    assert agent._bc_weight(None, None, None, 1000) == pytest.approx(0.0)
+    m = agent.update(_batch(agent), _expert(agent), step=50)
+    assert m["bc/lambda"] == pytest.approx(0.5)
+
+
+def test_qfilter_without_bc_policy_is_an_error():
+    agent = _agent()
+    with pytest.raises(ValueError, match="load_bc"):
+        agent.update(_batch(agent), _expert(agent), step=0)
+
+
+def test_save_load_same_actions_and_shape_check():
+    agent = _agent()
+    agent.load_bc({"encoder": agent.encoder.state_dict(), "actor": agent.actor.state_dict()})
+    agent.update(_batch(agent), _expert(agent), 0)
+    state = agent.state_dict()
+    other = _agent()
+    other.load_state_dict(state)
+    obs = np.random.randn(6).astype(np.float32)
+    np.testing.assert_array_equal(agent.act(obs, 0, True), other.act(obs, 0, True))
+    assert other.bc_actor is not None
+    with pytest.raises(ValueError, match="observation shape"):
+        agent.act(np.zeros(5, np.float32), 0, True)
+
+
+def test_act_exploration():
+    agent = _agent(num_expl_steps=10)
+    obs = np.zeros(6, np.float32)
+    a = np.stack([agent.act(obs, 0, False) for _ in range(50)])
+    assert a.shape == (50, 2) and np.abs(a).max() <= 1.0 and a.std() > 0.3  # uniform
+    a = np.stack([agent.act(obs, 100, False) for _ in range(50)])
+    assert a.std() < 0.3  # std 0.1 around the mean
+    assert np.array_equal(agent.act(obs, 100, True), agent.act(obs, 100, True))
+
+
+def test_bad_bc_config():
+    with pytest.raises(ValueError, match="weight_type"):
+        _agent(bc={"weight_type": "nope"})
+    with pytest.raises(ValueError, match="schedule"):
+        _agent(bc={"linear_schedule": "cosine(1)"})

@@ -1,0 +1,50 @@
+"""Config composition for every script and task; unknown choices fail clearly."""
+
+from pathlib import Path
+
+import pytest
+from hydra import compose, initialize_config_dir
+from hydra.errors import MissingConfigException
+
+CFGS = str(Path(__file__).resolve().parents[1] / "cfgs")
+TASKS = sorted(p.stem for p in Path(CFGS, "task").glob("*.yaml"))
+
+
+def _compose(name, overrides=()):
+    with initialize_config_dir(config_dir=CFGS, version_base="1.3"):
+        return compose(config_name=name, overrides=list(overrides))
+
+
+@pytest.mark.parametrize("task", TASKS)
+def test_train_config_per_task(task):
+    cfg = _compose("train_rot", [f"task={task}"])
+    assert cfg.task.name == task and cfg.task.suite == cfg.suite.name
+    # paper Table 1 defaults
+    assert cfg.agent.lr == 1e-4 and cfg.agent.hidden_dim == 1024 and cfg.agent.feature_dim == 50
+    assert cfg.agent.critic_target_tau == 0.01 and cfg.agent.stddev_schedule == 0.1
+    assert cfg.agent.num_expl_steps == 0 and cfg.agent.stddev_clip == 0.3
+    assert cfg.nstep == 3 and cfg.discount == 0.99 and cfg.batch_size == 256
+    assert cfg.num_seed_frames == 12000 and cfg.agent_update_every_steps == 2
+    assert cfg.replay_buffer_size == 150000 and cfg.suite.action_repeat == 2
+    assert cfg.rewarder.epsilon == 0.01 and cfg.rewarder.num_iters == 100
+    assert cfg.rewarder.scale_factor == 10 and cfg.rewarder.target_update_frames == 20000
+    assert cfg.agent.bc.alpha == 0.03 and cfg.agent.bc.linear_schedule == "linear(1.0,0.1,20000)"
+    assert cfg.task.episode_frames == (175 if task == "bin_picking" else 125)
+
+
+def test_top_level_keys_reach_the_agent():
+    cfg = _compose("train_rot", ["bc_regularize=false", "bc_weight_type=linear"])
+    assert cfg.agent.bc.regularize is False and cfg.agent.bc.weight_type == "linear"
+
+
+@pytest.mark.parametrize("name", ["pretrain_bc", "collect_demos", "eval"])
+def test_other_scripts_compose(name):
+    overrides = ["checkpoint=x"] if name == "eval" else []
+    assert _compose(name, overrides)
+
+
+def test_unknown_task_or_rewarder():
+    with pytest.raises(MissingConfigException, match="task"):
+        _compose("train_rot", ["task=flip_pancake"])
+    with pytest.raises(MissingConfigException, match="rewarder"):
+        _compose("train_rot", ["rewarder=gail"])

@@ -1,0 +1,149 @@
+"""Demo file format: round trip, byte reproducibility, and every bad file a clear error."""
+
+import zipfile
+
+import numpy as np
+import pytest
+
+from rot.demos import DemoError, Demos, ExpertSampler, load_demos, save_demos
+
+SHIPPED = [
+    "hammer",
+    "drawer_close",
+    "drawer_open",
+    "door_open",
+    "bin_picking",
+    "button_press_topdown",
+    "door_unlock",
+]
+
+
+def _demos(n=3, t=5, pixels=True):
+    rng = np.random.default_rng(0)
+    return Demos(
+        suite="metaworld",
+        task="drawer_close",
+        features=rng.standard_normal((n, t + 1, 39)).astype(np.float32),
+        actions=rng.uniform(-1, 1, (n, t, 4)).astype(np.float32),
+        rewards=rng.standard_normal((n, t)).astype(np.float32),
+        successes=np.ones((n, t), bool),
+        seeds=np.arange(n),
+        pixels=rng.integers(0, 255, (n, t + 1, 3, 8, 8), dtype=np.uint8) if pixels else None,
+    )
+
+
+def _write_raw(path, arrays):
+    np.savez(path, **arrays)
+
+
+def _arrays(d):
+    out = {
+        "schema_version": np.asarray(1),
+        "suite": np.asarray(d.suite),
+        "task": np.asarray(d.task),
+        "features": d.features,
+        "actions": d.actions,
+        "rewards": d.rewards,
+        "successes": d.successes,
+        "seeds": d.seeds,
+    }
+    if d.pixels is not None:
+        out["pixels"] = d.pixels
+    return out
+
+
+def test_roundtrip_and_reproducible_bytes(tmp_path):
+    d = _demos()
+    save_demos(tmp_path / "a.npz", d)
+    save_demos(tmp_path / "b.npz", d)
+    assert (tmp_path / "a.npz").read_bytes() == (tmp_path / "b.npz").read_bytes()
+    back = load_demos(tmp_path / "a.npz", num_demos=2, suite="metaworld", task="drawer_close")
+    assert len(back) == 2
+    np.testing.assert_array_equal(back.pixels, d.pixels[:2])
+    obs = back.observations("pixels", 3)
+    assert obs.shape == (2, 6, 9, 8, 8)
+    np.testing.assert_array_equal(obs[0, 0, 0:3], obs[0, 0, 6:9])  # first frame repeated
+
+
+@pytest.mark.parametrize(
+    "mutate,match",
+    [
+        (lambda a: a.pop("actions"), "field 'actions': missing"),
+        (lambda a: a.update(schema_version=np.asarray(7)), "schema_version"),
+        (lambda a: a.update(features=a["features"][:, :-1]), "field 'features'"),
+        (lambda a: a.update(features=a["features"].astype(np.float64)), "field 'features'"),
+        (lambda a: a["actions"].__setitem__((0, 1, 2), np.nan), "field 'actions': contains NaN"),
+        (lambda a: a["features"].__setitem__((1, 1, 2), np.inf), "field 'features': contains NaN"),
+        (lambda a: a["actions"].__setitem__((0, 0, 0), 3.0), "outside"),
+        (lambda a: a.update(rewards=a["rewards"][:, :2]), "field 'rewards'"),
+        (lambda a: a.update(pixels=a["pixels"][..., 0]), "field 'pixels'"),
+        (lambda a: a.update(suite=np.asarray(["metaworld"])), "field 'suite'"),
+    ],
+)
+def test_validator_rejects_bad_files(tmp_path, mutate, match):
+    arrays = _arrays(_demos())
+    mutate(arrays)
+    path = tmp_path / "bad.npz"
+    _write_raw(path, arrays)
+    with pytest.raises(DemoError, match=match) as e:
+        load_demos(path)
+    assert str(path) in str(e.value)
+
+
+def test_missing_truncated_and_pickled_files(tmp_path):
+    with pytest.raises(DemoError, match="collect_demos.py"):
+        load_demos(tmp_path / "nope.npz", suite="metaworld", task="hammer")
+    save_demos(tmp_path / "ok.npz", _demos())
+    data = (tmp_path / "ok.npz").read_bytes()
+    (tmp_path / "trunc.npz").write_bytes(data[: len(data) // 2])
+    with pytest.raises(DemoError, match="not a readable demo file"):
+        load_demos(tmp_path / "trunc.npz")
+    arrays = _arrays(_demos())
+    arrays["features"] = np.array([object()] * 3, dtype=object)  # would need pickle
+    np.savez(tmp_path / "pickled.npz", **arrays)
+    with pytest.raises(DemoError, match="not a readable demo file"):
+        load_demos(tmp_path / "pickled.npz")
+
+
+def test_request_mismatches(tmp_path):
+    save_demos(tmp_path / "f.npz", _demos(pixels=False))
+    with pytest.raises(DemoError, match="asked for 5 demos"):
+        load_demos(tmp_path / "f.npz", num_demos=5)
+    with pytest.raises(DemoError, match="no 'pixels'"):
+        load_demos(tmp_path / "f.npz", require_pixels=True)
+    with pytest.raises(DemoError, match="task 'drawer_close', not 'hammer'"):
+        load_demos(tmp_path / "f.npz", task="hammer")
+
+
+def test_expert_sampler_pairs():
+    d = _demos(n=2, t=4, pixels=False)
+    s = ExpertSampler(d, "features", 1, "cpu", seed=0)
+    assert len(s) == 8
+    b = s.sample(64)
+    feats = d.features[:, :-1].reshape(-1, 39)
+    acts = d.actions.reshape(-1, 4)
+    for o, a in zip(b.obs.numpy(), b.action.numpy(), strict=True):
+        i = np.flatnonzero((feats == o).all(1))[0]
+        np.testing.assert_array_equal(acts[i], a)  # action paired with its own observation
+
+
+@pytest.mark.parametrize("task", SHIPPED)
+def test_shipped_demos_are_valid(task):
+    from rot.paths import demo_path
+
+    d = load_demos(
+        demo_path("expert_demos", "metaworld", task),
+        suite="metaworld",
+        task=task,
+        require_pixels=True,
+    )
+    assert len(d) >= 5 and d.success_rate() == 1.0
+    steps = 88 if task == "bin_picking" else 63
+    assert d.actions.shape[1:] == (steps, 4)
+    assert d.pixels.shape[2:] == (3, 84, 84)
+
+
+def test_npz_is_a_zip(tmp_path):
+    save_demos(tmp_path / "z.npz", _demos())
+    with zipfile.ZipFile(tmp_path / "z.npz") as zf:
+        assert all(i.date_time == (1980, 1, 1, 0, 0, 0) for i in zf.infolist())

@@ -1,0 +1,118 @@
+"""Meta-World adapter: specs, episode length with action repeat, stacking, determinism, success."""
+
+import numpy as np
+import pytest
+from omegaconf import OmegaConf
+
+from rot.envs import make_env, stack_frames
+
+SUITE = OmegaConf.create(
+    {
+        "name": "metaworld",
+        "action_repeat": 2,
+        "frame_stack": 3,
+        "img_size": 84,
+        "strict_success_steps": 10,
+    }
+)
+
+
+def _task(name="drawer_close", env_name="drawer-close-v3", frames=125):
+    return OmegaConf.create(
+        {
+            "name": name,
+            "suite": "metaworld",
+            "env_name": env_name,
+            "episode_frames": frames,
+            "camera": "corner",
+        }
+    )
+
+
+def _rollout(env, actions):
+    ts = env.reset()
+    out = [ts]
+    for a in actions:
+        ts = env.step(a)
+        out.append(ts)
+        if ts.last:
+            break
+    return out
+
+
+def test_features_spec_length_and_expert_success():
+    env = make_env(SUITE, _task(), "features", seed=0)
+    try:
+        assert env.observation_shape == (39,) and env.action_shape == (4,)
+        ts = env.reset()
+        assert ts.first and ts.observation.dtype == np.float32 and ts.pixels is None
+        steps, success = 0, False
+        while not ts.last:
+            ts = env.step(env.suite_env.expert_action())
+            steps += 1
+            success |= ts.success
+        assert steps == 63 == env.episode_steps  # ceil(125 / 2)
+        assert env._physics_steps == 125
+        assert success
+    finally:
+        env.close()
+
+
+def test_pixels_stacking_upright_and_determinism():
+    envs = [make_env(SUITE, _task(), "pixels", seed=3) for _ in range(2)]
+    try:
+        rng = np.random.default_rng(0)
+        actions = rng.uniform(-1, 1, (5, 4)).astype(np.float32)
+        a, b = (_rollout(e, actions) for e in envs)
+        first = a[0].observation
+        assert first.shape == (9, 84, 84) and first.dtype == np.uint8
+        np.testing.assert_array_equal(first[:3], first[6:])  # reset frame repeated
+        np.testing.assert_array_equal(a[1].observation[:6], first[3:])  # shifted by one frame
+        for x, y in zip(a, b, strict=True):  # same seed -> same everything
+            np.testing.assert_array_equal(x.observation, y.observation)
+            np.testing.assert_array_equal(x.features, y.features)
+            assert x.reward == y.reward
+        # frames are the corner camera rotated by 180 degrees (it renders upside down)
+        raw = envs[0].suite_env._renderer._renderer.render()
+        np.testing.assert_array_equal(envs[0].render(), raw[::-1, ::-1].transpose(2, 0, 1))
+    finally:
+        for e in envs:
+            e.close()
+
+
+def test_task_variations_drawn_per_reset_and_seeded():
+    env = make_env(SUITE, _task(), "features", seed=5)
+    other = make_env(SUITE, _task(), "features", seed=6)
+    try:
+        inits = [env.reset().features for _ in range(4)]
+        assert len({x.tobytes() for x in inits}) > 1  # variations change across resets
+        assert not np.array_equal(other.reset().features, inits[0])
+    finally:
+        env.close()
+        other.close()
+
+
+def test_bin_picking_length_and_bad_inputs():
+    env = make_env(SUITE, _task("bin_picking", "bin-picking-v3", 175), "features", seed=0)
+    try:
+        assert env.episode_steps == 88
+        env.reset()
+        with pytest.raises(ValueError, match="action shape"):
+            env.step(np.zeros(3, np.float32))
+        with pytest.raises(ValueError, match="non-finite"):
+            env.step(np.array([np.nan, 0, 0, 0], np.float32))
+    finally:
+        env.close()
+    with pytest.raises(ValueError, match="unknown Meta-World env"):
+        make_env(SUITE, _task("x", "not-a-task-v3"), "features", seed=0)
+    with pytest.raises(ValueError, match="obs_type"):
+        make_env(SUITE, _task(), "rgb", seed=0)
+    bad_suite = OmegaConf.merge(SUITE, {"name": "atari"})
+    with pytest.raises(ValueError, match="unknown suite"):
+        make_env(bad_suite, _task(), "features", seed=0)
+
+
+def test_stack_frames():
+    f = np.arange(4)[:, None, None, None] * np.ones((1, 1, 1, 1), np.uint8)
+    s = stack_frames(f, 3)[:, :, 0, 0]
+    np.testing.assert_array_equal(s, [[0, 0, 0], [0, 0, 1], [0, 1, 2], [1, 2, 3]])

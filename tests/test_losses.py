@@ -1,0 +1,63 @@
+"""Loss functions against hand computations."""
+
+import math
+
+import pytest
+import torch
+
+from rot.agents import losses
+
+
+def test_td_target_by_hand():
+    r = torch.tensor([[1.0], [2.0]])
+    d = torch.tensor([[0.9], [0.0]])
+    y = losses.td_target(r, d, torch.tensor([[3.0], [5.0]]), torch.tensor([[4.0], [1.0]]))
+    torch.testing.assert_close(y, torch.tensor([[1 + 0.9 * 3], [2.0]]))
+
+
+def test_critic_loss_is_sum_of_mses():
+    q1, q2, y = (
+        torch.tensor([[1.0], [2.0]]),
+        torch.tensor([[0.0], [4.0]]),
+        torch.tensor([[1.0], [1.0]]),
+    )
+    loss, m = losses.critic_loss(q1, q2, y)
+    assert loss.item() == pytest.approx((0 + 1) / 2 + (1 + 9) / 2)
+    assert "train/critic_loss" in m
+
+
+def test_bc_losses_and_their_equivalence():
+    mu = torch.tensor([[0.1, -0.2], [0.5, 0.0]], requires_grad=True)
+    a = torch.tensor([[0.0, 0.0], [0.4, 0.3]])
+    sq = ((0.1**2 + 0.2**2) + (0.1**2 + 0.3**2)) / 2
+    assert losses.bc_loss(mu, a, "mse", 0.1).item() == pytest.approx(sq)
+    nll = losses.bc_loss(mu, a, "gaussian_nll", 0.1)
+    ref = -torch.distributions.Normal(mu, 0.1).log_prob(a).sum(-1).mean()
+    assert nll.item() == pytest.approx(ref.item(), rel=1e-6)
+    # 0.03 * NLL(sigma=0.1) has the gradient of 1.5 * MSE (the documented equivalence)
+    (g_nll,) = torch.autograd.grad(0.03 * nll, mu)
+    (g_mse,) = torch.autograd.grad(1.5 * losses.bc_loss(mu, a, "mse", 0.1), mu)
+    torch.testing.assert_close(g_nll, g_mse)
+    assert nll.item() == pytest.approx(50 * sq + 2 * (math.log(0.1) + 0.5 * math.log(2 * math.pi)))
+    with pytest.raises(ValueError):
+        losses.bc_loss(mu, a, "l1", 0.1)
+
+
+def test_qfilter_weight():
+    q_pi = torch.tensor([[1.0], [2.0], [3.0], [4.0]])
+    q_bc = torch.tensor([[2.0], [2.0], [0.0], [5.0]])  # strictly greater on rows 0 and 3
+    assert losses.qfilter_weight(q_pi, q_bc).item() == pytest.approx(0.5)
+
+
+def test_actor_loss_weights():
+    q = torch.tensor([[2.0], [4.0]])
+    bc = torch.tensor(0.5)
+    loss, m = losses.actor_loss(q, bc, 0.25, alpha=0.03, weight_type="qfilter")
+    assert loss.item() == pytest.approx(0.75 * -3.0 + 0.03 * 0.25 * 0.5)
+    assert m["bc/lambda"].item() == 0.25
+    loss, _ = losses.actor_loss(q, bc, 0.25, alpha=0.03, weight_type="fixed")
+    assert loss.item() == pytest.approx(-3.0 + 0.03 * 0.5)
+    loss, _ = losses.actor_loss(q, None, 0.0, alpha=0.03, weight_type="qfilter")
+    assert loss.item() == pytest.approx(-3.0)
+    with pytest.raises(ValueError):
+        losses.actor_loss(q, bc, 0.1, 0.03, "cosine")

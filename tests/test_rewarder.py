@@ -1,0 +1,120 @@
+"""OT rewarder: closest demo, auto scale, target refresh cadence, demo-feature cache."""
+
+import numpy as np
+import pytest
+import torch
+from torch import nn
+
+from rot.episode import Episode
+from rot.rewarders import EnvRewarder, OTRewarder
+
+
+class CountingIdentity(nn.Module):
+    def __init__(self):
+        super().__init__()
+        self.w = nn.Parameter(torch.ones(1))
+        self.calls = 0
+
+    def forward(self, x):
+        self.calls += 1
+        return x * self.w
+
+
+def _traj(t, phase):
+    s = np.linspace(0, 1, t + 1, dtype=np.float32)
+    return np.stack([np.cos(3 * s + phase), np.sin(3 * s + phase), s + 1], -1)
+
+
+def _episode(obs):
+    t = len(obs) - 1
+    return Episode(
+        features=obs,
+        pixels=None,
+        actions=np.zeros((t, 1), np.float32),
+        env_rewards=np.arange(t, dtype=np.float32),
+        successes=np.zeros(t, bool),
+    )
+
+
+def _rewarder(demos, fp, **kw):
+    return OTRewarder(demos, fp, "features", 1, "cpu", **kw)
+
+
+def test_picks_closest_demo_and_auto_scales():
+    demos = np.stack([_traj(20, 1.5), _traj(20, 0.0), _traj(20, -1.0)])
+    fp = CountingIdentity()
+    rw = _rewarder(demos, fp, scale_factor=10.0)
+    ep = _episode(_traj(20, 0.05))
+    m = rw.relabel(ep, fp, frames=40)
+    assert m["ot/demo"] == 1.0
+    assert ep.rewards.shape == (20,)
+    assert ep.rewards.sum() == pytest.approx(-10.0, rel=1e-5)  # first episode sets the scale
+    scale = rw.scale
+    ep2 = _episode(_traj(20, 1.4))
+    m2 = rw.relabel(ep2, fp, frames=40)
+    assert m2["ot/demo"] == 0.0 and rw.scale == scale  # scale fixed after the first episode
+
+
+def test_rewards_match_direct_computation():
+    from rot.ot import cosine_cost, ot_rewards, sinkhorn
+
+    demos = np.stack([_traj(15, 0.3)])
+    fp = CountingIdentity()
+    rw = _rewarder(demos, fp, auto_scale=False, scale=2.0)
+    obs = _traj(15, 0.0)
+    ep = _episode(obs)
+    rw.relabel(ep, fp, frames=30)
+    c = cosine_cost(torch.from_numpy(obs), torch.from_numpy(demos[0]))
+    r = 2.0 * ot_rewards(c, sinkhorn(c, 0.01, 100))
+    np.testing.assert_allclose(ep.rewards, r[1:].numpy(), rtol=1e-5)  # r_t earned at o_{t+1}
+
+
+def test_target_refresh_cadence_and_cache():
+    demos = np.stack([_traj(62, 0.0)])
+    online = CountingIdentity()
+    rw = _rewarder(demos, online, target_update_frames=20000, num_iters=5)
+    target_calls = []
+    for ep_i in range(400):
+        with torch.no_grad():
+            online.w.fill_(1.0 + ep_i)  # the online network keeps changing
+        before = rw.num_refreshes
+        rw.relabel(_episode(_traj(62, 0.1)), online, frames=126)  # Meta-World: 126 frames
+        if rw.num_refreshes != before:
+            target_calls.append(ep_i)
+    # 20000 / 126 = 158.7: refreshed on the 159th and 318th episodes, not at 'frame % N == 0'
+    assert target_calls == [158, 317]
+    assert rw.target.w.item() == pytest.approx(1.0 + 317)
+
+
+def test_demo_features_cached_until_refresh():
+    demos = np.stack([_traj(10, 0.0), _traj(10, 1.0)])
+    online = CountingIdentity()
+    rw = _rewarder(demos, online, target_update_frames=100)
+    target = rw.target
+    calls0 = target.calls
+    for _ in range(4):  # 4 x 20 frames < 100: no refresh
+        rw.relabel(_episode(_traj(10, 0.2)), online, frames=20)
+    # one call for the demos (cached) + one per episode (encoded once, not once per demo)
+    assert target.calls - calls0 == 1 + 4
+    rw.relabel(_episode(_traj(10, 0.2)), online, frames=20)  # reaches 100: refresh, re-encode
+    assert target.calls - calls0 == 1 + 4 + 2
+    assert rw.frames_since_refresh == 0
+
+
+def test_target_is_frozen_and_state_roundtrip():
+    demos = np.stack([_traj(10, 0.0)])
+    online = CountingIdentity()
+    rw = _rewarder(demos, online)
+    assert all(not p.requires_grad for p in rw.target.parameters())
+    rw.relabel(_episode(_traj(10, 0.5)), online, frames=20)
+    other = _rewarder(demos, online)
+    other.load_state_dict(rw.state_dict())
+    assert other.scale == rw.scale and other.frames_since_refresh == 20
+
+
+def test_env_rewarder_and_bad_cost():
+    ep = _episode(_traj(5, 0.0))
+    EnvRewarder().relabel(ep, None, frames=10)
+    np.testing.assert_array_equal(ep.rewards, np.arange(5))
+    with pytest.raises(ValueError, match="cost"):
+        _rewarder(np.stack([_traj(5, 0)]), CountingIdentity(), cost="manhattan")

@@ -1,0 +1,157 @@
+"""The README's commands end to end (subprocess, tiny overrides), features and pixels."""
+
+import csv
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+TINY = [
+    "device=cpu",
+    "agent.hidden_dim=32",
+    "agent.feature_dim=16",
+    "num_eval_episodes=1",
+    "use_tensorboard=true",
+]
+
+
+def run(script, *overrides, ok=True):
+    proc = subprocess.run(
+        [sys.executable, str(ROOT / "scripts" / script), *overrides],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=600,
+    )
+    if ok and proc.returncode != 0:
+        raise AssertionError(f"{script} failed:\n{proc.stdout[-3000:]}\n{proc.stderr[-5000:]}")
+    return proc
+
+
+@pytest.fixture(scope="module")
+def demo_file(tmp_path_factory):
+    out = tmp_path_factory.mktemp("demos") / "demos.npz"
+    proc = run(
+        "collect_demos.py", "suite=metaworld", "task=drawer_close", "num_demos=2", f"out={out}"
+    )
+    assert "wrote 2 demos" in proc.stdout
+    return out
+
+
+def _rows(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+@pytest.mark.parametrize("obs_type", ["features", "pixels"])
+def test_bc_then_rot_then_eval(tmp_path, demo_file, obs_type):
+    weights = tmp_path / "weights"
+    common = [
+        f"obs_type={obs_type}",
+        f"demo_path={demo_file}",
+        f"weights_dir={weights}",
+        "num_demos=1",
+        "seed=3",
+        *TINY,
+    ]
+    run(
+        "pretrain_bc.py",
+        *common,
+        "bc_steps=20",
+        "eval_every_steps=10",
+        "log_every_steps=10",
+        "batch_size=16",
+        f"hydra.run.dir={tmp_path / 'bc'}",
+    )
+    bc = weights / f"metaworld_{obs_type}" / "drawer_close" / "seed3" / "bc.pt"
+    assert bc.is_file()  # the default location, found below without being told
+    run_dir = tmp_path / "rot"
+    proc = run(
+        "train_rot.py",
+        *common,
+        "load_bc=true",
+        "bc_regularize=true",
+        "num_seed_frames=252",
+        "num_train_frames=630",
+        "eval_every_frames=252",
+        "save_every_frames=252",
+        "batch_size=16",
+        "save_video=true",
+        "log_every_frames=126",
+        f"hydra.run.dir={run_dir}",
+    )
+    assert "final eval: success_rate" in proc.stdout
+    evals = _rows(run_dir / "eval.csv")
+    assert evals[0]["frame"] == "0"  # the BC starting point is on the curve
+    assert {"frame", "step", "episode_reward", "success_rate", "success_rate_strict"} <= set(
+        evals[0]
+    )
+    assert [int(r["frame"]) for r in evals] == sorted(int(r["frame"]) for r in evals)
+    train = _rows(run_dir / "train.csv")
+    assert {"ot/scale", "ot/demo", "ot/mean_reward", "bc/lambda", "bc/loss", "time/fps"} <= set(
+        train[0]
+    )
+    assert any(r["bc/lambda"] for r in train)  # updates happened after the seed frames
+    assert (run_dir / ".hydra" / "config.yaml").is_file()
+    assert list((run_dir / "tb").glob("events.*"))
+    assert list((run_dir / "videos").glob("*.mp4"))
+    last = run_dir / "checkpoints" / "last"
+    assert (last / "state.pt").is_file() and last.resolve().name.isdigit()
+    out = tmp_path / "eval"
+    proc = run(
+        "eval.py",
+        f"checkpoint={last}",
+        "num_eval_episodes=2",
+        "device=cpu",
+        "save_video=true",
+        f"hydra.run.dir={out}",
+    )
+    assert "eval/success_rate" in proc.stdout
+    assert (out / "eval.json").is_file() and list((out / "videos").glob("*.mp4"))
+
+
+def test_missing_bc_checkpoint_names_the_command(tmp_path, demo_file):
+    proc = run(
+        "train_rot.py",
+        f"demo_path={demo_file}",
+        f"weights_dir={tmp_path}",
+        "load_bc=true",
+        *TINY,
+        f"hydra.run.dir={tmp_path / 'r'}",
+        ok=False,
+    )
+    assert proc.returncode != 0
+    assert "python scripts/pretrain_bc.py suite=metaworld task=drawer_close" in proc.stderr
+
+
+def test_bc_checkpoint_of_another_task_is_rejected(tmp_path, demo_file):
+    weights = tmp_path / "w"
+    run(
+        "pretrain_bc.py",
+        f"demo_path={demo_file}",
+        f"weights_dir={weights}",
+        "bc_steps=2",
+        "eval_every_steps=2",
+        *TINY,
+        f"hydra.run.dir={tmp_path / 'bc'}",
+    )
+    bc = weights / "metaworld_features" / "drawer_close" / "seed1" / "bc.pt"
+    # hammer with its shipped demos, but drawer_close's BC weights
+    proc = run(
+        "train_rot.py",
+        "task=hammer",
+        f"bc_checkpoint={bc}",
+        "load_bc=true",
+        *TINY,
+        f"hydra.run.dir={tmp_path / 'r'}",
+        ok=False,
+    )
+    assert proc.returncode != 0
+    assert "was trained for task='drawer_close', this run needs 'hammer'" in proc.stderr
+
+
+def test_unknown_task_is_a_clear_error(tmp_path):
+    proc = run("train_rot.py", "task=flip_pancake", f"hydra.run.dir={tmp_path}", ok=False)
+    assert proc.returncode != 0 and "flip_pancake" in proc.stderr
