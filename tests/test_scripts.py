@@ -5,6 +5,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -155,3 +156,14 @@ def test_bc_checkpoint_of_another_task_is_rejected(tmp_path, demo_file):
 def test_unknown_task_is_a_clear_error(tmp_path):
     proc = run("train_rot.py", "task=flip_pancake", f"hydra.run.dir={tmp_path}", ok=False)
     assert proc.returncode != 0 and "flip_pancake" in proc.stderr
+
+
+def test_collect_regenerates_the_shipped_demos(demo_file):
+    """collect_demos.py with seed 0 reproduces the first shipped drawer_close demos exactly."""
+    from rot.demos import load_demos
+    from rot.paths import demo_path
+
+    fresh = load_demos(demo_file)
+    shipped = load_demos(demo_path("expert_demos", "metaworld", "drawer_close"), num_demos=2)
+    for field in ("features", "actions", "rewards", "successes", "seeds", "pixels"):
+        np.testing.assert_array_equal(getattr(fresh, field), getattr(shipped, field), err_msg=field)
