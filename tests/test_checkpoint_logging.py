@@ -1,0 +1,61 @@
+"""Checkpoints (atomic, weights_only) and CSV logging."""
+
+import csv
+
+import pytest
+import torch
+
+from rot import checkpoint
+from rot.logger import CSVLog, Logger
+
+
+def test_checkpoint_roundtrip_and_last_link(tmp_path):
+    state = {"agent": {"w": torch.ones(3)}, "counters": {"step": 5}}
+    checkpoint.save_run_checkpoint(tmp_path, 100, state)
+    checkpoint.save_run_checkpoint(tmp_path, 200, {**state, "counters": {"step": 9}})
+    last = tmp_path / "checkpoints" / "last"
+    assert last.resolve().name == "200"
+    loaded = checkpoint.load(last)
+    assert loaded["counters"]["step"] == 9 and torch.equal(loaded["agent"]["w"], torch.ones(3))
+    assert not list(tmp_path.rglob("*.tmp"))
+
+
+class Evil:
+    def __reduce__(self):
+        return (print, ("code ran",))
+
+
+def test_checkpoint_refuses_pickled_objects_and_garbage(tmp_path):
+    bad = tmp_path / "evil.pt"
+    torch.save({"format_version": 1, "x": Evil()}, bad)
+    with pytest.raises(ValueError, match="not a readable checkpoint"):
+        checkpoint.load(bad)
+    (tmp_path / "junk.pt").write_bytes(b"not a checkpoint")
+    with pytest.raises(ValueError, match="not a readable checkpoint"):
+        checkpoint.load(tmp_path / "junk.pt")
+    torch.save({"something": 1}, tmp_path / "other.pt")
+    with pytest.raises(ValueError, match="not a rot checkpoint"):
+        checkpoint.load(tmp_path / "other.pt")
+    with pytest.raises(FileNotFoundError):
+        checkpoint.load(tmp_path / "missing.pt")
+
+
+def test_csv_new_columns_rewrite_header(tmp_path):
+    log = CSVLog(tmp_path / "t.csv")
+    log.write({"frame": 1, "a": 1.0})
+    log.write({"frame": 2, "a": 2.0, "b": 3.0})
+    with open(tmp_path / "t.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert rows == [{"frame": "1", "a": "1.0", "b": ""}, {"frame": "2", "a": "2.0", "b": "3.0"}]
+    again = CSVLog(tmp_path / "t.csv")  # reopening keeps appending under the same header
+    again.write({"frame": 3, "a": 4.0, "b": 5.0})
+    with open(tmp_path / "t.csv") as f:
+        assert len(list(csv.DictReader(f))) == 3
+
+
+def test_logger_namespaces(tmp_path):
+    lg = Logger(tmp_path, use_tensorboard=False)
+    lg.log("eval", 10, 5, {"eval/success_rate": 1.0, "bc/lambda": 0.5})
+    with open(tmp_path / "eval.csv") as f:
+        row = next(csv.DictReader(f))
+    assert row == {"frame": "10", "step": "5", "success_rate": "1.0", "bc/lambda": "0.5"}
