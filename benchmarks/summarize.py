@@ -37,15 +37,38 @@ def main(run_dirs: list[str], threshold: float = 0.9) -> None:
         label = f"{fr} (BC)" if fr == 0 else str(fr)
         print(f"| {label} | " + " | ".join(cells) + " |")
     print()
-    print("| run | BC success (frame 0) | frames to >= 90% | best | final | wall-clock (s) |")
-    print("|---|---|---|---|---|---|")
-    for d, rows, wall, _ in runs:
+    print(
+        "| run | BC success (frame 0) | frames to >= 90% | best | final | wall-clock (s) "
+        "| ms / update | frames/s (whole run) |"
+    )
+    print("|---|---|---|---|---|---|---|---|")
+    for d, rows, wall, train in runs:
         f90 = frames_to(rows, threshold)
         succ = [float(r["success_rate"]) for r in rows]
+        cfg = _config(d)
+        seed_steps = cfg["num_seed_frames"] // cfg["action_repeat"]
+        steps = int(train[-1]["step"])
+        n_updates = max(0, (steps - seed_steps + 1) // cfg["update_every"])
+        upd = float(train[-1].get("time/update") or 0.0)
+        ms = f"{1000 * upd / n_updates:.0f}" if n_updates else "-"
+        fps = int(train[-1]["frame"]) / wall
         print(
             f"| {d.name} | {succ[0]:.2f} | {f90 if f90 is not None else 'not reached'} | "
-            f"{max(succ):.2f} | {succ[-1]:.2f} | {wall:.0f} |"
+            f"{max(succ):.2f} | {succ[-1]:.2f} | {wall:.0f} | {ms} | {fps:.0f} |"
         )
+
+
+def _config(run_dir: Path) -> dict:
+    """The few config values needed, from Hydra's saved config."""
+    import yaml
+
+    with open(run_dir / ".hydra" / "config.yaml") as f:
+        cfg = yaml.safe_load(f)
+    return {
+        "num_seed_frames": int(cfg["num_seed_frames"]),
+        "action_repeat": int(cfg["suite"]["action_repeat"]),
+        "update_every": int(cfg["agent_update_every_steps"]),
+    }
 
 
 if __name__ == "__main__":
