@@ -8,6 +8,7 @@ demo_path: null              # default: <demo_dir>/<suite>/<task>/demos.npz
 weights_dir: weights
 bc_checkpoint: null          # default: <weights_dir>/<suite>_<obs_type>/<task>/seed<seed>/bc.pt
 eval_seed_offset: 1000       # eval env seed = seed + offset (its episodes are fixed per run)
+eval_variation_seed: null    # null: evaluate on the run's task variations (MT1); an int: held-out set
 num_eval_episodes: 10
 save_video: false
 use_tensorboard: true

@@ -22,8 +22,14 @@ def evaluate_checkpoint(cfg: DictConfig, out_dir: str | Path) -> dict[str, float
     seed = cfg.seed if cfg.seed is not None else run_cfg.seed + run_cfg.eval_seed_offset
     set_seed(seed)
     device = resolve_device(cfg.device)
+    variation_seed = run_cfg.get("eval_variation_seed")
     env = make_env(
-        run_cfg.suite, run_cfg.task, run_cfg.obs_type, seed=seed, record_pixels=cfg.save_video
+        run_cfg.suite,
+        run_cfg.task,
+        run_cfg.obs_type,
+        seed=seed,
+        record_pixels=cfg.save_video,
+        variation_seed=run_cfg.seed if variation_seed is None else variation_seed,
     )
     try:
         agent = factory.make_agent(run_cfg, env, device)

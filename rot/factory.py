@@ -14,7 +14,11 @@ from rot.envs import Env, make_env
 
 
 def make_train_eval_envs(cfg: DictConfig, record_eval_pixels: bool = False) -> tuple[Env, Env]:
-    """Training env (seed ``cfg.seed``) and eval env (seed ``cfg.seed + cfg.eval_seed_offset``)."""
+    """Training env (seed ``cfg.seed``) and eval env (seed ``cfg.seed + cfg.eval_seed_offset``).
+
+    Both draw from the same set of task variations (``cfg.seed``), as Meta-World's MT1 evaluates on
+    its training tasks; ``cfg.eval_variation_seed`` evaluates on another set (held-out variations).
+    """
     train_env = make_env(cfg.suite, cfg.task, cfg.obs_type, seed=cfg.seed)
     eval_env = make_env(
         cfg.suite,
@@ -22,6 +26,7 @@ def make_train_eval_envs(cfg: DictConfig, record_eval_pixels: bool = False) -> t
         cfg.obs_type,
         seed=cfg.seed + cfg.eval_seed_offset,
         record_pixels=record_eval_pixels,
+        variation_seed=cfg.seed if cfg.eval_variation_seed is None else cfg.eval_variation_seed,
     )
     return train_env, eval_env
 

@@ -116,3 +116,18 @@ def test_stack_frames():
     f = np.arange(4)[:, None, None, None] * np.ones((1, 1, 1, 1), np.uint8)
     s = stack_frames(f, 3)[:, :, 0, 0]
     np.testing.assert_array_equal(s, [[0, 0, 0], [0, 0, 1], [0, 1, 2], [1, 2, 3]])
+
+
+def test_variation_seed_fixes_the_set_seed_the_draws():
+    a = make_env(SUITE, _task(), "features", seed=5)
+    b = make_env(SUITE, _task(), "features", seed=6, variation_seed=5)
+    c = make_env(SUITE, _task(), "features", seed=6)
+    try:
+        tasks = [[t.data for t in e.suite_env._tasks] for e in (a, b, c)]
+        assert tasks[0] == tasks[1] and tasks[0] != tasks[2]
+        draws_a = [a.suite_env.reset() is not None and a.suite_env.task_index for _ in range(8)]
+        draws_b = [b.suite_env.reset() is not None and b.suite_env.task_index for _ in range(8)]
+        assert draws_a != draws_b
+    finally:
+        for e in (a, b, c):
+            e.close()

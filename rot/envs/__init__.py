@@ -7,23 +7,37 @@ from collections.abc import Callable
 from rot.envs.base import OBS_TYPES, Env, SuiteEnv, TimeStep, stack_frames
 
 
-def _make_metaworld(task_cfg, seed: int, img_size: int) -> SuiteEnv:
+def _make_metaworld(task_cfg, seed: int, variation_seed: int, img_size: int) -> SuiteEnv:
     from rot.envs.metaworld import MetaWorldEnv
 
-    return MetaWorldEnv(task_cfg.env_name, seed=seed, camera=task_cfg.camera, img_size=img_size)
+    return MetaWorldEnv(
+        task_cfg.env_name,
+        seed=seed,
+        variation_seed=variation_seed,
+        camera=task_cfg.camera,
+        img_size=img_size,
+    )
 
 
 SUITES: dict[str, Callable[..., SuiteEnv]] = {"metaworld": _make_metaworld}
 
 
-def make_env(suite_cfg, task_cfg, obs_type: str, seed: int, record_pixels: bool = False) -> Env:
+def make_env(
+    suite_cfg,
+    task_cfg,
+    obs_type: str,
+    seed: int,
+    record_pixels: bool = False,
+    variation_seed: int | None = None,
+) -> Env:
     """Build the environment for ``suite``/``task`` from their configs.
 
     Args:
         suite_cfg: ``cfg.suite`` (name, action_repeat, frame_stack, img_size).
         task_cfg: ``cfg.task`` (name, suite, env_name, episode_frames, camera, ...).
         obs_type: ``features`` or ``pixels``.
-        seed: environment seed.
+        seed: environment seed (episode randomness, e.g. which variation each reset draws).
+        variation_seed: fixes the set of task variations (Meta-World's 50); default ``seed``.
         record_pixels: render frames even for ``features`` (demo collection, videos).
     """
     if suite_cfg.name not in SUITES:
@@ -34,7 +48,9 @@ def make_env(suite_cfg, task_cfg, obs_type: str, seed: int, record_pixels: bool 
         )
     if obs_type not in OBS_TYPES:
         raise ValueError(f"obs_type must be one of {OBS_TYPES}, got {obs_type!r}")
-    suite_env = SUITES[suite_cfg.name](task_cfg, seed, suite_cfg.img_size)
+    if variation_seed is None:
+        variation_seed = seed
+    suite_env = SUITES[suite_cfg.name](task_cfg, seed, variation_seed, suite_cfg.img_size)
     return Env(
         suite_env,
         obs_type=obs_type,

@@ -13,12 +13,20 @@ class MetaWorldEnv(SuiteEnv):
 
     Args:
         env_name: Meta-World id, e.g. ``drawer-close-v3``.
-        seed: fixes the 50 variations and the sequence in which resets draw them.
+        seed: the sequence in which resets draw variations.
+        variation_seed: fixes the set of 50 variations (``metaworld.MT1(env_name, seed=...)``).
         camera: camera name; the ``corner*`` cameras render upside down and are rotated here.
         img_size: square frame size.
     """
 
-    def __init__(self, env_name: str, seed: int, camera: str = "corner", img_size: int = 84):
+    def __init__(
+        self,
+        env_name: str,
+        seed: int,
+        variation_seed: int | None = None,
+        camera: str = "corner",
+        img_size: int = 84,
+    ):
         try:
             import metaworld
         except ImportError as e:  # pragma: no cover - dependency of the package
@@ -28,7 +36,8 @@ class MetaWorldEnv(SuiteEnv):
                 f"unknown Meta-World env {env_name!r}; "
                 f"known: {sorted(metaworld.ALL_V3_ENVIRONMENTS)}"
             )
-        benchmark = metaworld.MT1(env_name, seed=seed)
+        variation_seed = seed if variation_seed is None else variation_seed
+        benchmark = metaworld.MT1(env_name, seed=variation_seed)
         self._env = benchmark.train_classes[env_name]()
         self._env.seed(seed)
         self._tasks = benchmark.train_tasks
