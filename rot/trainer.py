@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import time
 from collections import defaultdict
 from pathlib import Path
@@ -60,6 +61,7 @@ class Trainer:
         self.step = 0
         self.episode = 0
         self._last_eval_frame = -1
+        self._next_log = 0
 
     @property
     def frame(self) -> int:
@@ -105,16 +107,11 @@ class Trainer:
         """Run to ``num_train_frames``; returns the last eval metrics."""
         cfg = self.cfg
         seed_steps = cfg.num_seed_frames // self.action_repeat
-        update_every = cfg.agent_update_every_steps
-        next_eval = next_save = next_log = 0
+        next_eval = next_save = 0
         builder = EpisodeBuilder()
         ts = self.train_env.reset()
         builder.start(ts)
-        update_sums: dict[str, float] = defaultdict(float)
-        update_count = 0
-        timers = defaultdict(float)
-        start = last_time = time.perf_counter()
-        last_frame = 0
+        self._stats = _EpisodeStats()
         eval_metrics: dict[str, float] = {}
         try:
             while True:
@@ -122,51 +119,7 @@ class Trainer:
                     eval_metrics = self.eval()
                     next_eval += cfg.eval_every_frames
                 if ts.last:
-                    t0 = time.perf_counter()
-                    episode = builder.build()
-                    ot_metrics = self.rewarder.relabel(
-                        episode,
-                        self.agent.feature_processor(),
-                        frames=len(episode) * self.action_repeat,
-                    )
-                    timers["rewarder"] += time.perf_counter() - t0
-                    self.replay.add_episode(episode, cfg.obs_type)
-                    self.episode += 1
-                    row = {
-                        "train/episode": float(self.episode),
-                        "train/episode_reward": float(episode.env_rewards.sum()),
-                        "train/episode_length": float(len(episode)),
-                        "train/success": float(episode.successes.any()),
-                        "train/buffer_size": float(len(self.replay)),
-                        **ot_metrics,
-                    }
-                    if update_count:
-                        row.update({k: v / update_count for k, v in update_sums.items()})
-                    now = time.perf_counter()
-                    row["time/fps"] = (self.frame - last_frame) / max(now - last_time, 1e-9)
-                    row["time/total"] = now - start
-                    row.update({f"time/{k}": v for k, v in timers.items()})
-                    self.logger.log("train", self.frame, self.step, row)
-                    if self.frame >= next_log:
-                        print(
-                            summary_line(
-                                "train",
-                                self.frame,
-                                row,
-                                [
-                                    "train/episode",
-                                    "ot/return",
-                                    "train/success",
-                                    "bc/lambda",
-                                    "time/fps",
-                                ],
-                            ),
-                            flush=True,
-                        )
-                        next_log += cfg.log_every_frames
-                    last_time, last_frame = now, self.frame
-                    update_sums.clear()
-                    update_count = 0
+                    self._end_episode(builder.build())
                     if self.frame >= next_save and cfg.save_every_frames > 0:
                         self.save()
                         next_save = self.frame + cfg.save_every_frames
@@ -174,30 +127,13 @@ class Trainer:
                         break
                     ts = self.train_env.reset()
                     builder.start(ts)
-                t0 = time.perf_counter()
-                action = self.agent.act(ts.observation, self.step, eval_mode=False)
-                timers["act"] += time.perf_counter() - t0
-                if self.step >= seed_steps and self.step % update_every == 0 and len(self.replay):
-                    t0 = time.perf_counter()
-                    batch = self.replay.sample(cfg.batch_size)
-                    expert = self.expert.sample(cfg.batch_size) if cfg.bc_regularize else None
-                    timers["sample"] += time.perf_counter() - t0
-                    t0 = time.perf_counter()
-                    metrics = self.agent.update(batch, expert, self.step)
-                    timers["update"] += time.perf_counter() - t0
-                    if not all(np.isfinite(v) for v in metrics.values()):
-                        bad = {k: v for k, v in metrics.items() if not np.isfinite(v)}
-                        self.save()
-                        raise FloatingPointError(
-                            f"non-finite update metrics at step {self.step} (frame {self.frame}):"
-                            f" {bad}; last checkpoint saved in {self.run_dir / 'checkpoints'}"
-                        )
-                    for k, v in metrics.items():
-                        update_sums[k] += v
-                    update_count += 1
-                t0 = time.perf_counter()
-                ts = self.train_env.step(action)
-                timers["env"] += time.perf_counter() - t0
+                with self._stats.timed("act"):
+                    action = self.agent.act(ts.observation, self.step, eval_mode=False)
+                update_due = self.step % cfg.agent_update_every_steps == 0
+                if self.step >= seed_steps and update_due and len(self.replay):
+                    self._update()
+                with self._stats.timed("env"):
+                    ts = self.train_env.step(action)
                 builder.add(action, ts)
                 self.step += 1
             if self._last_eval_frame != self.frame:  # always end on an eval
@@ -207,7 +143,81 @@ class Trainer:
             self.close()
         return eval_metrics
 
+    def _update(self) -> None:
+        """One agent update on a replay batch (and an expert batch when regularizing)."""
+        with self._stats.timed("sample"):
+            batch = self.replay.sample(self.cfg.batch_size)
+            expert = self.expert.sample(self.cfg.batch_size) if self.cfg.bc_regularize else None
+        with self._stats.timed("update"):
+            metrics = self.agent.update(batch, expert, self.step)
+        bad = {k: v for k, v in metrics.items() if not np.isfinite(v)}
+        if bad:  # stop before anything is saved from the broken networks
+            raise FloatingPointError(
+                f"non-finite update metrics at step {self.step} (frame {self.frame}): {bad}; "
+                f"the last good checkpoint is {self.run_dir / 'checkpoints' / 'last'}"
+            )
+        self._stats.add_update(metrics)
+
+    def _end_episode(self, episode) -> None:
+        """Relabel the finished episode, store it, log one train row."""
+        with self._stats.timed("rewarder"):
+            ot_metrics = self.rewarder.relabel(
+                episode, self.agent.feature_processor(), frames=len(episode) * self.action_repeat
+            )
+        self.replay.add_episode(episode, self.cfg.obs_type)
+        self.episode += 1
+        row = {
+            "train/episode": float(self.episode),
+            "train/episode_reward": float(episode.env_rewards.sum()),
+            "train/episode_length": float(len(episode)),
+            "train/success": float(episode.successes.any()),
+            "train/buffer_size": float(len(self.replay)),
+            **ot_metrics,
+            **self._stats.flush(self.frame),
+        }
+        self.logger.log("train", self.frame, self.step, row)
+        if self.frame >= self._next_log:
+            keys = ["train/episode", "ot/return", "train/success", "bc/lambda", "time/fps"]
+            print(summary_line("train", self.frame, row, keys), flush=True)
+            self._next_log += self.cfg.log_every_frames
+
     def close(self) -> None:
         self.logger.close()
         self.train_env.close()
         self.eval_env.close()
+
+
+class _EpisodeStats:
+    """Per-episode averages of update metrics and cumulative time per stage (``time/*``)."""
+
+    def __init__(self) -> None:
+        self.update_sums: dict[str, float] = defaultdict(float)
+        self.update_count = 0
+        self.timers: dict[str, float] = defaultdict(float)
+        self.start = self.last_time = time.perf_counter()
+        self.last_frame = 0
+
+    @contextlib.contextmanager
+    def timed(self, name: str):
+        t0 = time.perf_counter()
+        try:
+            yield
+        finally:
+            self.timers[name] += time.perf_counter() - t0
+
+    def add_update(self, metrics: dict[str, float]) -> None:
+        for k, v in metrics.items():
+            self.update_sums[k] += v
+        self.update_count += 1
+
+    def flush(self, frame: int) -> dict[str, float]:
+        """Metrics since the last flush (update averages, frames/s) and cumulative timers."""
+        row = {k: v / self.update_count for k, v in self.update_sums.items()}
+        now = time.perf_counter()
+        row["time/fps"] = (frame - self.last_frame) / max(now - self.last_time, 1e-9)
+        row["time/total"] = now - self.start
+        row.update({f"time/{k}": v for k, v in self.timers.items()})
+        self.last_time, self.last_frame = now, frame
+        self.update_sums.clear()
+        self.update_count = 0
+        return row

@@ -1,0 +1,80 @@
+"""The training loop in-process: determinism, NaN stop, BC starting point."""
+
+import csv
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hydra import compose, initialize_config_dir
+
+from rot.trainer import Trainer
+
+CFGS = str(Path(__file__).resolve().parents[1] / "cfgs")
+
+
+def _cfg(tmp_path, *extra):
+    overrides = [
+        "device=cpu",
+        "agent.hidden_dim=32",
+        "agent.feature_dim=16",
+        "batch_size=16",
+        "num_eval_episodes=1",
+        "num_seed_frames=252",
+        "num_train_frames=504",
+        "eval_every_frames=252",
+        "save_every_frames=252",
+        "use_tensorboard=false",
+        "load_bc=false",
+        "bc_weight_type=linear",
+        f"weights_dir={tmp_path}",
+        *extra,
+    ]
+    with initialize_config_dir(config_dir=CFGS, version_base="1.3"):
+        return compose("train_rot", overrides)
+
+
+def _read(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def test_same_seed_same_curves(tmp_path):
+    runs = []
+    for name in ("a", "b"):
+        Trainer(_cfg(tmp_path), tmp_path / name).train()
+        runs.append((_read(tmp_path / name / "eval.csv"), _read(tmp_path / name / "train.csv")))
+    (eval_a, train_a), (eval_b, train_b) = runs
+    assert [r["episode_reward"] for r in eval_a] == [r["episode_reward"] for r in eval_b]
+    for key in ("ot/return", "critic_loss", "bc/lambda", "actor_loss"):
+        assert [r.get(key) for r in train_a] == [r.get(key) for r in train_b], key
+
+
+def test_nan_in_update_stops_without_overwriting_the_last_checkpoint(tmp_path, monkeypatch):
+    trainer = Trainer(_cfg(tmp_path, "num_train_frames=2000"), tmp_path / "run")
+    calls = {"n": 0}
+    real_update = trainer.agent.update
+
+    def update(batch, expert, step):
+        calls["n"] += 1
+        metrics = real_update(batch, expert, step)
+        if calls["n"] == 80:  # after the first checkpoints were written
+            metrics["train/critic_loss"] = float("nan")
+        return metrics
+
+    monkeypatch.setattr(trainer.agent, "update", update)
+    last = tmp_path / "run" / "checkpoints" / "last"
+    with pytest.raises(FloatingPointError, match="non-finite update metrics at step") as e:
+        trainer.train()
+    assert "last good checkpoint" in str(e.value)
+    assert last.exists()
+    saved_frame = int(last.resolve().name)
+    assert saved_frame < trainer.frame  # nothing was saved from the broken state
+
+
+def test_first_eval_is_the_starting_policy(tmp_path):
+    trainer = Trainer(_cfg(tmp_path), tmp_path / "run")
+    trainer.train()
+    rows = _read(tmp_path / "run" / "eval.csv")
+    assert rows[0]["frame"] == "0" and rows[0]["step"] == "0"
+    train = _read(tmp_path / "run" / "train.csv")
+    assert np.isclose(float(train[0]["ot/return"]), -10.0, rtol=1e-4)  # auto scale
