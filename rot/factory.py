@@ -51,6 +51,12 @@ def load_task_demos(cfg: DictConfig, env: Env) -> Demos:
         raise ValueError(
             f"{where}: action dim {demos.actions.shape[-1]} != env's {env.action_shape}"
         )
+    if demos.pixels is not None and cfg.obs_type == "pixels":
+        size = (cfg.suite.img_size, cfg.suite.img_size)
+        if tuple(demos.pixels.shape[-2:]) != size:
+            raise ValueError(
+                f"{where}: demo frames are {demos.pixels.shape[-2:]}, suite needs {size}"
+            )
     if demos.features.shape[-1] != env.suite_env.features_dim:
         raise ValueError(
             f"{where}: features dim {demos.features.shape[-1]} != env's "

@@ -31,6 +31,7 @@ class Trainer:
     def __init__(self, cfg: DictConfig, run_dir: str | Path) -> None:
         self.cfg = cfg
         self.run_dir = Path(run_dir)
+        _check_config(cfg)
         set_seed(cfg.seed)
         self.device = resolve_device(cfg.device)
         self.train_env, self.eval_env = factory.make_train_eval_envs(cfg, cfg.save_video)
@@ -221,3 +222,16 @@ class _EpisodeStats:
         self.update_sums.clear()
         self.update_count = 0
         return row
+
+
+def _check_config(cfg: DictConfig) -> None:
+    """Fail at start, not thousands of steps in."""
+    if cfg.eval_every_frames <= 0:
+        raise ValueError(f"eval_every_frames must be > 0, got {cfg.eval_every_frames}")
+    if cfg.agent_update_every_steps < 1:
+        raise ValueError("agent_update_every_steps must be >= 1")
+    if cfg.bc_regularize and cfg.agent.bc.weight_type == "qfilter" and not cfg.load_bc:
+        raise ValueError(
+            "bc_regularize=true with bc_weight_type=qfilter compares against the BC policy: "
+            "it needs load_bc=true (or use bc_weight_type=linear|fixed)"
+        )

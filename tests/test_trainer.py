@@ -78,3 +78,10 @@ def test_first_eval_is_the_starting_policy(tmp_path):
     assert rows[0]["frame"] == "0" and rows[0]["step"] == "0"
     train = _read(tmp_path / "run" / "train.csv")
     assert np.isclose(float(train[0]["ot/return"]), -10.0, rtol=1e-4)  # auto scale
+
+
+def test_bad_run_configs_fail_at_start(tmp_path):
+    with pytest.raises(ValueError, match="needs load_bc=true"):
+        Trainer(_cfg(tmp_path, "bc_weight_type=qfilter"), tmp_path / "r1")
+    with pytest.raises(ValueError, match="eval_every_frames"):
+        Trainer(_cfg(tmp_path, "eval_every_frames=0"), tmp_path / "r2")

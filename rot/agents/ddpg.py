@@ -241,7 +241,7 @@ class DDPGAgent:
             self.actor_opt.step()
         finally:
             _set_requires_grad(self.critic, True)
-        metrics["train/actor_std"] = torch.tensor(std)
+        metrics["train/actor_std"] = torch.tensor(std, device=self.device)
         return metrics
 
     def _bc_weight(self, h, obs_aug, q_policy, step) -> torch.Tensor | float:

@@ -144,7 +144,8 @@ class OTRewarder:
         raw = per_demo[best, 1:]
         if not self.scale_set:
             total = float(raw.sum().abs())
-            self.scale = self.scale_factor / total if total > 1e-8 else 1.0
+            if total > 1e-8:  # else keep the configured scale
+                self.scale = self.scale_factor / total
             self.scale_set = True
         rewards = (self.scale * raw).cpu().numpy().astype(np.float32)
         if not np.all(np.isfinite(rewards)):
