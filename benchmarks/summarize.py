@@ -1,6 +1,7 @@
 """Summarize eval.csv files of ROT runs: success per eval frame, frames to 90% success, wall-clock.
 
 Usage: python benchmarks/summarize.py runs/bench/drawer_close_features/rot_s*
+       python benchmarks/summarize.py benchmarks/results/drawer_close_features/rot_s*
 """
 
 from __future__ import annotations
@@ -62,7 +63,10 @@ def _config(run_dir: Path) -> dict:
     """The few config values needed, from Hydra's saved config."""
     import yaml
 
-    with open(run_dir / ".hydra" / "config.yaml") as f:
+    path = run_dir / ".hydra" / "config.yaml"
+    if not path.is_file():  # a copied result folder (benchmarks/results/...)
+        path = run_dir / "config.yaml"
+    with open(path) as f:
         cfg = yaml.safe_load(f)
     return {
         "num_seed_frames": int(cfg["num_seed_frames"]),
