@@ -41,9 +41,13 @@ def pretrain_bc(cfg: DictConfig, run_dir: str | Path) -> tuple[Path, dict[str, f
                 train["time/steps_per_s"] = step / (time.perf_counter() - start)
                 logger.log("train", 0, step, train)
             if step % cfg.eval_every_steps == 0 or step == cfg.bc_steps:
-                eval_env.suite_env.set_rng_state(eval_rng)
                 metrics = evaluate(
-                    agent, eval_env, cfg.num_eval_episodes, step, cfg.suite.strict_success_steps
+                    agent,
+                    eval_env,
+                    cfg.num_eval_episodes,
+                    step,
+                    cfg.suite.strict_success_steps,
+                    env_rng_state=eval_rng,
                 )
                 metrics.update({f"bc/{k.split('/')[-1]}": v for k, v in train.items()})
                 logger.log("eval", 0, step, metrics)

@@ -16,13 +16,18 @@ def evaluate(
     strict_success_steps: int = 10,
     video: VideoRecorder | None = None,
     video_name: str = "eval",
+    env_rng_state: dict | None = None,
 ) -> dict[str, float]:
     """Run ``num_episodes`` deterministic episodes (policy mean).
 
     ``success_rate``: the episode succeeded at any step (Meta-World's convention);
     ``success_rate_strict``: success held on more than ``strict_success_steps`` agent steps (the
     2022 ROT code's criterion). The first episode is recorded to ``video`` if given.
+    ``env_rng_state`` (from ``env.suite_env.get_rng_state()``) is restored first, so repeated
+    evaluations replay the same episodes.
     """
+    if env_rng_state is not None:
+        env.suite_env.set_rng_state(env_rng_state)
     returns, success, strict, lengths = [], [], [], []
     agent.train(False)
     try:

@@ -74,7 +74,6 @@ class ReplayBuffer:
         self.head = 0
         self.size = 0
         self.num_episodes = 0
-        self.num_transitions_added = 0
         self.rng = np.random.default_rng(seed)
         self._valid_idx = np.zeros(0, dtype=np.int64)
         self._gammas = discount ** np.arange(nstep, dtype=np.float64)
@@ -111,7 +110,6 @@ class ReplayBuffer:
         self.head = int((slots[-1] + 1) % self.capacity)
         self.size = min(self.size + t + 1, self.capacity)
         self.num_episodes += 1
-        self.num_transitions_added += t
         self._valid_idx = np.flatnonzero(self.valid[: self.size])
 
     def _stack(self, idx: np.ndarray) -> np.ndarray:

@@ -69,7 +69,6 @@ class Trainer:
         return self.step * self.action_repeat
 
     def eval(self) -> dict[str, float]:
-        self.eval_env.suite_env.set_rng_state(self._eval_rng)  # same eval episodes every time
         metrics = evaluate(
             self.agent,
             self.eval_env,
@@ -78,6 +77,7 @@ class Trainer:
             self.cfg.suite.strict_success_steps,
             self.video,
             f"eval_{self.frame}",
+            env_rng_state=self._eval_rng,  # same eval episodes every time
         )
         metrics["eval/episode"] = float(self.episode)
         self._last_eval_frame = self.frame
