@@ -10,7 +10,9 @@ defaults:
 load_bc: true
 num_train_frames: 50000
 num_seed_frames: 12000        # no updates before this (the BC policy acts, with exploration noise)
+critic_warmup_frames: 0       # critic-only updates over the last this-many seed frames
 agent_update_every_steps: 2
+expert_batch_size: ${batch_size}   # expert (obs, action) pairs per BC term (2022 code: batch_size // 2)
 eval_every_frames: 5000
 save_every_frames: 10000
 log_every_frames: 2000

@@ -108,6 +108,7 @@ class Trainer:
         """Run to ``num_train_frames``; returns the last eval metrics."""
         cfg = self.cfg
         seed_steps = cfg.num_seed_frames // self.action_repeat
+        critic_steps = seed_steps - cfg.critic_warmup_frames // self.action_repeat
         next_eval = next_save = 0
         builder = EpisodeBuilder()
         ts = self.train_env.reset()
@@ -131,8 +132,8 @@ class Trainer:
                 with self._stats.timed("act"):
                     action = self.agent.act(ts.observation, self.step, eval_mode=False)
                 update_due = self.step % cfg.agent_update_every_steps == 0
-                if self.step >= seed_steps and update_due and len(self.replay):
-                    self._update()
+                if self.step >= critic_steps and update_due and len(self.replay):
+                    self._update(update_actor=self.step >= seed_steps)
                 with self._stats.timed("env"):
                     ts = self.train_env.step(action)
                 builder.add(action, ts)
@@ -144,13 +145,15 @@ class Trainer:
             self.close()
         return eval_metrics
 
-    def _update(self) -> None:
-        """One agent update on a replay batch (and an expert batch when regularizing)."""
+    def _update(self, update_actor: bool = True) -> None:
+        """One agent update on a replay batch (and an expert batch when the actor regularizes)."""
         with self._stats.timed("sample"):
             batch = self.replay.sample(self.cfg.batch_size)
-            expert = self.expert.sample(self.cfg.batch_size) if self.cfg.bc_regularize else None
+            expert = None
+            if self.cfg.bc_regularize and update_actor:
+                expert = self.expert.sample(self.cfg.expert_batch_size)
         with self._stats.timed("update"):
-            metrics = self.agent.update(batch, expert, self.step)
+            metrics = self.agent.update(batch, expert, self.step, update_actor=update_actor)
         bad = {k: v for k, v in metrics.items() if not np.isfinite(v)}
         if bad:  # stop before anything is saved from the broken networks
             raise FloatingPointError(
@@ -193,7 +196,7 @@ class _EpisodeStats:
 
     def __init__(self) -> None:
         self.update_sums: dict[str, float] = defaultdict(float)
-        self.update_count = 0
+        self.update_counts: dict[str, int] = defaultdict(int)  # per key: warm-up has no actor keys
         self.timers: dict[str, float] = defaultdict(float)
         self.start = self.last_time = time.perf_counter()
         self.last_frame = 0
@@ -209,18 +212,18 @@ class _EpisodeStats:
     def add_update(self, metrics: dict[str, float]) -> None:
         for k, v in metrics.items():
             self.update_sums[k] += v
-        self.update_count += 1
+            self.update_counts[k] += 1
 
     def flush(self, frame: int) -> dict[str, float]:
         """Metrics since the last flush (update averages, frames/s) and cumulative timers."""
-        row = {k: v / self.update_count for k, v in self.update_sums.items()}
+        row = {k: v / self.update_counts[k] for k, v in self.update_sums.items()}
         now = time.perf_counter()
         row["time/fps"] = (frame - self.last_frame) / max(now - self.last_time, 1e-9)
         row["time/total"] = now - self.start
         row.update({f"time/{k}": v for k, v in self.timers.items()})
         self.last_time, self.last_frame = now, frame
         self.update_sums.clear()
-        self.update_count = 0
+        self.update_counts.clear()
         return row
 
 
@@ -228,6 +231,11 @@ def _check_config(cfg: DictConfig) -> None:
     """Fail at start, not thousands of steps in."""
     if cfg.eval_every_frames <= 0:
         raise ValueError(f"eval_every_frames must be > 0, got {cfg.eval_every_frames}")
+    if not 0 <= cfg.critic_warmup_frames <= cfg.num_seed_frames:
+        raise ValueError(
+            f"critic_warmup_frames must be in [0, num_seed_frames={cfg.num_seed_frames}], "
+            f"got {cfg.critic_warmup_frames}"
+        )
     if cfg.agent_update_every_steps < 1:
         raise ValueError("agent_update_every_steps must be >= 1")
     if cfg.bc_regularize and cfg.agent.bc.weight_type == "qfilter" and not cfg.load_bc:

@@ -57,6 +57,17 @@ def test_update_contract_and_frozen_bc(obs_type):
     assert all(p.requires_grad for p in agent.critic.parameters())
 
 
+def test_critic_warmup_update_moves_only_the_critic():
+    agent = _agent(bc={"regularize": True, "weight_type": "linear"})
+    actor = copy.deepcopy(agent.actor.state_dict())
+    critic = copy.deepcopy(agent.critic.state_dict())
+    metrics = agent.update(_batch(agent), None, 0, update_actor=False)
+    assert "train/critic_loss" in metrics and "train/actor_loss" not in metrics
+    assert "bc/lambda" not in metrics
+    assert all(torch.equal(actor[k], v) for k, v in agent.actor.state_dict().items())
+    assert any(not torch.equal(critic[k], v) for k, v in agent.critic.state_dict().items())
+
+
 def test_actor_loss_leaves_critic_without_gradients():
     agent = _agent()
     agent.load_bc({"encoder": agent.encoder.state_dict(), "actor": agent.actor.state_dict()})

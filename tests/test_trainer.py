@@ -54,9 +54,9 @@ def test_nan_in_update_stops_without_overwriting_the_last_checkpoint(tmp_path, m
     calls = {"n": 0}
     real_update = trainer.agent.update
 
-    def update(batch, expert, step):
+    def update(batch, expert, step, **kw):
         calls["n"] += 1
-        metrics = real_update(batch, expert, step)
+        metrics = real_update(batch, expert, step, **kw)
         if calls["n"] == 80:  # after the first checkpoints were written
             metrics["train/critic_loss"] = float("nan")
         return metrics
@@ -80,8 +80,39 @@ def test_first_eval_is_the_starting_policy(tmp_path):
     assert np.isclose(float(train[0]["ot/return"]), -10.0, rtol=1e-4)  # auto scale
 
 
+def test_critic_warmup_then_actor_updates_with_expert_batches(tmp_path):
+    cfg = _cfg(
+        tmp_path,
+        "num_seed_frames=504",
+        "critic_warmup_frames=252",
+        "num_train_frames=756",
+        "expert_batch_size=8",
+    )
+    trainer = Trainer(cfg, tmp_path / "run")
+    calls = []
+    real_update = trainer.agent.update
+
+    def update(batch, expert, step, update_actor=True):
+        calls.append((step, update_actor, None if expert is None else len(expert.action)))
+        return real_update(batch, expert, step, update_actor=update_actor)
+
+    trainer.agent.update = update
+    trainer.train()
+    steps = [c[0] for c in calls]
+    assert steps[0] == 126 and steps[-1] <= 377  # warm-up from frame 504 - 252 = 252 (step 126)
+    assert all(s % 2 == 0 for s in steps)  # agent_update_every_steps=2
+    for step, update_actor, expert_size in calls:
+        assert update_actor == (step >= 252)
+        assert expert_size == (8 if update_actor else None)
+    train = _read(tmp_path / "run" / "train.csv")
+    warm = [r for r in train if 252 < int(r["frame"]) <= 504]
+    assert warm and all(r["critic_loss"] and not r["actor_loss"] for r in warm)
+
+
 def test_bad_run_configs_fail_at_start(tmp_path):
     with pytest.raises(ValueError, match="needs load_bc=true"):
         Trainer(_cfg(tmp_path, "bc_weight_type=qfilter"), tmp_path / "r1")
     with pytest.raises(ValueError, match="eval_every_frames"):
         Trainer(_cfg(tmp_path, "eval_every_frames=0"), tmp_path / "r2")
+    with pytest.raises(ValueError, match="critic_warmup_frames"):
+        Trainer(_cfg(tmp_path, "critic_warmup_frames=300"), tmp_path / "r3")

@@ -180,8 +180,11 @@ class DDPGAgent:
         _set_requires_grad(self.bc_actor, False)
 
     # ------------------------------------------------------------------ RL (phase 2)
-    def update(self, batch: Batch, expert: ExpertBatch | None, step: int) -> dict[str, float]:
-        """One critic and one actor step on a replay batch (and an expert batch for BC).
+    def update(
+        self, batch: Batch, expert: ExpertBatch | None, step: int, update_actor: bool = True
+    ) -> dict[str, float]:
+        """One critic step and (if ``update_actor``) one actor step on a replay batch (and an
+        expert batch for BC). ``update_actor=False`` is the critic warm-up: the policy stays put.
 
         Returns float metrics (one host sync for all of them).
         """
@@ -191,7 +194,8 @@ class DDPGAgent:
         with torch.no_grad():
             h_next = self.encoder(next_obs)
         metrics = self.update_critic(h, batch.action, batch.reward, batch.discount, h_next, step)
-        metrics.update(self.update_actor(h.detach(), obs, expert, step))
+        if update_actor:
+            metrics.update(self.update_actor(h.detach(), obs, expert, step))
         self.soft_update_target()
         keys = list(metrics)
         values = torch.stack([metrics[k].float() for k in keys]).tolist()
