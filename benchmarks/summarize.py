@@ -47,7 +47,8 @@ def main(run_dirs: list[str], threshold: float = 0.9) -> None:
         f90 = frames_to(rows, threshold)
         succ = [float(r["success_rate"]) for r in rows]
         cfg = _config(d)
-        seed_steps = cfg["num_seed_frames"] // cfg["action_repeat"]
+        # updates start critic_warmup_frames before the seed frames end (critic-only until then)
+        seed_steps = (cfg["num_seed_frames"] - cfg["critic_warmup_frames"]) // cfg["action_repeat"]
         steps = int(train[-1]["step"])
         n_updates = max(0, (steps - seed_steps + 1) // cfg["update_every"])
         upd = float(train[-1].get("time/update") or 0.0)
@@ -72,6 +73,7 @@ def _config(run_dir: Path) -> dict:
         "num_seed_frames": int(cfg["num_seed_frames"]),
         "action_repeat": int(cfg["suite"]["action_repeat"]),
         "update_every": int(cfg["agent_update_every_steps"]),
+        "critic_warmup_frames": int(cfg.get("critic_warmup_frames", 0)),
     }
 
 
