@@ -238,6 +238,11 @@ def _check_config(cfg: DictConfig) -> None:
         )
     if cfg.agent_update_every_steps < 1:
         raise ValueError("agent_update_every_steps must be >= 1")
+    if cfg.batch_size < 1 or cfg.expert_batch_size < 1:
+        raise ValueError(
+            f"batch_size and expert_batch_size must be >= 1, got {cfg.batch_size} and "
+            f"{cfg.expert_batch_size}"
+        )
     if cfg.bc_regularize and cfg.agent.bc.weight_type == "qfilter" and not cfg.load_bc:
         raise ValueError(
             "bc_regularize=true with bc_weight_type=qfilter compares against the BC policy: "
