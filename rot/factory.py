@@ -91,12 +91,21 @@ def bc_checkpoint_file(cfg: DictConfig) -> Path:
     )
 
 
+def needs_bc_checkpoint(cfg: DictConfig) -> bool:
+    """BC initialization (``load_bc``) or the soft Q-filter's reference policy needs one."""
+    qfilter = cfg.bc_regularize and cfg.agent.bc.weight_type == "qfilter"
+    return bool(cfg.load_bc or qfilter)
+
+
 def load_bc_into(agent: DDPGAgent, cfg: DictConfig) -> Path:
-    """Initialize ``agent`` from the BC checkpoint for this suite/task/obs_type/seed."""
+    """Load the BC checkpoint for this suite/task/obs_type/seed: always as the frozen reference
+    policy, and as the starting encoder + actor when ``cfg.load_bc``."""
     path = bc_checkpoint_file(cfg)
     if not path.is_file():
+        why = "load_bc=true" if cfg.load_bc else "the soft Q-filter (bc_weight_type=qfilter)"
         raise FileNotFoundError(
-            f"load_bc=true but no BC checkpoint at {path}. Create it with:\n"
+            f"{why} needs the BC policy but there is no BC checkpoint at {path}. "
+            f"Create it with:\n"
             f"  python scripts/pretrain_bc.py suite={cfg.suite.name} task={cfg.task.name} "
             f"obs_type={cfg.obs_type} num_demos={cfg.num_demos} seed={cfg.seed}\n"
             f"or pass bc_checkpoint=<path>."
@@ -116,7 +125,7 @@ def load_bc_into(agent: DDPGAgent, cfg: DictConfig) -> Path:
                 f"BC checkpoint {path} was trained for {k}={meta.get(k)!r}, this run needs {v!r}"
             )
     try:
-        agent.load_bc(state["agent"])
+        agent.load_bc(state["agent"], init=bool(cfg.load_bc))
     except RuntimeError as e:  # shape mismatch (e.g. another hidden_dim)
         raise ValueError(f"BC checkpoint {path} does not fit this agent's networks: {e}") from e
     return path

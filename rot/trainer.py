@@ -38,7 +38,8 @@ class Trainer:
         self._eval_rng = self.eval_env.suite_env.get_rng_state()
         self.demos = factory.load_task_demos(cfg, self.train_env)
         self.agent = factory.make_agent(cfg, self.train_env, self.device)
-        self.bc_path = factory.load_bc_into(self.agent, cfg) if cfg.load_bc else None
+        needs_bc = factory.needs_bc_checkpoint(cfg)
+        self.bc_path = factory.load_bc_into(self.agent, cfg) if needs_bc else None
         self.expert = ExpertSampler(
             self.demos, cfg.obs_type, cfg.suite.frame_stack, self.device, seed=cfg.seed
         )
@@ -242,9 +243,4 @@ def _check_config(cfg: DictConfig) -> None:
         raise ValueError(
             f"batch_size and expert_batch_size must be >= 1, got {cfg.batch_size} and "
             f"{cfg.expert_batch_size}"
-        )
-    if cfg.bc_regularize and cfg.agent.bc.weight_type == "qfilter" and not cfg.load_bc:
-        raise ValueError(
-            "bc_regularize=true with bc_weight_type=qfilter compares against the BC policy: "
-            "it needs load_bc=true (or use bc_weight_type=linear|fixed)"
         )

@@ -123,6 +123,20 @@ def test_linear_and_fixed_weights():
     assert m["bc/lambda"] == pytest.approx(0.5)
 
 
+def test_bc_reference_without_initializing_from_it():
+    agent = _agent()
+    bc = _agent()  # another random init plays the BC checkpoint
+    online = copy.deepcopy(agent.actor.state_dict())
+    agent.load_bc({"encoder": bc.encoder.state_dict(), "actor": bc.actor.state_dict()}, init=False)
+    for k, v in agent.actor.state_dict().items():
+        assert torch.equal(online[k], v)  # the online actor keeps its own (random) init
+    for k, v in agent.bc_actor.state_dict().items():
+        assert torch.equal(bc.actor.state_dict()[k], v)
+    assert all(not p.requires_grad for p in agent.bc_actor.parameters())
+    metrics = agent.update(_batch(agent), _expert(agent), 0)
+    assert 0.0 <= metrics["bc/lambda"] <= 1.0
+
+
 def test_qfilter_without_bc_policy_is_an_error():
     agent = _agent()
     with pytest.raises(ValueError, match="load_bc"):

@@ -110,7 +110,8 @@ def test_critic_warmup_then_actor_updates_with_expert_batches(tmp_path):
 
 
 def test_bad_run_configs_fail_at_start(tmp_path):
-    with pytest.raises(ValueError, match="needs load_bc=true"):
+    # the soft Q-filter needs the BC policy even when the actor starts from random weights
+    with pytest.raises(FileNotFoundError, match="soft Q-filter .* no BC checkpoint"):
         Trainer(_cfg(tmp_path, "bc_weight_type=qfilter"), tmp_path / "r1")
     with pytest.raises(ValueError, match="eval_every_frames"):
         Trainer(_cfg(tmp_path, "eval_every_frames=0"), tmp_path / "r2")

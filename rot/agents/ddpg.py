@@ -170,14 +170,19 @@ class DDPGAgent:
                 opt.step()
         return {"bc/pretrain_loss": float(loss.detach())}
 
-    def load_bc(self, state: dict) -> None:
-        """Initialize encoder + actor from a BC checkpoint's agent state and keep a frozen copy."""
-        self.encoder.load_state_dict(state["encoder"])
-        self.actor.load_state_dict(state["actor"])
-        self.bc_encoder = copy.deepcopy(self.encoder).eval()
-        self.bc_actor = copy.deepcopy(self.actor).eval()
-        _set_requires_grad(self.bc_encoder, False)
-        _set_requires_grad(self.bc_actor, False)
+    def load_bc(self, state: dict, init: bool = True) -> None:
+        """Keep a frozen copy of the BC encoder + actor in ``state`` (the soft Q-filter's
+        reference policy) and, if ``init``, start the online encoder + actor from it too."""
+        self.bc_encoder = copy.deepcopy(self.encoder)
+        self.bc_actor = copy.deepcopy(self.actor)
+        self.bc_encoder.load_state_dict(state["encoder"])
+        self.bc_actor.load_state_dict(state["actor"])
+        for module in (self.bc_encoder, self.bc_actor):
+            module.eval()
+            _set_requires_grad(module, False)
+        if init:
+            self.encoder.load_state_dict(state["encoder"])
+            self.actor.load_state_dict(state["actor"])
 
     # ------------------------------------------------------------------ RL (phase 2)
     def update(
@@ -254,7 +259,9 @@ class DDPGAgent:
         if self.bc.weight_type == "fixed":
             return 1.0
         if self.bc_actor is None:
-            raise ValueError("bc weight_type=qfilter needs the BC policy: load_bc=true")
+            raise ValueError(
+                "bc weight_type=qfilter needs the BC policy: call load_bc(<BC checkpoint>) first"
+            )
         with torch.no_grad():
             bc_action = self.bc_actor.mean(self.bc_encoder(obs_aug))
             q_bc = torch.min(*self.critic(h, bc_action))
@@ -293,6 +300,4 @@ class DDPGAgent:
         if self.encoder_opt is not None and "encoder_opt" in state:
             self.encoder_opt.load_state_dict(state["encoder_opt"])
         if "bc_actor" in state:
-            self.load_bc({"encoder": state["bc_encoder"], "actor": state["bc_actor"]})
-            self.encoder.load_state_dict(state["encoder"])
-            self.actor.load_state_dict(state["actor"])
+            self.load_bc({"encoder": state["bc_encoder"], "actor": state["bc_actor"]}, init=False)
