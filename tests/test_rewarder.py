@@ -118,3 +118,25 @@ def test_env_rewarder_and_bad_cost():
     np.testing.assert_array_equal(ep.rewards, np.arange(5))
     with pytest.raises(ValueError, match="cost"):
         _rewarder(np.stack([_traj(5, 0)]), CountingIdentity(), cost="manhattan")
+
+
+@pytest.mark.parametrize("cost", ["cosine", "euclidean"])
+def test_stepwise_reward_by_hand(cost):
+    from rot.rewarders import StepwiseRewarder
+
+    rng = np.random.default_rng(0)
+    demos = rng.normal(size=(2, 5, 3)).astype(np.float32)  # T_e = 4
+    obs = rng.normal(size=(8, 3)).astype(np.float32)  # T = 7 > T_e: the demo's last step repeats
+    rw = StepwiseRewarder(demos, nn.Identity(), "features", 1, "cpu", cost=cost, auto_scale=False)
+    ep = _episode(obs)
+    m = rw.relabel(ep, nn.Identity(), frames=14)
+
+    def c(a, b):
+        if cost == "cosine":
+            return 1 - a @ b / (np.linalg.norm(a) * np.linalg.norm(b))
+        return np.linalg.norm(a - b)
+
+    per_demo = np.array([[-c(obs[t], d[min(t, 4)]) for t in range(8)] for d in demos])
+    best = int(np.argmax(per_demo[:, 1:].sum(1)))
+    assert m["ot/demo"] == best
+    np.testing.assert_allclose(ep.rewards, per_demo[best, 1:], rtol=1e-5, atol=1e-5)

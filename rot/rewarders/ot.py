@@ -106,7 +106,7 @@ class OTRewarder:
         return self._demo_features
 
     @torch.no_grad()
-    def rewards(self, obs: torch.Tensor) -> tuple[torch.Tensor, dict[str, float]]:
+    def rewards(self, obs: torch.Tensor) -> torch.Tensor:
         """Unscaled OT rewards of each observation against each demo.
 
         Args:
@@ -175,6 +175,22 @@ class OTRewarder:
         self.frames_since_refresh = int(state["frames_since_refresh"])
         self.num_refreshes = int(state["num_refreshes"])
         self._demo_features = None
+
+
+class StepwiseRewarder(OTRewarder):
+    """Step-aligned trajectory matching without OT (the paper's ``cosine``/``euclidean`` reward
+    ablation): ``r_t = -scale * C(o_t, e_min(t, T_e))`` against each demo, the closest demo chosen
+    as for OT. Same target features, scale and refresh as :class:`OTRewarder`."""
+
+    @torch.no_grad()
+    def rewards(self, obs: torch.Tensor) -> torch.Tensor:
+        """``(T+1, *obs_shape)`` observations -> ``(N, T+1)`` unscaled rewards per demo."""
+        x = self.encode(obs)
+        y = self.demo_features()
+        cost = self.cost_fn(x.unsqueeze(0).expand(len(y), -1, -1), y)  # (N, T+1, T_e+1)
+        aligned = torch.arange(len(x), device=x.device).clamp_max(y.shape[1] - 1)
+        index = aligned.view(1, -1, 1).expand(len(y), -1, 1)
+        return -cost.gather(-1, index).squeeze(-1)
 
 
 class EnvRewarder:
