@@ -6,6 +6,7 @@ defaults:
   - agent: ddpg
   - rewarder: sinkhorn_cosine
   - _self_
+  - method: rot               # a preset of the keys below (cfgs/method/): rot, ot, bc_ot, ...
 
 load_bc: true
 num_train_frames: 50000
@@ -22,9 +23,9 @@ discount: 0.99
 
 hydra:
   run:
-    dir: runs/train_rot/${suite.name}_${task.name}_${obs_type}/${now:%Y%m%d_%H%M%S}_s${seed}
+    dir: runs/train_rot/${suite.name}_${task.name}_${obs_type}/${now:%Y%m%d_%H%M%S}_${hydra:runtime.choices.method}_s${seed}
   sweep:
     dir: runs/multirun/${now:%Y%m%d_%H%M%S}
-    subdir: ${hydra.job.num}_${task.name}_s${seed}
+    subdir: ${hydra.job.num}_${hydra:runtime.choices.method}_${task.name}_s${seed}
   job:
     chdir: false

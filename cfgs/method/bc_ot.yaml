@@ -1,0 +1,12 @@
+# @package _global_
+# BC+OT: BC init, Sinkhorn OT reward, no BC term (shows the forgetting).
+# A method preset sets only these keys; override any of them after it on the command line.
+defaults:
+  - override /rewarder: sinkhorn_cosine
+
+load_bc: true
+bc_regularize: false
+bc_weight_type: qfilter
+agent:
+  num_expl_steps: 0
+  stddev_schedule: 0.1

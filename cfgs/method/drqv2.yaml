@@ -1,0 +1,12 @@
+# @package _global_
+# DrQ-v2 (RL with the environment reward): random init, no BC term, DrQ-v2 exploration.
+# A method preset sets only these keys; override any of them after it on the command line.
+defaults:
+  - override /rewarder: env
+
+load_bc: false
+bc_regularize: false
+bc_weight_type: qfilter
+agent:
+  num_expl_steps: 2000
+  stddev_schedule: linear(1.0,0.1,500000)

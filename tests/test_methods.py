@@ -1,0 +1,129 @@
+"""Method presets (paper Appendix F): each sets only its keys, and each runs end to end."""
+
+from pathlib import Path
+
+import pytest
+import torch
+from hydra import compose, initialize_config_dir
+from omegaconf import OmegaConf
+
+from rot import checkpoint, factory
+from rot.bc import pretrain_bc
+from rot.trainer import Trainer
+
+CFGS = str(Path(__file__).resolve().parents[1] / "cfgs")
+METHODS = sorted(p.stem for p in Path(CFGS, "method").glob("*.yaml"))
+# The keys a preset may set (rewarder.* through its rewarder choice; agent.bc.* interpolate them).
+ALLOWED = {
+    "load_bc",
+    "bc_regularize",
+    "bc_weight_type",
+    "agent.num_expl_steps",
+    "agent.stddev_schedule",
+    "agent.bc.regularize",
+    "agent.bc.weight_type",
+}
+# method: (BC init, rewarder, BC regularizer: None | weight type, from-scratch exploration)
+TABLE = {
+    "rot": (True, "OTRewarder", "qfilter", False),
+    "ot": (False, "OTRewarder", None, True),
+    "bc_ot": (True, "OTRewarder", None, False),
+    "ot_bc_reg": (False, "OTRewarder", "qfilter", True),
+    "fixed_weight": (True, "OTRewarder", "fixed", False),
+    "fixed_schedule": (True, "OTRewarder", "linear", False),
+    "drqv2": (False, "EnvRewarder", None, True),
+    "demo_drqv2": (True, "EnvRewarder", "qfilter", False),
+}
+TINY = [
+    "device=cpu",
+    "agent.hidden_dim=32",
+    "agent.feature_dim=16",
+    "batch_size=16",
+    "num_eval_episodes=1",
+    "use_tensorboard=false",
+]
+
+
+def _compose(name, overrides):
+    with initialize_config_dir(config_dir=CFGS, version_base="1.3"):
+        return compose(name, list(overrides))
+
+
+def _flat(cfg, prefix=""):
+    out = {}
+    for k, v in cfg.items():
+        key = f"{prefix}{k}"
+        out.update(_flat(v, key + ".") if isinstance(v, dict) else {key: v})
+    return out
+
+
+def test_every_method_in_the_table_has_a_preset():
+    assert set(METHODS) == set(TABLE)
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_preset_sets_only_its_keys(method):
+    base = _flat(OmegaConf.to_container(_compose("train_rot", ["~method"]), resolve=True))
+    cfg = _compose("train_rot", [f"method={method}"])
+    flat = _flat(OmegaConf.to_container(cfg, resolve=True))
+    changed = {k for k in base.keys() | flat.keys() if base.get(k) != flat.get(k)}
+    assert {k for k in changed if not k.startswith("rewarder.")} <= ALLOWED, changed
+    init, rewarder, reg, scratch = TABLE[method]
+    assert cfg.load_bc is init and cfg.rewarder._target_.endswith(rewarder)
+    assert cfg.bc_regularize is (reg is not None)
+    if reg is not None:
+        assert cfg.bc_weight_type == reg
+    # Table 1: ROT explores with std 0.1 from the start; OT/DAC/DrQ-v2 from scratch 2000 uniform
+    # steps and a decaying std.
+    expl = (2000, "linear(1.0,0.1,500000)") if scratch else (0, 0.1)
+    assert (cfg.agent.num_expl_steps, cfg.agent.stddev_schedule) == expl
+
+
+def test_command_line_beats_the_preset():
+    cfg = _compose("train_rot", ["method=ot", "rewarder=euclidean", "agent.num_expl_steps=7"])
+    assert cfg.rewarder.cost == "euclidean" and cfg.agent.num_expl_steps == 7
+    assert cfg.load_bc is False
+
+
+@pytest.fixture(scope="module")
+def bc_weights(tmp_path_factory):
+    root = tmp_path_factory.mktemp("bc")
+    cfg = _compose(
+        "pretrain_bc", [*TINY, "bc_steps=5", "eval_every_steps=5", f"weights_dir={root}"]
+    )
+    path, _ = pretrain_bc(cfg, root / "run")
+    return root, path
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_method_runs_end_to_end(method, bc_weights, tmp_path):
+    weights_dir, bc_path = bc_weights
+    cfg = _compose(
+        "train_rot",
+        [
+            *TINY,
+            f"method={method}",
+            "num_seed_frames=252",
+            "num_train_frames=504",
+            "eval_every_frames=504",
+            "save_every_frames=504",
+            f"weights_dir={weights_dir}",
+        ],
+    )
+    trainer = Trainer(cfg, tmp_path / "run")
+    init, rewarder, reg, _ = TABLE[method]
+    bc_actor = checkpoint.load(bc_path)["agent"]["actor"]
+    starts_from_bc = all(
+        torch.equal(bc_actor[k], v) for k, v in trainer.agent.actor.state_dict().items()
+    )
+    assert starts_from_bc is init
+    assert (trainer.agent.bc_actor is not None) is (init or reg == "qfilter")
+    assert type(trainer.rewarder).__name__ == rewarder
+    metrics = trainer.train()
+    assert 0.0 <= metrics["eval/success_rate"] <= 1.0
+    train = (tmp_path / "run" / "train.csv").read_text().splitlines()
+    header = train[0].split(",")
+    assert ("bc/lambda" in header) is (reg is not None)
+    assert ("ot/return" in header) is (rewarder == "OTRewarder")
+    assert (tmp_path / "run" / "checkpoints" / "last").exists()
+    assert factory.needs_bc_checkpoint(cfg) is (init or reg == "qfilter")
