@@ -1,0 +1,203 @@
+"""Learning curves and the paper's "frames to 90% of expert" table, from run directories.
+
+Reads only each run's ``eval.csv`` and its saved config (``.hydra/config.yaml`` or ``config.yaml``,
+plus ``.hydra/hydra.yaml`` for the ``method`` choice), so it works on runs from any machine.
+"""
+
+from __future__ import annotations
+
+import csv
+from collections import defaultdict
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+# The paper's legend colours (RGB / 255); methods the paper does not draw get matplotlib's cycle.
+COLOURS = {
+    "expert": (128, 128, 128),
+    "bc": (52, 138, 189),
+    "ot": (122, 104, 166),
+    "dac": (166, 6, 40),
+    "rot": (70, 120, 33),
+}
+
+
+@dataclass
+class Run:
+    """One run: its method, task, seed and eval curve (``frames`` ``(K,)``, ``values`` ``(K,)``)."""
+
+    path: Path
+    method: str
+    task: str
+    seed: int
+    frames: np.ndarray
+    values: np.ndarray
+    config: dict
+
+
+def find_runs(paths: list[str | Path]) -> list[Path]:
+    """Run directories (those holding an ``eval.csv``) under each path, sorted."""
+    found = set()
+    for p in map(Path, paths):
+        if (p / "eval.csv").is_file():
+            found.add(p)
+        elif p.is_dir():
+            found.update(f.parent for f in p.rglob("eval.csv"))
+        else:
+            raise FileNotFoundError(f"{p}: neither a run directory nor a folder of runs")
+    if not found:
+        raise FileNotFoundError(f"no eval.csv under {[str(p) for p in paths]}")
+    return sorted(found)
+
+
+def _config(run_dir: Path) -> tuple[dict, str | None]:
+    for name in (".hydra/config.yaml", "config.yaml"):
+        if (run_dir / name).is_file():
+            with open(run_dir / name) as f:
+                cfg = yaml.safe_load(f)
+            break
+    else:
+        raise FileNotFoundError(f"{run_dir}: no .hydra/config.yaml or config.yaml")
+    method = None
+    hydra_file = run_dir / ".hydra" / "hydra.yaml"
+    if hydra_file.is_file():
+        with open(hydra_file) as f:
+            choices = yaml.safe_load(f)["hydra"]["runtime"]["choices"]
+        method = choices.get("method")
+    return cfg, method or cfg.get("method_name")
+
+
+def load_run(run_dir: str | Path, metric: str = "success_rate") -> Run:
+    """Read one run. A run without a recorded ``method`` choice (older runs) counts as ``rot``."""
+    run_dir = Path(run_dir)
+    cfg, method = _config(run_dir)
+    with open(run_dir / "eval.csv") as f:
+        rows = list(csv.DictReader(f))
+    if not rows or metric not in rows[0]:
+        raise ValueError(f"{run_dir / 'eval.csv'}: no {metric!r} column")
+    frames = np.array([int(r["frame"]) for r in rows])
+    values = np.array([float(r[metric]) for r in rows])
+    return Run(run_dir, method or "rot", cfg["task"]["name"], int(cfg["seed"]), frames, values, cfg)
+
+
+def aggregate(runs: list[Run]) -> dict[tuple[str, str], tuple[np.ndarray, np.ndarray, np.ndarray]]:
+    """``{(task, method): (frames, mean, std)}`` over seeds, on the eval frames all seeds share."""
+    groups: dict[tuple[str, str], list[Run]] = defaultdict(list)
+    for r in runs:
+        groups[(r.task, r.method)].append(r)
+    out = {}
+    for key, group in groups.items():
+        common = sorted(set.intersection(*(set(r.frames.tolist()) for r in group)))
+        stacked = np.stack(
+            [[r.values[list(r.frames).index(f)] for f in common] for r in group]
+        )  # (seeds, frames)
+        out[key] = (np.array(common), stacked.mean(0), stacked.std(0))
+    return out
+
+
+def frames_to_fraction(frames: np.ndarray, mean: np.ndarray, target: float) -> int | None:
+    """The first eval frame whose seed-mean reaches ``target``; None if none does."""
+    hit = np.nonzero(mean >= target)[0]
+    return int(frames[hit[0]]) if len(hit) else None
+
+
+def speedup_table(
+    curves: dict, expert: dict[str, float], fraction: float = 0.9, ours: str = "rot"
+) -> list[dict]:
+    """The paper's Table 3: per task, frames for ``ours`` to reach ``fraction`` x expert, the best
+    other method, and the speedup (other's frames / ours; ``>`` when one never got there)."""
+    rows = []
+    for task in sorted({t for t, _ in curves}):
+        target = fraction * expert[task]
+        reach, last = {}, {}
+        for (t, m), (frames, mean, _) in curves.items():
+            if t == task:
+                reach[m] = frames_to_fraction(frames, mean, target)
+                last[m] = int(frames[-1])
+        if ours not in reach:
+            continue
+        others = {m: f for m, f in reach.items() if m != ours}
+        reached = {m: f for m, f in others.items() if f is not None}
+        second = min(reached, key=reached.get) if reached else None
+        if second is None and others:
+            second = max(others, key=lambda m: last[m])
+        rows.append(
+            {
+                "task": task,
+                "method": ours,
+                "frames": _fmt(reach[ours], last[ours]),
+                "second": second,
+                "second_frames": _fmt(reach.get(second), last.get(second)) if second else "-",
+                "speedup": _speedup(reach[ours], reach.get(second), last.get(second), last[ours]),
+            }
+        )
+    return rows
+
+
+def _fmt(frames: int | None, last: int | None) -> str:
+    return str(frames) if frames is not None else f">{last}"
+
+
+def _speedup(ours: int | None, other: int | None, other_last, ours_last) -> str:
+    if ours is None or other_last is None:
+        return "-"
+    if other is None:
+        return f">{other_last / max(ours, 1):.2f}"
+    return f"{other / max(ours, 1):.2f}"
+
+
+def table_markdown(rows: list[dict], fraction: float = 0.9) -> str:
+    pct = int(round(100 * fraction))
+    lines = [
+        f"| task | method | frames to {pct}% of expert | 2nd best | its frames | speedup |",
+        "|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        lines.append(
+            f"| {r['task']} | {r['method']} | {r['frames']} | {r['second'] or '-'} | "
+            f"{r['second_frames']} | {r['speedup']} |"
+        )
+    return "\n".join(lines)
+
+
+def plot_curves(curves: dict, expert: dict[str, float], out_png: str | Path, metric: str) -> None:
+    """One panel per task: mean +- std over seeds per method, expert as a dashed line."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    tasks = sorted({t for t, _ in curves})
+    fig, axes = plt.subplots(1, len(tasks), figsize=(4.5 * len(tasks), 3.6), squeeze=False)
+    for ax, task in zip(axes[0], tasks, strict=True):
+        for (t, method), (frames, mean, std) in sorted(curves.items()):
+            if t != task:
+                continue
+            colour = np.array(COLOURS[method]) / 255 if method in COLOURS else None
+            (line,) = ax.plot(frames, mean, label=method, color=colour)
+            ax.fill_between(frames, mean - std, mean + std, alpha=0.2, color=line.get_color())
+        ax.axhline(expert[task], ls="--", color=np.array(COLOURS["expert"]) / 255, label="expert")
+        ax.set_title(task)
+        ax.set_xlabel("frames")
+        ax.set_ylabel(metric)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out_png, dpi=120)
+    plt.close(fig)
+
+
+def expert_performance(run: Run, metric: str) -> float:
+    """The demos' own score on ``metric``: success at any step, or the mean env return."""
+    from omegaconf import OmegaConf
+
+    from rot import factory
+    from rot.demos import load_demos
+
+    demos = load_demos(factory.demo_file(OmegaConf.create(run.config)))
+    if metric.startswith("success_rate"):
+        return demos.success_rate()
+    if metric == "episode_reward":
+        return float(demos.rewards.sum(axis=1).mean())
+    raise ValueError(f"no expert value for metric {metric!r}: use success_rate or episode_reward")

@@ -1,0 +1,93 @@
+"""plot.py on synthetic eval.csv files: curves PNG and the frames-to-90% table."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from rot import plotting
+
+ROOT = Path(__file__).resolve().parents[1]
+FRAMES = [0, 10000, 20000, 40000, 80000]
+
+
+def _run(root, method, seed, success, task="drawer_close", with_hydra=True):
+    d = root / f"{method}_{task}_s{seed}"
+    (d / ".hydra").mkdir(parents=True)
+    cfg = {
+        "seed": seed,
+        "task": {"name": task},
+        "suite": {"name": "metaworld"},
+        "demo_dir": "expert_demos",
+        "demo_path": None,
+    }
+    (d / ".hydra" / "config.yaml").write_text(yaml.safe_dump(cfg))
+    if with_hydra:
+        choices = {"hydra": {"runtime": {"choices": {"method": method}}}}
+        (d / ".hydra" / "hydra.yaml").write_text(yaml.safe_dump(choices))
+    rows = ["frame,step,episode_reward,success_rate"]
+    rows += [f"{f},{f // 2},0.0,{s}" for f, s in zip(FRAMES, success, strict=True)]
+    (d / "eval.csv").write_text("\n".join(rows) + "\n")
+    return d
+
+
+@pytest.fixture()
+def sweep(tmp_path):
+    # seed means: rot 0.5, 0.6, 0.9 (20k) ...; ot first reaches 0.9 at 80k; bc never
+    _run(tmp_path, "rot", 1, [0.4, 0.5, 0.8, 1.0, 1.0])
+    _run(tmp_path, "rot", 2, [0.6, 0.7, 1.0, 1.0, 1.0])
+    _run(tmp_path, "ot", 1, [0.0, 0.1, 0.3, 0.8, 0.9])
+    _run(tmp_path, "ot", 2, [0.0, 0.2, 0.4, 0.6, 0.95])
+    _run(tmp_path, "bc", 1, [0.5, 0.5, 0.5, 0.5, 0.5])
+    return tmp_path
+
+
+def test_aggregate_and_table(sweep):
+    runs = [plotting.load_run(p) for p in plotting.find_runs([sweep])]
+    assert sorted({r.method for r in runs}) == ["bc", "ot", "rot"]
+    curves = plotting.aggregate(runs)
+    frames, mean, std = curves[("drawer_close", "rot")]
+    np.testing.assert_allclose(mean, [0.5, 0.6, 0.9, 1.0, 1.0])
+    np.testing.assert_allclose(std, [0.1, 0.1, 0.1, 0.0, 0.0], atol=1e-12)
+    expert = {"drawer_close": 1.0}
+    (row,) = plotting.speedup_table(curves, expert, 0.9)
+    assert row["frames"] == "20000" and row["second"] == "ot"
+    assert row["second_frames"] == "80000" and row["speedup"] == "4.00"
+    # if no other method gets there, the speedup is a lower bound
+    only_bc = {k: v for k, v in curves.items() if k[1] != "ot"}
+    (row,) = plotting.speedup_table(only_bc, expert, 0.9)
+    assert row["second"] == "bc" and row["second_frames"] == ">80000"
+    assert row["speedup"] == ">4.00"
+
+
+def test_plot_script_writes_png_and_table(sweep, tmp_path):
+    out = tmp_path / "curves.png"
+    proc = subprocess.run(
+        [sys.executable, str(ROOT / "scripts" / "plot.py"), str(sweep), "--out", str(out)],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert "expert success_rate: {'drawer_close': 1.0}" in proc.stdout  # from the shipped demos
+    assert "| drawer_close | rot | 20000 | ot | 80000 | 4.00 |" in proc.stdout
+
+
+def test_bad_paths_and_metric(tmp_path, sweep):
+    with pytest.raises(FileNotFoundError, match="no eval.csv"):
+        plotting.find_runs([_empty(tmp_path)])
+    with pytest.raises(FileNotFoundError, match="neither a run directory"):
+        plotting.find_runs([tmp_path / "missing"])
+    run = plotting.find_runs([sweep])[0]
+    with pytest.raises(ValueError, match="no 'return' column"):
+        plotting.load_run(run, "return")
+
+
+def _empty(root):
+    d = root / "nothing_here"
+    d.mkdir()
+    return d
