@@ -29,7 +29,10 @@ def main() -> None:
     plotting.plot_curves(curves, expert, args.out, args.metric)
     rows = plotting.speedup_table(curves, expert, args.fraction, args.ours)
     print(f"{len(runs)} runs; expert {args.metric}: {expert}; curves: {args.out}")
-    print(plotting.table_markdown(rows, args.fraction))
+    if rows:
+        print(plotting.table_markdown(rows, args.fraction))
+    else:
+        print(f"no {args.ours!r} runs, so no speedup table (--ours picks the reference method)")
 
 
 if __name__ == "__main__":

@@ -127,3 +127,51 @@ def test_method_runs_end_to_end(method, bc_weights, tmp_path):
     assert ("ot/return" in header) is (rewarder == "OTRewarder")
     assert (tmp_path / "run" / "checkpoints" / "last").exists()
     assert factory.needs_bc_checkpoint(cfg) is (init or reg == "qfilter")
+
+
+def test_slurm_launcher_composes():
+    with initialize_config_dir(config_dir=CFGS, version_base="1.3"):
+        cfg = compose(
+            "train_rot",
+            ["hydra/launcher=slurm", "hydra.launcher.partition=learnfair"],
+            return_hydra_config=True,
+        )
+    launcher = cfg.hydra.launcher
+    assert launcher._target_.endswith("submitit_launcher.SlurmLauncher")
+    assert launcher.partition == "learnfair" and launcher.gpus_per_node == 1
+
+
+def test_local_sweep_over_methods_then_plot(tmp_path):
+    import subprocess
+    import sys
+
+    root = Path(__file__).resolve().parents[1]
+    sweep = tmp_path / "sweep"
+    cmd = [
+        sys.executable,
+        str(root / "scripts" / "train_rot.py"),
+        "-m",
+        "hydra/launcher=local",
+        "method=ot,drqv2",
+        *TINY,
+        "num_seed_frames=252",
+        "num_train_frames=504",
+        "eval_every_frames=504",
+        "save_every_frames=504",
+        f"hydra.sweep.dir={sweep}",
+    ]
+    proc = subprocess.run(cmd, capture_output=True, text=True, cwd=root)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert sorted(p.name for p in sweep.iterdir() if p.is_dir()) == [
+        "0_ot_drawer_close_s1",
+        "1_drqv2_drawer_close_s1",
+    ]
+    proc = subprocess.run(
+        [sys.executable, str(root / "scripts" / "plot.py"), str(sweep), "--ours", "ot"],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert "2 runs" in proc.stdout and "| drawer_close | ot |" in proc.stdout
+    assert (tmp_path / "curves.png").is_file()
