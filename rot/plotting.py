@@ -70,16 +70,24 @@ def _config(run_dir: Path) -> tuple[dict, str | None]:
 
 
 def load_run(run_dir: str | Path, metric: str = "success_rate") -> Run:
-    """Read one run. A run without a recorded ``method`` choice (older runs) counts as ``rot``."""
+    """Read one run. A ``pretrain_bc.py`` run is method ``bc``: its last eval, at frame 0 (no
+    online frames). A run without a recorded ``method`` choice (older runs) counts as ``rot``."""
     run_dir = Path(run_dir)
     cfg, method = _config(run_dir)
     with open(run_dir / "eval.csv") as f:
         rows = list(csv.DictReader(f))
     if not rows or metric not in rows[0]:
         raise ValueError(f"{run_dir / 'eval.csv'}: no {metric!r} column")
+    if "bc_steps" in cfg:  # pretrain_bc: evals after more and more BC steps, all at frame 0
+        method, rows = "bc", rows[-1:]
     frames = np.array([int(r["frame"]) for r in rows])
     values = np.array([float(r[metric]) for r in rows])
     return Run(run_dir, method or "rot", cfg["task"]["name"], int(cfg["seed"]), frames, values, cfg)
+
+
+def is_offline(frames: np.ndarray) -> bool:
+    """A curve with no online frames (BC): drawn as a level, left out of the speedup ranking."""
+    return len(frames) == 1 and int(frames[0]) == 0
 
 
 def aggregate(runs: list[Run]) -> dict[tuple[str, str], tuple[np.ndarray, np.ndarray, np.ndarray]]:
@@ -118,7 +126,10 @@ def speedup_table(
                 last[m] = int(frames[-1])
         if ours not in reach:
             continue
-        others = {m: f for m, f in reach.items() if m != ours}
+        offline = {
+            m for (t, m), (frames, _, _) in curves.items() if t == task and is_offline(frames)
+        }
+        others = {m: f for m, f in reach.items() if m != ours and m not in offline}
         reached = {m: f for m, f in others.items() if f is not None}
         second = min(reached, key=reached.get) if reached else None
         if second is None and others:
@@ -176,6 +187,10 @@ def plot_curves(curves: dict, expert: dict[str, float], out_png: str | Path, met
             if t != task:
                 continue
             colour = np.array(COLOURS[method]) / 255 if method in COLOURS else None
+            if is_offline(frames):  # BC: its level, with the seed spread, across the panel
+                line = ax.axhline(mean[0], label=method, color=colour)
+                ax.axhspan(mean[0] - std[0], mean[0] + std[0], alpha=0.15, color=line.get_color())
+                continue
             (line,) = ax.plot(frames, mean, label=method, color=colour)
             ax.fill_between(frames, mean - std, mean + std, alpha=0.2, color=line.get_color())
         ax.axhline(expert[task], ls="--", color=np.array(COLOURS["expert"]) / 255, label="expert")

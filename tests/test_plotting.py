@@ -41,25 +41,37 @@ def sweep(tmp_path):
     _run(tmp_path, "rot", 2, [0.6, 0.7, 1.0, 1.0, 1.0])
     _run(tmp_path, "ot", 1, [0.0, 0.1, 0.3, 0.8, 0.9])
     _run(tmp_path, "ot", 2, [0.0, 0.2, 0.4, 0.6, 0.95])
-    _run(tmp_path, "bc", 1, [0.5, 0.5, 0.5, 0.5, 0.5])
+    _run(tmp_path, "bc_ot", 1, [0.5, 0.5, 0.5, 0.5, 0.5])
+    _bc_run(tmp_path, 1, [0.6, 0.95])  # BC reaches 0.95 offline: no online frames, not ranked
     return tmp_path
+
+
+def _bc_run(root, seed, success):
+    d = _run(root, "unused", seed, [0.0] * len(FRAMES), with_hydra=False)
+    cfg = yaml.safe_load((d / ".hydra" / "config.yaml").read_text())
+    (d / ".hydra" / "config.yaml").write_text(yaml.safe_dump({**cfg, "bc_steps": 2000}))
+    rows = ["frame,step,episode_reward,success_rate"]
+    rows += [f"0,{1000 * (i + 1)},0.0,{s}" for i, s in enumerate(success)]
+    (d / "eval.csv").write_text("\n".join(rows) + "\n")
 
 
 def test_aggregate_and_table(sweep):
     runs = [plotting.load_run(p) for p in plotting.find_runs([sweep])]
-    assert sorted({r.method for r in runs}) == ["bc", "ot", "rot"]
+    assert sorted({r.method for r in runs}) == ["bc", "bc_ot", "ot", "rot"]
     curves = plotting.aggregate(runs)
     frames, mean, std = curves[("drawer_close", "rot")]
     np.testing.assert_allclose(mean, [0.5, 0.6, 0.9, 1.0, 1.0])
     np.testing.assert_allclose(std, [0.1, 0.1, 0.1, 0.0, 0.0], atol=1e-12)
+    frames, mean, _ = curves[("drawer_close", "bc")]
+    assert frames.tolist() == [0] and mean.tolist() == [0.95]  # the last BC eval
     expert = {"drawer_close": 1.0}
     (row,) = plotting.speedup_table(curves, expert, 0.9)
     assert row["frames"] == "20000" and row["second"] == "ot"
     assert row["second_frames"] == "80000" and row["speedup"] == "4.00"
     # if no other method gets there, the speedup is a lower bound
-    only_bc = {k: v for k, v in curves.items() if k[1] != "ot"}
-    (row,) = plotting.speedup_table(only_bc, expert, 0.9)
-    assert row["second"] == "bc" and row["second_frames"] == ">80000"
+    without_ot = {k: v for k, v in curves.items() if k[1] != "ot"}
+    (row,) = plotting.speedup_table(without_ot, expert, 0.9)
+    assert row["second"] == "bc_ot" and row["second_frames"] == ">80000"
     assert row["speedup"] == ">4.00"
 
 
