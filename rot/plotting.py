@@ -66,7 +66,7 @@ def _config(run_dir: Path) -> tuple[dict, str | None]:
         with open(hydra_file) as f:
             choices = yaml.safe_load(f)["hydra"]["runtime"]["choices"]
         method = choices.get("method")
-    return cfg, method or cfg.get("method_name")
+    return cfg, method
 
 
 def load_run(run_dir: str | Path, metric: str = "success_rate") -> Run:
