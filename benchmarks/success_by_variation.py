@@ -16,7 +16,6 @@ import numpy as np
 from omegaconf import OmegaConf
 
 from rot import checkpoint, factory, paths
-from rot.envs import make_env
 from rot.utils import resolve_device, set_seed
 
 OBJ = slice(4, 7)  # Meta-World v3 state: hand (3), gripper (1), object position (3), ...
@@ -28,14 +27,7 @@ def rollouts(ckpt: str, episodes: int) -> tuple[np.ndarray, np.ndarray, np.ndarr
     cfg = OmegaConf.create(state["config"])
     seed = cfg.seed + cfg.eval_seed_offset
     set_seed(seed)
-    variation = cfg.get("eval_variation_seed")
-    env = make_env(
-        cfg.suite,
-        cfg.task,
-        cfg.obs_type,
-        seed=seed,
-        variation_seed=cfg.seed if variation is None else variation,
-    )
+    env = factory.make_eval_env(cfg, seed=seed)
     try:
         demo_obj = factory.load_task_demos(cfg, env).features[0, 0, OBJ]
         agent = factory.make_agent(cfg, env, resolve_device("cpu"))

@@ -8,7 +8,6 @@ from pathlib import Path
 from omegaconf import DictConfig, OmegaConf
 
 from rot import checkpoint, factory, paths
-from rot.envs import make_env
 from rot.evaluate import evaluate
 from rot.utils import resolve_device, set_seed
 from rot.video import VideoRecorder
@@ -22,15 +21,7 @@ def evaluate_checkpoint(cfg: DictConfig, out_dir: str | Path) -> dict[str, float
     seed = cfg.seed if cfg.seed is not None else run_cfg.seed + run_cfg.eval_seed_offset
     set_seed(seed)
     device = resolve_device(cfg.device)
-    variation_seed = run_cfg.get("eval_variation_seed")
-    env = make_env(
-        run_cfg.suite,
-        run_cfg.task,
-        run_cfg.obs_type,
-        seed=seed,
-        record_pixels=cfg.save_video,
-        variation_seed=run_cfg.seed if variation_seed is None else variation_seed,
-    )
+    env = factory.make_eval_env(run_cfg, seed=seed, record_pixels=cfg.save_video)
     try:
         agent = factory.make_agent(run_cfg, env, device)
         agent.load_state_dict(state["agent"])

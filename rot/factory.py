@@ -14,21 +14,27 @@ from rot.envs import Env, make_env
 
 
 def make_train_eval_envs(cfg: DictConfig, record_eval_pixels: bool = False) -> tuple[Env, Env]:
-    """Training env (seed ``cfg.seed``) and eval env (seed ``cfg.seed + cfg.eval_seed_offset``).
-
-    Both draw from the same set of task variations (``cfg.seed``), as Meta-World's MT1 evaluates on
-    its training tasks; ``cfg.eval_variation_seed`` evaluates on another set (held-out variations).
-    """
+    """Training env (seed ``cfg.seed``) and the eval env of :func:`make_eval_env`."""
     train_env = make_env(cfg.suite, cfg.task, cfg.obs_type, seed=cfg.seed)
-    eval_env = make_env(
+    return train_env, make_eval_env(cfg, record_pixels=record_eval_pixels)
+
+
+def make_eval_env(cfg: DictConfig, seed: int | None = None, record_pixels: bool = False) -> Env:
+    """The eval env of a run: seed ``cfg.seed + cfg.eval_seed_offset`` unless ``seed`` is given.
+
+    It draws from the run's own set of task variations (``cfg.seed``), as Meta-World's MT1
+    evaluates on its training tasks; ``cfg.eval_variation_seed`` evaluates on another set
+    (held-out variations).
+    """
+    variation = cfg.get("eval_variation_seed")
+    return make_env(
         cfg.suite,
         cfg.task,
         cfg.obs_type,
-        seed=cfg.seed + cfg.eval_seed_offset,
-        record_pixels=record_eval_pixels,
-        variation_seed=cfg.seed if cfg.eval_variation_seed is None else cfg.eval_variation_seed,
+        seed=cfg.seed + cfg.eval_seed_offset if seed is None else seed,
+        record_pixels=record_pixels,
+        variation_seed=cfg.seed if variation is None else variation,
     )
-    return train_env, eval_env
 
 
 def demo_file(cfg: DictConfig) -> Path:
