@@ -17,4 +17,4 @@ bc:
   alpha: 0.03
   loss: gaussian_nll               # gaussian_nll | mse
   sigma: 0.1
-  linear_schedule: linear(1.0,0.0,20000)   # weight_type=linear: lambda 1 -> 0 over 20k agent steps (Appendix F)
+  linear_schedule: linear(1.0,0.0,10000)   # weight_type=linear, in agent steps: lambda 1 -> 0 over 20k frames (action repeat 2)

@@ -28,7 +28,7 @@ class BCConfig:
     alpha: float = 0.03
     loss: str = "gaussian_nll"  # gaussian_nll | mse
     sigma: float = 0.1
-    linear_schedule: str = "linear(1.0,0.0,20000)"
+    linear_schedule: str = "linear(1.0,0.0,10000)"
 
     def __post_init__(self) -> None:
         if self.weight_type not in losses.BC_WEIGHT_TYPES:
