@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
+import inspect
 from pathlib import Path
 
-from hydra.utils import instantiate
+from hydra.utils import get_class, instantiate
 from omegaconf import DictConfig, OmegaConf
 
 from rot import checkpoint, paths
@@ -138,7 +139,12 @@ def load_bc_into(agent: DDPGAgent, cfg: DictConfig) -> Path:
 
 
 def make_rewarder(cfg: DictConfig, demos: Demos, agent: DDPGAgent, device):
+    """The ``cfg.rewarder`` class with the run's demos and the agent's feature processor (and
+    the action dim, for rewarders that score actions: DAC)."""
     demo_obs = demos.observations(cfg.obs_type, cfg.suite.frame_stack)
+    extra = {}
+    if "action_dim" in inspect.signature(get_class(cfg.rewarder._target_)).parameters:
+        extra["action_dim"] = agent.action_shape[0]
     return instantiate(
         cfg.rewarder,
         demo_obs=demo_obs,
@@ -147,6 +153,7 @@ def make_rewarder(cfg: DictConfig, demos: Demos, agent: DDPGAgent, device):
         frame_stack=cfg.suite.frame_stack,
         device=device,
         _convert_="all",
+        **extra,
     )
 
 

@@ -9,6 +9,7 @@ No disk round trip, no worker processes.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import NamedTuple
 
 import numpy as np
@@ -29,6 +30,9 @@ class Batch(NamedTuple):
     reward: torch.Tensor
     discount: torch.Tensor
     next_obs: torch.Tensor
+
+
+RewardFn = Callable[[torch.Tensor, torch.Tensor], torch.Tensor]  # (K, *obs), (K, A) -> (K,)
 
 
 class ReplayBuffer:
@@ -127,9 +131,14 @@ class ReplayBuffer:
             raise ValueError("replay is empty")
         return self._valid_idx[self.rng.integers(len(self._valid_idx), size=batch_size)]
 
-    def nstep_returns(self, idx: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """For start slots ``idx`` ``(B,)``: ``(return (B,), bootstrap gamma^m * not_done (B,),
-        next slot (B,))`` with ``m = min(nstep, remaining)`` steps."""
+    def nstep_window(
+        self, idx: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """For start slots ``idx`` ``(B,)``, the n-step window with ``m = min(nstep, remaining)``:
+        ``(slots (B, n), weights (B, n), bootstrap (B,), next slot (B,))``. The return is
+        ``sum_i weights[:, i] * r(slots[:, i])``; ``weights`` is ``gamma^i`` for the transitions
+        inside the window before any terminal, else 0 (those slots repeat ``idx``, always real
+        data); ``bootstrap`` is ``gamma^m * not_done``."""
         steps = np.minimum(self.nstep, self.remaining[idx])  # (B,)
         ks = np.arange(self.nstep)
         slots = (idx[:, None] + ks[None, :]) % self.capacity  # (B, n)
@@ -137,18 +146,40 @@ class ReplayBuffer:
         alive = np.cumprod(np.where(inside, self.not_done[slots], 1.0), axis=1)
         # reward r_{t+i} counts if every earlier transition in the window was non-terminal.
         alive_before = np.concatenate([np.ones((len(idx), 1)), alive[:, :-1]], axis=1)
-        ret = (self.reward[slots] * self._gammas[None, :] * inside * alive_before).sum(1)
+        weights = self._gammas[None, :] * inside * alive_before
+        slots = np.where(inside, slots, idx[:, None])
         bootstrap = self.gamma**steps * alive[:, -1]
-        return ret.astype(np.float32), bootstrap.astype(np.float32), (idx + steps) % self.capacity
+        return slots, weights, bootstrap, (idx + steps) % self.capacity
 
-    def sample(self, batch_size: int) -> Batch:
+    def nstep_returns(self, idx: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """For start slots ``idx`` ``(B,)``: ``(return (B,), bootstrap gamma^m * not_done (B,),
+        next slot (B,))`` from the stored rewards."""
+        slots, weights, bootstrap, next_idx = self.nstep_window(idx)
+        ret = (self.reward[slots] * weights).sum(1)
+        return ret.astype(np.float32), bootstrap.astype(np.float32), next_idx
+
+    def sample(self, batch_size: int, transition_reward: RewardFn | None = None) -> Batch:
+        """A batch of n-step transitions. With ``transition_reward`` (a learned reward such as
+        DAC's), every transition of each n-step window is rescored now, from its stacked
+        observation ``(B*n, *obs)`` and action ``(B*n, A)``, instead of using the stored reward."""
         idx = self.sample_indices(batch_size)
-        ret, bootstrap, next_idx = self.nstep_returns(idx)
+        slots, weights, bootstrap, next_idx = self.nstep_window(idx)
         dev = self.device
+        if transition_reward is None:
+            ret = torch.from_numpy((self.reward[slots] * weights).sum(1).astype(np.float32))
+            ret = ret.to(dev, non_blocking=True)
+        else:
+            flat = slots.reshape(-1)
+            r = transition_reward(
+                torch.from_numpy(self._stack(flat)).to(dev, non_blocking=True),
+                torch.from_numpy(self.action[flat]).to(dev, non_blocking=True),
+            ).reshape(slots.shape)
+            w = torch.from_numpy(weights.astype(np.float32)).to(dev, non_blocking=True)
+            ret = (r.float() * w).sum(1)
         return Batch(
             obs=torch.from_numpy(self._stack(idx)).to(dev, non_blocking=True),
             action=torch.from_numpy(self.action[idx]).to(dev, non_blocking=True),
-            reward=torch.from_numpy(ret).unsqueeze(1).to(dev, non_blocking=True),
-            discount=torch.from_numpy(bootstrap).unsqueeze(1).to(dev, non_blocking=True),
+            reward=ret.unsqueeze(1),
+            discount=torch.from_numpy(bootstrap.astype(np.float32)).unsqueeze(1).to(dev),
             next_obs=torch.from_numpy(self._stack(next_idx)).to(dev, non_blocking=True),
         )

@@ -148,13 +148,25 @@ class Trainer:
 
     def _update(self, update_actor: bool = True) -> None:
         """One agent update on a replay batch (and an expert batch when the actor regularizes)."""
+        rewarder = self.rewarder
+        learned_reward = rewarder.recomputes_rewards
+        bc_term = self.cfg.bc_regularize and update_actor
         with self._stats.timed("sample"):
-            batch = self.replay.sample(self.cfg.batch_size)
+            reward_fn = rewarder.transition_rewards if learned_reward else None
+            batch = self.replay.sample(self.cfg.batch_size, reward_fn)
             expert = None
-            if self.cfg.bc_regularize and update_actor:
+            if bc_term or learned_reward:
                 expert = self.expert.sample(self.cfg.expert_batch_size)
+        metrics = {}
+        if learned_reward:  # e.g. DAC's discriminator: one step per agent update
+            with self._stats.timed("reward_update"):
+                metrics = rewarder.update(batch.obs, batch.action, expert.obs, expert.action)
         with self._stats.timed("update"):
-            metrics = self.agent.update(batch, expert, self.step, update_actor=update_actor)
+            metrics.update(
+                self.agent.update(
+                    batch, expert if bc_term else None, self.step, update_actor=update_actor
+                )
+            )
         bad = {k: v for k, v in metrics.items() if not np.isfinite(v)}
         if bad:  # stop before anything is saved from the broken networks
             raise FloatingPointError(
@@ -182,7 +194,8 @@ class Trainer:
         }
         self.logger.log("train", self.frame, self.step, row)
         if self.frame >= self._next_log:
-            keys = ["train/episode", "ot/return", "train/success", "bc/lambda", "time/fps"]
+            keys = ["train/episode", "ot/return", "dac/return", "train/success", "bc/lambda"]
+            keys.append("time/fps")
             print(summary_line("train", self.frame, row, keys), flush=True)
             self._next_log += self.cfg.log_every_frames
 

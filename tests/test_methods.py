@@ -31,6 +31,8 @@ TABLE = {
     "ot_bc_reg": (False, "OTRewarder", "qfilter", True),
     "fixed_weight": (True, "OTRewarder", "fixed", False),
     "fixed_schedule": (True, "OTRewarder", "linear", False),
+    "dac": (False, "DACRewarder", None, True),
+    "rdac": (True, "DACRewarder", "qfilter", False),
     "drqv2": (False, "EnvRewarder", None, True),
     "demo_drqv2": (True, "EnvRewarder", "qfilter", False),
 }
@@ -125,6 +127,7 @@ def test_method_runs_end_to_end(method, bc_weights, tmp_path):
     header = train[0].split(",")
     assert ("bc/lambda" in header) is (reg is not None)
     assert ("ot/return" in header) is (rewarder == "OTRewarder")
+    assert ("dac/loss" in header) is (rewarder == "DACRewarder")
     assert (tmp_path / "run" / "checkpoints" / "last").exists()
     assert factory.needs_bc_checkpoint(cfg) is (init or reg == "qfilter")
 
@@ -175,3 +178,29 @@ def test_local_sweep_over_methods_then_plot(tmp_path):
     assert proc.returncode == 0, proc.stderr
     assert "2 runs" in proc.stdout and "| drawer_close | ot |" in proc.stdout
     assert (tmp_path / "curves.png").is_file()
+
+
+def test_dac_runs_on_pixels(tmp_path):
+    """DAC on pixels: discriminator on the target conv features, batches rescored (ROT on pixels:
+    tests/test_scripts.py)."""
+    cfg = _compose(
+        "train_rot",
+        [
+            *TINY,
+            "method=dac",
+            "obs_type=pixels",
+            "num_seed_frames=252",
+            "num_train_frames=504",
+            "eval_every_frames=504",
+            "save_every_frames=504",
+        ],
+    )
+    trainer = Trainer(cfg, tmp_path / "run")
+    assert trainer.rewarder.disc.net[0].in_features == cfg.agent.feature_dim
+    trainer.train()
+    rows = (tmp_path / "run" / "train.csv").read_text().splitlines()
+    header = rows[0].split(",")
+    loss = [r.split(",")[header.index("dac/loss")] for r in rows[1:]]
+    assert any(v for v in loss)  # discriminator steps happened
+    state = checkpoint.load(tmp_path / "run" / "checkpoints" / "last" / "state.pt")
+    assert "disc" in state["rewarder"] and "opt" in state["rewarder"]

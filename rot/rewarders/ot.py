@@ -7,19 +7,18 @@ returns the per-step rewards of the demo whose total reward is highest.
 
 from __future__ import annotations
 
-import copy
-
 import numpy as np
 import torch
 from torch import nn
 
 from rot import ot
 from rot.episode import Episode
+from rot.rewarders.target import TargetFeatureRewarder
 
 COSTS = {"cosine": ot.cosine_cost, "euclidean": ot.euclidean_cost}
 
 
-class OTRewarder:
+class OTRewarder(TargetFeatureRewarder):
     """Entropic-OT trajectory matching reward.
 
     Args:
@@ -57,45 +56,27 @@ class OTRewarder:
     ) -> None:
         if cost not in COSTS:
             raise ValueError(f"unknown OT cost {cost!r}; known: {sorted(COSTS)}")
-        self.device = torch.device(device)
+        super().__init__(
+            feature_processor,
+            obs_type,
+            frame_stack,
+            device,
+            target_update_frames,
+            encode_batch_size,
+        )
         self.demo_obs = torch.as_tensor(np.asarray(demo_obs), device=self.device)
-        self.obs_type = obs_type
-        self.frame_stack = frame_stack
         self.cost_fn = COSTS[cost]
         self.epsilon, self.num_iters = epsilon, num_iters
         self.scale = float(scale)
         self.auto_scale = auto_scale
         self.scale_factor = scale_factor
-        self.target_update_frames = target_update_frames
-        self.encode_batch_size = encode_batch_size
         self.scale_set = not auto_scale
-        self.frames_since_refresh = 0
-        self.num_refreshes = 0
-        self.target = self._frozen_copy(feature_processor)
         self._demo_features: torch.Tensor | None = None  # cache, valid until the next refresh
-
-    @staticmethod
-    def _frozen_copy(module: nn.Module) -> nn.Module:
-        target = copy.deepcopy(module).eval()
-        for p in target.parameters():
-            p.requires_grad_(False)
-        return target
 
     def refresh(self, feature_processor: nn.Module) -> None:
         """Copy the online weights into the target and drop the cached demo features."""
-        self.target.load_state_dict(feature_processor.state_dict())
+        super().refresh(feature_processor)
         self._demo_features = None
-        self.frames_since_refresh = 0
-        self.num_refreshes += 1
-
-    @torch.no_grad()
-    def encode(self, obs: torch.Tensor) -> torch.Tensor:
-        """``(T, *obs_shape) -> (T, feature_dim)`` through the target feature processor."""
-        chunks = [
-            self.target(obs[i : i + self.encode_batch_size].float())
-            for i in range(0, len(obs), self.encode_batch_size)
-        ]
-        return torch.cat(chunks)
 
     def demo_features(self) -> torch.Tensor:
         """``(N, T_e+1, feature_dim)``, cached until the target changes."""
@@ -129,16 +110,8 @@ class OTRewarder:
         ``target_update_frames`` are reached the target is refreshed from ``feature_processor``
         before this episode is scored. Returns ``ot/`` metrics.
         """
-        self.frames_since_refresh += frames
-        if self.frames_since_refresh >= self.target_update_frames:
-            self.refresh(feature_processor)
-        obs_np = episode.observations(self.obs_type)
-        if self.obs_type == "pixels":
-            from rot.envs.base import stack_frames
-
-            obs_np = stack_frames(obs_np, self.frame_stack)
-        obs = torch.as_tensor(obs_np, device=self.device)
-        per_demo = self.rewards(obs)  # (N, T+1)
+        self.count_frames(frames, feature_processor)
+        per_demo = self.rewards(self.episode_observations(episode))  # (N, T+1)
         totals = per_demo[:, 1:].sum(-1)
         best = int(torch.argmax(totals))
         raw = per_demo[best, 1:]
@@ -160,20 +133,12 @@ class OTRewarder:
         }
 
     def state_dict(self) -> dict:
-        return {
-            "target": self.target.state_dict(),
-            "scale": self.scale,
-            "scale_set": self.scale_set,
-            "frames_since_refresh": self.frames_since_refresh,
-            "num_refreshes": self.num_refreshes,
-        }
+        return {**super().state_dict(), "scale": self.scale, "scale_set": self.scale_set}
 
     def load_state_dict(self, state: dict) -> None:
-        self.target.load_state_dict(state["target"])
+        super().load_state_dict(state)
         self.scale = float(state["scale"])
         self.scale_set = bool(state["scale_set"])
-        self.frames_since_refresh = int(state["frames_since_refresh"])
-        self.num_refreshes = int(state["num_refreshes"])
         self._demo_features = None
 
 
@@ -196,6 +161,8 @@ class StepwiseRewarder(OTRewarder):
 class EnvRewarder:
     """Keeps the environment reward (DrQ-v2 with task reward). Takes the OTRewarder's arguments
     so that ``rewarder=env`` is a config override; it ignores them."""
+
+    recomputes_rewards = False
 
     def __init__(self, **_: object) -> None:
         pass

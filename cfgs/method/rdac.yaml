@@ -1,0 +1,12 @@
+# @package _global_
+# RDAC (paper Sec. 5): DAC's discriminator reward with ROT's BC init and soft Q-filtered BC term.
+# A method preset sets only these keys; override any of them after it on the command line.
+defaults:
+  - override /rewarder: dac
+
+load_bc: true
+bc_regularize: true
+bc_weight_type: qfilter
+agent:
+  num_expl_steps: 0
+  stddev_schedule: 0.1
