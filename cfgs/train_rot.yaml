@@ -21,7 +21,15 @@ replay_buffer_size: 150000
 nstep: 3
 discount: 0.99
 
+# Multirun: before any job starts, the BC checkpoints the jobs need are checked for (rot/sweep.py);
+# true pretrains the missing ones first (BC-only keys from the sweep: +bc_steps=500).
+pretrain_missing_bc: false
+
 hydra:
+  callbacks:
+    bc_checkpoints:           # multirun: check (or make) the BC checkpoints the jobs need first
+      _target_: rot.sweep.BCCheckpoints
+      pretrain_missing: ${pretrain_missing_bc}
   run:
     dir: runs/train_rot/${suite.name}_${task.name}_${obs_type}/${now:%Y%m%d_%H%M%S}_${hydra:runtime.choices.method}_s${seed}
   sweep:

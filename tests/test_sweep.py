@@ -1,0 +1,70 @@
+"""Multirun sweeps check (or make) their BC checkpoints before any job starts."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+from hydra import compose, initialize_config_dir
+
+from rot.sweep import job_overrides, pretrain_overrides
+
+ROOT = Path(__file__).resolve().parents[1]
+CFGS = str(ROOT / "cfgs")
+
+
+def test_job_grid_and_the_overrides_bc_pretraining_takes():
+    with initialize_config_dir(config_dir=CFGS, version_base="1.3"):
+        cfg = compose("train_rot", return_hydra_config=True)
+        cfg.hydra.overrides.task = ["method=rot,ot", "seed=1,2", "agent.hidden_dim=64"]
+        jobs = job_overrides(cfg)
+        base = compose("pretrain_bc")
+    assert len(jobs) == 4 and ["method=ot", "seed=2", "agent.hidden_dim=64"] in jobs
+    job = [
+        "method=rdac",
+        "seed=3",
+        "agent.hidden_dim=64",
+        "num_train_frames=9",
+        "+bc_steps=7",
+        "hydra.sweep.dir=/x",
+        "~save_video",
+    ]
+    assert pretrain_overrides(job, base) == ["seed=3", "agent.hidden_dim=64", "bc_steps=7"]
+
+
+def _sweep(tmp_path, *extra):
+    cmd = [
+        sys.executable,
+        str(ROOT / "scripts" / "train_rot.py"),
+        "-m",
+        "method=rot,ot",
+        "seed=7",
+        "device=cpu",
+        "agent.hidden_dim=32",
+        "agent.feature_dim=16",
+        "batch_size=16",
+        "num_eval_episodes=1",
+        "use_tensorboard=false",
+        "num_seed_frames=126",
+        "num_train_frames=252",
+        "+bc_steps=20",
+        f"weights_dir={tmp_path / 'weights'}",
+        f"hydra.sweep.dir={tmp_path / 'sweep'}",
+        *extra,
+    ]
+    return subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
+
+
+def test_sweep_stops_before_any_job_then_pretrains_missing_bc(tmp_path):
+    bc = tmp_path / "weights" / "metaworld_features" / "drawer_close" / "seed7" / "bc.pt"
+    proc = _sweep(tmp_path)
+    assert proc.returncode != 0
+    assert "1 BC checkpoint(s) this sweep needs do not exist" in proc.stderr
+    assert "python scripts/pretrain_bc.py seed=7 device=cpu agent.hidden_dim=32" in proc.stderr
+    assert not (tmp_path / "sweep" / "0_rot_drawer_close_s7").exists()  # no job started
+
+    proc = _sweep(tmp_path, "pretrain_missing_bc=true")
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert bc.is_file()
+    assert (tmp_path / "sweep" / "bc" / "0_bc_drawer_close_features_s7" / "eval.csv").is_file()
+    for job in ("0_rot_drawer_close_s7", "1_ot_drawer_close_s7"):
+        assert (tmp_path / "sweep" / job / "eval.csv").is_file()
