@@ -104,9 +104,10 @@ def test_discriminator_separates_and_never_trains_the_agent_encoder():
     r_e = rw.transition_rewards(expert_obs, actions)
     r_p = rw.transition_rewards(policy_obs, actions)
     assert r_e.shape == (64,) and r_e.mean() > r_p.mean()
+    assert not r_e.requires_grad  # rewards build no graph through the encoder
     for p, q in zip(fp.parameters(), before, strict=True):  # online encoder: untouched, no grad
         assert torch.equal(p, q) and p.grad is None
-    assert all(not p.requires_grad for p in rw.target.parameters())
+    assert all(not p.requires_grad and p.grad is None for p in rw.target.parameters())
 
 
 def _episode(obs, actions):
