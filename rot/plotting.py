@@ -14,13 +14,35 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-# The paper's legend colours (RGB / 255); methods the paper does not draw get matplotlib's cycle.
+# The paper's legend colours (RGB / 255) for expert, BC, OT, DAC and ROT; fixed distinct ones for
+# the ablations and baselines; any other method gets matplotlib's cycle.
 COLOURS = {
     "expert": (128, 128, 128),
     "bc": (52, 138, 189),
     "ot": (122, 104, 166),
     "dac": (166, 6, 40),
     "rot": (70, 120, 33),
+    "rdac": (255, 127, 14),
+    "bc_ot": (23, 190, 207),
+    "ot_bc_reg": (227, 119, 194),
+    "fixed_weight": (140, 86, 75),
+    "fixed_schedule": (188, 189, 34),
+    "drqv2": (0, 0, 0),
+    "demo_drqv2": (127, 127, 127),
+}
+# Legend names as in the paper's figures.
+LABELS = {
+    "bc": "BC",
+    "ot": "OT",
+    "dac": "DAC",
+    "rot": "ROT",
+    "rdac": "RDAC",
+    "bc_ot": "BC+OT",
+    "ot_bc_reg": "OT+BC Reg.",
+    "fixed_weight": "Fixed weight",
+    "fixed_schedule": "Fixed schedule",
+    "drqv2": "DrQ-v2",
+    "demo_drqv2": "Demo-DrQ-v2",
 }
 
 
@@ -173,6 +195,28 @@ def table_markdown(rows: list[dict], fraction: float = 0.9) -> str:
     return "\n".join(lines)
 
 
+def method_summary(
+    curves: dict, expert: dict[str, float], fraction: float = 0.9, seeds: dict | None = None
+) -> str:
+    """Markdown table of every (task, method): frames for the seed-mean to reach ``fraction`` x
+    expert, the first and last eval (mean +- std over seeds) and the best seed-mean eval."""
+    pct = int(round(100 * fraction))
+    lines = [
+        f"| task | method | seeds | frames to {pct}% | first eval | last eval (frame) | best |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for (task, method), (frames, mean, std) in sorted(curves.items()):
+        reach = frames_to_fraction(frames, mean, fraction * expert[task])
+        when = "offline" if is_offline(frames) else _fmt(reach, int(frames[-1]))
+        n = (seeds or {}).get((task, method), "")
+        lines.append(
+            f"| {task} | {LABELS.get(method, method)} | {n} | {when} | "
+            f"{mean[0]:.2f} ± {std[0]:.2f} | {mean[-1]:.2f} ± {std[-1]:.2f} ({frames[-1]}) | "
+            f"{mean.max():.2f} |"
+        )
+    return "\n".join(lines)
+
+
 def plot_curves(curves: dict, expert: dict[str, float], out_png: str | Path, metric: str) -> None:
     """One panel per task: mean +- std over seeds per method, expert as a dashed line."""
     import matplotlib
@@ -181,19 +225,21 @@ def plot_curves(curves: dict, expert: dict[str, float], out_png: str | Path, met
     import matplotlib.pyplot as plt
 
     tasks = sorted({t for t, _ in curves})
-    fig, axes = plt.subplots(1, len(tasks), figsize=(4.5 * len(tasks), 3.6), squeeze=False)
+    fig, axes = plt.subplots(1, len(tasks), figsize=(5.5 * len(tasks), 4.2), squeeze=False)
     for ax, task in zip(axes[0], tasks, strict=True):
         for (t, method), (frames, mean, std) in sorted(curves.items()):
             if t != task:
                 continue
             colour = np.array(COLOURS[method]) / 255 if method in COLOURS else None
+            label = LABELS.get(method, method)
             if is_offline(frames):  # BC: its level, with the seed spread, across the panel
-                line = ax.axhline(mean[0], label=method, color=colour)
+                line = ax.axhline(mean[0], label=label, color=colour)
                 ax.axhspan(mean[0] - std[0], mean[0] + std[0], alpha=0.15, color=line.get_color())
                 continue
-            (line,) = ax.plot(frames, mean, label=method, color=colour)
+            (line,) = ax.plot(frames, mean, label=label, color=colour)
             ax.fill_between(frames, mean - std, mean + std, alpha=0.2, color=line.get_color())
-        ax.axhline(expert[task], ls="--", color=np.array(COLOURS["expert"]) / 255, label="expert")
+        grey = np.array(COLOURS["expert"]) / 255
+        ax.axhline(expert[task], ls="--", color=grey, label="Expert")
         ax.set_title(task)
         ax.set_xlabel("frames")
         ax.set_ylabel(metric)

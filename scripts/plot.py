@@ -7,6 +7,7 @@ table, from run directories or sweep folders.
 from __future__ import annotations
 
 import argparse
+import collections
 
 
 def main() -> None:
@@ -33,6 +34,9 @@ def main() -> None:
         print(plotting.table_markdown(rows, args.fraction))
     else:
         print(f"no {args.ours!r} runs, so no speedup table (--ours picks the reference method)")
+    seeds = collections.Counter((r.task, r.method) for r in runs)
+    print()
+    print(plotting.method_summary(curves, expert, args.fraction, seeds))
 
 
 if __name__ == "__main__":

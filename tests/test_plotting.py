@@ -87,6 +87,13 @@ def test_plot_script_writes_png_and_table(sweep, tmp_path):
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert "expert success_rate: {'drawer_close': 1.0}" in proc.stdout  # from the shipped demos
     assert "| drawer_close | rot | 20000 | ot | 80000 | 4.00 |" in proc.stdout
+    # every method: seeds, frames to 90%, first / last (frame) / best seed-mean eval
+    assert "| drawer_close | ROT | 2 | 20000 | 0.50 ± 0.10 | 1.00 ± 0.00 (80000) | 1.00 |" in (
+        proc.stdout
+    )
+    assert "| drawer_close | OT | 2 | 80000 | 0.00 ± 0.00 |" in proc.stdout
+    assert "| drawer_close | BC | 1 | offline | 0.95 ± 0.00 |" in proc.stdout
+    assert "| drawer_close | BC+OT | 1 | >80000 | 0.50 ± 0.00 |" in proc.stdout
 
 
 def test_bad_paths_and_metric(tmp_path, sweep):
