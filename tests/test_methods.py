@@ -204,3 +204,32 @@ def test_dac_runs_on_pixels(tmp_path):
     assert any(v for v in loss)  # discriminator steps happened
     state = checkpoint.load(tmp_path / "run" / "checkpoints" / "last" / "state.pt")
     assert "disc" in state["rewarder"] and "opt" in state["rewarder"]
+
+
+@pytest.mark.parametrize(
+    "overrides",
+    [
+        ["method=rdac", "bc_weight_type=linear"],  # the 2022 DAC agent raised AttributeError here
+        ["method=dac", "rewarder.use_actions=true"],
+    ],
+)
+def test_dac_variants_run(overrides, bc_weights, tmp_path):
+    weights_dir, _ = bc_weights
+    cfg = _compose(
+        "train_rot",
+        [
+            *TINY,
+            *overrides,
+            "num_seed_frames=252",
+            "num_train_frames=504",
+            "eval_every_frames=504",
+            "save_every_frames=504",
+            f"weights_dir={weights_dir}",
+        ],
+    )
+    trainer = Trainer(cfg, tmp_path / "run")
+    use_actions = cfg.rewarder.use_actions
+    assert trainer.rewarder.disc.net[0].in_features == 16 + (4 if use_actions else 0)
+    trainer.train()
+    header = (tmp_path / "run" / "train.csv").read_text().splitlines()[0].split(",")
+    assert "dac/loss" in header and ("bc/lambda" in header) is cfg.bc_regularize
