@@ -48,6 +48,7 @@ def pretrain_bc(cfg: DictConfig, run_dir: str | Path) -> tuple[Path, dict[str, f
                     step,
                     cfg.suite.strict_success_steps,
                     env_rng_state=eval_rng,
+                    success_at_end=cfg.suite.success_at_end,
                 )
                 metrics.update({f"bc/{k.split('/')[-1]}": v for k, v in train.items()})
                 logger.log("eval", 0, step, metrics)

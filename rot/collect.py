@@ -36,7 +36,7 @@ def collect_demos(cfg: DictConfig, out: Path) -> Demos:
             episode = builder.build()
         finally:
             env.close()
-        ok = bool(episode.successes.any())
+        ok = episode.succeeded(cfg.suite.success_at_end)
         print(
             f"attempt {attempt} seed {seed}: return {episode.env_rewards.sum():.1f} success {ok}",
             flush=True,

@@ -81,8 +81,10 @@ class Demos:
                 kw[k] = kw[k][:num]
         return Demos(**kw)
 
-    def success_rate(self) -> float:
-        return float(self.successes.any(axis=1).mean())
+    def success_rate(self, at_end: bool = False) -> float:
+        """Fraction of demos that succeed at any step (or at their last, ``at_end``)."""
+        ok = self.successes[:, -1] if at_end else self.successes.any(axis=1)
+        return float(ok.mean())
 
 
 def validate(arrays: dict[str, np.ndarray], where: str) -> None:

@@ -28,6 +28,15 @@ class Episode:
     def __len__(self) -> int:
         return len(self.actions)
 
+    def succeeded(self, at_end: bool = False) -> bool:
+        """Success at any step (Meta-World), or at the last step (``at_end``: Fetch)."""
+        return succeeded(self.successes, at_end)
+
+
+def succeeded(successes: np.ndarray, at_end: bool = False) -> bool:
+    """``successes`` ``(T,)`` bool per step -> the episode's success (any step, or the last)."""
+    return bool(successes[-1]) if at_end else bool(np.any(successes))
+
     def observations(self, obs_type: str) -> np.ndarray:
         """Unstacked observations ``(T+1, ...)`` of the given type."""
         if obs_type == "pixels":

@@ -17,10 +17,12 @@ def evaluate(
     video: VideoRecorder | None = None,
     video_name: str = "eval",
     env_rng_state: dict | None = None,
+    success_at_end: bool = False,
 ) -> dict[str, float]:
     """Run ``num_episodes`` deterministic episodes (policy mean).
 
-    ``success_rate``: the episode succeeded at any step (Meta-World's convention);
+    ``success_rate``: the episode succeeded at any step (Meta-World's convention), or at its last
+    step with ``success_at_end`` (Fetch);
     ``success_rate_strict``: success held on more than ``strict_success_steps`` agent steps (the
     2022 ROT code's criterion). The first episode is recorded to ``video`` if given.
     ``env_rng_state`` (from ``env.suite_env.get_rng_state()``) is restored first, so repeated
@@ -36,16 +38,17 @@ def evaluate(
             if video is not None and ep == 0:
                 video.reset()
                 video.record(env.render())
-            total, n_success, length = 0.0, 0, 0
+            total, n_success, length, last_success = 0.0, 0, 0, False
             while not ts.last:
                 ts = env.step(agent.act(ts.observation, step, eval_mode=True))
                 total += ts.reward
                 n_success += ts.success
+                last_success = ts.success
                 length += 1
                 if video is not None and ep == 0:
                     video.record(env.render())
             returns.append(total)
-            success.append(n_success > 0)
+            success.append(last_success if success_at_end else n_success > 0)
             strict.append(n_success > strict_success_steps)
             lengths.append(length)
     finally:

@@ -29,7 +29,13 @@ def evaluate_checkpoint(cfg: DictConfig, out_dir: str | Path) -> dict[str, float
         video = VideoRecorder(out_dir / "videos") if cfg.save_video else None
         step = int(state.get("counters", {}).get("step", 0))
         metrics = evaluate(
-            agent, env, cfg.num_eval_episodes, step, run_cfg.suite.strict_success_steps, video
+            agent,
+            env,
+            cfg.num_eval_episodes,
+            step,
+            run_cfg.suite.strict_success_steps,
+            video,
+            success_at_end=bool(run_cfg.suite.get("success_at_end", False)),
         )
     finally:
         env.close()

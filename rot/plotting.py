@@ -258,7 +258,7 @@ def expert_performance(run: Run, metric: str) -> float:
 
     demos = load_demos(factory.demo_file(OmegaConf.create(run.config)))
     if metric.startswith("success_rate"):
-        return demos.success_rate()
+        return demos.success_rate(bool(run.config.get("suite", {}).get("success_at_end", False)))
     if metric == "episode_reward":
         return float(demos.rewards.sum(axis=1).mean())
     raise ValueError(f"no expert value for metric {metric!r}: use success_rate or episode_reward")

@@ -79,6 +79,7 @@ class Trainer:
             self.video,
             f"eval_{self.frame}",
             env_rng_state=self._eval_rng,  # same eval episodes every time
+            success_at_end=self.cfg.suite.success_at_end,
         )
         metrics["eval/episode"] = float(self.episode)
         self._last_eval_frame = self.frame
@@ -187,7 +188,7 @@ class Trainer:
             "train/episode": float(self.episode),
             "train/episode_reward": float(episode.env_rewards.sum()),
             "train/episode_length": float(len(episode)),
-            "train/success": float(episode.successes.any()),
+            "train/success": float(episode.succeeded(self.cfg.suite.success_at_end)),
             "train/buffer_size": float(len(self.replay)),
             **ot_metrics,
             **self._stats.flush(self.frame),

@@ -18,9 +18,10 @@ def main(cfg: DictConfig) -> None:
         else paths.demo_path("expert_demos", cfg.suite.name, cfg.task.name)
     )
     demos = collect_demos(cfg, out)
+    rate = demos.success_rate(cfg.suite.success_at_end)
     print(
         f"wrote {len(demos)} demos ({demos.actions.shape[1]} steps each, success rate "
-        f"{demos.success_rate():.2f}, mean return {demos.rewards.sum(1).mean():.1f}) to {out}"
+        f"{rate:.2f}, mean return {demos.rewards.sum(1).mean():.1f}) to {out}"
     )
 
 

@@ -19,7 +19,48 @@ def _make_metaworld(task_cfg, seed: int, variation_seed: int, img_size: int) -> 
     )
 
 
-SUITES: dict[str, Callable[..., SuiteEnv]] = {"metaworld": _make_metaworld}
+def _make_dmc(task_cfg, seed: int, variation_seed: int, img_size: int) -> SuiteEnv:
+    from rot.envs.dmc import DMCEnv
+
+    return DMCEnv(
+        task_cfg.domain, task_cfg.task, seed=seed, camera=task_cfg.camera, img_size=img_size
+    )
+
+
+def _make_fetch(task_cfg, seed: int, variation_seed: int, img_size: int) -> SuiteEnv:
+    from rot.envs.fetch import FetchEnv
+
+    return FetchEnv(
+        task_cfg.env_id,
+        seed=seed,
+        goal=None if task_cfg.goal is None else list(task_cfg.goal),
+        camera=dict(task_cfg.camera),
+        img_size=img_size,
+        start_jitter_steps=task_cfg.start_jitter_steps,
+    )
+
+
+def _make_particle(task_cfg, seed: int, variation_seed: int, img_size: int) -> SuiteEnv:
+    from rot.envs.particle import ParticleEnv
+
+    return ParticleEnv(
+        seed=seed,
+        start=tuple(task_cfg.start),
+        goal=tuple(task_cfg.goal),
+        start_noise=task_cfg.start_noise,
+        obstacle=tuple(task_cfg.obstacle),
+        step_size=task_cfg.step_size,
+        goal_radius=task_cfg.goal_radius,
+        img_size=img_size,
+    )
+
+
+SUITES: dict[str, Callable[..., SuiteEnv]] = {
+    "metaworld": _make_metaworld,
+    "dmc": _make_dmc,
+    "fetch": _make_fetch,
+    "particle": _make_particle,
+}
 
 
 def make_env(

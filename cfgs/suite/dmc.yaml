@@ -1,0 +1,7 @@
+# DeepMind Control (paper Appendix D, DrQ-v2 conventions): action repeat 2, 84x84, frame stack 3.
+name: dmc
+action_repeat: 2
+frame_stack: 3
+img_size: 84
+strict_success_steps: 10   # DMC has no success signal: success_rate stays 0, use episode_reward
+success_at_end: false

@@ -1,0 +1,7 @@
+# gymnasium-robotics Fetch (v4): action repeat 2, 84x84, frame stack 3; success = the episode's end.
+name: fetch
+action_repeat: 2
+frame_stack: 3
+img_size: 84
+strict_success_steps: 10
+success_at_end: true       # info['is_success'] at the last step counts (paper)

@@ -1,0 +1,7 @@
+# The 2D toy task of the paper's Sec. 3 / Fig. 2 (state observations; pixels render a map).
+name: particle
+action_repeat: 1
+frame_stack: 3
+img_size: 84
+strict_success_steps: 1
+success_at_end: false

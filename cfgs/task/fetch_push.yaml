@@ -1,0 +1,7 @@
+name: fetch_push
+suite: fetch
+env_id: FetchPush-v4
+episode_frames: 50          # env steps per episode (25 agent steps at action repeat 2)
+goal: [1.40, 0.90, 0.4247]  # on the table, fixed; the block's start is randomized by the env
+start_jitter_steps: 0
+camera: {distance: 1.0, azimuth: 150.0, elevation: -25.0, lookat: [1.3, 0.75, 0.45]}

@@ -1,0 +1,6 @@
+name: finger_spin
+suite: dmc
+domain: finger
+task: spin
+episode_frames: 1000   # physics steps per episode (500 agent steps at action repeat 2)
+camera: 0             # DrQ-v2: camera 0, camera 2 for quadruped

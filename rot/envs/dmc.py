@@ -1,0 +1,74 @@
+"""DeepMind Control Suite tasks (state features = the flattened observation dict)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from rot.envs.base import SuiteEnv
+
+
+class DMCEnv(SuiteEnv):
+    """One DMC task. Actions in [-1, 1] are mapped to the task's action bounds.
+
+    Args:
+        domain, task: e.g. ``cartpole``, ``swingup``.
+        seed: the task's random state (initial states).
+        camera: camera id (DrQ-v2: 0; 2 for quadruped).
+        img_size: square frame size.
+    """
+
+    def __init__(self, domain: str, task: str, seed: int, camera: int = 0, img_size: int = 84):
+        from dm_control import suite
+
+        if (domain, task) not in suite.ALL_TASKS:
+            known = sorted(f"{d}_{t}" for d, t in suite.ALL_TASKS)
+            raise ValueError(f"unknown DMC task {domain}_{task}; known: {known}")
+        self._env = suite.load(domain, task, task_kwargs={"random": seed})
+        spec = self._env.action_spec()
+        self._low = spec.minimum.astype(np.float32)
+        self._high = spec.maximum.astype(np.float32)
+        self.action_dim = int(spec.shape[0])
+        self.features_dim = int(
+            sum(int(np.prod(v.shape)) for v in self._env.observation_spec().values())
+        )
+        self.camera, self.img_size = camera, img_size
+        self._camera = None
+
+    @staticmethod
+    def _flat(observation) -> np.ndarray:
+        return np.concatenate([np.asarray(v, np.float32).ravel() for v in observation.values()])
+
+    def reset(self) -> np.ndarray:
+        ts = self._env.reset()
+        return self._flat(ts.observation)
+
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool]:
+        a = np.clip(np.asarray(action, np.float32), -1.0, 1.0)
+        a = self._low + (a + 1.0) * 0.5 * (self._high - self._low)
+        ts = self._env.step(a)
+        return self._flat(ts.observation), float(ts.reward or 0.0), False  # DMC has no success
+
+    def render(self) -> np.ndarray:
+        """``(3, H, W)`` uint8 from one reused camera, shadows/reflections/MSAA off."""
+        if self._camera is None:
+            from dm_control.mujoco import Camera
+
+            physics = self._env.physics
+            physics.model.vis.quality.shadowsize = 0  # before the GL context exists
+            physics.model.vis.quality.offsamples = 0
+            self._camera = Camera(physics, self.img_size, self.img_size, self.camera)
+        img = self._camera.render(render_flag_overrides={"shadow": False, "reflection": False})
+        return np.ascontiguousarray(img.transpose(2, 0, 1))
+
+    def get_rng_state(self) -> dict:
+        return {"task_rng": self._env.task.random.get_state()}
+
+    def set_rng_state(self, state: dict) -> None:
+        if "task_rng" in state:
+            self._env.task.random.set_state(state["task_rng"])
+
+    def close(self) -> None:
+        if self._camera is not None:
+            self._camera._scene.free()  # noqa: SLF001 - dm_control has no public close
+            self._camera = None
+        self._env.close()
