@@ -12,6 +12,6 @@ eval_variation_seed: null    # null: evaluate on the run's task variations (MT1)
 num_eval_episodes: 10
 save_video: false
 use_tensorboard: true
-batch_size: 256
+batch_size: ${oc.select:task.batch_size,256}   # Walker tasks: 512 (paper)
 bc_regularize: true
 bc_weight_type: qfilter

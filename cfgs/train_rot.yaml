@@ -9,7 +9,7 @@ defaults:
   - method: rot               # a preset of the keys below (cfgs/method/): rot, ot, bc_ot, ...
 
 load_bc: true
-num_train_frames: 50000
+num_train_frames: ${task.num_train_frames}   # the paper's budget per task (cfgs/task)
 num_seed_frames: 12000        # no updates before this (the BC policy acts, with exploration noise)
 critic_warmup_frames: 0       # critic-only updates over the last this-many seed frames
 agent_update_every_steps: 2
@@ -18,7 +18,7 @@ eval_every_frames: 5000
 save_every_frames: 10000
 log_every_frames: 2000
 replay_buffer_size: 150000
-nstep: 3
+nstep: ${oc.select:task.nstep,3}             # Walker tasks: 1 (paper)
 discount: 0.99
 
 # Multirun: before any job starts, the BC checkpoints the jobs need are checked for (rot/sweep.py);

@@ -32,11 +32,6 @@ class Episode:
         """Success at any step (Meta-World), or at the last step (``at_end``: Fetch)."""
         return succeeded(self.successes, at_end)
 
-
-def succeeded(successes: np.ndarray, at_end: bool = False) -> bool:
-    """``successes`` ``(T,)`` bool per step -> the episode's success (any step, or the last)."""
-    return bool(successes[-1]) if at_end else bool(np.any(successes))
-
     def observations(self, obs_type: str) -> np.ndarray:
         """Unstacked observations ``(T+1, ...)`` of the given type."""
         if obs_type == "pixels":
@@ -79,3 +74,8 @@ class EpisodeBuilder:
             env_rewards=np.asarray(self.env_rewards, dtype=np.float32),
             successes=np.asarray(self.successes, dtype=bool),
         )
+
+
+def succeeded(successes: np.ndarray, at_end: bool = False) -> bool:
+    """``successes`` ``(T,)`` bool per step -> the episode's success (any step, or the last)."""
+    return bool(successes[-1]) if at_end else bool(np.any(successes))

@@ -15,21 +15,52 @@ def _compose(name, overrides=()):
         return compose(config_name=name, overrides=list(overrides))
 
 
+def _suite_of(task):
+    import yaml
+
+    return yaml.safe_load(Path(CFGS, "task", f"{task}.yaml").read_text())["suite"]
+
+
+# suite: (physics steps per episode, the paper's frame budget, action repeat)
+SUITE_FACTS = {
+    "metaworld": (125, 1_000_000, 2),
+    "dmc": (1000, 2_000_000, 2),
+    "fetch": (50, 1_500_000, 2),
+    "particle": (60, 20_000, 1),
+}
+
+
 @pytest.mark.parametrize("task", TASKS)
 def test_train_config_per_task(task):
-    cfg = _compose("train_rot", [f"task={task}"])
-    assert cfg.task.name == task and cfg.task.suite == cfg.suite.name
+    suite = _suite_of(task)
+    cfg = _compose("train_rot", [f"suite={suite}", f"task={task}"])
+    assert cfg.task.name == task and cfg.task.suite == cfg.suite.name == suite
     # paper Table 1 defaults
     assert cfg.agent.lr == 1e-4 and cfg.agent.hidden_dim == 1024 and cfg.agent.feature_dim == 50
     assert cfg.agent.critic_target_tau == 0.01 and cfg.agent.stddev_schedule == 0.1
     assert cfg.agent.num_expl_steps == 0 and cfg.agent.stddev_clip == 0.3
-    assert cfg.nstep == 3 and cfg.discount == 0.99 and cfg.batch_size == 256
+    walker = task.startswith("walker_")  # the paper's exception: batch 512, 1-step returns
+    assert (cfg.nstep, cfg.batch_size) == ((1, 512) if walker else (3, 256))
+    assert cfg.discount == 0.99 and cfg.expert_batch_size == cfg.batch_size
     assert cfg.num_seed_frames == 12000 and cfg.agent_update_every_steps == 2
-    assert cfg.replay_buffer_size == 150000 and cfg.suite.action_repeat == 2
+    assert cfg.replay_buffer_size == 150000
     assert cfg.rewarder.epsilon == 0.01 and cfg.rewarder.num_iters == 100
     assert cfg.rewarder.scale_factor == 10 and cfg.rewarder.target_update_frames == 20000
     assert cfg.agent.bc.alpha == 0.03 and cfg.agent.bc.linear_schedule == "linear(1.0,0.0,10000)"
-    assert cfg.task.episode_frames == (175 if task == "bin_picking" else 125)
+    frames, budget, repeat = SUITE_FACTS[suite]
+    assert cfg.task.episode_frames == (175 if task == "bin_picking" else frames)
+    assert cfg.num_train_frames == budget and cfg.suite.action_repeat == repeat
+    assert cfg.suite.frame_stack == 3 and cfg.suite.img_size == 84
+    if suite == "dmc":
+        assert cfg.task.camera == (2 if task == "quadruped_run" else 0)
+
+
+def test_task_and_suite_must_match():
+    from rot.envs import make_env
+
+    cfg = _compose("train_rot", ["task=cartpole_swingup"])  # suite left at metaworld
+    with pytest.raises(ValueError, match="pass suite=dmc task=cartpole_swingup"):
+        make_env(cfg.suite, cfg.task, "features", seed=0)
 
 
 def test_top_level_keys_reach_the_agent():

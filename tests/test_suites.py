@@ -187,3 +187,11 @@ def test_unknown_tasks():
         make_env(
             cfg.suite, OmegaConf.merge(cfg.task, {"env_id": "FetchSlide-v4"}), "features", seed=0
         )
+
+
+def test_success_any_step_or_at_the_end():
+    from rot.episode import succeeded
+
+    flicker = np.array([False, True, False])
+    assert succeeded(flicker) and not succeeded(flicker, at_end=True)
+    assert succeeded(np.array([False, False, True]), at_end=True)

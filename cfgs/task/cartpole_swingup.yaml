@@ -4,3 +4,4 @@ domain: cartpole
 task: swingup
 episode_frames: 1000   # physics steps per episode (500 agent steps at action repeat 2)
 camera: 0             # DrQ-v2: camera 0, camera 2 for quadruped
+num_train_frames: 2000000   # the paper's budget (Appendix D, Table 2)

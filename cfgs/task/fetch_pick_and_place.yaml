@@ -5,3 +5,4 @@ episode_frames: 50          # env steps per episode (25 agent steps at action re
 goal: [1.40, 0.85, 0.60]    # in the air, fixed; the block's start is randomized by the env
 start_jitter_steps: 0
 camera: {distance: 1.0, azimuth: 150.0, elevation: -25.0, lookat: [1.3, 0.75, 0.45]}
+num_train_frames: 1500000   # the paper's budget (Appendix D, Table 2)

@@ -85,7 +85,8 @@ def make_env(
         raise ValueError(f"unknown suite {suite_cfg.name!r}; known: {sorted(SUITES)}")
     if task_cfg.suite != suite_cfg.name:
         raise ValueError(
-            f"task {task_cfg.name!r} belongs to suite {task_cfg.suite!r}, not {suite_cfg.name!r}"
+            f"task {task_cfg.name!r} belongs to suite {task_cfg.suite!r}, not {suite_cfg.name!r}: "
+            f"pass suite={task_cfg.suite} task={task_cfg.name}"
         )
     if obs_type not in OBS_TYPES:
         raise ValueError(f"obs_type must be one of {OBS_TYPES}, got {obs_type!r}")
