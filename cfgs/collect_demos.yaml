@@ -1,4 +1,5 @@
-# Expert demos from the suite's scripted experts.
+# Expert demos: the suite's scripted experts (Meta-World, Fetch, particle), or a trained expert
+# (DMC: scripts/train_expert.py, then expert=trained or expert=<path>).
 defaults:
   - suite: metaworld
   - task: drawer_close
@@ -7,6 +8,10 @@ defaults:
 num_demos: 10
 seed: 0                 # episode i is collected with env seed (seed + i)
 max_attempts: 100
+expert: scripted        # scripted | trained (the train_expert default path) | <expert.pt path>
+min_return: null        # keep only demos with at least this return (DMC: the expert's quality)
+weights_dir: weights
+expert_path: ${weights_dir}/experts/${suite.name}_${task.name}/expert.pt   # expert=trained
 record_pixels: true
 out: null               # default: expert_demos/<suite>/<task>/demos.npz
 

@@ -1,4 +1,4 @@
-"""Expert demo collection with the suites' scripted experts."""
+"""Expert demo collection: the suites' scripted experts, or a trained state-based expert."""
 
 from __future__ import annotations
 
@@ -7,38 +7,80 @@ from pathlib import Path
 import numpy as np
 from omegaconf import DictConfig
 
+from rot import paths
 from rot.demos import Demos, save_demos
-from rot.envs import make_env
-from rot.episode import EpisodeBuilder
+from rot.envs import Env, make_env
+from rot.episode import Episode, EpisodeBuilder
+
+
+def trained_expert(path: str | Path, cfg: DictConfig, env: Env, device="cpu"):
+    """The policy mean of an expert saved by ``scripts/train_expert.py`` (state-based), checked
+    against ``cfg``'s suite and task. Returns ``act(features (d,)) -> action (A,)``."""
+    from omegaconf import OmegaConf
+
+    from rot import checkpoint, factory
+
+    state = checkpoint.load(path)
+    meta = state.get("meta", {})
+    want = {"suite": cfg.suite.name, "task": cfg.task.name, "obs_type": "features"}
+    for k, v in want.items():
+        if meta.get(k) != v:
+            raise ValueError(f"expert {path} was trained for {k}={meta.get(k)!r}, not {v!r}")
+    agent = factory.make_agent(OmegaConf.create(state["config"]), env, device)
+    agent.load_state_dict(state["agent"])
+    agent.train(False)
+    return lambda features: agent.act(features, step=0, eval_mode=True)
+
+
+def _scripted(env: Env):
+    return lambda _features: env.suite_env.expert_action()
+
+
+def keep(episode: Episode, cfg: DictConfig) -> bool:
+    """Success (suites that have it) and return >= ``cfg.min_return`` (when set)."""
+    if cfg.suite.has_success and not episode.succeeded(cfg.suite.success_at_end):
+        return False
+    return cfg.min_return is None or float(episode.env_rewards.sum()) >= cfg.min_return
 
 
 def collect_demos(cfg: DictConfig, out: Path) -> Demos:
-    """Roll out the scripted expert until ``cfg.num_demos`` successful episodes are recorded.
+    """Roll out the expert until ``cfg.num_demos`` episodes pass :func:`keep`.
+
+    ``cfg.expert``: ``scripted`` (the suite's controller) or the path of a trained expert
+    (``scripts/train_expert.py``; it acts on features while pixels are recorded).
 
     Episode ``i`` uses env seed ``cfg.seed + i`` (so the file is reproducible and each demo's seed
     is stored). At most ``cfg.max_attempts`` episodes are tried; then it fails clearly.
     """
     kept: list = []
     seeds: list[int] = []
+    trained = None  # the loaded expert, when not scripted
     for attempt in range(cfg.max_attempts):
         if len(kept) == cfg.num_demos:
             break
         seed = int(cfg.seed + attempt)
         env = make_env(cfg.suite, cfg.task, "features", seed=seed, record_pixels=cfg.record_pixels)
         try:
+            if cfg.expert == "scripted":
+                policy = _scripted(env)
+            else:
+                if trained is None:
+                    where = cfg.expert_path if cfg.expert == "trained" else cfg.expert
+                    trained = trained_expert(paths.resolve(where), cfg, env)
+                policy = trained
             builder = EpisodeBuilder()
             ts = env.reset()
             builder.start(ts)
             while not ts.last:
-                action = env.suite_env.expert_action()
+                action = policy(ts.features)
                 ts = env.step(action)
                 builder.add(action, ts)
             episode = builder.build()
         finally:
             env.close()
-        ok = episode.succeeded(cfg.suite.success_at_end)
+        ok = keep(episode, cfg)
         print(
-            f"attempt {attempt} seed {seed}: return {episode.env_rewards.sum():.1f} success {ok}",
+            f"attempt {attempt} seed {seed}: return {episode.env_rewards.sum():.1f} kept {ok}",
             flush=True,
         )
         if ok:
@@ -46,8 +88,9 @@ def collect_demos(cfg: DictConfig, out: Path) -> Demos:
             seeds.append(seed)
     if len(kept) < cfg.num_demos:
         raise RuntimeError(
-            f"only {len(kept)} of {cfg.num_demos} successful {cfg.task.name} demos in "
-            f"{cfg.max_attempts} attempts; raise max_attempts"
+            f"only {len(kept)} of {cfg.num_demos} {cfg.task.name} demos passed (success, "
+            f"min_return={cfg.min_return}) in {cfg.max_attempts} attempts; raise max_attempts "
+            f"or lower min_return, or train a better expert"
         )
     demos = Demos(
         suite=cfg.suite.name,

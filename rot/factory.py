@@ -138,10 +138,16 @@ def load_bc_into(agent: DDPGAgent, cfg: DictConfig) -> Path:
     return path
 
 
-def make_rewarder(cfg: DictConfig, demos: Demos, agent: DDPGAgent, device):
-    """The ``cfg.rewarder`` class with the run's demos and the agent's feature processor (and
-    the action dim, for rewarders that score actions: DAC)."""
-    demo_obs = demos.observations(cfg.obs_type, cfg.suite.frame_stack)
+def needs_demos(cfg: DictConfig) -> bool:
+    """Demos are needed for a demo-based reward (OT, DAC), BC init or a BC term."""
+    uses = getattr(get_class(cfg.rewarder._target_), "uses_demos", True)
+    return bool(uses or cfg.load_bc or cfg.bc_regularize)
+
+
+def make_rewarder(cfg: DictConfig, demos: Demos | None, agent: DDPGAgent, device):
+    """The ``cfg.rewarder`` class with the run's demos (None for the env reward) and the agent's
+    feature processor (and the action dim, for rewarders that score actions: DAC)."""
+    demo_obs = None if demos is None else demos.observations(cfg.obs_type, cfg.suite.frame_stack)
     extra = {}
     if "action_dim" in inspect.signature(get_class(cfg.rewarder._target_)).parameters:
         extra["action_dim"] = agent.action_shape[0]

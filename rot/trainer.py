@@ -36,13 +36,17 @@ class Trainer:
         self.device = resolve_device(cfg.device)
         self.train_env, self.eval_env = factory.make_train_eval_envs(cfg, cfg.save_video)
         self._eval_rng = self.eval_env.suite_env.get_rng_state()
-        self.demos = factory.load_task_demos(cfg, self.train_env)
+        # DrQ-v2 with the env reward (e.g. training a DMC expert) needs no demos at all.
+        needs_demos = factory.needs_demos(cfg)
+        self.demos = factory.load_task_demos(cfg, self.train_env) if needs_demos else None
         self.agent = factory.make_agent(cfg, self.train_env, self.device)
         needs_bc = factory.needs_bc_checkpoint(cfg)
         self.bc_path = factory.load_bc_into(self.agent, cfg) if needs_bc else None
-        self.expert = ExpertSampler(
-            self.demos, cfg.obs_type, cfg.suite.frame_stack, self.device, seed=cfg.seed
-        )
+        self.expert = None
+        if self.demos is not None:
+            self.expert = ExpertSampler(
+                self.demos, cfg.obs_type, cfg.suite.frame_stack, self.device, seed=cfg.seed
+            )
         self.rewarder = factory.make_rewarder(cfg, self.demos, self.agent, self.device)
         unstacked = (3, cfg.suite.img_size, cfg.suite.img_size)
         pixels = cfg.obs_type == "pixels"

@@ -5,3 +5,4 @@ frame_stack: 3
 img_size: 84
 strict_success_steps: 10   # DMC has no success signal: success_rate stays 0, use episode_reward
 success_at_end: false
+has_success: false         # demos are kept by return (collect_demos min_return), not success

@@ -5,3 +5,4 @@ frame_stack: 3
 img_size: 84
 strict_success_steps: 10
 success_at_end: true       # info['is_success'] at the last step counts (paper)
+has_success: true

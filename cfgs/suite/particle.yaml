@@ -5,3 +5,4 @@ frame_stack: 3
 img_size: 84
 strict_success_steps: 1
 success_at_end: false
+has_success: true

@@ -163,6 +163,7 @@ class EnvRewarder:
     so that ``rewarder=env`` is a config override; it ignores them."""
 
     recomputes_rewards = False
+    uses_demos = False  # DrQ-v2 with the task reward runs without any demo file
 
     def __init__(self, **_: object) -> None:
         pass

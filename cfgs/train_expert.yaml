@@ -1,0 +1,17 @@
+# Train a state-based expert with the task reward (DrQ-v2: method=drqv2, features), for suites
+# without scripted experts (DMC). Then: python scripts/collect_demos.py suite=dmc task=<task>
+defaults:
+  - train_rot
+  - override method: drqv2
+  - _self_
+
+obs_type: features
+num_train_frames: 500000
+eval_every_frames: 20000
+num_eval_episodes: 5
+# where the trained agent goes; collect_demos reads it with expert=trained
+expert_path: ${weights_dir}/experts/${suite.name}_${task.name}/expert.pt
+
+hydra:
+  run:
+    dir: runs/train_expert/${suite.name}_${task.name}/${now:%Y%m%d_%H%M%S}_s${seed}

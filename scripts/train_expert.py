@@ -1,0 +1,36 @@
+"""Train a state-based expert with the environment reward (DrQ-v2), for suites without scripted
+experts. ``python scripts/train_expert.py suite=dmc task=cartpole_swingup``"""
+
+import hydra
+from hydra.core.hydra_config import HydraConfig
+from omegaconf import DictConfig
+
+
+@hydra.main(config_path="../cfgs", config_name="train_expert", version_base="1.3")
+def main(cfg: DictConfig) -> float:
+    from rot.utils import setup_rendering
+
+    setup_rendering()
+    from rot import checkpoint, factory, paths
+    from rot.trainer import Trainer
+
+    run_dir = HydraConfig.get().runtime.output_dir
+    print(f"run dir: {run_dir}", flush=True)
+    trainer = Trainer(cfg, run_dir)
+    metrics = trainer.train()
+    out = paths.resolve(cfg.expert_path)
+    checkpoint.save(
+        out,
+        {
+            "meta": factory.meta(cfg, trainer.agent),
+            "config": factory.config_yaml(cfg),
+            "agent": trainer.agent.state_dict(),
+            "eval": metrics,
+        },
+    )
+    print(f"expert eval return {metrics['eval/episode_reward']:.1f}; saved to {out}", flush=True)
+    return metrics["eval/episode_reward"]
+
+
+if __name__ == "__main__":
+    main()
