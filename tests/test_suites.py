@@ -195,3 +195,42 @@ def test_success_any_step_or_at_the_end():
     flicker = np.array([False, True, False])
     assert succeeded(flicker) and not succeeded(flicker, at_end=True)
     assert succeeded(np.array([False, False, True]), at_end=True)
+
+
+@pytest.mark.parametrize(
+    "suite,task,obs_type,method,frames",
+    [
+        ("dmc", "cartpole_swingup", "features", "drqv2", 2000),  # no demos needed
+        ("dmc", "cartpole_swingup", "pixels", "drqv2", 2000),
+        ("fetch", "fetch_reach", "features", "ot", 300),  # shipped demos
+        ("particle", "particle_around", "features", "ot", 360),
+    ],
+)
+def test_train_rot_runs_on_each_suite(suite, task, obs_type, method, frames, tmp_path):
+    from rot.trainer import Trainer
+
+    with initialize_config_dir(config_dir=CFGS, version_base="1.3"):
+        cfg = compose(
+            "train_rot",
+            [
+                f"suite={suite}",
+                f"task={task}",
+                f"obs_type={obs_type}",
+                f"method={method}",
+                "device=cpu",
+                "agent.hidden_dim=32",
+                "agent.feature_dim=16",
+                "batch_size=16",
+                "num_eval_episodes=1",
+                "use_tensorboard=false",
+                f"num_seed_frames={frames // 2}",
+                f"num_train_frames={frames}",
+                f"eval_every_frames={frames}",
+                f"save_every_frames={frames}",
+            ],
+        )
+    metrics = Trainer(cfg, tmp_path / "run").train()
+    assert np.isfinite(metrics["eval/episode_reward"])
+    rows = (tmp_path / "run" / "train.csv").read_text().splitlines()
+    header = rows[0].split(",")
+    assert "critic_loss" in header and any(r.split(",")[header.index("critic_loss")] for r in rows)
