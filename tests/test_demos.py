@@ -127,6 +127,24 @@ def test_expert_sampler_pairs():
         np.testing.assert_array_equal(acts[i], a)  # action paired with its own observation
 
 
+# suite, task, demos, agent steps, action dim, success counted at the end
+OTHER_SHIPPED = [
+    ("fetch", "fetch_reach", 50, 25, 4, True),
+    ("fetch", "fetch_push", 50, 25, 4, True),
+    ("fetch", "fetch_pick_and_place", 50, 25, 4, True),
+    ("particle", "particle_around", 1, 60, 2, False),
+]
+
+
+@pytest.mark.parametrize("suite,task,n,steps,adim,at_end", OTHER_SHIPPED)
+def test_shipped_fetch_and_particle_demos_are_valid(suite, task, n, steps, adim, at_end):
+    from rot.paths import demo_path
+
+    d = load_demos(demo_path("expert_demos", suite, task), suite=suite, task=task)
+    assert len(d) == n and d.success_rate(at_end=at_end) == 1.0
+    assert d.actions.shape[1:] == (steps, adim) and d.pixels.shape[2:] == (3, 84, 84)
+
+
 @pytest.mark.parametrize("task", SHIPPED)
 def test_shipped_demos_are_valid(task):
     from rot.paths import demo_path
