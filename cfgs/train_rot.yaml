@@ -18,6 +18,11 @@ eval_every_frames: 5000
 save_every_frames: 10000
 log_every_frames: 2000
 replay_buffer_size: 150000
+# A killed run continues from its last checkpoint (rot/resume.py). auto: when hydra.run.dir already
+# holds a checkpoint (rerun the same command); true: also the newest earlier run of this
+# method/seed next to the new run dir; false: never (a used run dir is refused).
+resume: auto
+keep_episodes: true           # replay episodes on disk (<run_dir>/episodes), so resume is exact
 nstep: ${oc.select:task.nstep,3}             # Walker tasks: 1 (paper)
 discount: 0.99
 

@@ -14,15 +14,32 @@ class CSVLog:
     def __init__(self, path: Path) -> None:
         self.path = path
         self._fields: list[str] | None = None
+        self.rows = 0
         if path.exists() and path.stat().st_size > 0:
-            with path.open() as f:
-                self._fields = next(csv.reader(f), None)
+            with path.open(newline="") as f:
+                reader = csv.reader(f)
+                self._fields = next(reader, None)
+                self.rows = sum(1 for _ in reader)
+
+    def truncate(self, rows: int) -> None:
+        """Keep the first ``rows`` rows (those written before a checkpoint), atomically."""
+        if self._fields is None or self.rows <= rows:
+            return
+        with self.path.open(newline="") as f:
+            kept = list(csv.DictReader(f))[:rows]
+        tmp = self.path.with_suffix(".csv.tmp")
+        with tmp.open("w", newline="") as f:
+            writer = csv.DictWriter(f, fieldnames=self._fields)
+            writer.writeheader()
+            writer.writerows(kept)
+        tmp.replace(self.path)
+        self.rows = rows
 
     def write(self, row: dict[str, float]) -> None:
         if self._fields is not None and not set(row) <= set(self._fields):
             with self.path.open(newline="") as f:
                 old_rows = list(csv.DictReader(f))
-            self._fields += [k for k in row if k not in self._fields]
+            self._fields = self._fields + [k for k in row if k not in self._fields]
             tmp = self.path.with_suffix(".csv.tmp")
             with tmp.open("w", newline="") as f:
                 writer = csv.DictWriter(f, fieldnames=self._fields)
@@ -37,6 +54,7 @@ class CSVLog:
             if new:
                 writer.writeheader()
             writer.writerow(row)
+        self.rows += 1
 
 
 class Logger:
@@ -46,15 +64,26 @@ class Logger:
     env steps = agent steps x action repeat).
     """
 
-    def __init__(self, run_dir: str | Path, use_tensorboard: bool = True) -> None:
+    def __init__(
+        self, run_dir: str | Path, use_tensorboard: bool = True, purge_step: int | None = None
+    ) -> None:
         self.run_dir = Path(run_dir)
         self.run_dir.mkdir(parents=True, exist_ok=True)
         self._csv = {name: CSVLog(self.run_dir / f"{name}.csv") for name in ("train", "eval")}
         self._tb = None
-        if use_tensorboard:
+        if use_tensorboard:  # purge_step: on resume, events at or after it are dropped
             from torch.utils.tensorboard import SummaryWriter
 
-            self._tb = SummaryWriter(str(self.run_dir / "tb"))
+            self._tb = SummaryWriter(str(self.run_dir / "tb"), purge_step=purge_step)
+
+    def rows(self) -> dict[str, int]:
+        """Rows written per CSV (stored in checkpoints: the log position)."""
+        return {name: log.rows for name, log in self._csv.items()}
+
+    def truncate(self, rows: dict[str, int]) -> None:
+        """Back to a checkpoint's log position: later rows were from the killed run's tail."""
+        for name, n in rows.items():
+            self._csv[name].truncate(int(n))
 
     def log(self, kind: str, frame: int, step: int, metrics: dict[str, float]) -> None:
         """Log ``metrics`` (namespaced keys) to ``<kind>.csv`` and TensorBoard."""

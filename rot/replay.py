@@ -183,3 +183,22 @@ class ReplayBuffer:
             discount=torch.from_numpy(bootstrap.astype(np.float32)).unsqueeze(1).to(dev),
             next_obs=torch.from_numpy(self._stack(next_idx)).to(dev, non_blocking=True),
         )
+
+    def state_dict(self) -> dict:
+        """Sampling RNG and counters (the contents are rebuilt from the episode files)."""
+        return {
+            "rng": self.rng.bit_generator.state,
+            "num_episodes": self.num_episodes,
+            "head": self.head,
+            "size": self.size,
+        }
+
+    def load_state_dict(self, state: dict) -> None:
+        """After the episodes are re-added: restore the RNG and check the ring matches."""
+        if (self.head, self.size) != (int(state["head"]), int(state["size"])):
+            raise RuntimeError(
+                f"rebuilt replay has head/size {(self.head, self.size)}, the checkpoint "
+                f"{(state['head'], state['size'])}: episode files are missing or altered"
+            )
+        self.rng.bit_generator.state = state["rng"]
+        self.num_episodes = int(state["num_episodes"])

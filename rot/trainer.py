@@ -13,10 +13,11 @@ from omegaconf import DictConfig
 from rot import checkpoint, factory
 from rot.demos import ExpertSampler
 from rot.episode import EpisodeBuilder
+from rot.episode_store import EpisodeStore
 from rot.evaluate import evaluate
 from rot.logger import Logger, summary_line
 from rot.replay import ReplayBuffer
-from rot.utils import resolve_device, rng_state, set_seed
+from rot.utils import resolve_device, rng_state, set_rng_state, set_seed
 from rot.video import VideoRecorder
 
 
@@ -28,10 +29,13 @@ class Trainer:
         run_dir: where logs, checkpoints and videos go.
     """
 
-    def __init__(self, cfg: DictConfig, run_dir: str | Path) -> None:
+    def __init__(
+        self, cfg: DictConfig, run_dir: str | Path, resume_from: str | Path | None = None
+    ) -> None:
         self.cfg = cfg
         self.run_dir = Path(run_dir)
         _check_config(cfg)
+        resume = checkpoint.load(resume_from) if resume_from is not None else None
         set_seed(cfg.seed)
         self.device = resolve_device(cfg.device)
         self.train_env, self.eval_env = factory.make_train_eval_envs(cfg, cfg.save_video)
@@ -61,13 +65,25 @@ class Trainer:
             device=self.device,
             seed=cfg.seed,
         )
-        self.logger = Logger(self.run_dir, use_tensorboard=cfg.use_tensorboard)
-        self.video = VideoRecorder(self.run_dir / "videos") if cfg.save_video else None
+        self.store = (
+            EpisodeStore(self.run_dir / "episodes", cfg.replay_buffer_size)
+            if cfg.keep_episodes
+            else None
+        )
         self.action_repeat = cfg.suite.action_repeat
         self.step = 0
         self.episode = 0
+        self.next_eval = self.next_save = 0
         self._last_eval_frame = -1
+        self._last_eval: dict[str, float] = {}
         self._next_log = 0
+        if resume is not None:
+            self._restore(resume, Path(resume_from))
+        purge = self.frame + 1 if resume is not None else None  # TensorBoard drops later events
+        self.logger = Logger(self.run_dir, use_tensorboard=cfg.use_tensorboard, purge_step=purge)
+        if resume is not None:
+            self.logger.truncate(resume["counters"]["log_rows"])
+        self.video = VideoRecorder(self.run_dir / "videos") if cfg.save_video else None
 
     @property
     def frame(self) -> int:
@@ -87,6 +103,7 @@ class Trainer:
         )
         metrics["eval/episode"] = float(self.episode)
         self._last_eval_frame = self.frame
+        self._last_eval = metrics
         self.logger.log("eval", self.frame, self.step, metrics)
         print(
             summary_line(
@@ -100,37 +117,92 @@ class Trainer:
         return metrics
 
     def save(self) -> Path:
+        """Everything a killed run needs to continue exactly (taken between episodes): agent,
+        optimizers and targets, rewarder (scale, target, refresh counter), counters, RNGs (global,
+        replay, expert sampler, train env), the replay's episode files and the log position."""
         state = {
             "meta": factory.meta(self.cfg, self.agent),
             "config": factory.config_yaml(self.cfg),
             "agent": self.agent.state_dict(),
             "rewarder": self.rewarder.state_dict(),
-            "counters": {"step": self.step, "episode": self.episode, "frame": self.frame},
+            "counters": {
+                "step": self.step,
+                "episode": self.episode,
+                "frame": self.frame,
+                "next_eval": self.next_eval,
+                "next_save": self.next_save,
+                "next_log": self._next_log,
+                "last_eval_frame": self._last_eval_frame,
+                "log_rows": self.logger.rows(),
+            },
+            "last_eval": dict(self._last_eval),
             "rng": rng_state(),
+            "replay": self.replay.state_dict(),
+            "store": self.store.state_dict() if self.store is not None else None,
+            "expert_rng": self.expert.generator.get_state() if self.expert is not None else None,
+            "train_env_rng": self.train_env.suite_env.get_rng_state(),
         }
         return checkpoint.save_run_checkpoint(self.run_dir, self.frame, state)
+
+    def _restore(self, state: dict, where: Path) -> None:
+        """Load a :meth:`save` checkpoint and rebuild the replay from the episode files."""
+        meta = factory.meta(self.cfg, self.agent)
+        if state.get("meta") != meta:
+            raise ValueError(
+                f"cannot resume from {where}: it was trained for {state.get('meta')}, this run "
+                f"is {meta}"
+            )
+        if state.get("store") is None or self.store is None:
+            raise ValueError(
+                f"cannot resume from {where}: the run kept no episode files (keep_episodes=false),"
+                f" so its replay buffer is lost"
+            )
+        self.agent.load_state_dict(state["agent"])
+        self.rewarder.load_state_dict(state["rewarder"])
+        c = state["counters"]
+        self.step, self.episode = int(c["step"]), int(c["episode"])
+        self.next_eval, self.next_save = int(c["next_eval"]), int(c["next_save"])
+        self._next_log, self._last_eval_frame = int(c["next_log"]), int(c["last_eval_frame"])
+        self._last_eval = dict(state["last_eval"])
+        self.store.load_state_dict(state["store"])
+        self.store.drop_after(self.episode - 1)  # written after the checkpoint: replayed anew
+        kept = list(self.store.kept)
+        if kept:
+            self.replay.head = kept[0][1]
+        for index, head, _ in kept:
+            if self.replay.head != head:
+                raise RuntimeError(f"episode {index}: replay slot {self.replay.head} != {head}")
+            self.replay.add_episode(self.store.load(index), self.cfg.obs_type)
+        self.replay.load_state_dict(state["replay"])
+        if self.expert is not None and state["expert_rng"] is not None:
+            self.expert.generator.set_state(state["expert_rng"])
+        self.train_env.suite_env.set_rng_state(state["train_env_rng"])
+        set_rng_state(state["rng"])
+        print(f"resumed from {where} at frame {self.frame} (episode {self.episode})", flush=True)
 
     def train(self) -> dict[str, float]:
         """Run to ``num_train_frames``; returns the last eval metrics."""
         cfg = self.cfg
         seed_steps = cfg.num_seed_frames // self.action_repeat
         critic_steps = seed_steps - cfg.critic_warmup_frames // self.action_repeat
-        next_eval = next_save = 0
+        self._stats = _EpisodeStats()
+        if self.step > 0 and self.frame >= cfg.num_train_frames:  # resumed a finished run
+            self.close()
+            return self._last_eval
         builder = EpisodeBuilder()
         ts = self.train_env.reset()
         builder.start(ts)
-        self._stats = _EpisodeStats()
-        eval_metrics: dict[str, float] = {}
+        eval_metrics: dict[str, float] = dict(self._last_eval)
         try:
             while True:
-                if self.frame >= next_eval:
+                if self.frame >= self.next_eval:
                     eval_metrics = self.eval()
-                    next_eval += cfg.eval_every_frames
+                    self.next_eval += cfg.eval_every_frames
                 if ts.last:
                     self._end_episode(builder.build())
-                    if self.frame >= next_save and cfg.save_every_frames > 0:
+                    if self.frame >= self.next_save and cfg.save_every_frames > 0:
+                        self.next_save = self.frame + cfg.save_every_frames
                         self.save()
-                        next_save = self.frame + cfg.save_every_frames
                     if self.frame >= cfg.num_train_frames:
                         break
                     ts = self.train_env.reset()
@@ -186,7 +258,10 @@ class Trainer:
             ot_metrics = self.rewarder.relabel(
                 episode, self.agent.feature_processor(), frames=len(episode) * self.action_repeat
             )
+        head = self.replay.head
         self.replay.add_episode(episode, self.cfg.obs_type)
+        if self.store is not None:
+            self.store.add(self.episode, episode, head)
         self.episode += 1
         row = {
             "train/episode": float(self.episode),

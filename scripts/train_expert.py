@@ -11,12 +11,13 @@ def main(cfg: DictConfig) -> float:
     from rot.utils import setup_rendering
 
     setup_rendering()
-    from rot import checkpoint, factory, paths
+    from rot import checkpoint, factory, paths, resume
     from rot.trainer import Trainer
 
-    run_dir = HydraConfig.get().runtime.output_dir
+    hydra_cfg = HydraConfig.get()
+    run_dir, ckpt = resume.resolve(cfg, hydra_cfg.runtime.output_dir)
     print(f"run dir: {run_dir}", flush=True)
-    trainer = Trainer(cfg, run_dir)
+    trainer = Trainer(cfg, run_dir, resume_from=ckpt)
     metrics = trainer.train()
     out = paths.resolve(cfg.expert_path)
     checkpoint.save(

@@ -10,11 +10,14 @@ def main(cfg: DictConfig) -> float:
     from rot.utils import setup_rendering
 
     setup_rendering()
+    from rot import resume
     from rot.trainer import Trainer
 
-    run_dir = HydraConfig.get().runtime.output_dir
+    hydra_cfg = HydraConfig.get()
+    method = hydra_cfg.runtime.choices.get("method")
+    run_dir, ckpt = resume.resolve(cfg, hydra_cfg.runtime.output_dir, method)
     print(f"run dir: {run_dir}", flush=True)
-    metrics = Trainer(cfg, run_dir).train()
+    metrics = Trainer(cfg, run_dir, resume_from=ckpt).train()
     print(
         f"final eval: success_rate {metrics['eval/success_rate']:.2f} "
         f"episode_reward {metrics['eval/episode_reward']:.1f}",

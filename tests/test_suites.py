@@ -166,6 +166,7 @@ def test_particle_expert_goes_around_the_obstacle_and_frame_is_upright():
         dist = np.linalg.norm(np.array(path) - 0.5, axis=1)
         assert dist.min() >= 0.3 - 1e-6  # never inside the obstacle
         straight = env.suite_env
+        straight.start_noise = 0.0  # from (0.1, 0.9), on the diagonal through the obstacle
         straight.reset()
         for _ in range(30):  # walking straight at the goal gets stuck on the obstacle's edge
             f, _, s = straight.step(np.array([1.0, -1.0]))

@@ -61,11 +61,15 @@ class DMCEnv(SuiteEnv):
         return np.ascontiguousarray(img.transpose(2, 0, 1))
 
     def get_rng_state(self) -> dict:
-        return {"task_rng": self._env.task.random.get_state()}
+        """Plain types (checkpoints load with ``weights_only=True``)."""
+        name, keys, pos, has_gauss, cached = self._env.task.random.get_state()
+        return {"task_rng": [name, keys.tolist(), int(pos), int(has_gauss), float(cached)]}
 
     def set_rng_state(self, state: dict) -> None:
         if "task_rng" in state:
-            self._env.task.random.set_state(state["task_rng"])
+            name, keys, pos, has_gauss, cached = state["task_rng"]
+            keys = np.asarray(keys, dtype=np.uint32)
+            self._env.task.random.set_state((name, keys, pos, has_gauss, cached))
 
     def close(self) -> None:
         if self._camera is not None:

@@ -1,0 +1,172 @@
+"""A killed run continues from its last checkpoint exactly: same curves as an uninterrupted run,
+no duplicated or missing log rows; the episode store; run-dir resolution."""
+
+import csv
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hydra import compose, initialize_config_dir
+
+from rot import resume
+from rot.episode import Episode
+from rot.episode_store import EpisodeStore
+from rot.trainer import Trainer
+
+ROOT = Path(__file__).resolve().parents[1]
+CFGS = str(ROOT / "cfgs")
+TINY = [
+    "device=cpu",
+    "agent.hidden_dim=32",
+    "agent.feature_dim=16",
+    "batch_size=16",
+    "num_eval_episodes=1",
+    "use_tensorboard=false",
+    "method=ot",  # random init: no BC checkpoint needed; OT rewarder state is exercised
+]
+
+
+def _cfg(*extra):
+    with initialize_config_dir(config_dir=CFGS, version_base="1.3"):
+        return compose("train_rot", [*TINY, *extra])
+
+
+def _rows(path, drop_time=True):
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    if drop_time:  # wall-clock columns differ between any two runs
+        rows = [{k: v for k, v in r.items() if not k.startswith("time/")} for r in rows]
+    return rows
+
+
+RUN = [
+    "num_seed_frames=252",
+    "num_train_frames=1260",
+    "eval_every_frames=378",
+    "save_every_frames=252",
+]
+
+
+def test_interrupted_run_resumes_exactly(tmp_path, monkeypatch):
+    ref_dir, run_dir = tmp_path / "ref", tmp_path / "run"
+    Trainer(_cfg(*RUN), ref_dir).train()
+
+    trainer = Trainer(_cfg(*RUN), run_dir)
+    saves, real_save, real_end = [], trainer.save, trainer._end_episode
+
+    def save():
+        saves.append(trainer.frame)
+        return real_save()
+
+    def end_episode(episode):
+        real_end(episode)  # logs a row and writes an episode file after the checkpoint ...
+        if len(saves) >= 3:
+            raise KeyboardInterrupt  # ... then the run dies
+
+    monkeypatch.setattr(trainer, "save", save)
+    monkeypatch.setattr(trainer, "_end_episode", end_episode)
+    with pytest.raises(KeyboardInterrupt):
+        trainer.train()
+    killed_at = saves[-1]
+    assert 0 < killed_at < 1260
+    assert len(_rows(run_dir / "train.csv")) > killed_at // 126  # a row past the checkpoint
+
+    ckpt = run_dir / "checkpoints" / "last"
+    resumed = Trainer(_cfg(*RUN), run_dir, resume_from=ckpt)
+    assert resumed.frame == killed_at and resumed.episode == killed_at // 126
+    assert len(resumed.replay) == len(trainer.replay) - 63  # the extra episode is not replayed
+    resumed.train()
+    assert _rows(run_dir / "eval.csv") == _rows(ref_dir / "eval.csv")
+    assert _rows(run_dir / "train.csv") == _rows(ref_dir / "train.csv")
+    assert sorted(p.name for p in (run_dir / "episodes").glob("*.npz")) == sorted(
+        p.name for p in (ref_dir / "episodes").glob("*.npz")
+    )
+
+
+def test_resuming_a_finished_run_does_nothing(tmp_path):
+    run_dir = tmp_path / "run"
+    first = Trainer(_cfg(*RUN), run_dir).train()
+    rows = _rows(run_dir / "eval.csv", drop_time=False)
+    again = Trainer(_cfg(*RUN), run_dir, resume_from=run_dir / "checkpoints" / "last").train()
+    assert again == first and _rows(run_dir / "eval.csv", drop_time=False) == rows
+
+
+def test_sigkill_then_rerun_the_same_command(tmp_path):
+    run_dir = tmp_path / "run"
+    cmd = [
+        sys.executable,
+        str(ROOT / "scripts" / "train_rot.py"),
+        *TINY,
+        "num_seed_frames=252",
+        "num_train_frames=3024",
+        "eval_every_frames=504",
+        "save_every_frames=252",
+        f"hydra.run.dir={run_dir}",
+    ]
+    proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    ckpts = run_dir / "checkpoints"
+    deadline = time.time() + 300
+    while time.time() < deadline and proc.poll() is None:
+        if ckpts.is_dir() and len([p for p in ckpts.iterdir() if p.name.isdigit()]) >= 4:
+            break
+        time.sleep(0.05)
+    assert proc.poll() is None, proc.stderr.read().decode()[-2000:]
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    before = {int(p.name) for p in ckpts.iterdir() if p.name.isdigit()}
+    assert max(before) < 3024
+
+    done = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr[-3000:]
+    assert "resumed from" in done.stdout
+    evals = [int(r["frame"]) for r in _rows(run_dir / "eval.csv")]
+    assert evals == [0, 504, 1008, 1512, 2016, 2520, 3024]  # none missing, none twice
+    episodes = [int(float(r["episode"])) for r in _rows(run_dir / "train.csv")]
+    assert episodes == list(range(1, 25))  # 24 episodes of 126 frames, each logged once
+
+
+def _episode(t, value):
+    return Episode(
+        features=np.full((t + 1, 3), value, np.float32),
+        pixels=None,
+        actions=np.zeros((t, 2), np.float32),
+        env_rewards=np.zeros(t, np.float32),
+        successes=np.zeros(t, bool),
+        rewards=np.full(t, value, np.float32),
+    )
+
+
+def test_episode_store_prunes_what_the_ring_overwrote(tmp_path):
+    store = EpisodeStore(tmp_path, capacity=10)
+    for i in range(4):  # 4 slots each: episodes 0.. are overwritten once 3 newer ones exist
+        store.add(i, _episode(3, float(i)), head=(4 * i) % 10)
+    assert [k[0] for k in store.kept] == [1, 2, 3]
+    assert sorted(p.stem for p in tmp_path.glob("*.npz")) == ["0000001", "0000002", "0000003"]
+    back = store.load(2)
+    np.testing.assert_array_equal(back.rewards, np.full(3, 2.0, np.float32))
+    store.drop_after(1)
+    assert sorted(p.stem for p in tmp_path.glob("*.npz")) == ["0000001"]
+
+
+def test_run_dir_resolution(tmp_path):
+    cfg = _cfg()
+    fresh = tmp_path / "20260101_000000_ot_s1"
+    assert resume.resolve(cfg, fresh, "ot") == (fresh, None)
+    done = tmp_path / "20250101_000000_ot_s1"
+    (done / "checkpoints" / "last").mkdir(parents=True)
+    (done / "checkpoints" / "last" / "state.pt").write_bytes(b"x")
+    assert resume.resolve(cfg, done, "ot") == (done, done / "checkpoints" / "last")
+    (fresh / ".hydra").mkdir(parents=True)
+    cfg.resume = True  # a new timestamped dir: continue the newest earlier ot/s1 run
+    assert resume.resolve(cfg, fresh, "ot") == (done, done / "checkpoints" / "last")
+    assert not fresh.exists()  # the empty Hydra dir is removed
+    with pytest.raises(FileNotFoundError, match="no checkpoint"):
+        resume.resolve(cfg, tmp_path / "x_rot_s1", "rot")
+    cfg.resume = False
+    with pytest.raises(FileExistsError, match="already holds a run"):
+        resume.resolve(cfg, done, "ot")
