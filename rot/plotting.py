@@ -225,7 +225,9 @@ def plot_curves(curves: dict, expert: dict[str, float], out_png: str | Path, met
     import matplotlib.pyplot as plt
 
     tasks = sorted({t for t, _ in curves})
-    fig, axes = plt.subplots(1, len(tasks), figsize=(5.5 * len(tasks), 4.2), squeeze=False)
+    fig, axes = plt.subplots(1, len(tasks), figsize=(6.5 * len(tasks), 4.2), squeeze=False)
+    n_methods = len({m for _, m in curves})
+    alpha = 0.2 if n_methods <= 4 else 0.08  # many overlapping bands: keep the means readable
     for ax, task in zip(axes[0], tasks, strict=True):
         for (t, method), (frames, mean, std) in sorted(curves.items()):
             if t != task:
@@ -234,16 +236,16 @@ def plot_curves(curves: dict, expert: dict[str, float], out_png: str | Path, met
             label = LABELS.get(method, method)
             if is_offline(frames):  # BC: its level, with the seed spread, across the panel
                 line = ax.axhline(mean[0], label=label, color=colour)
-                ax.axhspan(mean[0] - std[0], mean[0] + std[0], alpha=0.15, color=line.get_color())
+                ax.axhspan(mean[0] - std[0], mean[0] + std[0], alpha=alpha, color=line.get_color())
                 continue
             (line,) = ax.plot(frames, mean, label=label, color=colour)
-            ax.fill_between(frames, mean - std, mean + std, alpha=0.2, color=line.get_color())
+            ax.fill_between(frames, mean - std, mean + std, alpha=alpha, color=line.get_color())
         grey = np.array(COLOURS["expert"]) / 255
         ax.axhline(expert[task], ls="--", color=grey, label="Expert")
         ax.set_title(task)
         ax.set_xlabel("frames")
         ax.set_ylabel(metric)
-        ax.legend(fontsize=7)
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     fig.tight_layout()
     fig.savefig(out_png, dpi=120)
     plt.close(fig)
