@@ -17,7 +17,14 @@ def save(path: str | Path, state: dict) -> None:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(path.name + ".tmp")
-    torch.save({"format_version": FORMAT_VERSION, **state}, tmp)
+    try:
+        torch.save({"format_version": FORMAT_VERSION, **state}, tmp)
+    except (OSError, RuntimeError) as e:  # a full disk, a quota: the old checkpoint stays
+        tmp.unlink(missing_ok=True)
+        raise OSError(
+            f"could not write checkpoint {path} ({type(e).__name__}: {e}); the previous "
+            f"checkpoints are untouched"
+        ) from e
     os.replace(tmp, path)
 
 

@@ -255,9 +255,17 @@ class Trainer:
     def _end_episode(self, episode) -> None:
         """Relabel the finished episode, store it, log one train row."""
         with self._stats.timed("rewarder"):
-            ot_metrics = self.rewarder.relabel(
-                episode, self.agent.feature_processor(), frames=len(episode) * self.action_repeat
-            )
+            try:
+                ot_metrics = self.rewarder.relabel(
+                    episode,
+                    self.agent.feature_processor(),
+                    frames=len(episode) * self.action_repeat,
+                )
+            except FloatingPointError as e:  # stop before the bad rewards reach the replay
+                raise FloatingPointError(
+                    f"{e} (episode {self.episode + 1}, step {self.step}, frame {self.frame}); "
+                    f"the last good checkpoint is {self.run_dir / 'checkpoints' / 'last'}"
+                ) from e
         head = self.replay.head
         self.replay.add_episode(episode, self.cfg.obs_type)
         if self.store is not None:

@@ -175,7 +175,8 @@ class DACRewarder(TargetFeatureRewarder):
         action = torch.as_tensor(episode.actions, device=self.device)
         rewards = self.transition_rewards(obs, action).cpu().numpy().astype(np.float32)
         if not np.all(np.isfinite(rewards)):
-            raise FloatingPointError(f"DAC rewards are not finite: {rewards}")
+            bad = int((~np.isfinite(rewards)).sum())
+            raise FloatingPointError(f"DAC rewards are not finite ({bad} of {len(rewards)})")
         episode.rewards = rewards
         return {
             "dac/mean_reward": float(rewards.mean()),

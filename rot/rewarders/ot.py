@@ -122,7 +122,8 @@ class OTRewarder(TargetFeatureRewarder):
             self.scale_set = True
         rewards = (self.scale * raw).cpu().numpy().astype(np.float32)
         if not np.all(np.isfinite(rewards)):
-            raise FloatingPointError(f"OT rewards are not finite: {rewards}")
+            bad = int((~np.isfinite(rewards)).sum())
+            raise FloatingPointError(f"OT rewards are not finite ({bad} of {len(rewards)})")
         episode.rewards = rewards
         return {
             "ot/scale": self.scale,

@@ -1,0 +1,87 @@
+"""Bad input gets a clear error and nothing is lost (the README's table; demo-file cases are in
+test_demos.py, BC-checkpoint cases in test_scripts.py, NaN in an update in test_trainer.py)."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+from hydra import compose, initialize_config_dir
+from hydra.errors import ConfigCompositionException, MissingConfigException
+
+from rot import checkpoint
+from rot.demos import Demos, save_demos
+from rot.trainer import Trainer
+
+CFGS = str(Path(__file__).resolve().parents[1] / "cfgs")
+TINY = [
+    "device=cpu",
+    "agent.hidden_dim=32",
+    "agent.feature_dim=16",
+    "batch_size=16",
+    "num_eval_episodes=1",
+    "use_tensorboard=false",
+    "method=ot",
+]
+
+
+def _compose(overrides):
+    with initialize_config_dir(config_dir=CFGS, version_base="1.3"):
+        return compose("train_rot", list(overrides))
+
+
+@pytest.mark.parametrize(
+    "override,error,match",
+    [
+        ("suite=atari", MissingConfigException, "suite"),
+        ("agent=sac", MissingConfigException, "agent"),
+        ("method=gail", MissingConfigException, "method"),
+        ("rewarder=gail", MissingConfigException, "rewarder"),
+        ("num_train_framez=10", ConfigCompositionException, "num_train_framez"),
+        ("agent.hiden_dim=10", ConfigCompositionException, "hiden_dim"),
+    ],
+)
+def test_unknown_choices_and_keys(override, error, match):
+    with pytest.raises(error, match=match):
+        _compose([override])
+
+
+def test_demo_file_of_the_wrong_shape_for_the_task(tmp_path):
+    rng = np.random.default_rng(0)
+    bad = Demos(  # 10-dim features: not Meta-World's 39
+        suite="metaworld",
+        task="drawer_close",
+        features=rng.normal(size=(1, 64, 10)).astype(np.float32),
+        actions=np.zeros((1, 63, 4), np.float32),
+        rewards=np.zeros((1, 63), np.float32),
+        successes=np.ones((1, 63), bool),
+        seeds=np.zeros(1, np.int64),
+        pixels=None,
+    )
+    save_demos(tmp_path / "d.npz", bad)
+    cfg = _compose([*TINY, f"demo_path={tmp_path / 'd.npz'}"])
+    with pytest.raises(ValueError, match="features dim 10 != env's 39"):
+        Trainer(cfg, tmp_path / "run")
+
+
+def test_non_finite_reward_stops_the_run(tmp_path, monkeypatch):
+    cfg = _compose([*TINY, "num_seed_frames=252", "num_train_frames=504"])
+    trainer = Trainer(cfg, tmp_path / "run")
+    monkeypatch.setattr(trainer.rewarder, "rewards", lambda obs: torch.full((1, len(obs)), np.nan))
+    with pytest.raises(FloatingPointError, match="OT rewards are not finite.*step 63.*last good"):
+        trainer.train()
+
+
+def test_full_disk_keeps_the_last_good_checkpoint(tmp_path, monkeypatch):
+    run = tmp_path / "run"
+    checkpoint.save_run_checkpoint(run, 100, {"x": torch.ones(2)})
+
+    def no_space(*args, **kwargs):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(torch, "save", no_space)
+    with pytest.raises(OSError, match="could not write checkpoint .* previous checkpoints"):
+        checkpoint.save_run_checkpoint(run, 200, {"x": torch.zeros(2)})
+    monkeypatch.undo()
+    assert torch.equal(checkpoint.load(run / "checkpoints" / "last")["x"], torch.ones(2))
+    assert not list(run.rglob("*.tmp"))
