@@ -133,6 +133,7 @@ OTHER_SHIPPED = [
     ("fetch", "fetch_push", 50, 25, 4, True),
     ("fetch", "fetch_pick_and_place", 50, 25, 4, True),
     ("particle", "particle_around", 1, 60, 2, False),
+    ("dmc", "cartpole_swingup", 10, 500, 1, False),  # from the trained expert (no success)
 ]
 
 
@@ -141,7 +142,10 @@ def test_shipped_fetch_and_particle_demos_are_valid(suite, task, n, steps, adim,
     from rot.paths import demo_path
 
     d = load_demos(demo_path("expert_demos", suite, task), suite=suite, task=task)
-    assert len(d) == n and d.success_rate(at_end=at_end) == 1.0
+    if suite == "dmc":  # kept by return: the cartpole expert scores ~857 of 1000
+        assert len(d) == n and (d.rewards.sum(1) >= 700).all()
+    else:
+        assert len(d) == n and d.success_rate(at_end=at_end) == 1.0
     assert d.actions.shape[1:] == (steps, adim) and d.pixels.shape[2:] == (3, 84, 84)
 
 
