@@ -17,4 +17,6 @@ bc:
   alpha: 0.03
   loss: gaussian_nll               # gaussian_nll | mse
   sigma: 0.1
-  linear_schedule: linear(1.0,0.0,10000)   # weight_type=linear, in agent steps: lambda 1 -> 0 over 20k frames (action repeat 2)
+  # weight_type=linear, in agent steps: lambda 1 -> 0 over 20k frames (action repeat 2), as the
+  # paper's Sec. 5 text and issue 3 say; its Table 1 writes linear(1,0.1,20000) instead.
+  linear_schedule: linear(1.0,0.0,10000)
