@@ -1,0 +1,14 @@
+- suite=metaworld
+- task=drawer_close
+- obs_type=features
+- num_demos=1
+- seed=1
+- device=cpu
+- agent.hidden_dim=256
+- weights_dir=/work/main/runs/bench/methods_drawer_close/weights
+- num_eval_episodes=20
+- use_tensorboard=false
+- num_train_frames=30000
+- eval_every_frames=5000
+- rewarder.auto_scale=false
+- rewarder.scale=20

@@ -1,0 +1,14 @@
+- suite=fetch
+- task=fetch_reach
+- obs_type=features
+- num_demos=50
+- seed=2
+- device=cpu
+- agent.hidden_dim=256
+- weights_dir=/work/main/runs/bench/rot_vs_bc_fetch_reach/weights
+- num_eval_episodes=20
+- use_tensorboard=false
+- num_train_frames=30000
+- eval_every_frames=2500
+- rewarder.auto_scale=false
+- rewarder.scale=20

@@ -1,0 +1,13 @@
+- suite=fetch
+- task=fetch_reach
+- obs_type=features
+- num_demos=50
+- device=cpu
+- agent.hidden_dim=256
+- weights_dir=/work/main/runs/bench/rot_vs_bc_fetch_reach/weights
+- num_eval_episodes=20
+- use_tensorboard=False
+- seed=1
+- method=rot
+- num_train_frames=30000
+- eval_every_frames=2500
