@@ -45,6 +45,14 @@ def _log_half_step(
     return log_marginal - torch.logsumexp(neg_cost + log_scale_other, dim=dim)
 
 
+def _stabilized_kernel(neg: torch.Tensor, f: torch.Tensor, g: torch.Tensor) -> torch.Tensor:
+    """``exp(neg + f_i + g_j)`` with subnormal entries flushed to 0: they carry < 1e-38 of mass but
+    make every later matrix-vector product several times slower on x86 CPUs (measured 5x on
+    random features, benchmarks/ot_rewarder.py)."""
+    kernel = torch.exp(neg + f.unsqueeze(-1) + g.unsqueeze(-2))
+    return kernel.masked_fill_(kernel < torch.finfo(kernel.dtype).tiny, 0.0)
+
+
 def sinkhorn(
     cost: torch.Tensor,
     epsilon: float = 0.01,
@@ -85,7 +93,7 @@ def sinkhorn(
     if num_iters == 1:
         return torch.exp(neg + f.unsqueeze(-1) + g.unsqueeze(-2))
     a, b = 1.0 / n, 1.0 / m
-    kernel = torch.exp(neg + f.unsqueeze(-1) + g.unsqueeze(-2))
+    kernel = _stabilized_kernel(neg, f, g)
     u = torch.ones_like(f)
     v = torch.ones_like(g)
     lo, hi = 1.0 / absorb_threshold, absorb_threshold
@@ -99,7 +107,7 @@ def sinkhorn(
             g = g + torch.log(v)
             u = torch.ones_like(f)
             v = torch.ones_like(g)
-            kernel = torch.exp(neg + f.unsqueeze(-1) + g.unsqueeze(-2))
+            kernel = _stabilized_kernel(neg, f, g)
     return u.unsqueeze(-1) * kernel * v.unsqueeze(-2)
 
 
