@@ -1,0 +1,13 @@
+- suite=dmc
+- task=cartpole_swingup
+- obs_type=features
+- num_demos=10
+- device=cpu
+- agent.hidden_dim=256
+- weights_dir=/work/main/runs/bench/rot_vs_bc_cartpole_swingup/weights
+- num_eval_episodes=10
+- use_tensorboard=False
+- seed=2
+- method=rot
+- num_train_frames=100000
+- eval_every_frames=10000
