@@ -1,0 +1,15 @@
+- suite=particle
+- task=particle_around
+- obs_type=features
+- num_demos=1
+- seed=1
+- device=cpu
+- agent.hidden_dim=256
+- weights_dir=/work/main/runs/bench/particle/weights
+- num_eval_episodes=20
+- use_tensorboard=false
+- method=bc_ot
+- rewarder=sinkhorn_euclidean
+- num_seed_frames=2000
+- num_train_frames=20000
+- eval_every_frames=2000
