@@ -1,0 +1,48 @@
+seed: 1
+device: cpu
+obs_type: features
+num_demos: 1
+demo_dir: expert_demos
+demo_path: null
+weights_dir: /work/main/runs/bench/methods_hammer/weights
+bc_checkpoint: null
+eval_seed_offset: 1000
+eval_variation_seed: null
+num_eval_episodes: 20
+save_video: false
+use_tensorboard: false
+batch_size: 256
+bc_regularize: true
+bc_weight_type: qfilter
+suite:
+  name: metaworld
+  action_repeat: 2
+  frame_stack: 3
+  img_size: 84
+  strict_success_steps: 10
+task:
+  name: hammer
+  suite: metaworld
+  env_name: hammer-v3
+  episode_frames: 125
+  camera: corner3
+agent:
+  _target_: rot.agents.DDPGAgent
+  lr: 0.0001
+  feature_dim: 50
+  hidden_dim: 256
+  critic_target_tau: 0.01
+  num_expl_steps: 0
+  stddev_schedule: 0.1
+  stddev_clip: 0.3
+  augmentation_pad: 4
+  bc:
+    regularize: ${bc_regularize}
+    weight_type: ${bc_weight_type}
+    alpha: 0.03
+    loss: gaussian_nll
+    sigma: 0.1
+    linear_schedule: linear(1.0,0.0,10000)
+bc_steps: 2000
+eval_every_steps: 1000
+log_every_steps: 100

@@ -1,0 +1,13 @@
+- suite=metaworld
+- task=hammer
+- obs_type=features
+- num_demos=1
+- device=cpu
+- agent.hidden_dim=256
+- weights_dir=/work/main/runs/bench/methods_hammer/weights
+- num_eval_episodes=20
+- use_tensorboard=False
+- seed=1
+- method=rdac
+- num_train_frames=80000
+- eval_every_frames=5000
