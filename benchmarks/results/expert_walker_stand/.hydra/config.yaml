@@ -1,0 +1,69 @@
+seed: 1
+device: cpu
+obs_type: features
+num_demos: 1
+demo_dir: expert_demos
+demo_path: null
+weights_dir: weights
+bc_checkpoint: null
+eval_seed_offset: 1000
+eval_variation_seed: null
+num_eval_episodes: 5
+save_video: false
+use_tensorboard: false
+batch_size: ${oc.select:task.batch_size,256}
+bc_regularize: false
+bc_weight_type: qfilter
+suite:
+  name: dmc
+  action_repeat: 2
+  frame_stack: 3
+  img_size: 84
+  strict_success_steps: 10
+  success_at_end: false
+  has_success: false
+task:
+  name: walker_stand
+  suite: dmc
+  domain: walker
+  task: stand
+  episode_frames: 1000
+  camera: 0
+  num_train_frames: 2000000
+  batch_size: 512
+  nstep: 1
+agent:
+  _target_: rot.agents.DDPGAgent
+  lr: 0.0001
+  feature_dim: 50
+  hidden_dim: 256
+  critic_target_tau: 0.01
+  num_expl_steps: 2000
+  stddev_schedule: linear(1.0,0.1,100000)
+  stddev_clip: 0.3
+  augmentation_pad: 4
+  bc:
+    regularize: ${bc_regularize}
+    weight_type: ${bc_weight_type}
+    alpha: 0.03
+    loss: gaussian_nll
+    sigma: 0.1
+    linear_schedule: linear(1.0,0.0,10000)
+rewarder:
+  _target_: rot.rewarders.EnvRewarder
+load_bc: false
+num_train_frames: 300000
+num_seed_frames: 4000
+critic_warmup_frames: 0
+agent_update_every_steps: 2
+expert_batch_size: ${batch_size}
+eval_every_frames: 20000
+save_every_frames: 10000
+log_every_frames: 2000
+replay_buffer_size: 150000
+resume: auto
+keep_episodes: true
+nstep: ${oc.select:task.nstep,3}
+discount: 0.99
+pretrain_missing_bc: false
+expert_path: /work/main/weights/experts/dmc_walker_stand/expert.pt

@@ -1,0 +1,7 @@
+- suite=dmc
+- task=walker_stand
+- seed=1
+- device=cpu
+- use_tensorboard=false
+- num_train_frames=300000
+- expert_path=/work/main/weights/experts/dmc_walker_stand/expert.pt
