@@ -32,6 +32,7 @@ class EpisodeStore:
         self.root.mkdir(parents=True, exist_ok=True)
         self.capacity = int(capacity)
         self.kept: collections.deque[tuple[int, int, int]] = collections.deque()  # idx, head, slots
+        self._slots = 0  # total slots of the kept episodes
 
     def path(self, index: int) -> Path:
         return self.root / f"{index:07d}.npz"
@@ -45,11 +46,11 @@ class EpisodeStore:
         np.savez(tmp, **arrays)
         os.replace(tmp, self.path(index))
         self.kept.append((index, head, len(episode) + 1))
-        total = sum(n for _, _, n in self.kept)
+        self._slots += len(episode) + 1
         # the oldest episode is gone from the ring once the newer ones cover every slot
-        while len(self.kept) > 1 and total - self.kept[0][2] >= self.capacity:
+        while len(self.kept) > 1 and self._slots - self.kept[0][2] >= self.capacity:
             old, _, n = self.kept.popleft()
-            total -= n
+            self._slots -= n
             self.path(old).unlink(missing_ok=True)
 
     def load(self, index: int) -> Episode:
@@ -72,6 +73,7 @@ class EpisodeStore:
 
     def load_state_dict(self, state: dict) -> None:
         self.kept = collections.deque(tuple(int(v) for v in k) for k in state["kept"])
+        self._slots = sum(n for _, _, n in self.kept)
 
     def drop_after(self, last_index: int) -> None:
         """Delete files of episodes after ``last_index`` (written after the checkpoint)."""

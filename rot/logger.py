@@ -25,27 +25,27 @@ class CSVLog:
         """Keep the first ``rows`` rows (those written before a checkpoint), atomically."""
         if self._fields is None or self.rows <= rows:
             return
+        self._rewrite(self._read()[:rows])
+        self.rows = rows
+
+    def _read(self) -> list[dict]:
         with self.path.open(newline="") as f:
-            kept = list(csv.DictReader(f))[:rows]
+            return list(csv.DictReader(f))
+
+    def _rewrite(self, rows: list[dict]) -> None:
+        """Replace the file with ``rows`` under the current header, atomically."""
         tmp = self.path.with_suffix(".csv.tmp")
         with tmp.open("w", newline="") as f:
             writer = csv.DictWriter(f, fieldnames=self._fields)
             writer.writeheader()
-            writer.writerows(kept)
+            writer.writerows(rows)
         tmp.replace(self.path)
-        self.rows = rows
 
     def write(self, row: dict[str, float]) -> None:
         if self._fields is not None and not set(row) <= set(self._fields):
-            with self.path.open(newline="") as f:
-                old_rows = list(csv.DictReader(f))
+            old_rows = self._read()
             self._fields = self._fields + [k for k in row if k not in self._fields]
-            tmp = self.path.with_suffix(".csv.tmp")
-            with tmp.open("w", newline="") as f:
-                writer = csv.DictWriter(f, fieldnames=self._fields)
-                writer.writeheader()
-                writer.writerows(old_rows)
-            tmp.replace(self.path)
+            self._rewrite(old_rows)
         new = self._fields is None
         if new:
             self._fields = list(row)

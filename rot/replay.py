@@ -155,8 +155,11 @@ class ReplayBuffer:
         """For start slots ``idx`` ``(B,)``: ``(return (B,), bootstrap gamma^m * not_done (B,),
         next slot (B,))`` from the stored rewards."""
         slots, weights, bootstrap, next_idx = self.nstep_window(idx)
-        ret = (self.reward[slots] * weights).sum(1)
-        return ret.astype(np.float32), bootstrap.astype(np.float32), next_idx
+        return self._stored_returns(slots, weights), bootstrap.astype(np.float32), next_idx
+
+    def _stored_returns(self, slots: np.ndarray, weights: np.ndarray) -> np.ndarray:
+        """``(B,)`` float32 n-step returns from the rewards stored with the episodes."""
+        return (self.reward[slots] * weights).sum(1).astype(np.float32)
 
     def sample(self, batch_size: int, transition_reward: RewardFn | None = None) -> Batch:
         """A batch of n-step transitions. With ``transition_reward`` (a learned reward such as
@@ -166,8 +169,7 @@ class ReplayBuffer:
         slots, weights, bootstrap, next_idx = self.nstep_window(idx)
         dev = self.device
         if transition_reward is None:
-            ret = torch.from_numpy((self.reward[slots] * weights).sum(1).astype(np.float32))
-            ret = ret.to(dev, non_blocking=True)
+            ret = torch.from_numpy(self._stored_returns(slots, weights)).to(dev, non_blocking=True)
         else:
             flat = slots.reshape(-1)
             r = transition_reward(

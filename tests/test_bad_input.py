@@ -8,6 +8,7 @@ import pytest
 import torch
 from hydra import compose, initialize_config_dir
 from hydra.errors import ConfigCompositionException, MissingConfigException
+from tiny import TINY as TINY_BASE
 
 from rot import checkpoint
 from rot.demos import Demos, save_demos
@@ -15,12 +16,7 @@ from rot.trainer import Trainer
 
 CFGS = str(Path(__file__).resolve().parents[1] / "cfgs")
 TINY = [
-    "device=cpu",
-    "agent.hidden_dim=32",
-    "agent.feature_dim=16",
-    "batch_size=16",
-    "num_eval_episodes=1",
-    "use_tensorboard=false",
+    *TINY_BASE,
     "method=ot",
 ]
 

@@ -6,6 +6,7 @@ import pytest
 import torch
 from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
+from tiny import TINY
 
 from rot import checkpoint, factory
 from rot.bc import pretrain_bc
@@ -36,14 +37,6 @@ TABLE = {
     "drqv2": (False, "EnvRewarder", None, True),
     "demo_drqv2": (True, "EnvRewarder", "qfilter", False),
 }
-TINY = [
-    "device=cpu",
-    "agent.hidden_dim=32",
-    "agent.feature_dim=16",
-    "batch_size=16",
-    "num_eval_episodes=1",
-    "use_tensorboard=false",
-]
 
 
 def _compose(name, overrides):

@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from hydra import compose, initialize_config_dir
+from tiny import TINY as TINY_BASE
 
 from rot import resume
 from rot.episode import Episode
@@ -21,12 +22,7 @@ from rot.trainer import Trainer
 ROOT = Path(__file__).resolve().parents[1]
 CFGS = str(ROOT / "cfgs")
 TINY = [
-    "device=cpu",
-    "agent.hidden_dim=32",
-    "agent.feature_dim=16",
-    "batch_size=16",
-    "num_eval_episodes=1",
-    "use_tensorboard=false",
+    *TINY_BASE,
     "method=ot",  # random init: no BC checkpoint needed; OT rewarder state is exercised
 ]
 

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
+from tiny import TINY
 
 from rot.envs import make_env
 
@@ -218,12 +219,7 @@ def test_train_rot_runs_on_each_suite(suite, task, obs_type, method, frames, tmp
                 f"task={task}",
                 f"obs_type={obs_type}",
                 f"method={method}",
-                "device=cpu",
-                "agent.hidden_dim=32",
-                "agent.feature_dim=16",
-                "batch_size=16",
-                "num_eval_episodes=1",
-                "use_tensorboard=false",
+                *TINY,
                 f"num_seed_frames={frames // 2}",
                 f"num_train_frames={frames}",
                 f"eval_every_frames={frames}",

@@ -5,6 +5,7 @@ import sys
 from pathlib import Path
 
 from hydra import compose, initialize_config_dir
+from tiny import TINY
 
 from rot.sweep import job_overrides, pretrain_overrides
 
@@ -38,12 +39,7 @@ def _sweep(tmp_path, *extra):
         "-m",
         "method=rot,ot",
         "seed=7",
-        "device=cpu",
-        "agent.hidden_dim=32",
-        "agent.feature_dim=16",
-        "batch_size=16",
-        "num_eval_episodes=1",
-        "use_tensorboard=false",
+        *TINY,
         "num_seed_frames=126",
         "num_train_frames=252",
         "+bc_steps=20",
