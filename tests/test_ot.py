@@ -116,3 +116,68 @@ def test_bad_arguments():
         sinkhorn(torch.rand(3, 3), num_iters=0)
     with pytest.raises(ValueError):
         sinkhorn(torch.rand(3, 3), epsilon=0.0)
+    with pytest.raises(ValueError):
+        sinkhorn(torch.rand(3, 3), check_every=0)
+
+
+def _cosine_range_problem(n=63, m=63, seed=0):
+    gen = torch.Generator().manual_seed(seed)
+    return 2.0 * torch.rand(n, m, dtype=torch.float64, generator=gen)
+
+
+def test_float64_plan_within_1e5_of_pot_log_domain():
+    # The rewarder's default precision: rewards within 1e-5 (relative to their largest) of POT's
+    # float64 log-domain solver after the same 100 iterations, on an unconverged random problem.
+    cost = _cosine_range_problem()
+    plan = sinkhorn(cost, epsilon=0.01, num_iters=100)
+    with pytest.warns(UserWarning):  # POT: not converged
+        ref = pot.bregman.sinkhorn_log(
+            _uniform(63), _uniform(63), cost.numpy(), 0.01, numItermax=100, stopThr=0.0
+        )
+    r, r_ref = ot_rewards(cost, plan).numpy(), -(ref * cost.numpy()).sum(-1)
+    assert np.abs(r - r_ref).max() / np.abs(r_ref).max() < 1e-5
+
+
+def test_check_interval_does_not_change_the_plan():
+    cost = _cosine_range_problem(40, 55)
+    every = sinkhorn(cost, 0.01, 100, check_every=1)
+    for k in (7, 10, 100):
+        torch.testing.assert_close(sinkhorn(cost, 0.01, 100, check_every=k), every)
+
+
+def test_tolerance_stops_at_the_first_check_it_passes():
+    cost = _cosine_range_problem(30, 30)
+    # iteration 1 plus one block of 10: the first check passes a loose tolerance
+    torch.testing.assert_close(sinkhorn(cost, 0.01, 100, tol=10.0), sinkhorn(cost, 0.01, 11))
+    # a tight tolerance on a problem that converges stops at a check, with the tolerance met and
+    # the plan equal to the one of all 100 iterations
+    t = torch.linspace(0, 1, 50, dtype=torch.float64)
+    x = torch.stack([torch.cos(2 * t), torch.sin(2 * t), t], -1)
+    c = cosine_cost(x, x + 0.01)
+    early, full = sinkhorn(c, 0.1, 100, tol=1e-10), sinkhorn(c, 0.1, 100)
+    stopped_at = [k for k in range(11, 100, 10) if torch.equal(early, sinkhorn(c, 0.1, k))]
+    assert len(stopped_at) == 1
+    assert (early.sum(-2) * 50 - 1).abs().max() < 1e-10
+    torch.testing.assert_close(early, full, rtol=1e-8, atol=1e-14)
+
+
+def test_overflow_between_checks_falls_back_to_per_iteration_checks(monkeypatch):
+    import rot.ot as rot_ot
+
+    calls = []
+    real = rot_ot.sinkhorn
+
+    def counting(*args, **kwargs):
+        calls.append(args[4] if len(args) > 4 else kwargs.get("check_every", 10))
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(rot_ot, "sinkhorn", counting)
+    # Costs up to 40 at eps=0.01 (a euclidean cost's range): float32 scalings absorbed only past
+    # 1e30 and checked every 50 iterations overflow within a block.
+    cost = 20.0 * _cosine_range_problem(63, 63, seed=0).float()
+    plan = counting(cost, 0.01, 100, check_every=50, absorb_threshold=1e30)
+    assert calls == [50, 1]  # the block overflowed and the plan was recomputed
+    assert torch.isfinite(plan).all()
+    assert plan.sum().item() == pytest.approx(1.0, abs=1e-5)  # no row lost
+    reference = real(cost, 0.01, 100, check_every=1, absorb_threshold=1e30)
+    torch.testing.assert_close(plan, reference)

@@ -3,6 +3,8 @@ _target_: rot.rewarders.OTRewarder
 cost: cosine
 epsilon: 0.01
 num_iters: 100
+tol: 0.0                  # > 0: stop once the column marginals are within tol (relative)
+dtype: float64            # costs and Sinkhorn in float64: rewards within 1e-5 of an exact plan
 scale: 1.0
 auto_scale: true          # after the first episode: scale = scale_factor / |sum_t r_t|
 scale_factor: 10

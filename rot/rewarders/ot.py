@@ -31,6 +31,10 @@ class OTRewarder(TargetFeatureRewarder):
         device: where the features and Sinkhorn run.
         cost: ``cosine`` or ``euclidean``.
         epsilon, num_iters: Sinkhorn settings.
+        tol: stop the Sinkhorn iterations early once the column marginals are within ``tol``
+            (relative); 0 runs all ``num_iters``.
+        dtype: precision of the costs and the Sinkhorn iterations (``float64``: rewards within
+            1e-5 of an exact plan; ``float32``: ~1e-4 on unconverged plans, faster on GPUs).
         scale: reward multiplier (replaced after the first episode when ``auto_scale``).
         auto_scale: after the first episode set ``scale = scale_factor / |sum_t r_t|``.
         scale_factor: target magnitude of the first episode's return.
@@ -48,6 +52,8 @@ class OTRewarder(TargetFeatureRewarder):
         cost: str = "cosine",
         epsilon: float = 0.01,
         num_iters: int = 100,
+        tol: float = 0.0,
+        dtype: str = "float64",
         scale: float = 1.0,
         auto_scale: bool = True,
         scale_factor: float = 10.0,
@@ -66,7 +72,10 @@ class OTRewarder(TargetFeatureRewarder):
         )
         self.demo_obs = torch.as_tensor(np.asarray(demo_obs), device=self.device)
         self.cost_fn = COSTS[cost]
-        self.epsilon, self.num_iters = epsilon, num_iters
+        if dtype not in ("float32", "float64"):
+            raise ValueError(f"OT dtype must be float32 or float64, got {dtype!r}")
+        self.epsilon, self.num_iters, self.tol = epsilon, num_iters, tol
+        self.dtype = getattr(torch, dtype)
         self.scale = float(scale)
         self.auto_scale = auto_scale
         self.scale_factor = scale_factor
@@ -95,11 +104,11 @@ class OTRewarder(TargetFeatureRewarder):
         Returns:
             ``(N, T+1)`` rewards ``-sum_j C_tj P_tj`` per demo.
         """
-        x = self.encode(obs)  # encoded once, not once per demo
-        y = self.demo_features()
+        x = self.encode(obs).to(self.dtype)  # encoded once, not once per demo
+        y = self.demo_features().to(self.dtype)
         cost = self.cost_fn(x.unsqueeze(0).expand(len(y), -1, -1), y)  # (N, T+1, T_e+1)
-        plan = ot.sinkhorn(cost, epsilon=self.epsilon, num_iters=self.num_iters)
-        return ot.ot_rewards(cost, plan)
+        plan = ot.sinkhorn(cost, epsilon=self.epsilon, num_iters=self.num_iters, tol=self.tol)
+        return ot.ot_rewards(cost, plan).float()
 
     def relabel(
         self, episode: Episode, feature_processor: nn.Module, frames: int
