@@ -2,14 +2,17 @@
 
 2022 path (per demo): re-encode the episode and the demo, cosine cost in float32, to numpy,
 ``ot.sinkhorn(a, b, M, 0.01, numItermax=100)``, back to torch, ``-diag(P @ C^T)``.
-Ours: :meth:`rot.rewarders.OTRewarder.rewards` (episode encoded once, demo features cached, one
-batched log-stabilized Sinkhorn over all demos, ``-(P * C).sum(-1)``).
-Reference: the same 100 iterations in float64 in the log domain (POT ``sinkhorn_log``).
+Ours: :meth:`rot.rewarders.OTRewarder.rewards` (episode encoded once, demo features cached per
+target refresh, one batched stabilized Sinkhorn over all demos, ``-(P * C).sum(-1)``), in float64
+(the default), float32, and float64 with early stopping at a 1e-6 column-marginal tolerance.
+Reference: float64 costs from the same features, 100 log-domain iterations (POT
+``sinkhorn_log``). Trajectories: shipped demos (drawer_close 63x1, cartpole_swingup 500x10;
+episode = demo 0 three steps late), correlated random walks / drifting images, i.i.d. noise.
 
     python benchmarks/ot_rewarder.py [--repeats 7] [--device cpu]
 
-Reports ms per episode (median and range), the speedup, the largest reward error relative to the
-float64 reference (max |r - r64| / max |r64|) and the plan's total mass (should be 1).
+Reports ms per episode (median and range), the speedups, the largest reward error relative to the
+float64 reference (max |r - r64| / max |r64|) and the plans' total mass (should be 1).
 """
 
 from __future__ import annotations
@@ -38,7 +41,8 @@ def _pixel_trajectories(rng, n, t, correlated: bool) -> np.ndarray:
     return ((1 - drift) * base + drift * target).astype(np.uint8)
 
 
-def _reference_2022(target, episode: torch.Tensor, demos: torch.Tensor) -> torch.Tensor:
+def _reference_2022(target, episode: torch.Tensor, demos: torch.Tensor):
+    """The 2022 path; rewards ``(N, T+1)`` on the CPU and the smallest plan mass."""
     import ot
 
     from rot.ot import cosine_cost
@@ -47,7 +51,7 @@ def _reference_2022(target, episode: torch.Tensor, demos: torch.Tensor) -> torch
     for demo in demos:
         with torch.no_grad():
             x, y = target(episode.float()), target(demo.float())  # re-encoded for every demo
-            cost = cosine_cost(x, y)
+            cost = cosine_cost(x, y).cpu()
         a = np.ones(len(x)) / len(x)
         b = np.ones(len(y)) / len(y)
         plan = ot.sinkhorn(a, b, cost.numpy(), 0.01, numItermax=100)
@@ -57,16 +61,17 @@ def _reference_2022(target, episode: torch.Tensor, demos: torch.Tensor) -> torch
     return torch.stack(out), min(masses)
 
 
-def _float64(target, episode, demos):
+def _float64(target, episode, demos) -> torch.Tensor:
+    """Float64 costs (from the same float32 features) and 100 log-domain POT iterations."""
     import ot
 
     from rot.ot import cosine_cost
 
     with torch.no_grad():
-        x = target(episode.float()).double()
+        x = target(episode.float()).double().cpu()
         rewards = []
         for demo in demos:
-            y = target(demo.float()).double()
+            y = target(demo.float()).double().cpu()
             cost = cosine_cost(x, y)
             a = np.ones(len(x)) / len(x)
             b = np.ones(len(y)) / len(y)
@@ -77,52 +82,82 @@ def _float64(target, episode, demos):
     return torch.stack(rewards)
 
 
-def _time(fn, repeats: int) -> tuple[float, float, float, object]:
+def _shipped(suite: str, task: str, obs_type: str, n: int, t: int):
+    """Episode and demos from a shipped demo file: the episode is demo 0 three steps late (and,
+    for features, with noise); the demos are the first ``n``."""
+    from rot.demos import load_demos
+    from rot.paths import REPO_ROOT
+
+    path = REPO_ROOT / "expert_demos" / suite / task / "demos.npz"
+    demos = load_demos(path, require_pixels=obs_type == "pixels")
+    obs = demos.observations(obs_type, 3)[:n, : t + 1]
+    late = np.concatenate([obs[0, :1].repeat(3, 0), obs[0, :-3]])
+    if obs_type == "features":
+        late = late + 0.01 * np.random.default_rng(0).normal(size=late.shape).astype(np.float32)
+    return late, obs
+
+
+def _time(fn, repeats: int, device: str) -> tuple[float, float, float, object]:
     fn()  # warm-up
     times, out = [], None
     for _ in range(repeats):
+        if device.startswith("cuda"):
+            torch.cuda.synchronize()
         t0 = time.perf_counter()
         out = fn()
+        if device.startswith("cuda"):
+            torch.cuda.synchronize()
         times.append(1e3 * (time.perf_counter() - t0))
     return statistics.median(times), min(times), max(times), out
 
 
-def _case(obs_type, t, n, correlated, rng, device, repeats) -> str:
-    """One table row: time both paths on the same episode and demos, errors vs float64."""
+SHIPPED = {(63, 1): ("metaworld", "drawer_close"), (500, 10): ("dmc", "cartpole_swingup")}
+
+
+def _case(obs_type, t, n, kind, rng, device, repeats) -> str:
+    """One table row: time every path on the same episode and demos, errors vs float64."""
     from rot import networks
+    from rot.ot import sinkhorn
     from rot.rewarders.ot import OTRewarder
 
-    if obs_type == "features":
-        d = 39
-        encoder = networks.IdentityEncoder((d,))
-        repr_dim = d
-        demos = _trajectories(rng, n, t + 1, d, correlated)
+    if kind == "shipped":
+        episode, demos = _shipped(*SHIPPED[(t, n)], obs_type, n, t)
+    elif obs_type == "features":
+        demos = _trajectories(rng, n, t + 1, 39, kind == "correlated")
         episode = demos[0] + 0.05 * rng.normal(size=demos[0].shape).astype(np.float32)
     else:
-        encoder = networks.PixelEncoder((9, 84, 84))
-        repr_dim = encoder.repr_dim
-        demos = _pixel_trajectories(rng, n, t + 1, correlated)
+        demos = _pixel_trajectories(rng, n, t + 1, kind == "correlated")
         episode = demos[0]
-    target = torch.nn.Sequential(encoder, networks.trunk(repr_dim, 50)).to(device)
+    if obs_type == "features":
+        encoder = networks.IdentityEncoder(demos.shape[2:])
+    else:
+        encoder = networks.PixelEncoder(demos.shape[2:])
+    target = torch.nn.Sequential(encoder, networks.trunk(encoder.repr_dim, 50)).to(device)
     target.apply(networks.weight_init)
     ep = torch.as_tensor(episode, device=device)
     dm = torch.as_tensor(demos, device=device)
-    rw = OTRewarder(demos, target, obs_type, 3, device, auto_scale=False)
-    ours_ms, ours_lo, ours_hi, ours = _time(lambda: rw.rewards(ep), repeats)
-    rw.demo_features()  # the cache is filled once per target refresh, not per episode
-    old_ms, old_lo, old_hi, (old, mass_old) = _time(
-        lambda: _reference_2022(target, ep.cpu(), dm.cpu()), max(1, repeats // 2)
-    )
-    ref = _float64(target.cpu(), ep.cpu(), dm.cpu())
+    row = f"| {obs_type} | {t}x{n} | {kind} |"
+    ref = _float64(target, ep, dm)
     scale = ref.abs().max()
-    err_ours = float((ours.cpu().double() - ref).abs().max() / scale)
-    err_old = float((old.double() - ref).abs().max() / scale)
-    kind = "correlated" if correlated else "random"
-    return (
-        f"| {obs_type} | {t}x{n} | {kind} | {ours_ms:.2f} ({ours_lo:.2f}-{ours_hi:.2f}) | "
-        f"{old_ms:.1f} ({old_lo:.1f}-{old_hi:.1f}) | {old_ms / ours_ms:.1f}x | {err_ours:.1e} | "
-        f"{err_old:.1e} | {mass_old:.3f} |"
+    variants = {"float64": {}, "float32": {"dtype": "float32"}, "float64 tol": {"tol": 1e-6}}
+    medians = {}
+    for name, kw in variants.items():
+        rw = OTRewarder(demos, target, obs_type, 3, device, auto_scale=False, **kw)
+        med, lo, hi, ours = _time(lambda rw=rw: rw.rewards(ep), repeats, device)  # demo cache warm
+        err = float((ours.cpu().double() - ref).abs().max() / scale)
+        medians[name] = med
+        row += f" {med:.1f} ({lo:.1f}-{hi:.1f}) {err:.0e} |"
+        if name == "float64":
+            x = rw.encode(ep).double()
+            cost = rw.cost_fn(x.unsqueeze(0).expand(n, -1, -1), rw.demo_features().double())
+            mass = float(sinkhorn(cost, 0.01, 100).sum((-1, -2)).min())
+    old_ms, old_lo, old_hi, (old, mass_old) = _time(
+        lambda: _reference_2022(target, ep, dm), max(1, repeats // 2), device
     )
+    err_old = float((old.double() - ref).abs().max() / scale)
+    row += f" {old_ms:.1f} ({old_lo:.1f}-{old_hi:.1f}) {err_old:.0e} |"
+    row += f" {old_ms / medians['float64']:.1f}x | {old_ms / medians['float64 tol']:.1f}x |"
+    return row + f" {mass:.4f} | {mass_old:.4f} |"
 
 
 def main() -> None:
@@ -133,22 +168,21 @@ def main() -> None:
     args = parser.parse_args()
     rng = np.random.default_rng(0)
     torch.manual_seed(0)
-    cases = []
+    print(f"torch {torch.__version__}, {torch.get_num_threads()} threads, device {args.device}")
+    print("cells: ms per episode, median (range), then max |r - r64| / max |r64|")
+    print(
+        "| obs | T x demos | trajectories | ours float64 | ours float32 | ours float64 tol 1e-6 "
+        "| 2022 path | 2022 / ours | 2022 / ours tol | ours plan mass (min) | 2022 plan mass "
+        "(min) |"
+    )
+    print("|---" * 11 + "|")
     for obs_type in ("features", "pixels"):
         for t, n in ((63, 1), (500, 10)):
-            for correlated in (True, False):
-                cases.append((obs_type, t, n, correlated))
-    print(f"torch {torch.__version__}, {torch.get_num_threads()} threads, device {args.device}")
-    print(
-        "| obs | T x demos | features | ours ms (range) | 2022 ms (range) | speedup | "
-        "ours err | 2022 err | 2022 plan mass (min) |"
-    )
-    print("|---|---|---|---|---|---|---|---|---|")
-    for obs_type, t, n, correlated in cases:
-        name = f"{obs_type} {t}x{n} {'correlated' if correlated else 'random'}"
-        if args.only and args.only not in name:
-            continue
-        print(_case(obs_type, t, n, correlated, rng, args.device, args.repeats), flush=True)
+            for kind in ("shipped", "correlated", "random"):
+                name = f"{obs_type} {t}x{n} {kind}"
+                if args.only and args.only not in name:
+                    continue
+                print(_case(obs_type, t, n, kind, rng, args.device, args.repeats), flush=True)
 
 
 if __name__ == "__main__":

@@ -196,13 +196,15 @@ class Trainer:
         try:
             while True:
                 if self.frame >= self.next_eval:
-                    eval_metrics = self.eval()
+                    with self._stats.timed("eval"):
+                        eval_metrics = self.eval()
                     self.next_eval += cfg.eval_every_frames
                 if ts.last:
                     self._end_episode(builder.build())
                     if self.frame >= self.next_save and cfg.save_every_frames > 0:
                         self.next_save = self.frame + cfg.save_every_frames
-                        self.save()
+                        with self._stats.timed("save"):
+                            self.save()
                     if self.frame >= cfg.num_train_frames:
                         break
                     ts = self.train_env.reset()
@@ -266,10 +268,11 @@ class Trainer:
                     f"{e} (episode {self.episode + 1}, step {self.step}, frame {self.frame}); "
                     f"the last good checkpoint is {self.run_dir / 'checkpoints' / 'last'}"
                 ) from e
-        head = self.replay.head
-        self.replay.add_episode(episode, self.cfg.obs_type)
-        if self.store is not None:
-            self.store.add(self.episode, episode, head)
+        with self._stats.timed("store"):  # the replay and the episode file on disk
+            head = self.replay.head
+            self.replay.add_episode(episode, self.cfg.obs_type)
+            if self.store is not None:
+                self.store.add(self.episode, episode, head)
         self.episode += 1
         row = {
             "train/episode": float(self.episode),
@@ -279,8 +282,10 @@ class Trainer:
             "train/buffer_size": float(len(self.replay)),
             **ot_metrics,
             **self._stats.flush(self.frame),
+            "time/render": self.train_env.render_seconds,
         }
-        self.logger.log("train", self.frame, self.step, row)
+        with self._stats.timed("log"):
+            self.logger.log("train", self.frame, self.step, row)
         if self.frame >= self._next_log:
             keys = ["train/episode", "ot/return", "dac/return", "train/success", "bc/lambda"]
             keys.append("time/fps")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import ctypes
 import logging
 import os
 import random
@@ -31,6 +32,31 @@ def setup_rendering() -> None:
     if os.environ["MUJOCO_GL"] == "egl":
         os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
     logging.getLogger("OpenGL").setLevel(logging.WARNING)  # "No OpenGL_accelerate" notice
+
+
+# glibc mallopt parameters (malloc.h)
+_M_TRIM_THRESHOLD, _M_MMAP_MAX = -1, -4
+
+
+def tune_malloc(enabled: bool = True, trim_threshold: int = 1 << 30) -> bool:
+    """Keep freed memory in the process for reuse (glibc only; a no-op elsewhere).
+
+    By default glibc serves every allocation above ~128 kB-32 MB (batches, activations, gradients)
+    with a fresh ``mmap`` and returns it on free, so each update page-faults its tensors in
+    again. Serving them from the heap and not trimming it makes the buffers reusable
+    (benchmarks/update_step.py: 7-13 ms per features update here, and steadier timings). Call from
+    ``main`` (it changes the process's allocator). Returns whether the settings were applied.
+    """
+    if not enabled:
+        return False
+    try:
+        libc = ctypes.CDLL("libc.so.6")
+    except OSError:
+        return False
+    mallopt = getattr(libc, "mallopt", None)
+    if mallopt is None:
+        return False
+    return bool(mallopt(_M_MMAP_MAX, 0)) and bool(mallopt(_M_TRIM_THRESHOLD, trim_threshold))
 
 
 def rng_state() -> dict:

@@ -7,9 +7,10 @@ from omegaconf import DictConfig
 
 @hydra.main(config_path="../cfgs", config_name="train_rot", version_base="1.3")
 def main(cfg: DictConfig) -> float:
-    from rot.utils import setup_rendering
+    from rot.utils import setup_rendering, tune_malloc
 
     setup_rendering()
+    tune_malloc(cfg.tune_malloc)
     from rot import resume
     from rot.trainer import Trainer
 

@@ -119,3 +119,26 @@ def test_bad_run_configs_fail_at_start(tmp_path):
         Trainer(_cfg(tmp_path, "critic_warmup_frames=300"), tmp_path / "r3")
     with pytest.raises(ValueError, match="expert_batch_size must be >= 1"):
         Trainer(_cfg(tmp_path, "expert_batch_size=0"), tmp_path / "r4")
+
+
+def test_stage_timers_are_logged_and_fit_in_the_total(tmp_path):
+    Trainer(_cfg(tmp_path, "save_every_frames=252"), tmp_path / "run").train()
+    last = _read(tmp_path / "run" / "train.csv")[-1]
+    stages = [
+        "env",
+        "render",
+        "act",
+        "sample",
+        "update",
+        "rewarder",
+        "store",
+        "eval",
+        "save",
+        "log",
+    ]
+    t = {k: float(last[f"time/{k}"] or 0.0) for k in stages}
+    assert all(v >= 0 for v in t.values())
+    assert t["update"] > 0 and t["eval"] > 0 and t["rewarder"] > 0 and t["store"] > 0
+    assert t["render"] <= t["env"]  # rendering happens inside the env step
+    stage_sum = sum(v for k, v in t.items() if k != "render")
+    assert stage_sum <= float(last["time/total"]) * 1.01

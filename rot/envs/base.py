@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import abc
 import collections
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -101,6 +102,7 @@ class Env:
         self.render_pixels = obs_type == "pixels" or record_pixels
         self._frames: collections.deque = collections.deque(maxlen=frame_stack)
         self._physics_steps = 0
+        self.render_seconds = 0.0  # time spent rendering observations (the trainer's time/render)
         self.episode_steps = -(-episode_frames // action_repeat)  # agent steps per episode
         self.action_shape = (suite_env.action_dim,)
         if obs_type == "features":
@@ -110,7 +112,11 @@ class Env:
 
     def _timestep(self, features, reward, success, first, last) -> TimeStep:
         features = np.asarray(features, dtype=np.float32)
-        pixels = self.suite_env.render() if self.render_pixels else None
+        pixels = None
+        if self.render_pixels:
+            t0 = time.perf_counter()
+            pixels = self.suite_env.render()
+            self.render_seconds += time.perf_counter() - t0
         if self.obs_type == "pixels":
             if first:
                 self._frames.extend([pixels] * self.frame_stack)

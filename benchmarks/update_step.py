@@ -1,0 +1,296 @@
+"""Agent update step: ours vs a 2022-code-style update vs the FLOP floor, in one process.
+
+Paper-sized agent (Table 1): hidden 1024, feature 50, batch 256, BC term with the soft Q-filter
+(expert batch 256). Features: 39-dim state, 4-dim action (Meta-World); pixels: 9x84x84.
+
+- ours: :meth:`rot.agents.DDPGAgent.update`.
+- 2022-style: the same networks and losses, but what the 2022 code did: plain (for-loop) Adam,
+  the actor step also computing the critic's weight gradients, a per-parameter soft update and one
+  ``.item()`` host sync per metric.
+- floor: every matmul/convolution kernel of one update (forward and backward, recorded with a
+  dispatch mode), each timed alone on the same shapes; their sum is the time an update cannot
+  beat with these kernels. FLOPs from ``torch.utils.flop_counter``.
+
+    python benchmarks/update_step.py [--obs features|pixels|both] [--repeats 30]
+    python benchmarks/update_step.py --allocators default,tuned   # each in its own process
+
+Reports ms per update (median, range), GFLOP per update, the floor and the ratios.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import subprocess
+import sys
+import time
+from collections import Counter
+
+import torch
+from torch.utils._python_dispatch import TorchDispatchMode
+from torch.utils.flop_counter import FlopCounterMode
+
+from rot.agents import DDPGAgent, losses
+from rot.agents.ddpg import ExpertBatch
+from rot.replay import Batch
+
+TABLE1 = dict(
+    lr=1e-4,
+    feature_dim=50,
+    hidden_dim=1024,
+    critic_target_tau=0.01,
+    stddev_schedule=0.1,
+    stddev_clip=0.3,
+    bc=dict(regularize=True, weight_type="qfilter", alpha=0.03, loss="gaussian_nll", sigma=0.1),
+)
+
+
+class Agent2022(DDPGAgent):
+    """What the 2022 code's update did differently (same maths)."""
+
+    def __init__(self, *args, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        lr = TABLE1["lr"]
+        if self.encoder_opt is not None:
+            self.encoder_opt = torch.optim.Adam(self.encoder.parameters(), lr=lr, foreach=False)
+        self.actor_opt = torch.optim.Adam(self.actor.parameters(), lr=lr, foreach=False)
+        self.critic_opt = torch.optim.Adam(self.critic.parameters(), lr=lr, foreach=False)
+
+    def update(self, batch, expert, step, update_actor=True):
+        obs = self.aug(batch.obs.float())
+        next_obs = self.aug(batch.next_obs.float())
+        h = self.encoder(obs)
+        with torch.no_grad():
+            h_next = self.encoder(next_obs)
+        metrics = self.update_critic(h, batch.action, batch.reward, batch.discount, h_next, step)
+        metrics.update(self.update_actor(h.detach(), obs, expert, step))
+        t = self.critic_target_tau
+        with torch.no_grad():
+            for p, tp in zip(
+                self.critic.parameters(), self.critic_target.parameters(), strict=True
+            ):
+                tp.data.copy_(t * p.data + (1 - t) * tp.data)
+        return {k: float(v.item()) for k, v in metrics.items()}  # one sync per metric
+
+    def update_actor(self, h, obs_aug, expert, step):
+        # the critic keeps requires_grad: backward also computes its weight gradients
+        std = self._stddev(step)
+        action = self.actor(h, std).sample(clip=self.stddev_clip)
+        q = torch.min(*self.critic(h, action))
+        with torch.no_grad():
+            h_expert = self.encoder(self.aug(expert.obs.float()))
+        bc = losses.bc_loss(self.actor.mean(h_expert), expert.action, self.bc.loss, self.bc.sigma)
+        weight = self._bc_weight(h, obs_aug, q, step)
+        loss, metrics = losses.actor_loss(q, bc, weight, self.bc.alpha, self.bc.weight_type)
+        self.actor_opt.zero_grad(set_to_none=True)
+        loss.backward()
+        self.actor_opt.step()
+        return metrics
+
+
+def _make(obs: str, cls, device, batch_size: int):
+    obs_shape = (39,) if obs == "features" else (9, 84, 84)
+    agent = cls(obs_shape, (4,), obs, device, **TABLE1)
+    agent.load_bc({"encoder": agent.encoder.state_dict(), "actor": agent.actor.state_dict()})
+    g = torch.Generator().manual_seed(0)
+
+    def x(n):
+        if obs == "features":
+            return torch.randn(n, *obs_shape, generator=g)
+        return torch.randint(0, 256, (n, *obs_shape), generator=g, dtype=torch.uint8)
+
+    b = batch_size
+    batch = Batch(
+        obs=x(b).to(device),
+        action=(torch.rand(b, 4, generator=g) * 2 - 1).to(device),
+        reward=torch.randn(b, 1, generator=g).to(device),
+        discount=torch.full((b, 1), 0.99**3).to(device),
+        next_obs=x(b).to(device),
+    )
+    expert = ExpertBatch(x(b).to(device), (torch.rand(b, 4, generator=g) * 2 - 1).to(device))
+    return agent, batch, expert
+
+
+def _sync(device) -> None:
+    if torch.device(device).type == "cuda":
+        torch.cuda.synchronize()
+
+
+def _time_updates(agent, batch, expert, repeats: int, device) -> list[float]:
+    for _ in range(3):  # warm-up (Adam state, allocator)
+        agent.update(batch, expert, step=10_000)
+    times = []
+    for _ in range(repeats):
+        _sync(device)
+        t0 = time.perf_counter()
+        agent.update(batch, expert, step=10_000)
+        _sync(device)
+        times.append(1e3 * (time.perf_counter() - t0))
+    return times
+
+
+KERNELS = {
+    torch.ops.aten.mm.default,
+    torch.ops.aten.addmm.default,
+    torch.ops.aten.bmm.default,
+    torch.ops.aten.convolution.default,
+    torch.ops.aten.convolution_backward.default,
+}
+
+
+class _KernelRecorder(TorchDispatchMode):
+    """Records each matmul/convolution call as (op, argument specs)."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.calls: Counter = Counter()
+
+    def __torch_dispatch__(self, func, types, args=(), kwargs=None):
+        if func in KERNELS:
+            self.calls[(func, _spec(args))] += 1
+        return func(*args, **(kwargs or {}))
+
+
+def _spec(args):
+    out = []
+    for a in args:
+        if isinstance(a, torch.Tensor):
+            out.append(("T", tuple(a.shape), tuple(a.stride()), a.dtype, str(a.device)))
+        elif isinstance(a, list | tuple):
+            out.append(("L", tuple(a)))
+        else:
+            out.append(("V", a))
+    return tuple(out)
+
+
+def _materialize(spec):
+    args = []
+    for kind, *rest in spec:
+        if kind == "T":
+            shape, stride, dtype, device = rest
+            t = torch.empty_strided(shape, stride, dtype=dtype, device=device)
+            args.append(t.normal_() if t.is_floating_point() else t.zero_())
+        elif kind == "L":
+            args.append(list(rest[0]))
+        else:
+            args.append(rest[0])
+    return args
+
+
+def _floor_ms(agent, batch, expert, device, repeats: int = 20) -> tuple[float, int]:
+    """Sum over the update's matmul/conv kernels of each one's median time alone."""
+    recorder = _KernelRecorder()
+    with recorder:
+        agent.update(batch, expert, step=10_000)
+    total = 0.0
+    for (func, spec), count in recorder.calls.items():
+        args = _materialize(spec)
+        for _ in range(3):
+            func(*args)
+        times = []
+        for _ in range(repeats):
+            _sync(device)
+            t0 = time.perf_counter()
+            func(*args)
+            _sync(device)
+            times.append(time.perf_counter() - t0)
+        total += count * statistics.median(times)
+    return 1e3 * total, sum(recorder.calls.values())
+
+
+def _gflop(agent, batch, expert) -> float:
+    counter = FlopCounterMode(display=False)
+    with counter:
+        agent.update(batch, expert, step=10_000)
+    return counter.get_total_flops() / 1e9
+
+
+def _peak(device) -> float:
+    """GFLOP/s of a 1024^3 fp32 matmul (median of 20)."""
+    a = torch.randn(1024, 1024, device=device)
+    b = torch.randn(1024, 1024, device=device)
+    for _ in range(3):
+        a @ b
+    times = []
+    for _ in range(20):
+        _sync(device)
+        t0 = time.perf_counter()
+        a @ b
+        _sync(device)
+        times.append(time.perf_counter() - t0)
+    return 2 * 1024**3 / statistics.median(times) / 1e9
+
+
+def _fmt(times: list[float]) -> str:
+    return f"{statistics.median(times):.1f} ({min(times):.1f}-{max(times):.1f})"
+
+
+def run(obs: str, repeats: int, device: str, batch_size: int, label: str) -> None:
+    torch.manual_seed(0)
+    ours, batch, expert = _make(obs, DDPGAgent, device, batch_size)
+    old, _, _ = _make(obs, Agent2022, device, batch_size)
+    gflop, gflop_old = _gflop(ours, batch, expert), _gflop(old, batch, expert)
+    floor, kernels = _floor_ms(ours, batch, expert, device)
+    # interleave the two so that drift in machine speed hits both alike
+    t_ours, t_old = [], []
+    for _ in range(3):
+        t_ours += _time_updates(ours, batch, expert, max(1, repeats // 3), device)
+        t_old += _time_updates(old, batch, expert, max(1, repeats // 3), device)
+    m_ours, m_old = statistics.median(t_ours), statistics.median(t_old)
+    print(
+        f"| {obs} | {label} | {gflop:.2f} ({gflop_old:.2f}) | {floor:.1f} ({kernels} kernels) | "
+        f"{_fmt(t_ours)} | {_fmt(t_old)} | {m_ours / floor:.2f}x | {m_old / m_ours:.2f}x |",
+        flush=True,
+    )
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--obs", default="both", choices=["features", "pixels", "both"])
+    parser.add_argument("--repeats", type=int, default=30)
+    parser.add_argument("--pixel-repeats", type=int, default=6)
+    parser.add_argument("--batch-size", type=int, default=256)
+    parser.add_argument("--device", default="cpu")
+    parser.add_argument(
+        "--allocators",
+        default=None,
+        help="comma list of default,tuned: rerun this script once per allocator setting",
+    )
+    parser.add_argument("--allocator", default="default", help=argparse.SUPPRESS)
+    parser.add_argument("--no-header", action="store_true", help=argparse.SUPPRESS)
+    args = parser.parse_args()
+    if args.allocators:
+        _header(args.device)
+        for name in args.allocators.split(","):
+            cmd = [sys.argv[0], "--obs", args.obs, "--repeats", str(args.repeats)]
+            cmd += ["--pixel-repeats", str(args.pixel_repeats), "--device", args.device]
+            cmd += ["--batch-size", str(args.batch_size), "--allocator", name, "--no-header"]
+            subprocess.run([sys.executable, *cmd], check=True, env=os.environ.copy())
+        return
+    if args.allocator == "tuned":
+        from rot.utils import tune_malloc
+
+        if not tune_malloc():
+            raise SystemExit("tune_malloc: glibc mallopt unavailable")
+    if not args.no_header:
+        _header(args.device)
+    for obs in ("features", "pixels") if args.obs == "both" else (args.obs,):
+        reps = args.repeats if obs == "features" else args.pixel_repeats
+        run(obs, reps, args.device, args.batch_size, f"malloc {args.allocator}")
+
+
+def _header(device: str) -> None:
+    print(
+        f"torch {torch.__version__}, {torch.get_num_threads()} threads, device {device}, "
+        f"1024^3 fp32 matmul {_peak(device):.0f} GFLOP/s"
+    )
+    print(
+        "| obs | setting | GFLOP/update (2022-style) | floor ms | ours ms | 2022-style ms | "
+        "ours/floor | 2022/ours |"
+    )
+    print("|---|---|---|---|---|---|---|---|")
+
+
+if __name__ == "__main__":
+    main()
