@@ -3,8 +3,10 @@
 2022 path (per demo): re-encode the episode and the demo, cosine cost in float32, to numpy,
 ``ot.sinkhorn(a, b, M, 0.01, numItermax=100)``, back to torch, ``-diag(P @ C^T)``.
 Ours: :meth:`rot.rewarders.OTRewarder.rewards` (episode encoded once, demo features cached per
-target refresh, one batched stabilized Sinkhorn over all demos, ``-(P * C).sum(-1)``), in float64
-(the default), float32, and float64 with early stopping at a 1e-6 column-marginal tolerance.
+target refresh, a stabilized Sinkhorn per demo, ``-(P * C).sum(-1)``), with float64 costs and a
+float32 kernel (``precision=mixed``, the default), the same stopping early once the column
+marginals are within 1e-6 (``tol=1e-6``; POT, and so the 2022 path, stops at ``stopThr=1e-9``),
+all float64, all float32.
 Reference: float64 costs from the same features, 100 log-domain iterations (POT
 ``sinkhorn_log``). Trajectories: shipped demos (drawer_close 63x1, cartpole_swingup 500x10;
 episode = demo 0 three steps late), correlated random walks / drifting images, i.i.d. noise.
@@ -139,7 +141,12 @@ def _case(obs_type, t, n, kind, rng, device, repeats) -> str:
     row = f"| {obs_type} | {t}x{n} | {kind} |"
     ref = _float64(target, ep, dm)
     scale = ref.abs().max()
-    variants = {"float64": {}, "float32": {"dtype": "float32"}, "float64 tol": {"tol": 1e-6}}
+    variants = {
+        "mixed": {},
+        "mixed tol": {"tol": 1e-6},
+        "float64": {"precision": "float64"},
+        "float32": {"precision": "float32"},
+    }
     medians = {}
     for name, kw in variants.items():
         rw = OTRewarder(demos, target, obs_type, 3, device, auto_scale=False, **kw)
@@ -147,16 +154,17 @@ def _case(obs_type, t, n, kind, rng, device, repeats) -> str:
         err = float((ours.cpu().double() - ref).abs().max() / scale)
         medians[name] = med
         row += f" {med:.1f} ({lo:.1f}-{hi:.1f}) {err:.0e} |"
-        if name == "float64":
+        if name == "mixed":
             x = rw.encode(ep).double()
             cost = rw.cost_fn(x.unsqueeze(0).expand(n, -1, -1), rw.demo_features().double())
-            mass = float(sinkhorn(cost, 0.01, 100).sum((-1, -2)).min())
+            plan = sinkhorn(cost, 0.01, 100, kernel_dtype=torch.float32)
+            mass = float(plan.sum((-1, -2)).min())
     old_ms, old_lo, old_hi, (old, mass_old) = _time(
         lambda: _reference_2022(target, ep, dm), max(1, repeats // 2), device
     )
     err_old = float((old.double() - ref).abs().max() / scale)
     row += f" {old_ms:.1f} ({old_lo:.1f}-{old_hi:.1f}) {err_old:.0e} |"
-    row += f" {old_ms / medians['float64']:.1f}x | {old_ms / medians['float64 tol']:.1f}x |"
+    row += f" {old_ms / medians['mixed']:.1f}x | {old_ms / medians['mixed tol']:.1f}x |"
     return row + f" {mass:.4f} | {mass_old:.4f} |"
 
 
@@ -171,11 +179,11 @@ def main() -> None:
     print(f"torch {torch.__version__}, {torch.get_num_threads()} threads, device {args.device}")
     print("cells: ms per episode, median (range), then max |r - r64| / max |r64|")
     print(
-        "| obs | T x demos | trajectories | ours float64 | ours float32 | ours float64 tol 1e-6 "
-        "| 2022 path | 2022 / ours | 2022 / ours tol | ours plan mass (min) | 2022 plan mass "
-        "(min) |"
+        "| obs | T x demos | trajectories | ours (mixed, default) | ours mixed, tol 1e-6 | "
+        "ours float64 | ours float32 | 2022 path | 2022 / ours | 2022 / ours tol | "
+        "ours plan mass (min) | 2022 plan mass (min) |"
     )
-    print("|---" * 11 + "|")
+    print("|---" * 12 + "|")
     for obs_type in ("features", "pixels"):
         for t, n in ((63, 1), (500, 10)):
             for kind in ("shipped", "correlated", "random"):

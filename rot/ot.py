@@ -45,14 +45,17 @@ def _log_half_step(
     return log_marginal - torch.logsumexp(neg_cost + log_scale_other, dim=dim)
 
 
-def _stabilized_kernel(neg: torch.Tensor, f: torch.Tensor, g: torch.Tensor) -> torch.Tensor:
-    """``exp(neg + f_i + g_j)`` with subnormal entries flushed to 0: they carry < 1e-38 of mass but
-    make every later matrix-vector product several times slower on x86 CPUs (measured 5x on
-    random features, benchmarks/ot_rewarder.py)."""
-    kernel = torch.exp(neg + f.unsqueeze(-1) + g.unsqueeze(-2))
-    return kernel.masked_fill_(kernel < torch.finfo(kernel.dtype).tiny, 0.0)
+def _stabilized_kernel(
+    neg: torch.Tensor, f: torch.Tensor, g: torch.Tensor, dtype: torch.dtype
+) -> torch.Tensor:
+    """``exp(neg + f_i + g_j)`` (computed in ``neg``'s dtype), cast to ``dtype`` with subnormal
+    entries flushed to 0: they carry < 1e-38 of mass but make every later matrix-vector product
+    several times slower on x86 CPUs (benchmarks/ot_rewarder.py)."""
+    kernel = torch.exp(neg + f.unsqueeze(-1) + g.unsqueeze(-2)).to(dtype)
+    return kernel.masked_fill_(kernel < torch.finfo(dtype).tiny, 0.0)
 
 
+@torch.no_grad()
 def sinkhorn(
     cost: torch.Tensor,
     epsilon: float = 0.01,
@@ -60,6 +63,7 @@ def sinkhorn(
     tol: float = 0.0,
     check_every: int = 10,
     absorb_threshold: float | None = None,
+    kernel_dtype: torch.dtype | None = None,
 ) -> torch.Tensor:
     """Entropic OT plan with uniform marginals, iterated as POT's ``ot.sinkhorn``.
 
@@ -67,25 +71,36 @@ def sinkhorn(
     half-step every row carries exactly ``1/n`` of the mass. The first iteration runs in the log
     domain; its dual potentials ``f, g`` are then absorbed into a stabilized kernel
     ``K~ = exp((f_i + g_j - C_ij) / eps)`` (entries <= 1/n, so nothing overflows, and what
-    underflows carries no mass). Later iterations are float matrix-vector products on ``K~``;
-    every ``check_every`` iterations one host sync checks the scalings, and those outside
+    underflows carries no mass). Later iterations are matrix-vector products on ``K~``; every
+    ``check_every`` iterations one check looks at the scalings, and those outside
     ``[1/absorb_threshold, absorb_threshold]`` are absorbed into the potentials and the kernel is
-    rebuilt (Schmitzer 2019). Should a block of iterations still overflow, the plan is recomputed
-    with a check after every iteration. Mathematically the iterates equal plain Sinkhorn-Knopp,
-    but a plain float32 kernel ``exp(-C/eps)`` underflows for ``C/eps > ~87`` (cosine costs reach
-    2 at eps=0.01) and loses the plan's mass; this does not.
+    rebuilt (Schmitzer 2019). Should a block of iterations still under/overflow, the plan is
+    recomputed with a check after every iteration. Mathematically the iterates equal plain
+    Sinkhorn-Knopp, but a plain float32 kernel ``exp(-C/eps)`` underflows for ``C/eps > ~87``
+    (cosine costs reach 2 at eps=0.01) and loses the plan's mass; this does not.
+
+    Precision: the costs, potentials and the returned plan are in ``cost.dtype``; the iterations
+    run on a kernel of ``kernel_dtype``. float64 costs with a float32 kernel give rewards within
+    ~1e-7 of an all-float64 plan at half the memory traffic; float32 costs lose ~1e-4 on unconverged
+    plans (``C/eps`` is rounded before the exponential).
+
+    Speed: on the CPU a batch is solved one problem at a time with numpy matrix-vector products, so
+    that each kernel stays in the core's cache over all iterations and a small problem is not
+    dominated by per-operation overhead; on a GPU the batch runs at once.
+
+    No gradient flows through the plan (ROT's rewards are constants for the agent).
 
     Args:
-        cost: ``(..., n, m)`` cost matrices; the iterations run in their dtype (float64 for
-            rewards within 1e-5 of an exact plan at eps=0.01).
+        cost: ``(..., n, m)`` cost matrices.
         epsilon: entropic regularization.
         num_iters: Sinkhorn iterations (>= 1), the most that run.
         tol: stop early, at a check, once every column marginal is within ``tol`` (relative) of
             ``1/m`` (rows are exact after each iteration); 0 runs all ``num_iters``, as POT with
             ``stopThr=0``.
-        check_every: iterations between host syncs (absorption and ``tol`` checks).
-        absorb_threshold: bound on the scalings before they are absorbed; default 1e4 for 32-bit
-            costs and 1e50 for float64 (whose range leaves room for ``check_every`` iterations).
+        check_every: iterations between checks (host syncs on a GPU).
+        absorb_threshold: bound on the scalings before they are absorbed; default 1e4 for a 32-bit
+            kernel and 1e50 for float64 (whose range leaves room for ``check_every`` iterations).
+        kernel_dtype: dtype of the iterations; default ``cost.dtype``.
     Returns:
         plan: ``(..., n, m)``, rows summing to ``1/n`` and columns (approximately) to ``1/m``.
     """
@@ -95,8 +110,18 @@ def sinkhorn(
         raise ValueError(f"epsilon must be > 0, got {epsilon}")
     if check_every < 1:
         raise ValueError(f"check_every must be >= 1, got {check_every}")
+    kernel_dtype = cost.dtype if kernel_dtype is None else kernel_dtype
     if absorb_threshold is None:
-        absorb_threshold = _default_threshold(cost.dtype)
+        absorb_threshold = _default_threshold(kernel_dtype)
+    args = (epsilon, num_iters, tol, check_every, absorb_threshold, kernel_dtype)
+    n, m = cost.shape[-2], cost.shape[-1]
+    if cost.device.type == "cpu" and cost.dim() > 2:
+        flat = cost.reshape(-1, n, m)
+        return torch.stack([_sinkhorn(c, *args) for c in flat]).reshape(cost.shape)
+    return _sinkhorn(cost, *args)
+
+
+def _sinkhorn(cost, epsilon, num_iters, tol, check_every, absorb_threshold, kernel_dtype):
     n, m = cost.shape[-2], cost.shape[-1]
     log_a, log_b = -math.log(n), -math.log(m)
     neg = -cost / epsilon  # (..., n, m)
@@ -106,58 +131,81 @@ def sinkhorn(
     f = _log_half_step(g.unsqueeze(-2), neg, log_a, dim=-1)  # (..., n)
     if num_iters == 1:
         return torch.exp(neg + f.unsqueeze(-1) + g.unsqueeze(-2))
-    a, b = 1.0 / n, 1.0 / m
+    on_cpu = cost.device.type == "cpu"
     lo, hi = 1.0 / absorb_threshold, absorb_threshold
-    tiny = torch.finfo(cost.dtype).tiny
-    kernel = _stabilized_kernel(neg, f, g)
-    u = torch.ones_like(f)
-    v = torch.ones_like(g)
-    k_t_u = _matvec(kernel.transpose(-1, -2), u)  # (..., m): column mass before the v update
+    tiny = torch.finfo(kernel_dtype).tiny
+    a, b = 1.0 / n, 1.0 / m
+    # The loop uses only operators that numpy arrays (CPU) and tensors (GPU) share.
+    matvec = _matvec if cost.dim() > 2 else _matmul
+    kernel, kernel_t = _kernels(neg, f, g, kernel_dtype, on_cpu)
+    u = _ones_like(f, kernel_dtype, on_cpu)
+    k_t_u = matvec(kernel_t, u)  # (..., m): column mass before the v update
     for it in range(1, num_iters):
         v_mass = k_t_u
-        v = b / v_mass.clamp_min(tiny)
-        u_mass = _matvec(kernel, v)
-        u = a / u_mass.clamp_min(tiny)
+        v = b / v_mass
+        u_mass = matvec(kernel, v)
+        u = a / u_mass
         last = it == num_iters - 1
         if not last or tol > 0:
-            k_t_u = _matvec(kernel.transpose(-1, -2), u)
+            k_t_u = matvec(kernel_t, u)
         if it % check_every and not last:
             continue
-        # One host sync: did a mass under/overflow, are scalings to be absorbed, the column error.
-        healthy = _in_range(u_mass, tiny) & _in_range(v_mass, tiny)
-        out_of_range = ((u > hi) | (u < lo)).any() | ((v > hi) | (v < lo)).any()
-        err = ((v * k_t_u - b).abs().amax() / b) if tol > 0 else torch.zeros((), dtype=u.dtype)
-        flags = torch.stack([healthy.to(u.dtype), out_of_range.to(u.dtype), err]).tolist()
-        if not flags[0]:
+        healthy = bool(_in_range(u_mass, tiny) & _in_range(v_mass, tiny))
+        if not healthy:  # a mass under- or overflowed within the block
             if check_every == 1:
                 raise FloatingPointError("Sinkhorn scalings overflowed; raise epsilon")
             # Redo it with a check (and absorption) after every iteration.
-            safe = min(absorb_threshold, _default_threshold(cost.dtype))
-            return sinkhorn(cost, epsilon, num_iters, tol, 1, safe)
-        if last or flags[2] < tol:
+            safe = min(absorb_threshold, _default_threshold(kernel_dtype))
+            return _sinkhorn(cost, epsilon, num_iters, tol, 1, safe, kernel_dtype)
+        if last or (tol > 0 and float(abs(v * k_t_u * m - 1.0).max()) < tol):
             break
-        if flags[1]:
-            f = f + torch.log(u)
-            g = g + torch.log(v)
-            u = torch.ones_like(f)
-            v = torch.ones_like(g)
-            kernel = _stabilized_kernel(neg, f, g)
-            k_t_u = _matvec(kernel.transpose(-1, -2), u)
+        if bool(((u > hi) | (u < lo)).any() | ((v > hi) | (v < lo)).any()):
+            f = f + torch.log(_tensor(u, f))
+            g = g + torch.log(_tensor(v, g))
+            kernel, kernel_t = _kernels(neg, f, g, kernel_dtype, on_cpu)
+            u = _ones_like(f, kernel_dtype, on_cpu)
+            k_t_u = matvec(kernel_t, u)
+    u, v, kernel = _tensor(u, f), _tensor(v, g), _tensor(kernel, neg)
     return u.unsqueeze(-1) * kernel * v.unsqueeze(-2)
 
 
-def _in_range(mass: torch.Tensor, tiny: float) -> torch.Tensor:
+def _kernels(neg, f, g, dtype, as_numpy: bool):
+    """The stabilized kernel and its transpose (a view): numpy arrays on the CPU."""
+    kernel = _stabilized_kernel(neg, f, g, dtype)
+    if as_numpy:
+        kernel = kernel.numpy()
+        return kernel, kernel.swapaxes(-1, -2)
+    return kernel, kernel.transpose(-1, -2)
+
+
+def _matmul(matrix, vec):
+    """``(n, m) @ (m,) -> (n,)``."""
+    return matrix @ vec
+
+
+def _matvec(matrix, vec):
+    """``(..., n, m) @ (..., m) -> (..., n)``."""
+    return (matrix @ vec[..., None])[..., 0]
+
+
+def _in_range(mass, tiny: float):
     """All of ``mass`` finite and above ``tiny`` (a scaling ``1/mass`` is then exact)."""
-    return (torch.isfinite(mass) & (mass > tiny)).all()
+    return ((mass > tiny) & (mass < math.inf)).all()
+
+
+def _ones_like(x: torch.Tensor, dtype: torch.dtype, as_numpy: bool):
+    ones = torch.ones(x.shape, dtype=dtype, device=x.device)
+    return ones.numpy() if as_numpy else ones
+
+
+def _tensor(x, like: torch.Tensor) -> torch.Tensor:
+    """A numpy array or tensor as a tensor of ``like``'s dtype and device."""
+    x = torch.from_numpy(x) if not isinstance(x, torch.Tensor) else x
+    return x.to(dtype=like.dtype, device=like.device)
 
 
 def _default_threshold(dtype: torch.dtype) -> float:
     return 1e50 if dtype == torch.float64 else 1e4
-
-
-def _matvec(matrix: torch.Tensor, vec: torch.Tensor) -> torch.Tensor:
-    """``(..., n, m) @ (..., m) -> (..., n)``."""
-    return (matrix @ vec.unsqueeze(-1)).squeeze(-1)
 
 
 def ot_rewards(cost: torch.Tensor, plan: torch.Tensor) -> torch.Tensor:

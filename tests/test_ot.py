@@ -165,19 +165,39 @@ def test_overflow_between_checks_falls_back_to_per_iteration_checks(monkeypatch)
     import rot.ot as rot_ot
 
     calls = []
-    real = rot_ot.sinkhorn
+    real = rot_ot._sinkhorn
 
-    def counting(*args, **kwargs):
-        calls.append(args[4] if len(args) > 4 else kwargs.get("check_every", 10))
-        return real(*args, **kwargs)
+    def counting(*args):
+        calls.append(args[4])  # check_every
+        return real(*args)
 
-    monkeypatch.setattr(rot_ot, "sinkhorn", counting)
+    monkeypatch.setattr(rot_ot, "_sinkhorn", counting)
     # Costs up to 40 at eps=0.01 (a euclidean cost's range): float32 scalings absorbed only past
     # 1e30 and checked every 50 iterations overflow within a block.
     cost = 20.0 * _cosine_range_problem(63, 63, seed=0).float()
-    plan = counting(cost, 0.01, 100, check_every=50, absorb_threshold=1e30)
+    plan = sinkhorn(cost, 0.01, 100, check_every=50, absorb_threshold=1e30)
     assert calls == [50, 1]  # the block overflowed and the plan was recomputed
     assert torch.isfinite(plan).all()
     assert plan.sum().item() == pytest.approx(1.0, abs=1e-5)  # no row lost
-    reference = real(cost, 0.01, 100, check_every=1, absorb_threshold=1e30)
+    reference = sinkhorn(cost, 0.01, 100, check_every=1)
     torch.testing.assert_close(plan, reference)
+
+
+def test_float32_kernel_on_float64_costs_stays_within_1e6_of_float64():
+    cost = _cosine_range_problem(3 * 63, 21, seed=1).reshape(3, 63, 21)
+    full = sinkhorn(cost, 0.01, 100)
+    mixed = sinkhorn(cost, 0.01, 100, kernel_dtype=torch.float32)
+    assert mixed.dtype == torch.float64
+    r, r_mixed = ot_rewards(cost, full), ot_rewards(cost, mixed)
+    assert ((r - r_mixed).abs().max() / r.abs().max()).item() < 1e-6
+
+
+@pytest.mark.parametrize("kernel_dtype", [torch.float32, torch.float64])
+def test_cpu_per_problem_loop_equals_the_batched_path(kernel_dtype):
+    import rot.ot as rot_ot
+
+    cost = _cosine_range_problem(4 * 30, 30, seed=2).reshape(4, 30, 30)
+    args = (0.01, 60, 0.0, 10, rot_ot._default_threshold(kernel_dtype), kernel_dtype)
+    batched = rot_ot._sinkhorn(cost, *args)  # the all-at-once path a GPU takes (tensors)
+    looped = sinkhorn(cost, 0.01, 60, kernel_dtype=kernel_dtype)  # CPU: numpy, one at a time
+    torch.testing.assert_close(looped, batched, rtol=1e-5, atol=1e-10)

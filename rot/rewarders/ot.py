@@ -16,6 +16,12 @@ from rot.episode import Episode
 from rot.rewarders.target import TargetFeatureRewarder
 
 COSTS = {"cosine": ot.cosine_cost, "euclidean": ot.euclidean_cost}
+# precision: (dtype of the costs and potentials, dtype of the Sinkhorn kernel iterations)
+PRECISIONS = {
+    "mixed": (torch.float64, torch.float32),
+    "float64": (torch.float64, torch.float64),
+    "float32": (torch.float32, torch.float32),
+}
 
 
 class OTRewarder(TargetFeatureRewarder):
@@ -33,8 +39,9 @@ class OTRewarder(TargetFeatureRewarder):
         epsilon, num_iters: Sinkhorn settings.
         tol: stop the Sinkhorn iterations early once the column marginals are within ``tol``
             (relative); 0 runs all ``num_iters``.
-        dtype: precision of the costs and the Sinkhorn iterations (``float64``: rewards within
-            1e-5 of an exact plan; ``float32``: ~1e-4 on unconverged plans, faster on GPUs).
+        precision: ``mixed`` (costs and potentials in float64, iterations on a float32 kernel:
+            rewards within ~1e-7 of all-float64), ``float64``, or ``float32`` (costs rounded
+            before the exponential: ~1e-4 off on unconverged plans).
         scale: reward multiplier (replaced after the first episode when ``auto_scale``).
         auto_scale: after the first episode set ``scale = scale_factor / |sum_t r_t|``.
         scale_factor: target magnitude of the first episode's return.
@@ -53,7 +60,7 @@ class OTRewarder(TargetFeatureRewarder):
         epsilon: float = 0.01,
         num_iters: int = 100,
         tol: float = 0.0,
-        dtype: str = "float64",
+        precision: str = "mixed",
         scale: float = 1.0,
         auto_scale: bool = True,
         scale_factor: float = 10.0,
@@ -72,10 +79,10 @@ class OTRewarder(TargetFeatureRewarder):
         )
         self.demo_obs = torch.as_tensor(np.asarray(demo_obs), device=self.device)
         self.cost_fn = COSTS[cost]
-        if dtype not in ("float32", "float64"):
-            raise ValueError(f"OT dtype must be float32 or float64, got {dtype!r}")
+        if precision not in PRECISIONS:
+            raise ValueError(f"OT precision {precision!r} unknown; known: {sorted(PRECISIONS)}")
         self.epsilon, self.num_iters, self.tol = epsilon, num_iters, tol
-        self.dtype = getattr(torch, dtype)
+        self.cost_dtype, self.kernel_dtype = PRECISIONS[precision]
         self.scale = float(scale)
         self.auto_scale = auto_scale
         self.scale_factor = scale_factor
@@ -104,10 +111,12 @@ class OTRewarder(TargetFeatureRewarder):
         Returns:
             ``(N, T+1)`` rewards ``-sum_j C_tj P_tj`` per demo.
         """
-        x = self.encode(obs).to(self.dtype)  # encoded once, not once per demo
-        y = self.demo_features().to(self.dtype)
+        x = self.encode(obs).to(self.cost_dtype)  # encoded once, not once per demo
+        y = self.demo_features().to(self.cost_dtype)
         cost = self.cost_fn(x.unsqueeze(0).expand(len(y), -1, -1), y)  # (N, T+1, T_e+1)
-        plan = ot.sinkhorn(cost, epsilon=self.epsilon, num_iters=self.num_iters, tol=self.tol)
+        plan = ot.sinkhorn(
+            cost, self.epsilon, self.num_iters, tol=self.tol, kernel_dtype=self.kernel_dtype
+        )
         return ot.ot_rewards(cost, plan).float()
 
     def relabel(
