@@ -135,6 +135,7 @@ OTHER_SHIPPED = [
     ("particle", "particle_around", 1, 60, 2, False),
     ("dmc", "cartpole_swingup", 10, 500, 1, False),  # from the trained expert (no success)
     ("dmc", "walker_stand", 10, 500, 6, False),
+    ("dmc", "walker_walk", 10, 500, 6, False),
 ]
 
 
@@ -143,7 +144,7 @@ def test_shipped_fetch_and_particle_demos_are_valid(suite, task, n, steps, adim,
     from rot.paths import demo_path
 
     d = load_demos(demo_path("expert_demos", suite, task), suite=suite, task=task)
-    if suite == "dmc":  # kept by return: the experts score ~857 (cartpole), ~970 (walker)
+    if suite == "dmc":  # kept by return: the experts score ~857 (cartpole), ~970 / ~940 (walker)
         assert len(d) == n and (d.rewards.sum(1) >= 700).all()
     else:
         assert len(d) == n and d.success_rate(at_end=at_end) == 1.0
