@@ -9,7 +9,7 @@ import math
 
 import torch
 
-__all__ = ["cosine_cost", "euclidean_cost", "sinkhorn", "ot_rewards"]
+__all__ = ["cosine_cost", "euclidean_cost", "sinkhorn", "ot_rewards", "sinkhorn_rewards"]
 
 
 def cosine_cost(x: torch.Tensor, y: torch.Tensor, eps: float = 1e-8) -> torch.Tensor:
@@ -45,14 +45,42 @@ def _log_half_step(
     return log_marginal - torch.logsumexp(neg_cost + log_scale_other, dim=dim)
 
 
+def _first_iteration(neg: torch.Tensor):
+    """Iteration 1 from ``u = a``: potentials ``f (..., n)``, ``g (..., m)`` and the stabilized
+    kernel ``exp(neg + f_i + g_j)`` in ``neg``'s dtype, with one exponential: each column is
+    shifted by its maximum, so its sum is >= 1 and ``exp(g_j + max_j) = (n/m) / colsum_j`` is
+    bounded. Exact only while no entry underflows: None when a column's cost range exceeds
+    ~680 eps in float64 (~67 eps in float32: cosine costs at eps=0.01 reach 200), and the caller
+    takes the log domain."""
+    n, m = neg.shape[-2], neg.shape[-1]
+    col_max = neg.amax(dim=-2, keepdim=True)  # (..., 1, m)
+    safe_range = -math.log(torch.finfo(neg.dtype).tiny) - 20.0
+    if not bool(((col_max - neg.amin(dim=-2, keepdim=True)) < safe_range).all()):
+        return None
+    kernel = torch.exp(neg - col_max)  # <= 1, each column's max is 1
+    w = (n / m) / kernel.sum(-2, keepdim=True)  # (..., 1, m) = exp(g_j + col_max_j)
+    kernel.mul_(w)  # exp(neg_ij + g_j)
+    row = kernel.sum(-1, keepdim=True)  # (..., n, 1)
+    if not bool((row > torch.finfo(neg.dtype).tiny).all()):
+        return None
+    kernel.mul_((1.0 / n) / row)  # exp(neg_ij + f_i + g_j): rows sum to 1/n
+    f = -math.log(n) - torch.log(row.squeeze(-1))
+    g = torch.log(w.squeeze(-2)) - col_max.squeeze(-2)
+    return f, g, kernel
+
+
+def _flushed(kernel: torch.Tensor, dtype: torch.dtype) -> torch.Tensor:
+    kernel = kernel.to(dtype)
+    return kernel.masked_fill_(kernel < torch.finfo(dtype).tiny, 0.0)
+
+
 def _stabilized_kernel(
     neg: torch.Tensor, f: torch.Tensor, g: torch.Tensor, dtype: torch.dtype
 ) -> torch.Tensor:
     """``exp(neg + f_i + g_j)`` (computed in ``neg``'s dtype), cast to ``dtype`` with subnormal
     entries flushed to 0: they carry < 1e-38 of mass but make every later matrix-vector product
     several times slower on x86 CPUs (benchmarks/ot_rewarder.py)."""
-    kernel = torch.exp(neg + f.unsqueeze(-1) + g.unsqueeze(-2)).to(dtype)
-    return kernel.masked_fill_(kernel < torch.finfo(dtype).tiny, 0.0)
+    return _flushed(torch.exp(neg + f.unsqueeze(-1) + g.unsqueeze(-2)), dtype)
 
 
 @torch.no_grad()
@@ -98,8 +126,8 @@ def sinkhorn(
             ``1/m`` (rows are exact after each iteration); 0 runs all ``num_iters``, as POT with
             ``stopThr=0``.
         check_every: iterations between checks (host syncs on a GPU).
-        absorb_threshold: bound on the scalings before they are absorbed; default 1e4 for a 32-bit
-            kernel and 1e50 for float64 (whose range leaves room for ``check_every`` iterations).
+        absorb_threshold: bound on the scalings before they are absorbed; default 1e10 for a
+            float32 kernel and 1e50 for float64 (both leave room for ``check_every`` iterations).
         kernel_dtype: dtype of the iterations; default ``cost.dtype``.
     Returns:
         plan: ``(..., n, m)``, rows summing to ``1/n`` and columns (approximately) to ``1/m``.
@@ -116,28 +144,39 @@ def sinkhorn(
     args = (epsilon, num_iters, tol, check_every, absorb_threshold, kernel_dtype)
     n, m = cost.shape[-2], cost.shape[-1]
     if cost.device.type == "cpu" and cost.dim() > 2:
-        flat = cost.reshape(-1, n, m)
-        return torch.stack([_sinkhorn(c, *args) for c in flat]).reshape(cost.shape)
+        plans = torch.empty(cost.shape, dtype=cost.dtype)
+        for c, plan in zip(cost.reshape(-1, n, m), plans.view(-1, n, m), strict=True):
+            _sinkhorn(c, *args, out=plan)
+        return plans
     return _sinkhorn(cost, *args)
 
 
-def _sinkhorn(cost, epsilon, num_iters, tol, check_every, absorb_threshold, kernel_dtype):
+def _sinkhorn(
+    cost, epsilon, num_iters, tol, check_every, absorb_threshold, kernel_dtype, out=None
+) -> torch.Tensor:
+    """One problem (or, on a GPU, a batch); ``out``: where to write the plan."""
     n, m = cost.shape[-2], cost.shape[-1]
-    log_a, log_b = -math.log(n), -math.log(m)
     neg = -cost / epsilon  # (..., n, m)
     # Iteration 1 in the log domain, starting from u = a (POT's start; any constant gives the same).
-    f = torch.full(cost.shape[:-1], log_a, dtype=cost.dtype, device=cost.device)  # (..., n)
-    g = _log_half_step(f.unsqueeze(-1), neg, log_b, dim=-2)  # (..., m)
-    f = _log_half_step(g.unsqueeze(-2), neg, log_a, dim=-1)  # (..., n)
-    if num_iters == 1:
-        return torch.exp(neg + f.unsqueeze(-1) + g.unsqueeze(-2))
+    first = _first_iteration(neg) if num_iters > 1 else None
+    if first is None:
+        log_a, log_b = -math.log(n), -math.log(m)
+        f = torch.full(cost.shape[:-1], log_a, dtype=cost.dtype, device=cost.device)  # (..., n)
+        g = _log_half_step(f.unsqueeze(-1), neg, log_b, dim=-2)  # (..., m)
+        f = _log_half_step(g.unsqueeze(-2), neg, log_a, dim=-1)  # (..., n)
+        if num_iters == 1:
+            return _into(torch.exp(neg + f.unsqueeze(-1) + g.unsqueeze(-2)), out)
+        kernel = _stabilized_kernel(neg, f, g, kernel_dtype)
+    else:
+        f, g, kernel = first
+        kernel = _flushed(kernel, kernel_dtype)
     on_cpu = cost.device.type == "cpu"
     lo, hi = 1.0 / absorb_threshold, absorb_threshold
     tiny = torch.finfo(kernel_dtype).tiny
     a, b = 1.0 / n, 1.0 / m
     # The loop uses only operators that numpy arrays (CPU) and tensors (GPU) share.
     matvec = _matvec if cost.dim() > 2 else _matmul
-    kernel, kernel_t = _kernels(neg, f, g, kernel_dtype, on_cpu)
+    kernel, kernel_t = _with_transpose(kernel, on_cpu)
     u = _ones_like(f, kernel_dtype, on_cpu)
     k_t_u = matvec(kernel_t, u)  # (..., m): column mass before the v update
     for it in range(1, num_iters):
@@ -155,23 +194,27 @@ def _sinkhorn(cost, epsilon, num_iters, tol, check_every, absorb_threshold, kern
             if check_every == 1:
                 raise FloatingPointError("Sinkhorn scalings overflowed; raise epsilon")
             # Redo it with a check (and absorption) after every iteration.
-            safe = min(absorb_threshold, _default_threshold(kernel_dtype))
-            return _sinkhorn(cost, epsilon, num_iters, tol, 1, safe, kernel_dtype)
+            safe = min(absorb_threshold, _SAFE_THRESHOLD[kernel_dtype == torch.float64])
+            return _sinkhorn(cost, epsilon, num_iters, tol, 1, safe, kernel_dtype, out)
         if last or (tol > 0 and float(abs(v * k_t_u * m - 1.0).max()) < tol):
             break
         if bool(((u > hi) | (u < lo)).any() | ((v > hi) | (v < lo)).any()):
             f = f + torch.log(_tensor(u, f))
             g = g + torch.log(_tensor(v, g))
-            kernel, kernel_t = _kernels(neg, f, g, kernel_dtype, on_cpu)
+            kernel, kernel_t = _with_transpose(_stabilized_kernel(neg, f, g, kernel_dtype), on_cpu)
             u = _ones_like(f, kernel_dtype, on_cpu)
             k_t_u = matvec(kernel_t, u)
-    u, v, kernel = _tensor(u, f), _tensor(v, g), _tensor(kernel, neg)
-    return u.unsqueeze(-1) * kernel * v.unsqueeze(-2)
+    plan = _into(_tensor(kernel, neg), out)  # in the costs' dtype
+    return plan.mul_(_tensor(u, f).unsqueeze(-1)).mul_(_tensor(v, g).unsqueeze(-2))
 
 
-def _kernels(neg, f, g, dtype, as_numpy: bool):
-    """The stabilized kernel and its transpose (a view): numpy arrays on the CPU."""
-    kernel = _stabilized_kernel(neg, f, g, dtype)
+def _into(x: torch.Tensor, out: torch.Tensor | None) -> torch.Tensor:
+    """``x`` copied into ``out`` (or a copy of ``x`` when ``out`` is None)."""
+    return x.clone() if out is None else out.copy_(x)
+
+
+def _with_transpose(kernel: torch.Tensor, as_numpy: bool):
+    """The kernel and its transpose (a view): numpy arrays on the CPU."""
     if as_numpy:
         kernel = kernel.numpy()
         return kernel, kernel.swapaxes(-1, -2)
@@ -205,7 +248,13 @@ def _tensor(x, like: torch.Tensor) -> torch.Tensor:
 
 
 def _default_threshold(dtype: torch.dtype) -> float:
-    return 1e50 if dtype == torch.float64 else 1e4
+    """Scalings checked every ``check_every`` iterations may reach this before absorption: far
+    from float32's 3e38 (a kernel entry flushed at 1e-38 would still carry < 1e-18 of mass)."""
+    return 1e50 if dtype == torch.float64 else 1e10
+
+
+# After a block under/overflowed: checked (and absorbed) every iteration, float32 / float64.
+_SAFE_THRESHOLD = {False: 1e4, True: 1e50}
 
 
 def ot_rewards(cost: torch.Tensor, plan: torch.Tensor) -> torch.Tensor:
@@ -220,3 +269,20 @@ def ot_rewards(cost: torch.Tensor, plan: torch.Tensor) -> torch.Tensor:
         ``(..., n)`` rewards (<= 0 for non-negative costs).
     """
     return -(plan * cost).sum(-1)
+
+
+def sinkhorn_rewards(cost: torch.Tensor, epsilon: float = 0.01, num_iters: int = 100, **kwargs):
+    """``ot_rewards(cost, sinkhorn(cost, ...))`` without holding every plan: on the CPU each
+    problem's plan is scored while it is still in the cache.
+
+    Args:
+        cost: ``(..., n, m)``; kwargs: :func:`sinkhorn`'s.
+    Returns:
+        ``(..., n)`` rewards in the costs' dtype.
+    """
+    n, m = cost.shape[-2], cost.shape[-1]
+    if cost.device.type != "cpu" or cost.dim() == 2:
+        return ot_rewards(cost, sinkhorn(cost, epsilon, num_iters, **kwargs))
+    flat = cost.reshape(-1, n, m)
+    rewards = [ot_rewards(c, sinkhorn(c, epsilon, num_iters, **kwargs)) for c in flat]
+    return torch.stack(rewards).reshape(cost.shape[:-1])

@@ -201,3 +201,51 @@ def test_cpu_per_problem_loop_equals_the_batched_path(kernel_dtype):
     batched = rot_ot._sinkhorn(cost, *args)  # the all-at-once path a GPU takes (tensors)
     looped = sinkhorn(cost, 0.01, 60, kernel_dtype=kernel_dtype)  # CPU: numpy, one at a time
     torch.testing.assert_close(looped, batched, rtol=1e-5, atol=1e-10)
+
+
+def test_one_exponential_first_iteration_equals_the_log_domain_one():
+    import math
+
+    import rot.ot as rot_ot
+
+    neg = -_cosine_range_problem(50, 40, seed=4) / 0.01  # float64, costs up to 2
+    f, g, kernel = rot_ot._first_iteration(neg)
+    f_ref = torch.full((50,), -math.log(50), dtype=torch.float64)
+    g_ref = rot_ot._log_half_step(f_ref.unsqueeze(-1), neg, -math.log(40), dim=-2)
+    f_ref = rot_ot._log_half_step(g_ref.unsqueeze(-2), neg, -math.log(50), dim=-1)
+    torch.testing.assert_close(f, f_ref)
+    torch.testing.assert_close(g, g_ref)
+    torch.testing.assert_close(kernel, torch.exp(neg + f_ref[:, None] + g_ref[None, :]))
+    # where entries would underflow it declines, and the plan (log domain) still matches POT's
+    assert rot_ot._first_iteration(neg.float()) is None  # float32: 200 eps > its safe range
+    wide = 5.0 * _cosine_range_problem(30, 30, seed=5)  # costs up to 10: 1000 eps
+    assert rot_ot._first_iteration(-wide / 0.01) is None
+    with pytest.warns(UserWarning):
+        ref = pot.bregman.sinkhorn_log(
+            _uniform(30), _uniform(30), wide.numpy(), 0.01, numItermax=40, stopThr=0.0
+        )
+    np.testing.assert_allclose(sinkhorn(wide, 0.01, 40).numpy(), ref, rtol=1e-6, atol=1e-12)
+
+
+@pytest.mark.parametrize("kernel_dtype", [torch.float64, torch.float32])
+def test_frequent_absorption_keeps_the_plan(kernel_dtype):
+    # scalings absorbed whenever they leave [0.1, 10]: the potentials carry the plan
+    cost = _cosine_range_problem(40, 45, seed=6)
+    with pytest.warns(UserWarning):
+        ref = pot.bregman.sinkhorn_log(
+            _uniform(40), _uniform(45), cost.numpy(), 0.01, numItermax=100, stopThr=0.0
+        )
+    plan = sinkhorn(
+        cost, 0.01, 100, check_every=1, absorb_threshold=10.0, kernel_dtype=kernel_dtype
+    )
+    r, r_ref = ot_rewards(cost, plan).numpy(), -(ref * cost.numpy()).sum(-1)
+    assert np.abs(r - r_ref).max() / np.abs(r_ref).max() < 1e-6
+
+
+def test_sinkhorn_rewards_equal_rewards_of_the_plans():
+    from rot.ot import sinkhorn_rewards
+
+    cost = _cosine_range_problem(3 * 20, 25, seed=7).reshape(3, 20, 25)
+    expected = ot_rewards(cost, sinkhorn(cost, 0.01, 50))
+    torch.testing.assert_close(sinkhorn_rewards(cost, 0.01, 50), expected)
+    torch.testing.assert_close(sinkhorn_rewards(cost[0], 0.01, 50), expected[0])

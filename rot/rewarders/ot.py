@@ -111,13 +111,19 @@ class OTRewarder(TargetFeatureRewarder):
         Returns:
             ``(N, T+1)`` rewards ``-sum_j C_tj P_tj`` per demo.
         """
-        x = self.encode(obs).to(self.cost_dtype)  # encoded once, not once per demo
-        y = self.demo_features().to(self.cost_dtype)
-        cost = self.cost_fn(x.unsqueeze(0).expand(len(y), -1, -1), y)  # (N, T+1, T_e+1)
-        plan = ot.sinkhorn(
-            cost, self.epsilon, self.num_iters, tol=self.tol, kernel_dtype=self.kernel_dtype
+        x = self.encode(obs).to(self.cost_dtype)  # (T+1, f), encoded once, not once per demo
+        y = self.demo_features().to(self.cost_dtype)  # (N, T_e+1, f)
+        n_demos, t_e = y.shape[:2]
+        # one matrix product against every demo step, viewed as (N, T+1, T_e+1)
+        cost = self.cost_fn(x, y.reshape(n_demos * t_e, -1)).view(len(x), n_demos, t_e)
+        rewards = ot.sinkhorn_rewards(
+            cost.transpose(0, 1),
+            self.epsilon,
+            self.num_iters,
+            tol=self.tol,
+            kernel_dtype=self.kernel_dtype,
         )
-        return ot.ot_rewards(cost, plan).float()
+        return rewards.float()
 
     def relabel(
         self, episode: Episode, feature_processor: nn.Module, frames: int
