@@ -24,7 +24,7 @@ ROOT = Path(__file__).resolve().parents[1]
 # name: (suite, task, obs_type, num_demos, train frames, seed frames, eval episodes)
 CASES = {
     "drawer_features": ("metaworld", "drawer_close", "features", 1, 8000, 2000, 5),
-    "drawer_pixels": ("metaworld", "drawer_close", "pixels", 1, 1500, 1000, 2),
+    "drawer_pixels": ("metaworld", "drawer_close", "pixels", 1, 1300, 1000, 2),
     "cartpole_features": ("dmc", "cartpole_swingup", "features", 10, 8000, 2000, 2),
 }
 STAGES = ["env", "render", "act", "sample", "update", "rewarder", "store", "eval", "save", "log"]
@@ -37,7 +37,7 @@ def run_case(name: str, device: str, out: Path) -> str:
     common += [f"device={device}", "seed=1", f"weights_dir={out / 'weights'}"]
     bc_dir, rot_dir = out / f"{name}_bc", out / f"{name}_rot"
     subprocess.run(
-        [py, "scripts/pretrain_bc.py", *common, "bc_steps=200", "num_eval_episodes=1",
+        [py, "scripts/pretrain_bc.py", *common, "bc_steps=100", "num_eval_episodes=1",
          f"hydra.run.dir={bc_dir}"],
         cwd=ROOT, check=True, stdout=subprocess.DEVNULL,
     )  # fmt: skip

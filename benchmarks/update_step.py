@@ -57,21 +57,15 @@ class Agent2022(DDPGAgent):
         self.actor_opt = torch.optim.Adam(self.actor.parameters(), lr=lr, foreach=False)
         self.critic_opt = torch.optim.Adam(self.critic.parameters(), lr=lr, foreach=False)
 
-    def update(self, batch, expert, step, update_actor=True):
-        obs = self.aug(batch.obs.float())
-        next_obs = self.aug(batch.next_obs.float())
-        h = self.encoder(obs)
-        with torch.no_grad():
-            h_next = self.encoder(next_obs)
-        metrics = self.update_critic(h, batch.action, batch.reward, batch.discount, h_next, step)
-        metrics.update(self.update_actor(h.detach(), obs, expert, step))
-        t = self.critic_target_tau
-        with torch.no_grad():
-            for p, tp in zip(
-                self.critic.parameters(), self.critic_target.parameters(), strict=True
-            ):
-                tp.data.copy_(t * p.data + (1 - t) * tp.data)
+    @staticmethod
+    def _floats(metrics):
         return {k: float(v.item()) for k, v in metrics.items()}  # one sync per metric
+
+    @torch.no_grad()
+    def soft_update_target(self):
+        t = self.critic_target_tau
+        for p, tp in zip(self.critic.parameters(), self.critic_target.parameters(), strict=True):
+            tp.data.copy_(t * p.data + (1 - t) * tp.data)
 
     def update_actor(self, h, obs_aug, expert, step):
         # the critic keeps requires_grad: backward also computes its weight gradients

@@ -202,6 +202,11 @@ class DDPGAgent:
         if update_actor:
             metrics.update(self.update_actor(h.detach(), obs, expert, step))
         self.soft_update_target()
+        return self._floats(metrics)
+
+    @staticmethod
+    def _floats(metrics: dict[str, torch.Tensor]) -> dict[str, float]:
+        """Tensor metrics as floats with one host sync for all of them."""
         keys = list(metrics)
         values = torch.stack([metrics[k].float() for k in keys]).tolist()
         return dict(zip(keys, values, strict=True))
