@@ -157,7 +157,8 @@ def _sinkhorn(
     """One problem (or, on a GPU, a batch); ``out``: where to write the plan."""
     n, m = cost.shape[-2], cost.shape[-1]
     neg = -cost / epsilon  # (..., n, m)
-    # Iteration 1 in the log domain, starting from u = a (POT's start; any constant gives the same).
+    # Iteration 1 from u = a (POT's start; any constant gives the same): with one exponential
+    # where nothing underflows, else in the log domain.
     first = _first_iteration(neg) if num_iters > 1 else None
     if first is None:
         log_a, log_b = -math.log(n), -math.log(m)
@@ -204,13 +205,14 @@ def _sinkhorn(
             kernel, kernel_t = _with_transpose(_stabilized_kernel(neg, f, g, kernel_dtype), on_cpu)
             u = _ones_like(f, kernel_dtype, on_cpu)
             k_t_u = matvec(kernel_t, u)
-    plan = _into(_tensor(kernel, neg), out)  # in the costs' dtype
+    kernel = torch.from_numpy(kernel) if on_cpu else kernel
+    plan = _into(kernel, out, cost.dtype)  # in the costs' dtype
     return plan.mul_(_tensor(u, f).unsqueeze(-1)).mul_(_tensor(v, g).unsqueeze(-2))
 
 
-def _into(x: torch.Tensor, out: torch.Tensor | None) -> torch.Tensor:
-    """``x`` copied into ``out`` (or a copy of ``x`` when ``out`` is None)."""
-    return x.clone() if out is None else out.copy_(x)
+def _into(x: torch.Tensor, out: torch.Tensor | None, dtype=None) -> torch.Tensor:
+    """``x`` copied (cast to ``dtype``) into ``out``, or into a new tensor when ``out`` is None."""
+    return x.to(dtype or x.dtype, copy=True) if out is None else out.copy_(x)
 
 
 def _with_transpose(kernel: torch.Tensor, as_numpy: bool):
