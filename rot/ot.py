@@ -152,9 +152,18 @@ def sinkhorn(
 
 
 def _sinkhorn(
-    cost, epsilon, num_iters, tol, check_every, absorb_threshold, kernel_dtype, out=None
+    cost,
+    epsilon,
+    num_iters,
+    tol,
+    check_every,
+    absorb_threshold,
+    kernel_dtype,
+    out=None,
+    use_numpy: bool | None = None,
 ) -> torch.Tensor:
-    """One problem (or, on a GPU, a batch); ``out``: where to write the plan."""
+    """One problem (or, on a GPU, a batch); ``out``: where to write the plan; ``use_numpy``:
+    iterate on numpy arrays (default: on the CPU) or on tensors."""
     n, m = cost.shape[-2], cost.shape[-1]
     neg = -cost / epsilon  # (..., n, m)
     # Iteration 1 from u = a (POT's start; any constant gives the same): with one exponential
@@ -171,7 +180,7 @@ def _sinkhorn(
     else:
         f, g, kernel = first
         kernel = _flushed(kernel, kernel_dtype)
-    on_cpu = cost.device.type == "cpu"
+    on_cpu = cost.device.type == "cpu" if use_numpy is None else use_numpy
     lo, hi = 1.0 / absorb_threshold, absorb_threshold
     tiny = torch.finfo(kernel_dtype).tiny
     a, b = 1.0 / n, 1.0 / m
@@ -196,7 +205,7 @@ def _sinkhorn(
                 raise FloatingPointError("Sinkhorn scalings overflowed; raise epsilon")
             # Redo it with a check (and absorption) after every iteration.
             safe = min(absorb_threshold, _SAFE_THRESHOLD[kernel_dtype == torch.float64])
-            return _sinkhorn(cost, epsilon, num_iters, tol, 1, safe, kernel_dtype, out)
+            return _sinkhorn(cost, epsilon, num_iters, tol, 1, safe, kernel_dtype, out, on_cpu)
         if last or (tol > 0 and float(abs(v * k_t_u * m - 1.0).max()) < tol):
             break
         if bool(((u > hi) | (u < lo)).any() | ((v > hi) | (v < lo)).any()):

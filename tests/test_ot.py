@@ -193,13 +193,16 @@ def test_float32_kernel_on_float64_costs_stays_within_1e6_of_float64():
 
 
 @pytest.mark.parametrize("kernel_dtype", [torch.float32, torch.float64])
-def test_cpu_per_problem_loop_equals_the_batched_path(kernel_dtype):
+@pytest.mark.parametrize("tol", [0.0, 1e-3])
+def test_cpu_numpy_loop_equals_the_batched_tensor_path(kernel_dtype, tol):
     import rot.ot as rot_ot
 
     cost = _cosine_range_problem(4 * 30, 30, seed=2).reshape(4, 30, 30)
-    args = (0.01, 60, 0.0, 10, rot_ot._default_threshold(kernel_dtype), kernel_dtype)
-    batched = rot_ot._sinkhorn(cost, *args)  # the all-at-once path a GPU takes (tensors)
-    looped = sinkhorn(cost, 0.01, 60, kernel_dtype=kernel_dtype)  # CPU: numpy, one at a time
+    cost[1] *= 20.0  # a wide range: the log-domain start and absorptions
+    args = (0.01, 60, tol, 10, rot_ot._default_threshold(kernel_dtype), kernel_dtype)
+    # the all-at-once path a GPU takes, on tensors
+    batched = rot_ot._sinkhorn(cost, *args, use_numpy=False)
+    looped = sinkhorn(cost, 0.01, 60, tol=tol, kernel_dtype=kernel_dtype)  # CPU: numpy, in turn
     torch.testing.assert_close(looped, batched, rtol=1e-5, atol=1e-10)
 
 
