@@ -14,7 +14,7 @@ assert torch.cuda.is_available(), "no CUDA device: this script is for a GPU mach
 print(torch.__version__, torch.version.cuda, torch.cuda.get_device_name(0))
 PY
 timeout 150 $PY benchmarks/ot_rewarder.py --device cuda --repeats 9 | tee "$OUT/ot_rewarder.md"
-timeout 120 $PY benchmarks/update_step.py --device cuda --repeats 60 --pixel-repeats 30 \
+timeout 150 $PY benchmarks/update_step.py --device cuda --repeats 60 --pixel-repeats 30 --bf16 \
     | tee "$OUT/update_step.md"
 timeout 200 $PY benchmarks/end_to_end.py --device cuda --out runs/bench/end_to_end_gpu \
     | tee "$OUT/end_to_end.md"

@@ -13,6 +13,7 @@ Paper-sized agent (Table 1): hidden 1024, feature 50, batch 256, BC term with th
 
     python benchmarks/update_step.py [--obs features|pixels|both] [--repeats 30]
     python benchmarks/update_step.py --allocators default,tuned   # each in its own process
+    python benchmarks/update_step.py --obs pixels --bf16          # + ours with bf16 convolutions
 
 Reports ms per update (median, range), GFLOP per update, the floor and the ratios.
 """
@@ -83,9 +84,9 @@ class Agent2022(DDPGAgent):
         return metrics
 
 
-def _make(obs: str, cls, device, batch_size: int):
+def _make(obs: str, cls, device, batch_size: int, bf16_encoder: bool = False):
     obs_shape = (39,) if obs == "features" else (9, 84, 84)
-    agent = cls(obs_shape, (4,), obs, device, **TABLE1)
+    agent = cls(obs_shape, (4,), obs, device, bf16_encoder=bf16_encoder, **TABLE1)
     agent.load_bc({"encoder": agent.encoder.state_dict(), "actor": agent.actor.state_dict()})
     g = torch.Generator().manual_seed(0)
 
@@ -220,9 +221,9 @@ def _fmt(times: list[float]) -> str:
     return f"{statistics.median(times):.1f} ({min(times):.1f}-{max(times):.1f})"
 
 
-def run(obs: str, repeats: int, device: str, batch_size: int, label: str) -> None:
+def run(obs: str, repeats: int, device: str, batch_size: int, label: str, bf16=False) -> None:
     torch.manual_seed(0)
-    ours, batch, expert = _make(obs, DDPGAgent, device, batch_size)
+    ours, batch, expert = _make(obs, DDPGAgent, device, batch_size, bf16_encoder=bf16)
     old, _, _ = _make(obs, Agent2022, device, batch_size)
     gflop, gflop_old = _gflop(ours, batch, expert), _gflop(old, batch, expert)
     floor, kernels = _floor_ms(ours, batch, expert, device)
@@ -251,6 +252,7 @@ def main() -> None:
         default=None,
         help="comma list of default,tuned: rerun this script once per allocator setting",
     )
+    parser.add_argument("--bf16", action="store_true", help="also pixels with bf16_encoder=true")
     parser.add_argument("--allocator", default="default", help=argparse.SUPPRESS)
     parser.add_argument("--no-header", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
@@ -260,6 +262,7 @@ def main() -> None:
             cmd = [sys.argv[0], "--obs", args.obs, "--repeats", str(args.repeats)]
             cmd += ["--pixel-repeats", str(args.pixel_repeats), "--device", args.device]
             cmd += ["--batch-size", str(args.batch_size), "--allocator", name, "--no-header"]
+            cmd += ["--bf16"] if args.bf16 else []
             subprocess.run([sys.executable, *cmd], check=True, env=os.environ.copy())
         return
     if args.allocator == "tuned":
@@ -272,6 +275,9 @@ def main() -> None:
     for obs in ("features", "pixels") if args.obs == "both" else (args.obs,):
         reps = args.repeats if obs == "features" else args.pixel_repeats
         run(obs, reps, args.device, args.batch_size, f"malloc {args.allocator}")
+        if obs == "pixels" and args.bf16:
+            label = f"malloc {args.allocator}, ours with bf16 encoder"
+            run(obs, reps, args.device, args.batch_size, label, bf16=True)
 
 
 def _header(device: str) -> None:

@@ -172,3 +172,21 @@ def test_bad_bc_config():
         _agent(bc={"weight_type": "nope"})
     with pytest.raises(ValueError, match="schedule"):
         _agent(bc={"linear_schedule": "cosine(1)"})
+
+
+def test_bf16_encoder_keeps_float32_weights_and_features():
+    torch.manual_seed(0)
+    ref = _agent("pixels")
+    agent = _agent("pixels", bf16_encoder=True)
+    agent.encoder.load_state_dict(ref.encoder.state_dict())
+    obs = _batch(agent).obs.float()
+    h, h_ref = agent._encode(agent.encoder, obs), ref._encode(ref.encoder, obs)
+    assert h.dtype == torch.float32
+    # bf16 convolutions: ~3 significant digits of the same features
+    assert ((h - h_ref).norm() / h_ref.norm()).item() < 2e-2
+    agent.load_bc({"encoder": agent.encoder.state_dict(), "actor": agent.actor.state_dict()})
+    metrics = agent.update(_batch(agent), _expert(agent), step=100)
+    assert all(np.isfinite(v) for v in metrics.values())
+    for p in agent.encoder.parameters():
+        assert p.dtype == torch.float32 and p.grad is not None and p.grad.dtype == torch.float32
+    assert _agent("features", bf16_encoder=True).bf16_encoder is False  # pixels only

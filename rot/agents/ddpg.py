@@ -74,6 +74,9 @@ class DDPGAgent:
         lr, feature_dim, hidden_dim, critic_target_tau, num_expl_steps, stddev_schedule,
         stddev_clip, augmentation_pad: DrQ-v2 hyperparameters (paper Table 1).
         bc: the BC regularizer (``BCConfig`` or its dict).
+        bf16_encoder: run the pixel encoder's convolutions under bf16 autocast (weights, their
+            gradients and everything after the encoder stay float32); 3-4x faster convolutions on
+            CPUs with AVX512-BF16 (benchmarks/update_step.py, RESULTS.md section 6).
     """
 
     def __init__(
@@ -91,6 +94,7 @@ class DDPGAgent:
         stddev_clip: float = 0.3,
         augmentation_pad: int = 4,
         bc: BCConfig | dict | None = None,
+        bf16_encoder: bool = False,
     ) -> None:
         self.obs_shape = tuple(obs_shape)
         self.action_shape = tuple(action_shape)
@@ -112,6 +116,7 @@ class DDPGAgent:
         self.critic_target = copy.deepcopy(self.critic)
         _set_requires_grad(self.critic_target, False)
         self.aug = RandomShiftsAug(augmentation_pad if obs_type == "pixels" else 0)
+        self.bf16_encoder = bool(bf16_encoder) and obs_type == "pixels"
 
         self.encoder_opt = _make_adam(self.encoder.parameters(), lr)
         self.actor_opt = _make_adam(self.actor.parameters(), lr)
@@ -139,7 +144,7 @@ class DDPGAgent:
         ``eval_mode``: the mean; otherwise a clipped-normal sample with the scheduled std, or a
         uniform action during the first ``num_expl_steps`` steps.
         """
-        h = self.encoder(self._obs_tensor(obs).unsqueeze(0))
+        h = self._encode(self.encoder, self._obs_tensor(obs).unsqueeze(0))
         std = self._stddev(step)
         dist = self.actor(h, std)
         if eval_mode:
@@ -150,6 +155,14 @@ class DDPGAgent:
                 action.uniform_(-1.0, 1.0)
         return action[0].cpu().numpy()
 
+    def _encode(self, encoder: nn.Module, obs: torch.Tensor) -> torch.Tensor:
+        """``(B, *obs_shape) -> (B, repr_dim)`` float32 (bf16 convolutions if configured)."""
+        if not self.bf16_encoder:
+            return encoder(obs)
+        with torch.autocast(self.device.type, dtype=torch.bfloat16):
+            h = encoder(obs)
+        return h.float()
+
     def feature_processor(self) -> nn.Module:
         """The online feature processor ``f_phi`` whose target copy the OT rewarder uses:
         encoder + actor trunk (for features the encoder is the identity)."""
@@ -159,7 +172,7 @@ class DDPGAgent:
     def bc_update(self, expert: ExpertBatch) -> dict[str, float]:
         """One supervised step of encoder + actor on expert pairs (paper Eq. 1, MSE on the mean)."""
         obs = self.aug(expert.obs.float())
-        mean = self.actor.mean(self.encoder(obs))
+        mean = self.actor.mean(self._encode(self.encoder, obs))
         loss = losses.bc_loss(mean, expert.action, "mse", self.bc.sigma)
         for opt in (self.encoder_opt, self.actor_opt):
             if opt is not None:
@@ -195,9 +208,9 @@ class DDPGAgent:
         """
         obs = self.aug(batch.obs.float())
         next_obs = self.aug(batch.next_obs.float())
-        h = self.encoder(obs)
+        h = self._encode(self.encoder, obs)
         with torch.no_grad():
-            h_next = self.encoder(next_obs)
+            h_next = self._encode(self.encoder, next_obs)
         metrics = self.update_critic(h, batch.action, batch.reward, batch.discount, h_next, step)
         if update_actor:
             metrics.update(self.update_actor(h.detach(), obs, expert, step))
@@ -244,7 +257,7 @@ class DDPGAgent:
                 if expert is None:
                     raise ValueError("bc.regularize=true needs an expert batch")
                 with torch.no_grad():
-                    h_expert = self.encoder(self.aug(expert.obs.float()))
+                    h_expert = self._encode(self.encoder, self.aug(expert.obs.float()))
                 bc = losses.bc_loss(
                     self.actor.mean(h_expert), expert.action, self.bc.loss, self.bc.sigma
                 )
@@ -268,7 +281,7 @@ class DDPGAgent:
                 "bc weight_type=qfilter needs the BC policy: call load_bc(<BC checkpoint>) first"
             )
         with torch.no_grad():
-            bc_action = self.bc_actor.mean(self.bc_encoder(obs_aug))
+            bc_action = self.bc_actor.mean(self._encode(self.bc_encoder, obs_aug))
             q_bc = torch.min(*self.critic(h, bc_action))
         return losses.qfilter_weight(q_policy.detach(), q_bc)
 
