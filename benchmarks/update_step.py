@@ -181,10 +181,14 @@ def _floor_ms(agent, batch, expert, device, repeats: int = 20) -> tuple[float, i
     total = 0.0
     for (func, spec), count in recorder.calls.items():
         args = _materialize(spec)
-        for _ in range(3):
+        for _ in range(2):
+            _sync(device)
+            t0 = time.perf_counter()
             func(*args)
+            _sync(device)
+        slow = time.perf_counter() - t0 > 0.05  # big convolutions: fewer repeats
         times = []
-        for _ in range(repeats):
+        for _ in range(5 if slow else repeats):
             _sync(device)
             t0 = time.perf_counter()
             func(*args)
