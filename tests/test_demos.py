@@ -136,6 +136,8 @@ OTHER_SHIPPED = [
     ("dmc", "cartpole_swingup", 10, 500, 1, False),  # from the trained expert (no success)
     ("dmc", "walker_stand", 10, 500, 6, False),
     ("dmc", "walker_walk", 10, 500, 6, False),
+    ("dmc", "finger_spin", 10, 500, 2, False),
+    ("dmc", "cheetah_run", 10, 500, 6, False),
 ]
 
 
@@ -144,8 +146,9 @@ def test_shipped_fetch_and_particle_demos_are_valid(suite, task, n, steps, adim,
     from rot.paths import demo_path
 
     d = load_demos(demo_path("expert_demos", suite, task), suite=suite, task=task)
-    if suite == "dmc":  # kept by return: the experts score ~857 (cartpole), ~970 / ~940 (walker)
-        assert len(d) == n and (d.rewards.sum(1) >= 700).all()
+    if suite == "dmc":  # kept by return (collect_demos min_return, see benchmarks/RESULTS.md)
+        min_return = {"cheetah_run": 450}.get(task, 700)
+        assert len(d) == n and (d.rewards.sum(1) >= min_return).all()
     else:
         assert len(d) == n and d.success_rate(at_end=at_end) == 1.0
     assert d.actions.shape[1:] == (steps, adim) and d.pixels.shape[2:] == (3, 84, 84)
