@@ -9,7 +9,8 @@ marginals are within 1e-6 (``tol=1e-6``; POT, and so the 2022 path, stops at ``s
 all float64, all float32.
 Reference: float64 costs from the same features, 100 log-domain iterations (POT
 ``sinkhorn_log``). Trajectories: shipped demos (drawer_close 63x1, cartpole_swingup 500x10;
-episode = demo 0 three steps late), correlated random walks / drifting images, i.i.d. noise.
+episode = demo 0 three steps late), correlated random walks / drifting images (the episode follows
+demo 0), i.i.d. noise (the episode independent of the demos).
 
     python benchmarks/ot_rewarder.py [--repeats 7] [--device cpu]
 
@@ -100,7 +101,8 @@ def _shipped(suite: str, task: str, obs_type: str, n: int, t: int):
 
 
 def _time(fn, repeats: int, device: str) -> tuple[float, float, float, object]:
-    fn()  # warm-up
+    for _ in range(3):  # warm-up (caches, allocator, lazy init)
+        fn()
     times, out = [], None
     for _ in range(repeats):
         if device.startswith("cuda"):
@@ -125,11 +127,16 @@ def _case(obs_type, t, n, kind, rng, device, repeats) -> str:
     if kind == "shipped":
         episode, demos = _shipped(*SHIPPED[(t, n)], obs_type, n, t)
     elif obs_type == "features":
-        demos = _trajectories(rng, n, t + 1, 39, kind == "correlated")
-        episode = demos[0] + 0.05 * rng.normal(size=demos[0].shape).astype(np.float32)
+        demos = _trajectories(rng, n + 1, t + 1, 39, kind == "correlated")
+        if kind == "correlated":  # the episode follows demo 0 with noise
+            episode = demos[0] + 0.05 * rng.normal(size=demos[0].shape).astype(np.float32)
+        else:  # independent of every demo: the plan never converges early
+            episode = demos[n]
+        demos = demos[:n]
     else:
-        demos = _pixel_trajectories(rng, n, t + 1, kind == "correlated")
-        episode = demos[0]
+        demos = _pixel_trajectories(rng, n + 1, t + 1, kind == "correlated")
+        episode = demos[0] if kind == "correlated" else demos[n]
+        demos = demos[:n]
     if obs_type == "features":
         encoder = networks.IdentityEncoder(demos.shape[2:])
     else:
