@@ -8,7 +8,7 @@ num_expl_steps: 0             # ROT: 0 (OT/DAC: 2000)
 stddev_schedule: 0.1          # ROT: 0.1 (OT/DAC: linear(1,0.1,500000))
 stddev_clip: 0.3
 augmentation_pad: 4           # random shift for pixels (features: none)
-bf16_encoder: false           # pixels: bf16 autocast convolutions (3-4x faster on AVX512-BF16 CPUs)
+bf16_encoder: false           # pixels: bf16 autocast convolutions (a CPU pixel update 1.2 -> 0.9 s)
 bc:
   regularize: ${bc_regularize}
   weight_type: ${bc_weight_type}   # qfilter | linear | fixed

@@ -75,8 +75,9 @@ class DDPGAgent:
         stddev_clip, augmentation_pad: DrQ-v2 hyperparameters (paper Table 1).
         bc: the BC regularizer (``BCConfig`` or its dict).
         bf16_encoder: run the pixel encoder's convolutions under bf16 autocast (weights, their
-            gradients and everything after the encoder stay float32); 3-4x faster convolutions on
-            CPUs with AVX512-BF16 (benchmarks/update_step.py, RESULTS.md section 6).
+            gradients and everything after the encoder stay float32). On the 2-vCPU AVX512-BF16
+            box: conv kernels ~2x faster, a pixel update 1.21 -> 0.90 s; BC learned the same
+            (benchmarks/update_step.py, RESULTS.md section 6).
     """
 
     def __init__(
