@@ -1,6 +1,7 @@
 """Optimal-transport core: cost matrices and a batched, numerically safe Sinkhorn.
 
-Pure torch, no agent state. Every function is batched over leading dimensions.
+Torch tensors in and out (the CPU Sinkhorn iterates on numpy views), no agent state. Every
+function is batched over leading dimensions.
 """
 
 from __future__ import annotations

@@ -140,3 +140,30 @@ def test_stepwise_reward_by_hand(cost):
     best = int(np.argmax(per_demo[:, 1:].sum(1)))
     assert m["ot/demo"] == best
     np.testing.assert_allclose(ep.rewards, per_demo[best, 1:], rtol=1e-5, atol=1e-5)
+
+
+def test_precision_choices_agree_and_unknown_is_refused():
+    import ot as pot
+
+    demos = np.stack([_traj(40, 0.3), _traj(40, -0.5)])
+    obs = torch.from_numpy(_traj(40, 0.0))
+    fp = CountingIdentity()
+    out = {}
+    for precision in ("mixed", "float64", "float32"):
+        rw = _rewarder(demos, fp, auto_scale=False, precision=precision)
+        out[precision] = rw.rewards(obs).double().numpy()  # (2, 41)
+    # float64 reference: POT's log-domain solver on float64 cosine costs
+    from rot.ot import cosine_cost
+
+    for i, demo in enumerate(demos):
+        c = cosine_cost(obs.double(), torch.from_numpy(demo).double()).numpy()
+        u = np.full(41, 1 / 41)
+        with pytest.warns(UserWarning):  # not converged after 100 iterations
+            plan = pot.bregman.sinkhorn_log(u, u, c, 0.01, numItermax=100, stopThr=0.0)
+        ref = -(plan * c).sum(-1)
+        scale = np.abs(ref).max()
+        assert np.abs(out["float64"][i] - ref).max() / scale < 1e-6
+        assert np.abs(out["mixed"][i] - ref).max() / scale < 1e-5
+        assert np.abs(out["float32"][i] - ref).max() / scale < 1e-2
+    with pytest.raises(ValueError, match="precision"):
+        _rewarder(demos, fp, precision="float16")
