@@ -22,10 +22,10 @@ from __future__ import annotations
 
 import argparse
 import statistics
-import time
 
 import numpy as np
 import torch
+from timing import time_ms
 
 
 def _trajectories(rng, n, t, d, correlated: bool) -> np.ndarray:
@@ -101,17 +101,7 @@ def _shipped(suite: str, task: str, obs_type: str, n: int, t: int):
 
 
 def _time(fn, repeats: int, device: str) -> tuple[float, float, float, object]:
-    for _ in range(3):  # warm-up (caches, allocator, lazy init)
-        fn()
-    times, out = [], None
-    for _ in range(repeats):
-        if device.startswith("cuda"):
-            torch.cuda.synchronize()
-        t0 = time.perf_counter()
-        out = fn()
-        if device.startswith("cuda"):
-            torch.cuda.synchronize()
-        times.append(1e3 * (time.perf_counter() - t0))
+    times, out = time_ms(fn, repeats, device=device)
     return statistics.median(times), min(times), max(times), out
 
 

@@ -18,11 +18,11 @@ from __future__ import annotations
 import argparse
 import statistics
 import tempfile
-import time
 from pathlib import Path
 
 import numpy as np
 import torch
+from timing import fmt, time_ms
 from torch.utils.data import DataLoader, IterableDataset, get_worker_info
 
 from rot.episode import Episode
@@ -119,18 +119,11 @@ def _ours(episodes, obs: str) -> ReplayBuffer:
 
 
 def _times(next_batch, n: int) -> list[float]:
-    for _ in range(5):
-        next_batch()
-    out = []
-    for _ in range(n):
-        t0 = time.perf_counter()
-        next_batch()
-        out.append(1e3 * (time.perf_counter() - t0))
-    return out
+    return time_ms(next_batch, n, warmup=5)[0]
 
 
 def _fmt(t: list[float]) -> str:
-    return f"{statistics.median(t):.2f} ({min(t):.2f}-{max(t):.2f})"
+    return fmt(t, digits=2)
 
 
 def _update_fn():

@@ -29,6 +29,7 @@ import time
 from collections import Counter
 
 import torch
+from timing import fmt, sync, time_ms
 from torch.utils._python_dispatch import TorchDispatchMode
 from torch.utils.flop_counter import FlopCounterMode
 
@@ -107,22 +108,8 @@ def _make(obs: str, cls, device, batch_size: int, bf16_encoder: bool = False):
     return agent, batch, expert
 
 
-def _sync(device) -> None:
-    if torch.device(device).type == "cuda":
-        torch.cuda.synchronize()
-
-
 def _time_updates(agent, batch, expert, repeats: int, device) -> list[float]:
-    for _ in range(3):  # warm-up (Adam state, allocator)
-        agent.update(batch, expert, step=10_000)
-    times = []
-    for _ in range(repeats):
-        _sync(device)
-        t0 = time.perf_counter()
-        agent.update(batch, expert, step=10_000)
-        _sync(device)
-        times.append(1e3 * (time.perf_counter() - t0))
-    return times
+    return time_ms(lambda: agent.update(batch, expert, step=10_000), repeats, device=device)[0]
 
 
 KERNELS = {
@@ -182,17 +169,17 @@ def _floor_ms(agent, batch, expert, device, repeats: int = 20) -> tuple[float, i
     for (func, spec), count in recorder.calls.items():
         args = _materialize(spec)
         for _ in range(2):
-            _sync(device)
+            sync(device)
             t0 = time.perf_counter()
             func(*args)
-            _sync(device)
+            sync(device)
         slow = time.perf_counter() - t0 > 0.05  # big convolutions: fewer repeats
         times = []
         for _ in range(5 if slow else repeats):
-            _sync(device)
+            sync(device)
             t0 = time.perf_counter()
             func(*args)
-            _sync(device)
+            sync(device)
             times.append(time.perf_counter() - t0)
         total += count * statistics.median(times)
     return 1e3 * total, sum(recorder.calls.values())
@@ -209,20 +196,8 @@ def _peak(device) -> float:
     """GFLOP/s of a 1024^3 fp32 matmul (median of 20)."""
     a = torch.randn(1024, 1024, device=device)
     b = torch.randn(1024, 1024, device=device)
-    for _ in range(3):
-        a @ b
-    times = []
-    for _ in range(20):
-        _sync(device)
-        t0 = time.perf_counter()
-        a @ b
-        _sync(device)
-        times.append(time.perf_counter() - t0)
-    return 2 * 1024**3 / statistics.median(times) / 1e9
-
-
-def _fmt(times: list[float]) -> str:
-    return f"{statistics.median(times):.1f} ({min(times):.1f}-{max(times):.1f})"
+    times, _ = time_ms(lambda: a @ b, 20, device=device)
+    return 2 * 1024**3 / (statistics.median(times) / 1e3) / 1e9
 
 
 def run(obs: str, repeats: int, device: str, batch_size: int, label: str, bf16=False) -> None:
@@ -239,7 +214,7 @@ def run(obs: str, repeats: int, device: str, batch_size: int, label: str, bf16=F
     m_ours, m_old = statistics.median(t_ours), statistics.median(t_old)
     print(
         f"| {obs} | {label} | {gflop:.2f} ({gflop_old:.2f}) | {floor:.1f} ({kernels} kernels) | "
-        f"{_fmt(t_ours)} | {_fmt(t_old)} | {m_ours / floor:.2f}x | {m_old / m_ours:.2f}x |",
+        f"{fmt(t_ours)} | {fmt(t_old)} | {m_ours / floor:.2f}x | {m_old / m_ours:.2f}x |",
         flush=True,
     )
 

@@ -205,7 +205,7 @@ def _sinkhorn(
             if check_every == 1:
                 raise FloatingPointError("Sinkhorn scalings overflowed; raise epsilon")
             # Redo it with a check (and absorption) after every iteration.
-            safe = min(absorb_threshold, _SAFE_THRESHOLD[kernel_dtype == torch.float64])
+            safe = min(absorb_threshold, _default_threshold(kernel_dtype, every_iteration=True))
             return _sinkhorn(cost, epsilon, num_iters, tol, 1, safe, kernel_dtype, out, on_cpu)
         if last or (tol > 0 and float(abs(v * k_t_u * m - 1.0).max()) < tol):
             break
@@ -259,14 +259,13 @@ def _tensor(x, like: torch.Tensor) -> torch.Tensor:
     return x.to(dtype=like.dtype, device=like.device)
 
 
-def _default_threshold(dtype: torch.dtype) -> float:
+def _default_threshold(dtype: torch.dtype, every_iteration: bool = False) -> float:
     """Scalings checked every ``check_every`` iterations may reach this before absorption: far
-    from float32's 3e38 (a kernel entry flushed at 1e-38 would still carry < 1e-18 of mass)."""
-    return 1e50 if dtype == torch.float64 else 1e10
-
-
-# After a block under/overflowed: checked (and absorbed) every iteration, float32 / float64.
-_SAFE_THRESHOLD = {False: 1e4, True: 1e50}
+    from float32's 3e38 (a kernel entry flushed at 1e-38 would still carry < 1e-18 of mass).
+    ``every_iteration``: the bound of the per-iteration fallback after a block under/overflowed."""
+    if dtype == torch.float64:
+        return 1e50
+    return 1e4 if every_iteration else 1e10
 
 
 def ot_rewards(cost: torch.Tensor, plan: torch.Tensor) -> torch.Tensor:
