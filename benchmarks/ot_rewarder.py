@@ -146,7 +146,7 @@ def _case(obs_type, t, n, kind, rng, device, repeats) -> str:
     }
     medians = {}
     for name, kw in variants.items():
-        rw = OTRewarder(demos, target, obs_type, 3, device, auto_scale=False, **kw)
+        rw = OTRewarder(demos, target, obs_type, 3, device, scale_rule="fixed", **kw)
         med, lo, hi, ours = _time(lambda rw=rw: rw.rewards(ep), repeats, device)  # demo cache warm
         err = float((ours.cpu().double() - ref).abs().max() / scale)
         medians[name] = med

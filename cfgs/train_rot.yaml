@@ -17,6 +17,7 @@ expert_batch_size: ${batch_size}   # expert (obs, action) pairs per BC term (202
 eval_every_frames: 5000
 save_every_frames: 10000
 log_every_frames: 2000
+trace_updates: 0              # > 0: every metric of the first this-many updates in trace.csv
 replay_buffer_size: 150000
 # A killed run continues from its last checkpoint (rot/resume.py). auto: when hydra.run.dir already
 # holds a checkpoint (rerun the same command); true: also the newest earlier run of this

@@ -99,9 +99,10 @@ def bc_checkpoint_file(cfg: DictConfig) -> Path:
 
 
 def needs_bc_checkpoint(cfg: DictConfig) -> bool:
-    """BC initialization (``load_bc``) or the soft Q-filter's reference policy needs one."""
-    qfilter = cfg.bc_regularize and cfg.agent.bc.weight_type == "qfilter"
-    return bool(cfg.load_bc or qfilter)
+    """BC initialization (``load_bc``) or the reference policy of the soft Q-filter or of the
+    replay-state regularizer (``agent.bc.policy_reg``) needs one."""
+    reference = cfg.agent.bc.weight_type == "qfilter" or cfg.agent.bc.policy_reg > 0
+    return bool(cfg.load_bc or (cfg.bc_regularize and reference))
 
 
 def load_bc_into(agent: DDPGAgent, cfg: DictConfig) -> Path:

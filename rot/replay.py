@@ -157,19 +157,33 @@ class ReplayBuffer:
         slots, weights, bootstrap, next_idx = self.nstep_window(idx)
         return self._stored_returns(slots, weights), bootstrap.astype(np.float32), next_idx
 
-    def _stored_returns(self, slots: np.ndarray, weights: np.ndarray) -> np.ndarray:
-        """``(B,)`` float32 n-step returns from the rewards stored with the episodes."""
-        return (self.reward[slots] * weights).sum(1).astype(np.float32)
+    def _stored_returns(
+        self, slots: np.ndarray, weights: np.ndarray, scale: float = 1.0
+    ) -> np.ndarray:
+        """``(B,)`` float32 n-step returns from the rewards stored with the episodes, each
+        reward multiplied by ``scale`` (in float32) first."""
+        rewards = self.reward[slots]
+        if scale != 1.0:
+            rewards = rewards * np.float32(scale)
+        return (rewards * weights).sum(1).astype(np.float32)
 
-    def sample(self, batch_size: int, transition_reward: RewardFn | None = None) -> Batch:
-        """A batch of n-step transitions. With ``transition_reward`` (a learned reward such as
-        DAC's), every transition of each n-step window is rescored now, from its stacked
-        observation ``(B*n, *obs)`` and action ``(B*n, A)``, instead of using the stored reward."""
+    def sample(
+        self,
+        batch_size: int,
+        transition_reward: RewardFn | None = None,
+        reward_scale: float = 1.0,
+    ) -> Batch:
+        """A batch of n-step transitions. The stored rewards are unscaled; ``reward_scale`` (the
+        rewarder's current scale) multiplies each before the n-step sum. With
+        ``transition_reward`` (a learned reward such as DAC's), every transition of each n-step
+        window is rescored now, from its stacked observation ``(B*n, *obs)`` and action
+        ``(B*n, A)``, instead of using the stored reward."""
         idx = self.sample_indices(batch_size)
         slots, weights, bootstrap, next_idx = self.nstep_window(idx)
         dev = self.device
         if transition_reward is None:
-            ret = torch.from_numpy(self._stored_returns(slots, weights)).to(dev, non_blocking=True)
+            ret = self._stored_returns(slots, weights, reward_scale)
+            ret = torch.from_numpy(ret).to(dev, non_blocking=True)
         else:
             flat = slots.reshape(-1)
             r = transition_reward(

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import csv
 import time
 from collections import defaultdict
 from pathlib import Path
@@ -84,6 +85,10 @@ class Trainer:
         if resume is not None:
             self.logger.truncate(resume["counters"]["log_rows"])
         self.video = VideoRecorder(self.run_dir / "videos") if cfg.save_video else None
+        self._trace = None
+        if cfg.trace_updates > 0 and resume is None:  # the first updates of a fresh run only
+            self._trace = UpdateTrace(self.run_dir / "trace.csv", cfg.trace_updates)
+            self.agent.track_step_size = True
 
     @property
     def frame(self) -> int:
@@ -232,7 +237,7 @@ class Trainer:
         bc_term = self.cfg.bc_regularize and update_actor
         with self._stats.timed("sample"):
             reward_fn = rewarder.transition_rewards if learned_reward else None
-            batch = self.replay.sample(self.cfg.batch_size, reward_fn)
+            batch = self.replay.sample(self.cfg.batch_size, reward_fn, rewarder.replay_scale)
             expert = None
             if bc_term or learned_reward:
                 expert = self.expert.sample(self.cfg.expert_batch_size)
@@ -253,6 +258,8 @@ class Trainer:
                 f"the last good checkpoint is {self.run_dir / 'checkpoints' / 'last'}"
             )
         self._stats.add_update(metrics)
+        if self._trace is not None:
+            self._trace.add(self.step, self.frame, metrics)
 
     def _end_episode(self, episode) -> None:
         """Relabel the finished episode, store it, log one train row."""
@@ -293,9 +300,42 @@ class Trainer:
             self._next_log += self.cfg.log_every_frames
 
     def close(self) -> None:
+        if self._trace is not None:
+            self._trace.write()
         self.logger.close()
         self.train_env.close()
         self.eval_env.close()
+
+
+class UpdateTrace:
+    """Every metric of the first ``limit`` agent updates, one CSV row each (``trace_updates``):
+    the handoff diagnosis (lambda, BC loss, Q(pi) - Q(pi_BC), TD loss, the actor's step)."""
+
+    def __init__(self, path: Path, limit: int) -> None:
+        self.path, self.limit = Path(path), int(limit)
+        self.rows: list[dict[str, float]] = []
+        self.written = False
+
+    def add(self, step: int, frame: int, metrics: dict[str, float]) -> None:
+        if self.written:
+            return
+        if len(self.rows) < self.limit:
+            self.rows.append({"update": len(self.rows), "step": step, "frame": frame, **metrics})
+        if len(self.rows) == self.limit:
+            self.write()
+
+    def write(self) -> None:
+        if self.written or not self.rows:
+            return
+        keys: list[str] = []
+        for row in self.rows:  # critic warm-up rows lack the actor's keys
+            keys += [k for k in row if k not in keys]
+        with open(self.path, "w", newline="") as f:
+            writer = csv.DictWriter(f, fieldnames=keys, restval="")
+            writer.writeheader()
+            writer.writerows(self.rows)
+        self.written = True
+        self.rows = []
 
 
 class _EpisodeStats:

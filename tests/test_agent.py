@@ -109,18 +109,30 @@ def test_qfilter_lambda_on_constructed_critic():
     with torch.no_grad():
         agent.bc_actor.policy[-1].weight.zero_()
         agent.bc_actor.policy[-1].bias.fill_(1.0)
-    lam = agent._bc_weight(h, h, q_pi, step=0)
+    metrics = {}
+    lam = agent._bc_weight(h, agent._bc_policy_action(h), q_pi, 0, metrics)
     assert float(lam) == pytest.approx(0.5)
+    # Q(pi) - Q(pi_BC): 0 - (+a0) on half the states, 0 - (-a0) on the other half
+    assert float(metrics["bc/q_gap"]) == pytest.approx(0.0, abs=1e-6)
 
 
-def test_linear_and_fixed_weights():
-    agent = _agent(
-        bc={"regularize": True, "weight_type": "linear", "linear_schedule": "linear(1.0,0.0,100)"}
-    )
-    assert agent._bc_weight(None, None, None, 25) == pytest.approx(0.75)
-    assert agent._bc_weight(None, None, None, 1000) == pytest.approx(0.0)
-    m = agent.update(_batch(agent), _expert(agent), step=50)
+def test_linear_schedule_counts_from_the_first_actor_update():
+    bc = {"regularize": True, "weight_type": "linear", "linear_schedule": "linear(1.0,0.0,100)"}
+    agent = _agent(bc=bc)
+    m = agent.update(_batch(agent), _expert(agent), step=50)  # first update: the clock's 0
+    assert agent.first_actor_step == 50 and m["bc/lambda"] == pytest.approx(1.0)
+    m = agent.update(_batch(agent), _expert(agent), step=75)
+    assert m["bc/lambda"] == pytest.approx(0.75)
+    assert agent._bc_weight(None, None, None, 1000, {}) == pytest.approx(0.0)
+    restored = _agent(bc=bc)
+    restored.load_state_dict(agent.state_dict())  # the clock survives resume
+    assert restored.first_actor_step == 50
+    # the 2022 code's clock: agent steps since step 0
+    old = _agent(bc={**bc, "schedule_clock": "agent_step"})
+    m = old.update(_batch(old), _expert(old), step=50)
     assert m["bc/lambda"] == pytest.approx(0.5)
+    with pytest.raises(ValueError, match="schedule_clock='frames' unknown"):
+        _agent(bc={**bc, "schedule_clock": "frames"})
 
 
 def test_bc_reference_without_initializing_from_it():
@@ -190,3 +202,59 @@ def test_bf16_encoder_keeps_float32_weights_and_features():
     for p in agent.encoder.parameters():
         assert p.dtype == torch.float32 and p.grad is not None and p.grad.dtype == torch.float32
     assert _agent("features", bf16_encoder=True).bf16_encoder is False  # pixels only
+
+
+class _ZeroCritic(torch.nn.Module):
+    """Q = 0 everywhere: the actor loss is its BC part alone."""
+
+    def forward(self, h, a):
+        q = (a * 0).sum(-1, keepdim=True)
+        return q, q
+
+    def parameters(self, recurse=True):
+        return iter([])
+
+
+def test_policy_reg_pulls_toward_the_bc_policy_on_replay_states():
+    bc = {"regularize": True, "weight_type": "fixed", "alpha": 1.0, "policy_reg": 2.0}
+    agent = _agent(bc=bc)
+    other = _agent()  # a different BC policy, used only as the reference
+    agent.load_bc({"encoder": other.encoder.state_dict(), "actor": other.actor.state_dict()}, False)
+    agent.critic = _ZeroCritic()
+    batch = _batch(agent, 64)
+    with torch.no_grad():
+        mu = agent.actor.mean(batch.obs)
+        mu_bc = agent.bc_actor.mean(batch.obs)
+    # by hand: the Gaussian NLL (sigma 0.1) of pi's mean against pi_BC's, 2 action dims
+    const = 2 * (np.log(0.1) + 0.5 * np.log(2 * np.pi))
+    expect = float(((mu - mu_bc) ** 2).sum(-1).mean() / (2 * 0.1**2)) + const
+    metrics = agent.update_actor(batch.obs, batch.obs, _expert(agent), step=0)
+    assert float(metrics["bc/policy_reg_loss"]) == pytest.approx(expect, rel=1e-5)
+    total = float(metrics["bc/expert_loss"]) + 2.0 * float(metrics["bc/policy_reg_loss"])
+    assert float(metrics["bc/loss"]) == pytest.approx(total, rel=1e-5)
+    # with expert actions = pi_BC's, every step pulls pi toward pi_BC: the gap shrinks
+    gap0 = float(((mu - mu_bc) ** 2).mean())
+    for _ in range(100):
+        expert = ExpertBatch(batch.obs, mu_bc)
+        agent.update_actor(batch.obs, batch.obs, expert, step=0)
+    with torch.no_grad():
+        gap = float(((agent.actor.mean(batch.obs) - mu_bc) ** 2).mean())
+    assert gap < 0.5 * gap0
+
+
+def test_policy_reg_without_a_reference_policy_is_refused():
+    agent = _agent(bc={"regularize": True, "weight_type": "fixed", "policy_reg": 1.0})
+    with pytest.raises(ValueError, match="need the BC policy"):
+        agent.update(_batch(agent), _expert(agent), step=0)
+    with pytest.raises(ValueError, match="policy_reg must be >= 0"):
+        _agent(bc={"policy_reg": -1.0})
+
+
+def test_actor_step_size_is_tracked_for_traces():
+    agent = _agent()
+    agent.load_bc({"encoder": agent.encoder.state_dict(), "actor": agent.actor.state_dict()})
+    agent.track_step_size = True
+    before = agent._actor_params().clone()
+    m = agent.update(_batch(agent), _expert(agent), step=0)
+    by_hand = float(torch.linalg.vector_norm(agent._actor_params() - before))
+    assert m["train/actor_step"] == pytest.approx(by_hand, rel=1e-5) and by_hand > 0

@@ -46,7 +46,7 @@ def test_train_config_per_task(task):
     assert cfg.replay_buffer_size == 150000
     assert cfg.rewarder.epsilon == 0.01 and cfg.rewarder.num_iters == 100
     assert cfg.rewarder.scale_factor == 10 and cfg.rewarder.target_update_frames == 20000
-    assert cfg.agent.bc.alpha == 0.03 and cfg.agent.bc.linear_schedule == "linear(1.0,0.0,10000)"
+    assert cfg.agent.bc.alpha == 0.03 and cfg.agent.bc.linear_schedule == "linear(1.0,0.1,20000)"
     frames, budget, repeat = SUITE_FACTS[suite]
     assert cfg.task.episode_frames == (175 if task == "bin_picking" else frames)
     assert cfg.num_train_frames == budget and cfg.suite.action_repeat == repeat

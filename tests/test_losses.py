@@ -61,3 +61,14 @@ def test_actor_loss_weights():
     assert loss.item() == pytest.approx(-3.0)
     with pytest.raises(ValueError):
         losses.actor_loss(q, bc, 0.1, 0.03, "cosine")
+
+
+def test_normalize_q_divides_by_the_detached_mean_abs_q():
+    from rot.agents.losses import actor_loss
+
+    q = torch.tensor([[2.0], [-4.0]], requires_grad=True)
+    loss, _ = actor_loss(q, None, 0.0, 0.03, "qfilter", normalize_q=True)
+    assert float(loss.detach()) == pytest.approx(1.0 / 3.0)  # -mean(Q) / mean|Q| = 1/3
+    loss.backward()
+    # the denominator is detached: d/dQ_i = -1 / (B * mean|Q|) = -1/6
+    assert q.grad.flatten().tolist() == pytest.approx([-1 / 6, -1 / 6], rel=1e-6)

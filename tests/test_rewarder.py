@@ -48,7 +48,9 @@ def test_picks_closest_demo_and_auto_scales():
     m = rw.relabel(ep, fp, frames=40)
     assert m["ot/demo"] == 1.0
     assert ep.rewards.shape == (20,)
-    assert ep.rewards.sum() == pytest.approx(-10.0, rel=1e-5)  # first episode sets the scale
+    # the first episode sets the scale; the episode keeps raw rewards, the replay scales them
+    assert (ep.rewards * rw.scale).sum() == pytest.approx(-10.0, rel=1e-5)
+    assert m["ot/return"] == pytest.approx(-10.0, rel=1e-5)
     scale = rw.scale
     ep2 = _episode(_traj(20, 1.4))
     m2 = rw.relabel(ep2, fp, frames=40)
@@ -60,13 +62,13 @@ def test_rewards_match_direct_computation():
 
     demos = np.stack([_traj(15, 0.3)])
     fp = CountingIdentity()
-    rw = _rewarder(demos, fp, auto_scale=False, scale=2.0)
+    rw = _rewarder(demos, fp, scale_rule="fixed", scale=2.0)
     obs = _traj(15, 0.0)
     ep = _episode(obs)
     rw.relabel(ep, fp, frames=30)
     c = cosine_cost(torch.from_numpy(obs), torch.from_numpy(demos[0]))
     r = 2.0 * ot_rewards(c, sinkhorn(c, 0.01, 100))
-    np.testing.assert_allclose(ep.rewards, r[1:].numpy(), rtol=1e-5)  # r_t earned at o_{t+1}
+    np.testing.assert_allclose(2.0 * ep.rewards, r[1:].numpy(), rtol=1e-5)  # r_t earned at o_{t+1}
 
 
 def test_target_refresh_cadence_and_cache():
@@ -127,7 +129,7 @@ def test_stepwise_reward_by_hand(cost):
     rng = np.random.default_rng(0)
     demos = rng.normal(size=(2, 5, 3)).astype(np.float32)  # T_e = 4
     obs = rng.normal(size=(8, 3)).astype(np.float32)  # T = 7 > T_e: the demo's last step repeats
-    rw = StepwiseRewarder(demos, nn.Identity(), "features", 1, "cpu", cost=cost, auto_scale=False)
+    rw = StepwiseRewarder(demos, nn.Identity(), "features", 1, "cpu", cost=cost, scale_rule="fixed")
     ep = _episode(obs)
     m = rw.relabel(ep, nn.Identity(), frames=14)
 
@@ -150,7 +152,7 @@ def test_precision_choices_agree_and_unknown_is_refused():
     fp = CountingIdentity()
     out = {}
     for precision in ("mixed", "float64", "float32"):
-        rw = _rewarder(demos, fp, auto_scale=False, precision=precision)
+        rw = _rewarder(demos, fp, scale_rule="fixed", precision=precision)
         out[precision] = rw.rewards(obs).double().numpy()  # (2, 41)
     # float64 reference: POT's log-domain solver on float64 cosine costs
     from rot.ot import cosine_cost

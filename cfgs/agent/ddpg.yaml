@@ -8,6 +8,7 @@ num_expl_steps: 0             # ROT: 0 (OT/DAC: 2000)
 stddev_schedule: 0.1          # ROT: 0.1 (OT/DAC: linear(1,0.1,500000))
 stddev_clip: 0.3
 augmentation_pad: 4           # random shift for pixels (features: none)
+normalize_q: false            # actor's Q term / detached batch mean |Q| (TD3+BC)
 bf16_encoder: false           # pixels: bf16 autocast convolutions (a CPU pixel update 1.2 -> 0.9 s)
 bc:
   regularize: ${bc_regularize}
@@ -18,6 +19,11 @@ bc:
   alpha: 0.03
   loss: gaussian_nll               # gaussian_nll | mse
   sigma: 0.1
-  # weight_type=linear, in agent steps: lambda 1 -> 0 over 20k frames (action repeat 2), as the
-  # paper's Sec. 5 text and issue 3 say; its Table 1 writes linear(1,0.1,20000) instead.
-  linear_schedule: linear(1.0,0.0,10000)
+  # weight_type=linear: Table 1's linear(1,0.1,20000), in agent steps counted from the first actor
+  # update (lambda = 1 at the first update, 0.1 after 20000 steps = 40k frames). The 2022 code
+  # counted from step 0 (lambda 0.73 at its first update, step 6000): schedule_clock=agent_step.
+  linear_schedule: linear(1.0,0.1,20000)
+  schedule_clock: first_update     # first_update | agent_step
+  # > 0: policy_reg * BC-loss(pi(s), pi_BC(s)) on the replay batch's states joins the BC term
+  # (inside the lambda weight): a pull toward the frozen BC policy where the agent is.
+  policy_reg: 0.0

@@ -5,8 +5,12 @@ epsilon: 0.01
 num_iters: 100
 tol: 0.0                  # > 0: stop once the column marginals are within tol (relative)
 precision: mixed          # float64 costs, float32 kernel iterations: rewards ~1e-7 from float64
-scale: 1.0
-auto_scale: true          # after the first episode: scale = scale_factor / |sum_t r_t|
+# Reward scale (rot/rewarders/scale.py): first_episode = the paper (scale_factor / |first episode's
+# return|) | null_reference (scale_factor / |return of a demo's first observation held still|) |
+# fixed (scale). scale_cap bounds any rule. The replay keeps raw rewards; batches get the scale.
+scale_rule: first_episode
+scale: 1.0                # the fixed rule's scale; the other rules' fallback
 scale_factor: 10
-target_update_frames: 20000
+scale_cap: null
+target_update_frames: 20000   # refresh the target features every this-many frames; null: never
 encode_batch_size: 512

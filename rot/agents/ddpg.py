@@ -18,6 +18,8 @@ from rot.networks import Actor, Critic, RandomShiftsAug, make_encoder
 from rot.replay import Batch
 from rot.schedules import parse_schedule
 
+SCHEDULE_CLOCKS = ("first_update", "agent_step")
+
 
 @dataclass
 class BCConfig:
@@ -28,9 +30,22 @@ class BCConfig:
     alpha: float = 0.03
     loss: str = "gaussian_nll"  # gaussian_nll | mse
     sigma: float = 0.1
-    linear_schedule: str = "linear(1.0,0.0,10000)"
+    # weight_type=linear: lambda(k), k = agent steps since the first actor update
+    # (schedule_clock=first_update) or since step 0 (agent_step, the 2022 code's clock).
+    linear_schedule: str = "linear(1.0,0.1,20000)"
+    schedule_clock: str = "first_update"
+    # > 0: add policy_reg * BC-loss(pi(s), pi_BC(s)) on the replay batch's states to the BC term
+    # (a pull toward the frozen BC policy where the agent is, not only on the demo's states).
+    policy_reg: float = 0.0
 
     def __post_init__(self) -> None:
+        if self.schedule_clock not in SCHEDULE_CLOCKS:
+            raise ValueError(
+                f"agent.bc.schedule_clock={self.schedule_clock!r} unknown; known: "
+                f"{list(SCHEDULE_CLOCKS)}"
+            )
+        if self.policy_reg < 0:
+            raise ValueError(f"agent.bc.policy_reg must be >= 0, got {self.policy_reg}")
         if self.weight_type not in losses.BC_WEIGHT_TYPES:
             raise ValueError(
                 f"bc weight_type {self.weight_type!r} unknown; known: {losses.BC_WEIGHT_TYPES}"
@@ -74,6 +89,8 @@ class DDPGAgent:
         lr, feature_dim, hidden_dim, critic_target_tau, num_expl_steps, stddev_schedule,
         stddev_clip, augmentation_pad: DrQ-v2 hyperparameters (paper Table 1).
         bc: the BC regularizer (``BCConfig`` or its dict).
+        normalize_q: divide the actor's Q term by its detached batch mean ``|Q|`` (TD3+BC), so
+            the BC/RL balance does not depend on the reward's size.
         bf16_encoder: run the pixel encoder's convolutions under bf16 autocast (weights, their
             gradients and everything after the encoder stay float32). On the 2-vCPU AVX512-BF16
             box: conv kernels ~2x faster, a pixel update 1.21 -> 0.90 s; BC learned the same
@@ -95,6 +112,7 @@ class DDPGAgent:
         stddev_clip: float = 0.3,
         augmentation_pad: int = 4,
         bc: BCConfig | dict | None = None,
+        normalize_q: bool = False,
         bf16_encoder: bool = False,
     ) -> None:
         self.obs_shape = tuple(obs_shape)
@@ -108,6 +126,9 @@ class DDPGAgent:
         self.stddev_clip = stddev_clip
         self.bc = bc if isinstance(bc, BCConfig) else BCConfig(**(bc or {}))
         self._bc_schedule = parse_schedule(self.bc.linear_schedule)
+        self.normalize_q = bool(normalize_q)
+        self.first_actor_step: int | None = None  # the BC schedule's clock starts here
+        self.track_step_size = False  # True: report the actor's parameter step (traces)
         action_dim = self.action_shape[0]
 
         self.encoder = make_encoder(obs_type, self.obs_shape).to(self.device)
@@ -246,10 +267,15 @@ class DDPGAgent:
     ) -> dict[str, torch.Tensor]:
         """Actor step on detached features ``h`` ``(B, repr_dim)``; ``obs_aug`` is the augmented
         raw observation the frozen BC policy reads for the Q-filter."""
+        if self.first_actor_step is None:
+            self.first_actor_step = int(step)
         std = self._stddev(step)
-        action = self.actor(h, std).sample(clip=self.stddev_clip)
+        dist = self.actor(h, std)
+        action = dist.sample(clip=self.stddev_clip)
+        before = self._actor_params() if self.track_step_size else None
         # The critic is only differentiated w.r.t. the action: no wasted weight gradients.
         _set_requires_grad(self.critic, False)
+        extra: dict[str, torch.Tensor] = {}
         try:
             q1, q2 = self.critic(h, action)
             q = torch.min(q1, q2)
@@ -262,28 +288,54 @@ class DDPGAgent:
                 bc = losses.bc_loss(
                     self.actor.mean(h_expert), expert.action, self.bc.loss, self.bc.sigma
                 )
-                weight = self._bc_weight(h, obs_aug, q, step)
-            loss, metrics = losses.actor_loss(q, bc, weight, self.bc.alpha, self.bc.weight_type)
+                bc_action = self._bc_policy_action(obs_aug)  # None without a reference policy
+                if self.bc.policy_reg > 0:
+                    reg = losses.bc_loss(dist.mean, bc_action, self.bc.loss, self.bc.sigma)
+                    extra["bc/policy_reg_loss"] = reg.detach()
+                    extra["bc/expert_loss"] = bc.detach()
+                    bc = bc + self.bc.policy_reg * reg
+                weight = self._bc_weight(h, bc_action, q, step, extra)
+            loss, metrics = losses.actor_loss(
+                q, bc, weight, self.bc.alpha, self.bc.weight_type, self.normalize_q
+            )
             self.actor_opt.zero_grad(set_to_none=True)
             loss.backward()
             self.actor_opt.step()
         finally:
             _set_requires_grad(self.critic, True)
+        metrics.update(extra)
         metrics["train/actor_std"] = torch.tensor(std, device=self.device)
+        if before is not None:
+            after = self._actor_params()
+            metrics["train/actor_step"] = torch.linalg.vector_norm(after - before)
         return metrics
 
-    def _bc_weight(self, h, obs_aug, q_policy, step) -> torch.Tensor | float:
-        if self.bc.weight_type == "linear":
-            return self._bc_schedule(step)
-        if self.bc.weight_type == "fixed":
-            return 1.0
+    def _actor_params(self) -> torch.Tensor:
+        return torch.cat([p.detach().reshape(-1) for p in self.actor.parameters()])
+
+    def _bc_policy_action(self, obs_aug: torch.Tensor) -> torch.Tensor | None:
+        """The frozen BC policy's mean action ``(B, A)`` on the augmented observations, when
+        the Q-filter or the replay-state regularizer needs it."""
+        needed = self.bc.weight_type == "qfilter" or self.bc.policy_reg > 0
+        if not needed:
+            return None
         if self.bc_actor is None:
             raise ValueError(
-                "bc weight_type=qfilter needs the BC policy: call load_bc(<BC checkpoint>) first"
+                "bc weight_type=qfilter and bc.policy_reg > 0 need the BC policy: call "
+                "load_bc(<BC checkpoint>) first"
             )
         with torch.no_grad():
-            bc_action = self.bc_actor.mean(self._encode(self.bc_encoder, obs_aug))
+            return self.bc_actor.mean(self._encode(self.bc_encoder, obs_aug))
+
+    def _bc_weight(self, h, bc_action, q_policy, step, metrics) -> torch.Tensor | float:
+        if self.bc.weight_type == "linear":
+            clock = self.first_actor_step if self.bc.schedule_clock == "first_update" else 0
+            return self._bc_schedule(step - clock)
+        if self.bc.weight_type == "fixed":
+            return 1.0
+        with torch.no_grad():
             q_bc = torch.min(*self.critic(h, bc_action))
+        metrics["bc/q_gap"] = (q_policy.detach() - q_bc).mean()
         return losses.qfilter_weight(q_policy.detach(), q_bc)
 
     @torch.no_grad()
@@ -304,6 +356,8 @@ class DDPGAgent:
         }
         if self.encoder_opt is not None:
             state["encoder_opt"] = self.encoder_opt.state_dict()
+        if self.first_actor_step is not None:
+            state["first_actor_step"] = self.first_actor_step
         if self.bc_actor is not None:
             state["bc_encoder"] = self.bc_encoder.state_dict()
             state["bc_actor"] = self.bc_actor.state_dict()
@@ -318,5 +372,6 @@ class DDPGAgent:
         self.critic_opt.load_state_dict(state["critic_opt"])
         if self.encoder_opt is not None and "encoder_opt" in state:
             self.encoder_opt.load_state_dict(state["encoder_opt"])
+        self.first_actor_step = state.get("first_actor_step")
         if "bc_actor" in state:
             self.load_bc({"encoder": state["bc_encoder"], "actor": state["bc_actor"]}, init=False)

@@ -9,6 +9,7 @@ import torch.nn.functional as F
 
 BC_LOSSES = ("gaussian_nll", "mse")
 BC_WEIGHT_TYPES = ("qfilter", "linear", "fixed")
+Q_NORM_FLOOR = 1e-6  # normalize_q: the smallest mean |Q| divided by (a division guard, not a knob)
 
 
 def td_target(
@@ -80,11 +81,13 @@ def actor_loss(
     weight: torch.Tensor | float,
     alpha: float,
     weight_type: str,
+    normalize_q: bool = False,
 ) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
     """ROT actor loss ``(1 - lambda) * (-Q(s, pi(s))) + alpha * lambda * BC`` (paper Eq. 2).
 
     ``weight_type=fixed`` ignores lambda, as the paper's fixed-weight ablation: ``-Q + alpha * BC``.
-    With ``bc=None`` (no regularizer) it is DDPG's ``-Q``.
+    With ``bc=None`` (no regularizer) it is DDPG's ``-Q``. ``normalize_q`` uses
+    ``-Q / mean_batch |Q|`` (detached denominator, TD3+BC) as the Q term.
 
     Args:
         q_policy: ``(B, 1)`` min of the twin critics at the policy's action.
@@ -92,8 +95,11 @@ def actor_loss(
         weight: lambda in [0, 1] (qfilter or schedule value).
     """
     q_term = -q_policy.mean()
+    if normalize_q:
+        q_term = q_term / q_policy.detach().abs().mean().clamp_min(Q_NORM_FLOOR)
     if bc is None:
-        return q_term, {"train/actor_loss": q_term.detach(), "train/actor_q": -q_term.detach()}
+        q_mean = q_policy.detach().mean()
+        return q_term, {"train/actor_loss": q_term.detach(), "train/actor_q": q_mean}
     if weight_type == "fixed":
         q_coef, bc_coef = 1.0, alpha
     elif weight_type in ("qfilter", "linear"):
@@ -104,7 +110,7 @@ def actor_loss(
     weight_t = torch.as_tensor(weight, dtype=loss.dtype, device=loss.device)
     return loss, {
         "train/actor_loss": loss.detach(),
-        "train/actor_q": -q_term.detach(),
+        "train/actor_q": q_policy.detach().mean(),
         "bc/loss": bc.detach(),
         "bc/lambda": weight_t.detach(),
     }

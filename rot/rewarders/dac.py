@@ -92,6 +92,7 @@ class DACRewarder(TargetFeatureRewarder):
     """
 
     recomputes_rewards = True
+    replay_scale = 1.0  # batches are rescored by transition_rewards (scale included)
 
     def __init__(
         self,
@@ -106,7 +107,7 @@ class DACRewarder(TargetFeatureRewarder):
         grad_penalty: float = 10.0,
         use_actions: bool = False,
         scale: float = 1.0,
-        target_update_frames: int = 20000,
+        target_update_frames: int | None = 20000,
         encode_batch_size: int = 512,
     ) -> None:
         super().__init__(

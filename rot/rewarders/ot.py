@@ -13,6 +13,7 @@ from torch import nn
 
 from rot import ot
 from rot.episode import Episode
+from rot.rewarders.scale import RewardScale
 from rot.rewarders.target import TargetFeatureRewarder
 
 COSTS = {"cosine": ot.cosine_cost, "euclidean": ot.euclidean_cost}
@@ -42,10 +43,15 @@ class OTRewarder(TargetFeatureRewarder):
         precision: ``mixed`` (costs and potentials in float64, iterations on a float32 kernel:
             rewards within ~1e-7 of all-float64), ``float64``, or ``float32`` (costs rounded
             before the exponential: ~1e-4 off on unconverged plans).
-        scale: reward multiplier (replaced after the first episode when ``auto_scale``).
-        auto_scale: after the first episode set ``scale = scale_factor / |sum_t r_t|``.
-        scale_factor: target magnitude of the first episode's return.
-        target_update_frames: refresh the target feature processor after this many frames.
+        scale_rule: how the reward scale is set (``rot/rewarders/scale.py``): ``first_episode``
+            (the paper: ``scale_factor / |first episode's return|``), ``null_reference``
+            (``scale_factor / |return of the demo's first observation held still|``, from the
+            demos alone, recomputed at each target refresh) or ``fixed`` (``scale``).
+        scale: the ``fixed`` rule's value and the other rules' fallback.
+        scale_factor: ``c``, the magnitude the rule's reference return is mapped to.
+        scale_cap: upper bound on the scale of any rule (None: none).
+        target_update_frames: refresh the target feature processor after this many frames
+            (None: never, the BC features for the whole run).
         encode_batch_size: chunk size when encoding observations.
     """
 
@@ -61,10 +67,11 @@ class OTRewarder(TargetFeatureRewarder):
         num_iters: int = 100,
         tol: float = 0.0,
         precision: str = "mixed",
+        scale_rule: str = "first_episode",
         scale: float = 1.0,
-        auto_scale: bool = True,
         scale_factor: float = 10.0,
-        target_update_frames: int = 20000,
+        scale_cap: float | None = None,
+        target_update_frames: int | None = 20000,
         encode_batch_size: int = 512,
     ) -> None:
         if cost not in COSTS:
@@ -83,16 +90,24 @@ class OTRewarder(TargetFeatureRewarder):
             raise ValueError(f"OT precision {precision!r} unknown; known: {sorted(PRECISIONS)}")
         self.epsilon, self.num_iters, self.tol = epsilon, num_iters, tol
         self.cost_dtype, self.kernel_dtype = PRECISIONS[precision]
-        self.scale = float(scale)
-        self.auto_scale = auto_scale
-        self.scale_factor = scale_factor
-        self.scale_set = not auto_scale
+        self.reward_scale = RewardScale(scale_rule, scale_factor, scale, scale_cap)
         self._demo_features: torch.Tensor | None = None  # cache, valid until the next refresh
 
     def refresh(self, feature_processor: nn.Module) -> None:
         """Copy the online weights into the target and drop the cached demo features."""
         super().refresh(feature_processor)
         self._demo_features = None
+        if self.reward_scale.needs_reference:  # the reference is scored anew in the new features
+            self.reward_scale.set = False
+
+    @property
+    def scale(self) -> float:
+        """The current reward scale (what the replay multiplies stored rewards by)."""
+        return self.reward_scale.value
+
+    @property
+    def replay_scale(self) -> float:
+        return self.reward_scale.value
 
     def demo_features(self) -> torch.Tensor:
         """``(N, T_e+1, feature_dim)``, cached until the target changes."""
@@ -125,10 +140,49 @@ class OTRewarder(TargetFeatureRewarder):
         )
         return rewards.float()
 
+    @torch.no_grad()
+    def paired_rewards(self, x: torch.Tensor, y: torch.Tensor) -> torch.Tensor:
+        """Unscaled rewards of feature sequence ``x[n]`` against demo features ``y[n]``.
+
+        Args:
+            x: ``(N, T+1, f)``; y: ``(N, T_e+1, f)``.
+        Returns:
+            ``(N, T+1)``.
+        """
+        x, y = x.to(self.cost_dtype), y.to(self.cost_dtype)
+        rewards = ot.sinkhorn_rewards(
+            self.cost_fn(x, y),
+            self.epsilon,
+            self.num_iters,
+            tol=self.tol,
+            kernel_dtype=self.kernel_dtype,
+        )
+        return rewards.float()
+
+    @torch.no_grad()
+    def null_returns(self) -> torch.Tensor:
+        """``(N,)`` unscaled return (transitions 1..T_e) of each demo's null trajectory, its
+        first observation held for all ``T_e+1`` steps, against that demo (the
+        ``null_reference`` scale rule)."""
+        y = self.demo_features()
+        null = y[:, :1].expand_as(y)
+        return self.paired_rewards(null, y)[:, 1:].sum(-1)
+
+    def _set_scale(self, raw: torch.Tensor) -> None:
+        """Apply the scale rule once its reference is known (``raw``: this episode's rewards)."""
+        rule = self.reward_scale
+        if rule.set:
+            return
+        if rule.needs_reference:
+            rule.from_return(float(self.null_returns().abs().mean()), "null reference")
+        else:
+            rule.observe_first_episode(float(raw.sum()))
+
     def relabel(
         self, episode: Episode, feature_processor: nn.Module, frames: int
     ) -> dict[str, float]:
-        """Set ``episode.rewards`` ``(T,)`` (transition t earns the reward of ``o_{t+1}``).
+        """Set ``episode.rewards`` ``(T,)``, unscaled (transition t earns the reward of
+        ``o_{t+1}``); the replay applies :attr:`replay_scale` when it draws a batch.
 
         ``frames``: the episode's frames, counted since the last target refresh; once
         ``target_update_frames`` are reached the target is refreshed from ``feature_processor``
@@ -138,32 +192,29 @@ class OTRewarder(TargetFeatureRewarder):
         per_demo = self.rewards(self.episode_observations(episode))  # (N, T+1)
         totals = per_demo[:, 1:].sum(-1)
         best = int(torch.argmax(totals))
-        raw = per_demo[best, 1:]
-        if not self.scale_set:
-            total = float(raw.sum().abs())
-            if total > 1e-8:  # else keep the configured scale
-                self.scale = self.scale_factor / total
-            self.scale_set = True
-        rewards = (self.scale * raw).cpu().numpy().astype(np.float32)
-        if not np.all(np.isfinite(rewards)):
-            bad = int((~np.isfinite(rewards)).sum())
-            raise FloatingPointError(f"OT rewards are not finite ({bad} of {len(rewards)})")
-        episode.rewards = rewards
+        raw = per_demo[best, 1:].cpu().numpy().astype(np.float32)
+        if not np.all(np.isfinite(raw)):
+            bad = int((~np.isfinite(raw)).sum())
+            raise FloatingPointError(f"OT rewards are not finite ({bad} of {len(raw)})")
+        self._set_scale(per_demo[best, 1:])
+        scaled = raw * np.float32(self.scale)  # what the replay's batches see
+        episode.rewards = raw
         return {
             "ot/scale": self.scale,
+            "ot/scale_fallback": float(self.reward_scale.fell_back),
             "ot/demo": float(best),
-            "ot/mean_reward": float(rewards.mean()),
-            "ot/return": float(rewards.sum()),
+            "ot/mean_reward": float(scaled.mean()),
+            "ot/return": float(scaled.sum()),
+            "ot/raw_return": float(raw.sum()),
             "ot/refreshes": float(self.num_refreshes),
         }
 
     def state_dict(self) -> dict:
-        return {**super().state_dict(), "scale": self.scale, "scale_set": self.scale_set}
+        return {**super().state_dict(), **self.reward_scale.state_dict()}
 
     def load_state_dict(self, state: dict) -> None:
         super().load_state_dict(state)
-        self.scale = float(state["scale"])
-        self.scale_set = bool(state["scale_set"])
+        self.reward_scale.load_state_dict(state)
         self._demo_features = None
 
 
@@ -177,8 +228,14 @@ class StepwiseRewarder(OTRewarder):
         """``(T+1, *obs_shape)`` observations -> ``(N, T+1)`` unscaled rewards per demo."""
         x = self.encode(obs)
         y = self.demo_features()
-        cost = self.cost_fn(x.unsqueeze(0).expand(len(y), -1, -1), y)  # (N, T+1, T_e+1)
-        aligned = torch.arange(len(x), device=x.device).clamp_max(y.shape[1] - 1)
+        return self.paired_rewards(x.unsqueeze(0).expand(len(y), -1, -1), y)
+
+    @torch.no_grad()
+    def paired_rewards(self, x: torch.Tensor, y: torch.Tensor) -> torch.Tensor:
+        """``x[n]`` ``(N, T+1, f)`` against ``y[n]`` ``(N, T_e+1, f)``, step-aligned ->
+        ``(N, T+1)``."""
+        cost = self.cost_fn(x, y)
+        aligned = torch.arange(x.shape[1], device=x.device).clamp_max(y.shape[1] - 1)
         index = aligned.view(1, -1, 1).expand(len(y), -1, 1)
         return -cost.gather(-1, index).squeeze(-1)
 
@@ -189,6 +246,7 @@ class EnvRewarder:
 
     recomputes_rewards = False
     uses_demos = False  # DrQ-v2 with the task reward runs without any demo file
+    replay_scale = 1.0
 
     def __init__(self, **_: object) -> None:
         pass

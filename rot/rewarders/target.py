@@ -23,7 +23,8 @@ class TargetFeatureRewarder:
         obs_type: ``features`` or ``pixels`` (which observations of an episode to read).
         frame_stack: frames stacked for pixels.
         device: where the features are computed.
-        target_update_frames: refresh after this many frames.
+        target_update_frames: refresh after this many frames; None: never (the features of the
+            starting policy for the whole run, what the 2022 code's Meta-World runs had).
         encode_batch_size: chunk size when encoding observations.
     """
 
@@ -35,9 +36,14 @@ class TargetFeatureRewarder:
         obs_type: str,
         frame_stack: int,
         device,
-        target_update_frames: int,
+        target_update_frames: int | None,
         encode_batch_size: int,
     ) -> None:
+        if target_update_frames is not None and target_update_frames < 1:
+            raise ValueError(
+                f"rewarder.target_update_frames must be >= 1 or null (never), got "
+                f"{target_update_frames}"
+            )
         self.obs_type = obs_type
         self.frame_stack = frame_stack
         self.device = torch.device(device)
@@ -58,7 +64,8 @@ class TargetFeatureRewarder:
     def count_frames(self, frames: int, feature_processor: nn.Module) -> None:
         """Add an episode's frames; refresh the target once ``target_update_frames`` are reached."""
         self.frames_since_refresh += frames
-        if self.frames_since_refresh >= self.target_update_frames:
+        due = self.target_update_frames is not None
+        if due and self.frames_since_refresh >= self.target_update_frames:
             self.refresh(feature_processor)
 
     def episode_observations(self, episode: Episode) -> torch.Tensor:
