@@ -58,6 +58,11 @@ class Run:
     values: np.ndarray
     config: dict
 
+    @property
+    def first_update_frame(self) -> int:
+        """The frame of the first actor update (evals after it count for the handoff)."""
+        return int(self.config.get("num_seed_frames", 0))
+
 
 def find_runs(paths: list[str | Path]) -> list[Path]:
     """Run directories (those holding an ``eval.csv``) under each path, sorted."""
@@ -91,11 +96,36 @@ def _config(run_dir: Path) -> tuple[dict, str | None]:
     return cfg, method
 
 
-def load_run(run_dir: str | Path, metric: str = "success_rate") -> Run:
+def config_value(cfg: dict, key: str):
+    """``cfg`` at a dotted ``key`` (``rewarder.scale_rule``); KeyError naming the key if absent."""
+    node = cfg
+    for part in key.split("."):
+        if not isinstance(node, dict) or part not in node:
+            raise KeyError(f"config has no key {key!r}")
+        node = node[part]
+    return node
+
+
+def run_label(cfg: dict, method: str, group_by: list[str] | None) -> str:
+    """The group a run is averaged in: its method, or the values of the ``group_by`` keys
+    joined by ``,`` (the pseudo-key ``method`` is the method preset)."""
+    if not group_by:
+        return method
+    return ",".join(str(method if k == "method" else config_value(cfg, k)) for k in group_by)
+
+
+def load_run(
+    run_dir: str | Path, metric: str = "success_rate", group_by: list[str] | None = None
+) -> Run:
     """Read one run. A ``pretrain_bc.py`` run is method ``bc``: its last eval, at frame 0 (no
-    online frames). A run without a recorded ``method`` choice (older runs) counts as ``rot``."""
+    online frames). A run without a recorded ``method`` choice (older runs) counts as ``rot``.
+    With ``group_by`` (dotted config keys) the run's ``method`` is the label of
+    :func:`run_label`; BC runs stay ``bc``."""
     run_dir = Path(run_dir)
     cfg, method = _config(run_dir)
+    method = method or "rot"
+    if group_by and "bc_steps" not in cfg:
+        method = run_label(cfg, method, group_by)
     with open(run_dir / "eval.csv") as f:
         rows = list(csv.DictReader(f))
     if not rows or metric not in rows[0]:
@@ -104,7 +134,7 @@ def load_run(run_dir: str | Path, metric: str = "success_rate") -> Run:
         method, rows = "bc", rows[-1:]
     frames = np.array([int(r["frame"]) for r in rows])
     values = np.array([float(r[metric]) for r in rows])
-    return Run(run_dir, method or "rot", cfg["task"]["name"], int(cfg["seed"]), frames, values, cfg)
+    return Run(run_dir, method, cfg["task"]["name"], int(cfg["seed"]), frames, values, cfg)
 
 
 def is_offline(frames: np.ndarray) -> bool:
@@ -112,18 +142,40 @@ def is_offline(frames: np.ndarray) -> bool:
     return len(frames) == 1 and int(frames[0]) == 0
 
 
-def aggregate(runs: list[Run]) -> dict[tuple[str, str], tuple[np.ndarray, np.ndarray, np.ndarray]]:
-    """``{(task, method): (frames, mean, std)}`` over seeds, on the eval frames all seeds share."""
+def _group(runs: list[Run]) -> dict[tuple[str, str], list[Run]]:
     groups: dict[tuple[str, str], list[Run]] = defaultdict(list)
     for r in runs:
         groups[(r.task, r.method)].append(r)
+    return groups
+
+
+def _stacked(group: list[Run]) -> tuple[np.ndarray, np.ndarray]:
+    """``(frames (F,), values (seeds, F))`` on the eval frames all runs of ``group`` share."""
+    common = sorted(set.intersection(*(set(r.frames.tolist()) for r in group)))
+    stacked = np.stack([[r.values[list(r.frames).index(f)] for f in common] for r in group])
+    return np.array(common), stacked
+
+
+def aggregate(runs: list[Run]) -> dict[tuple[str, str], tuple[np.ndarray, np.ndarray, np.ndarray]]:
+    """``{(task, method): (frames, mean, std)}`` over seeds, on the eval frames all seeds share."""
     out = {}
-    for key, group in groups.items():
-        common = sorted(set.intersection(*(set(r.frames.tolist()) for r in group)))
-        stacked = np.stack(
-            [[r.values[list(r.frames).index(f)] for f in common] for r in group]
-        )  # (seeds, frames)
-        out[key] = (np.array(common), stacked.mean(0), stacked.std(0))
+    for key, group in _group(runs).items():
+        frames, stacked = _stacked(group)  # (seeds, frames)
+        out[key] = (frames, stacked.mean(0), stacked.std(0))
+    return out
+
+
+def aggregate_ci(
+    runs: list[Run], reps: int = 2000
+) -> dict[tuple[str, str], tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]:
+    """``{(task, method): (frames, mean, CI low, CI high)}``: the seed mean and its 95%
+    bootstrap CI at every shared eval frame."""
+    from rot.stats import mean_ci
+
+    out = {}
+    for key, group in _group(runs).items():
+        frames, stacked = _stacked(group)
+        out[key] = (frames, *mean_ci(stacked, reps))
     return out
 
 
@@ -217,31 +269,45 @@ def method_summary(
     return "\n".join(lines)
 
 
-def plot_curves(curves: dict, expert: dict[str, float], out_png: str | Path, metric: str) -> None:
-    """One panel per task: mean +- std over seeds per method, expert as a dashed line."""
+def plot_curves(
+    curves: dict,
+    expert: dict[str, float],
+    out_png: str | Path,
+    metric: str,
+    iqm_curves: dict | None = None,
+) -> None:
+    """One panel per task: the seed mean per method with its band (``curves`` values
+    ``(frames, mean, low, high)``: a 95% bootstrap CI from :func:`aggregate_ci`), expert as a
+    dashed line; ``iqm_curves`` ``{method: (frames, iqm, low, high)}`` adds a last panel, the
+    IQM over every task and seed with its 95% stratified-bootstrap CI."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     tasks = sorted({t for t, _ in curves})
-    fig, axes = plt.subplots(1, len(tasks), figsize=(6.5 * len(tasks), 4.2), squeeze=False)
+    panels = tasks + (["IQM over tasks"] if iqm_curves else [])
+    fig, axes = plt.subplots(1, len(panels), figsize=(6.5 * len(panels), 4.2), squeeze=False)
     n_methods = len({m for _, m in curves})
     alpha = 0.2 if n_methods <= 4 else 0.08  # many overlapping bands: keep the means readable
-    for ax, task in zip(axes[0], tasks, strict=True):
-        for (t, method), (frames, mean, std) in sorted(curves.items()):
-            if t != task:
-                continue
+    for ax, task in zip(axes[0], panels, strict=True):
+        items = (
+            sorted(((task, m), v) for m, v in iqm_curves.items())
+            if task not in tasks
+            else sorted(kv for kv in curves.items() if kv[0][0] == task)
+        )
+        for (_, method), (frames, mean, low, high) in items:
             colour = np.array(COLOURS[method]) / 255 if method in COLOURS else None
             label = LABELS.get(method, method)
-            if is_offline(frames):  # BC: its level, with the seed spread, across the panel
+            if is_offline(frames):  # BC: its level, with its band, across the panel
                 line = ax.axhline(mean[0], label=label, color=colour)
-                ax.axhspan(mean[0] - std[0], mean[0] + std[0], alpha=alpha, color=line.get_color())
+                ax.axhspan(low[0], high[0], alpha=alpha, color=line.get_color())
                 continue
             (line,) = ax.plot(frames, mean, label=label, color=colour)
-            ax.fill_between(frames, mean - std, mean + std, alpha=alpha, color=line.get_color())
-        grey = np.array(COLOURS["expert"]) / 255
-        ax.axhline(expert[task], ls="--", color=grey, label="Expert")
+            ax.fill_between(frames, low, high, alpha=alpha, color=line.get_color())
+        if task in tasks:
+            grey = np.array(COLOURS["expert"]) / 255
+            ax.axhline(expert[task], ls="--", color=grey, label="Expert")
         ax.set_title(task)
         ax.set_xlabel("frames")
         ax.set_ylabel(metric)

@@ -1,7 +1,9 @@
-"""Learning curves (mean +- std over seeds, one panel per task) and the frames-to-90%-of-expert
-table, from run directories or sweep folders.
+"""Learning curves (seed mean with 95% bootstrap CI bands, one panel per task, plus the IQM over
+tasks), the frames-to-90%-of-expert table and the ranking table (IQM with stratified-bootstrap
+CIs, strict success, handoff drop, probability of improvement), from run directories.
 
     python scripts/plot.py runs/multirun/<time> [more runs ...] --out curves.png
+    python scripts/plot.py <sweep> --group-by rewarder.scale_rule --reference first_episode
 """
 
 from __future__ import annotations
@@ -11,7 +13,7 @@ import collections
 
 
 def main() -> None:
-    from rot import plotting
+    from rot import plotting, ranking
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("paths", nargs="+", help="run directories or folders holding runs")
@@ -19,24 +21,47 @@ def main() -> None:
     parser.add_argument("--fraction", type=float, default=0.9, help="of expert performance")
     parser.add_argument("--out", default="curves.png", help="the PNG to write")
     parser.add_argument("--ours", default="rot", help="the method the speedups are relative to")
+    parser.add_argument(
+        "--group-by",
+        default="",
+        help="comma-separated dotted config keys that name a run's group instead of its method "
+        "(e.g. rewarder.scale_rule,agent.bc.policy_reg; 'method' is the preset)",
+    )
+    parser.add_argument("--reference", default=None, help="P(method > reference) in the table")
+    parser.add_argument("--at-frame", type=int, default=None, help="score the last eval <= this")
+    parser.add_argument("--profile", default=None, help="also write performance profiles here")
+    parser.add_argument("--reps", type=int, default=2000, help="bootstrap resamples")
     args = parser.parse_args()
+    group_by = [k for k in args.group_by.split(",") if k] or None
 
-    runs = [plotting.load_run(p, args.metric) for p in plotting.find_runs(args.paths)]
+    dirs = plotting.find_runs(args.paths)
+    runs = [plotting.load_run(p, args.metric, group_by) for p in dirs]
     curves = plotting.aggregate(runs)
     expert = {}
     for r in runs:
         if r.task not in expert:
             expert[r.task] = plotting.expert_performance(r, args.metric)
-    plotting.plot_curves(curves, expert, args.out, args.metric)
+    iqm = ranking.iqm_curves(runs, args.reps // 2) if len(expert) > 1 else None
+    plotting.plot_curves(plotting.aggregate_ci(runs, args.reps), expert, args.out, args.metric, iqm)
     rows = plotting.speedup_table(curves, expert, args.fraction, args.ours)
     print(f"{len(runs)} runs; expert {args.metric}: {expert}; curves: {args.out}")
     if rows:
         print(plotting.table_markdown(rows, args.fraction))
-    else:
-        print(f"no {args.ours!r} runs, so no speedup table (--ours picks the reference method)")
     seeds = collections.Counter((r.task, r.method) for r in runs)
     print()
     print(plotting.method_summary(curves, expert, args.fraction, seeds))
+    if ranking.online_runs(runs):
+        strict = None
+        if args.metric == "success_rate":  # the 2022 code's criterion beside it, if logged
+            try:
+                strict = [plotting.load_run(p, "success_rate_strict", group_by) for p in dirs]
+            except ValueError as e:
+                print(f"(no strict-success column: {e})")
+        print()
+        print(ranking.summary_markdown(runs, strict, args.reference, args.at_frame, args.reps))
+        if args.profile:
+            ranking.plot_profiles(runs, args.profile, args.metric, args.reps)
+            print(f"performance profiles: {args.profile}")
 
 
 if __name__ == "__main__":

@@ -1,0 +1,206 @@
+"""Method rankings from run directories: the tables of ``scripts/plot.py``.
+
+Per method (or ``--group-by`` label): the IQM of the final eval over every task and seed with its
+95% stratified-bootstrap CI, the same for the strict success criterion, the BC start, the handoff
+drop (median and worst run), and the probability of improvement over a reference method. Per task:
+mean final score, BC start and handoff drops. Statistics: :mod:`rot.stats`.
+"""
+
+from __future__ import annotations
+
+from collections import defaultdict
+
+import numpy as np
+
+from rot import stats
+from rot.plotting import Run, is_offline
+
+
+def online_runs(runs: list[Run]) -> list[Run]:
+    """Runs with online frames (BC's offline runs are levels, not ranked)."""
+    return [r for r in runs if not is_offline(r.frames)]
+
+
+def final_value(run: Run, at_frame: int | None = None) -> float:
+    """The run's last eval, or its last eval at or before ``at_frame``."""
+    if at_frame is None:
+        return float(run.values[-1])
+    keep = run.frames <= at_frame
+    if not keep.any():
+        raise ValueError(f"{run.path}: no eval at or before frame {at_frame}")
+    return float(run.values[keep][-1])
+
+
+def score_matrices(
+    runs: list[Run], at_frame: int | None = None
+) -> tuple[list[str], dict[str, np.ndarray]]:
+    """``(tasks, {method: (num_seeds, num_tasks)})`` of final scores on the tasks every method
+    has. Where a task has fewer seeds than another, each task keeps its first ``min`` seeds (the
+    stratified bootstrap needs a full matrix)."""
+    by_method: dict[str, dict[str, list[tuple[int, float]]]] = defaultdict(
+        lambda: defaultdict(list)
+    )
+    for r in online_runs(runs):
+        by_method[r.method][r.task].append((r.seed, final_value(r, at_frame)))
+    if not by_method:
+        raise ValueError("no online runs to rank")
+    tasks = sorted(set.intersection(*(set(t) for t in by_method.values())))
+    if not tasks:
+        raise ValueError("the methods share no task: nothing to compare")
+    out = {}
+    for method, per_task in by_method.items():
+        n = min(len(per_task[t]) for t in tasks)
+        cols = [[v for _, v in sorted(per_task[t])[:n]] for t in tasks]
+        out[method] = np.array(cols, dtype=np.float64).T  # (seeds, tasks)
+    return tasks, out
+
+
+def handoff_drops(runs: list[Run]) -> dict[str, dict[str, list[float]]]:
+    """``{method: {task: [drop per run]}}`` (:func:`rot.stats.handoff_drop`)."""
+    out: dict[str, dict[str, list[float]]] = defaultdict(lambda: defaultdict(list))
+    for r in online_runs(runs):
+        out[r.method][r.task].append(stats.handoff_drop(r.frames, r.values, r.first_update_frame))
+    return out
+
+
+def bc_starts(runs: list[Run]) -> dict[str, dict[str, list[float]]]:
+    """``{method: {task: [frame-0 eval per run]}}``."""
+    out: dict[str, dict[str, list[float]]] = defaultdict(lambda: defaultdict(list))
+    for r in online_runs(runs):
+        if r.frames[0] == 0:
+            out[r.method][r.task].append(float(r.values[0]))
+    return out
+
+
+def _fmt_ci(point: float, low: float, high: float) -> str:
+    return f"{point:.2f} [{low:.2f}, {high:.2f}]"
+
+
+def _flat(per_task: dict[str, list[float]]) -> np.ndarray:
+    values = [v for vs in per_task.values() for v in vs]
+    return np.array([v for v in values if np.isfinite(v)])
+
+
+def summary_markdown(
+    runs: list[Run],
+    strict_runs: list[Run] | None = None,
+    reference: str | None = None,
+    at_frame: int | None = None,
+    reps: int = 2000,
+) -> str:
+    """The ranking table (one row per method) and the per-task table, as markdown."""
+    tasks, scores = score_matrices(runs, at_frame)
+    iqms = stats.iqm_with_ci(scores, reps)
+    strict = None
+    if strict_runs:
+        _, strict_scores = score_matrices(strict_runs, at_frame)
+        strict = stats.iqm_with_ci(strict_scores, reps)
+    drops, starts = handoff_drops(runs), bc_starts(runs)
+    if reference is not None and reference not in scores:
+        raise ValueError(f"reference {reference!r} is not among the methods {sorted(scores)}")
+    when = "last eval" if at_frame is None else f"last eval <= frame {at_frame}"
+    head = f"| method | runs (seeds x tasks) | BC start (IQM) | final IQM [95% CI], {when} |"
+    sep = "|---|---|---|---|"
+    if strict is not None:
+        head += " strict IQM [95% CI] |"
+        sep += "---|"
+    head += " handoff drop: median / worst |"
+    sep += "---|"
+    if reference is not None:
+        head += f" P(method > {reference}) [95% CI] |"
+        sep += "---|"
+    lines = [
+        f"Tasks: {', '.join(tasks)}. IQM over every (seed, task) run; CIs: stratified bootstrap "
+        f"({reps} resamples); handoff drop: max over evals after the first update of (BC start "
+        "- eval).",
+        "",
+        head,
+        sep,
+    ]
+    for method in sorted(scores):
+        s = scores[method]
+        start = _flat(starts[method])
+        d = _flat(drops[method])
+        row = (
+            f"| {method} | {s.shape[0]} x {s.shape[1]} | "
+            f"{stats.iqm(start[:, None]) if len(start) else float('nan'):.2f} | "
+            f"{_fmt_ci(*iqms[method])} |"
+        )
+        if strict is not None:
+            row += f" {_fmt_ci(*strict[method])} |" if method in strict else " - |"
+        row += f" {np.median(d):.2f} / {d.max():.2f} |" if len(d) else " - |"
+        if reference is not None:
+            if method == reference:
+                row += " - |"
+            else:
+                row += (
+                    f" {_fmt_ci(*stats.probability_of_improvement(s, scores[reference], reps))} |"
+                )
+        lines.append(row)
+    lines += [
+        "",
+        "| task | method | seeds | BC start (mean) | final (mean ± std) | handoff drop: median / "
+        "worst |",
+        "|---|---|---|---|---|---|",
+    ]
+    for j, task in enumerate(tasks):
+        for method in sorted(scores):
+            col = scores[method][:, j]
+            st = np.array(starts[method][task])
+            d = np.array([v for v in drops[method][task] if np.isfinite(v)])
+            drop = f"{np.median(d):.2f} / {d.max():.2f}" if len(d) else "-"
+            bc = f"{st.mean():.2f}" if len(st) else "-"
+            lines.append(
+                f"| {task} | {method} | {len(col)} | {bc} | {col.mean():.2f} ± {col.std():.2f} | "
+                f"{drop} |"
+            )
+    return "\n".join(lines)
+
+
+def iqm_curves(runs: list[Run], reps: int = 1000) -> dict[str, tuple[np.ndarray, ...]]:
+    """``{method: (frames, iqm, low, high)}`` over every task and seed, on the eval frames all of
+    a method's runs share (methods whose runs share fewer than 2 frames are left out)."""
+    by_method: dict[str, dict[str, list[Run]]] = defaultdict(lambda: defaultdict(list))
+    for r in online_runs(runs):
+        by_method[r.method][r.task].append(r)
+    out = {}
+    for method, per_task in by_method.items():
+        group = [r for rs in per_task.values() for r in rs]
+        frames = sorted(set.intersection(*(set(r.frames.tolist()) for r in group)))
+        if len(frames) < 2:
+            continue
+        n = min(len(rs) for rs in per_task.values())
+        stacked = np.stack(
+            [
+                [[r.values[list(r.frames).index(f)] for f in frames] for r in rs[:n]]
+                for rs in per_task.values()
+            ],
+            axis=1,
+        )  # (seeds, tasks, frames)
+        out[method] = (np.array(frames), *stats.iqm_curve(stacked, reps))
+    return out
+
+
+def plot_profiles(runs: list[Run], out_png: str, metric: str, reps: int = 2000) -> None:
+    """Performance profiles (fraction of runs with final score > tau) with 95% CI bands."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    _, scores = score_matrices(runs)
+    taus = np.linspace(0.0, 1.0, 41) if metric.startswith("success") else None
+    if taus is None:
+        high = max(float(s.max()) for s in scores.values())
+        taus = np.linspace(0.0, high, 41)
+    profiles, cis = stats.performance_profile(scores, taus, reps)
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    for method in sorted(profiles):
+        (line,) = ax.plot(taus, profiles[method], label=method)
+        ax.fill_between(taus, cis[method][0], cis[method][1], alpha=0.2, color=line.get_color())
+    ax.set_xlabel(f"final {metric} tau")
+    ax.set_ylabel("fraction of runs with score > tau")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out_png, dpi=120)
+    plt.close(fig)

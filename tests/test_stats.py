@@ -1,0 +1,107 @@
+"""The ranking statistics (rot/stats.py, rot/ranking.py) on synthetic runs with known answers."""
+
+import csv
+
+import numpy as np
+import pytest
+import yaml
+
+from rot import plotting, ranking, stats
+
+
+def test_handoff_drop_by_hand():
+    frames = np.array([0, 5000, 10000, 12500, 15000, 20000])
+    values = np.array([0.8, 0.8, 0.8, 0.3, 0.6, 1.0])
+    # evals after the first update (frame 12000): 0.3, 0.6, 1.0 -> max(0.8 - v) = 0.5
+    assert stats.handoff_drop(frames, values, 12000) == pytest.approx(0.5)
+    # a run that never falls below its start has a negative drop
+    assert stats.handoff_drop(frames, values + np.array([0, 0, 0, 0.6, 0.3, 0]), 12000) < 0
+    assert np.isnan(stats.handoff_drop(frames[1:], values[1:], 12000))  # no BC start
+    assert np.isnan(stats.handoff_drop(frames, values, 30000))  # no eval after the update
+
+
+def test_iqm_is_the_mean_of_the_middle_half():
+    scores = np.arange(20, dtype=float).reshape(5, 4)  # 0..19: middle half 5..14
+    assert stats.iqm(scores) == pytest.approx(9.5)
+    point, low, high = stats.iqm_with_ci({"a": scores}, reps=500)["a"]
+    assert point == pytest.approx(9.5) and low < 9.5 < high
+    const = stats.iqm_with_ci({"c": np.full((5, 3), 0.7)}, reps=200)["c"]
+    assert const == pytest.approx((0.7, 0.7, 0.7))
+
+
+def test_probability_of_improvement_known_answers():
+    ones, zeros = np.ones((5, 3)), np.zeros((5, 3))
+    assert stats.probability_of_improvement(ones, zeros, reps=200) == pytest.approx((1, 1, 1))
+    assert stats.probability_of_improvement(ones, ones, reps=200)[0] == pytest.approx(0.5)
+    # per task P(X > Y) by hand: x = [1, 2] vs y = [0, 3] -> (1 + 0 + 1 + 0) / 4 = 0.5 (task 1);
+    # x = [5, 6] vs y = [4, 4] -> 1 (task 2); averaged over tasks: 0.75
+    x = np.array([[1.0, 5.0], [2.0, 6.0]])
+    y = np.array([[0.0, 4.0], [3.0, 4.0]])
+    assert stats.probability_of_improvement(x, y, reps=200)[0] == pytest.approx(0.75)
+    with pytest.raises(ValueError, match="same tasks"):
+        stats.probability_of_improvement(np.ones((3, 2)), np.ones((3, 1)))
+
+
+def test_performance_profile_and_mean_ci():
+    scores = {"a": np.array([[0.0, 0.5], [1.0, 1.0]])}
+    profile, ci = stats.performance_profile(scores, np.array([-0.1, 0.25, 0.75]), reps=100)
+    np.testing.assert_allclose(profile["a"], [1.0, 0.75, 0.5])
+    assert ci["a"].shape == (2, 3)
+    mean, low, high = stats.mean_ci(np.array([[0.0], [1.0], [0.5], [0.5]]), reps=500)
+    assert mean[0] == pytest.approx(0.5) and low[0] < 0.5 < high[0]
+
+
+def _write_run(root, name, task, seed, values, method="rot", extra=None):
+    d = root / name
+    (d / ".hydra").mkdir(parents=True)
+    cfg = {"task": {"name": task}, "seed": seed, "num_seed_frames": 12000, **(extra or {})}
+    (d / ".hydra" / "config.yaml").write_text(yaml.safe_dump(cfg))
+    hydra = {"hydra": {"runtime": {"choices": {"method": method}}}}
+    (d / ".hydra" / "hydra.yaml").write_text(yaml.safe_dump(hydra))
+    frames = [0, 10000, 15000, 20000]
+    with open(d / "eval.csv", "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["frame", "success_rate", "success_rate_strict"])
+        for fr, v in zip(frames, values, strict=True):
+            w.writerow([fr, v, v / 2])
+    return d
+
+
+def test_ranking_table_on_synthetic_runs(tmp_path):
+    # method "good" keeps its BC start 0.5 and ends at 1.0; "bad" drops to 0.1 and ends at 0.4
+    for task in ("t1", "t2"):
+        for seed in (1, 2, 3):
+            _write_run(tmp_path, f"g_{task}_{seed}", task, seed, [0.5, 0.5, 0.6, 1.0], "good")
+            _write_run(tmp_path, f"b_{task}_{seed}", task, seed, [0.5, 0.5, 0.1, 0.4], "bad")
+    dirs = plotting.find_runs([tmp_path])
+    runs = [plotting.load_run(p) for p in dirs]
+    tasks, scores = ranking.score_matrices(runs)
+    assert tasks == ["t1", "t2"] and scores["good"].shape == (3, 2)
+    drops = ranking.handoff_drops(runs)
+    assert drops["good"]["t1"] == pytest.approx([-0.1] * 3)  # never below its start
+    assert drops["bad"]["t2"] == pytest.approx([0.4] * 3)
+    strict = [plotting.load_run(p, "success_rate_strict") for p in dirs]
+    table = ranking.summary_markdown(runs, strict, reference="bad", reps=200)
+    assert "| good | 3 x 2 | 0.50 | 1.00 [1.00, 1.00] | 0.50 [0.50, 0.50] | -0.10 / -0.10 |" in (
+        table
+    )
+    assert "1.00 [1.00, 1.00] |" in table.split("| good |")[1].split("\n")[0]  # P(good > bad)
+    assert "| bad | 3 x 2 | 0.50 | 0.40 [0.40, 0.40] |" in table
+    curves = ranking.iqm_curves(runs, reps=100)
+    frames, iqm, _, _ = curves["bad"]
+    np.testing.assert_allclose(iqm, [0.5, 0.5, 0.1, 0.4])
+    with pytest.raises(ValueError, match="reference 'none' is not among"):
+        ranking.summary_markdown(runs, reference="none", reps=50)
+
+
+def test_group_by_config_keys(tmp_path):
+    for rule in ("first_episode", "null_reference"):
+        extra = {"rewarder": {"scale_rule": rule}}
+        _write_run(tmp_path, rule, "t1", 1, [0.5, 0.5, 0.5, 0.5], extra=extra)
+    runs = [
+        plotting.load_run(p, group_by=["rewarder.scale_rule"])
+        for p in plotting.find_runs([tmp_path])
+    ]
+    assert sorted(r.method for r in runs) == ["first_episode", "null_reference"]
+    with pytest.raises(KeyError, match="no key 'rewarder.nope'"):
+        plotting.load_run(tmp_path / "first_episode", group_by=["rewarder.nope"])
