@@ -32,7 +32,8 @@ class Batch(NamedTuple):
     next_obs: torch.Tensor
 
 
-RewardFn = Callable[[torch.Tensor, torch.Tensor], torch.Tensor]  # (K, *obs), (K, A) -> (K,)
+# (o_t (K, *obs), a_t (K, A), o_{t+1} (K, *obs)) -> r_t (K,)
+RewardFn = Callable[[torch.Tensor, torch.Tensor, torch.Tensor], torch.Tensor]
 
 
 class ReplayBuffer:
@@ -176,8 +177,8 @@ class ReplayBuffer:
         """A batch of n-step transitions. The stored rewards are unscaled; ``reward_scale`` (the
         rewarder's current scale) multiplies each before the n-step sum. With
         ``transition_reward`` (a learned reward such as DAC's), every transition of each n-step
-        window is rescored now, from its stacked observation ``(B*n, *obs)`` and action
-        ``(B*n, A)``, instead of using the stored reward."""
+        window is rescored now, from its stacked observation ``(B*n, *obs)``, action
+        ``(B*n, A)`` and next observation ``(B*n, *obs)``, instead of using the stored reward."""
         idx = self.sample_indices(batch_size)
         slots, weights, bootstrap, next_idx = self.nstep_window(idx)
         dev = self.device
@@ -189,6 +190,7 @@ class ReplayBuffer:
             r = transition_reward(
                 torch.from_numpy(self._stack(flat)).to(dev, non_blocking=True),
                 torch.from_numpy(self.action[flat]).to(dev, non_blocking=True),
+                torch.from_numpy(self._stack((flat + 1) % self.capacity)).to(dev),
             ).reshape(slots.shape)
             w = torch.from_numpy(weights.astype(np.float32)).to(dev, non_blocking=True)
             ret = (r.float() * w).sum(1)

@@ -79,3 +79,24 @@ def test_unknown_task_or_rewarder():
         _compose("train_rot", ["task=flip_pancake"])
     with pytest.raises(MissingConfigException, match="rewarder"):
         _compose("train_rot", ["rewarder=gail"])
+
+
+# DrQ-v2's exploration per task, as the 2022 code's easy/medium task files (cfgs/task)
+EASY_DRQ = {"cartpole_swingup", "finger_spin", "walker_stand", "walker_walk", "hopper_stand"}
+
+
+@pytest.mark.parametrize("task", TASKS)
+def test_drqv2_exploration_schedule_per_task(task):
+    suite = _suite_of(task)
+    cfg = _compose("train_rot", [f"suite={suite}", f"task={task}", "method=drqv2"])
+    steps = 100000 if task in EASY_DRQ | {"fetch_reach"} else 500000
+    assert cfg.agent.stddev_schedule == f"linear(1.0,0.1,{steps})"
+    rot = _compose("train_rot", [f"suite={suite}", f"task={task}"])
+    assert rot.agent.stddev_schedule == 0.1  # ROT's own exploration does not change
+
+
+def test_handoff_keys_and_their_defaults():
+    cfg = _compose("train_rot")
+    assert cfg.rewarder.scale_rule == "first_episode" and cfg.rewarder.scale_cap is None
+    assert cfg.agent.bc.policy_reg == 0.0 and cfg.agent.normalize_q is False
+    assert cfg.agent.bc.schedule_clock == "first_update" and cfg.trace_updates == 0

@@ -101,8 +101,8 @@ def test_discriminator_separates_and_never_trains_the_agent_encoder():
         last = rw.update(policy_obs, actions, expert_obs, actions)
     assert last["dac/loss"] < first["dac/loss"] and last["dac/accuracy"] > 0.95
     assert last["dac/expert_logit"] > 0 > last["dac/policy_logit"]
-    r_e = rw.transition_rewards(expert_obs, actions)
-    r_p = rw.transition_rewards(policy_obs, actions)
+    r_e = rw.transition_rewards(expert_obs, actions, expert_obs)
+    r_p = rw.transition_rewards(policy_obs, actions, policy_obs)
     assert r_e.shape == (64,) and r_e.mean() > r_p.mean()
     assert not r_e.requires_grad  # rewards build no graph through the encoder
     for p, q in zip(fp.parameters(), before, strict=True):  # online encoder: untouched, no grad
@@ -136,10 +136,13 @@ def test_batch_rewards_are_rescored_with_the_current_discriminator():
     stored = np.concatenate([episodes[0].rewards, [0.0], episodes[1].rewards, [0.0]])
 
     def by_hand(idx):
-        """n-step return of slot k from the discriminator's rewards of the slots' o_t."""
+        """n-step return of slot k from the discriminator's rewards of the slots' o_{t+1}."""
         obs = np.concatenate([e.features for e in episodes])
         act = np.concatenate([np.concatenate([e.actions, np.zeros((1, 2))]) for e in episodes])
-        r = rw.transition_rewards(torch.tensor(obs), torch.tensor(act, dtype=torch.float32))
+        nxt = np.roll(obs, -1, axis=0)  # o_{t+1} of slot t (an episode's last slot: unused)
+        r = rw.transition_rewards(
+            torch.tensor(obs), torch.tensor(act, dtype=torch.float32), torch.tensor(nxt)
+        )
         remaining = np.concatenate([len(e) - np.arange(len(e) + 1) for e in episodes])
         return np.array(
             [sum(0.9**i * float(r[k + i]) for i in range(min(3, remaining[k]))) for k in idx]
@@ -176,5 +179,19 @@ def test_state_dict_round_trip():
     rw.count_frames(30000, fp)
     other = _rewarder(_fp(), lr=1e-2)
     other.load_state_dict(rw.state_dict())
-    torch.testing.assert_close(other.transition_rewards(obs, act), rw.transition_rewards(obs, act))
+    torch.testing.assert_close(
+        other.transition_rewards(obs, act, obs), rw.transition_rewards(obs, act, obs)
+    )
     assert other.num_refreshes == 1 and other.opt.state_dict()["state"]
+
+
+def test_state_only_reward_scores_the_next_observation_like_ot():
+    fp = _fp()
+    rw = _rewarder(fp, lr=1e-2)
+    obs, nxt, act = torch.randn(8, 3), torch.randn(8, 3), torch.randn(8, 2)
+    r = rw.transition_rewards(obs, act, nxt)
+    torch.testing.assert_close(r, rw.transition_rewards(torch.zeros(8, 3), act, nxt))
+    torch.testing.assert_close(r, rw.scale * rw.disc(rw.encode(nxt)).squeeze(-1))
+    with_actions = _rewarder(fp, lr=1e-2, use_actions=True)  # DAC's (o_t, a_t)
+    r2 = with_actions.transition_rewards(obs, act, nxt)
+    torch.testing.assert_close(r2, with_actions.transition_rewards(obs, act, torch.zeros(8, 3)))

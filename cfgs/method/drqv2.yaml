@@ -9,4 +9,4 @@ bc_regularize: false
 bc_weight_type: qfilter
 agent:
   num_expl_steps: 2000
-  stddev_schedule: linear(1.0,0.1,500000)
+  stddev_schedule: ${task.stddev_schedule_drq}   # per task, as the 2022 code (cfgs/task)

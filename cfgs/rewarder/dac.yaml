@@ -5,7 +5,8 @@ _target_: rot.rewarders.DACRewarder
 hidden_dim: ${agent.hidden_dim}
 lr: ${agent.lr}
 grad_penalty: 10
-use_actions: false        # true: discriminate (o, a); the actions join after the trunk
+use_actions: false        # false: reward of o_{t+1} (as OT); true: of (o_t, a_t), DAC's form
+augmentation_pad: ${agent.augmentation_pad}   # pixels: random shift in the discriminator's step
 scale: 1.0
 target_update_frames: 20000
 encode_batch_size: 512

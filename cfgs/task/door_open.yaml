@@ -4,3 +4,4 @@ env_name: door-open-v3
 episode_frames: 125   # physics steps per episode (paper Appendix D)
 camera: corner3   # as the 2022 ROT code
 num_train_frames: 1000000   # the paper's budget (Appendix D, Table 2)
+stddev_schedule_drq: linear(1.0,0.1,500000)   # method=drqv2 exploration (2022 code: medium tasks, Meta-World)

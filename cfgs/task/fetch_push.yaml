@@ -6,3 +6,4 @@ goal: [1.40, 0.90, 0.4247]  # on the table, fixed; the block's start is randomiz
 start_jitter_steps: 0
 camera: {distance: 1.0, azimuth: 150.0, elevation: -25.0, lookat: [1.3, 0.75, 0.45]}
 num_train_frames: 1500000   # the paper's budget (Appendix D, Table 2)
+stddev_schedule_drq: linear(1.0,0.1,500000)   # method=drqv2 exploration (2022 code: medium tasks, Meta-World)

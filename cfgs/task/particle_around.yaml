@@ -9,3 +9,4 @@ obstacle: [0.5, 0.5, 0.3]
 step_size: 0.05
 goal_radius: 0.05
 num_train_frames: 20000   # a toy: BC, BC+OT and ROT each take a minute or two
+stddev_schedule_drq: linear(1.0,0.1,500000)   # method=drqv2 exploration (2022 code: medium tasks, Meta-World)

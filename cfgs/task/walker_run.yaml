@@ -7,3 +7,4 @@ camera: 0             # DrQ-v2: camera 0, camera 2 for quadruped
 num_train_frames: 2000000   # the paper's budget (Appendix D, Table 2)
 batch_size: 512        # the paper (and DrQ-v2) deviate for Walker: batch 512, 1-step returns
 nstep: 1
+stddev_schedule_drq: linear(1.0,0.1,500000)   # method=drqv2 exploration (2022 code: medium tasks, Meta-World)

@@ -16,7 +16,7 @@ import torch.nn.functional as F
 from torch import nn
 
 from rot.episode import Episode
-from rot.networks import mlp, weight_init
+from rot.networks import RandomShiftsAug, mlp, weight_init
 from rot.rewarders.target import TargetFeatureRewarder
 
 
@@ -71,12 +71,16 @@ def dac_reward(logits: torch.Tensor) -> torch.Tensor:
 
 
 class DACRewarder(TargetFeatureRewarder):
-    """Adversarial imitation reward ``r(o_t [, a_t]) = scale * logit D(f_target(o_t) [, a_t])``.
+    """Adversarial imitation reward of transition ``o_t -> o_{t+1}``:
+    ``scale * logit D(f_target(o_{t+1}))`` (state only, the default) or
+    ``scale * logit D(f_target(o_t), a_t)`` (``use_actions``, DAC's own form).
 
-    Transition ``t`` is scored at ``o_t`` (and ``a_t`` with ``use_actions``): the state-only reward
-    at ``o_t`` does not depend on ``a_t``, so it shifts ``Q(o_t, .)`` uniformly and the n-step
-    return still credits the action through the later terms. Expert samples are ``(o_t, a_t)``
-    pairs with ``t < T`` from the demos, the same distribution.
+    The state-only reward scores ``o_{t+1}``, the state the transition reaches, as the OT reward
+    does (its ``r_t`` is that of ``o_{t+1}``), so DAC and OT rank the same transitions by the same
+    observation and the n-step returns of the two methods line up. Scoring ``o_t`` instead would
+    give a reward that does not depend on ``a_t`` at all. The discriminator is trained on
+    observations ``o_t`` (``t < T``) of expert and agent alike; pixel inputs get the agent's
+    random shift during its training step (``augmentation_pad``), never when scoring.
 
     Args:
         demo_obs: ``(N, T_e+1, *obs_shape)`` expert observations (only their shape is used here:
@@ -89,6 +93,8 @@ class DACRewarder(TargetFeatureRewarder):
         grad_penalty: gradient-penalty coefficient (DAC: 10).
         use_actions: discriminate ``(o, a)`` instead of ``o``.
         scale: reward multiplier.
+        augmentation_pad: random-shift padding of pixel inputs in the discriminator's training
+            step (the agent's ``augmentation_pad``; features: unused).
     """
 
     recomputes_rewards = True
@@ -109,6 +115,7 @@ class DACRewarder(TargetFeatureRewarder):
         scale: float = 1.0,
         target_update_frames: int | None = 20000,
         encode_batch_size: int = 512,
+        augmentation_pad: int = 4,
     ) -> None:
         super().__init__(
             feature_processor,
@@ -124,14 +131,20 @@ class DACRewarder(TargetFeatureRewarder):
         self.opt = torch.optim.Adam(self.disc.parameters(), lr=lr)
         self.grad_penalty = grad_penalty
         self.scale = float(scale)
+        self.use_actions = use_actions
+        self.aug = RandomShiftsAug(augmentation_pad if obs_type == "pixels" else 0)
 
     def _inputs(self, obs: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
         return self.disc.inputs(self.encode(obs), action.float())
 
     @torch.no_grad()
-    def transition_rewards(self, obs: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
-        """``(K, *obs_shape), (K, A) -> (K,)`` rewards with the current discriminator."""
-        return self.scale * dac_reward(self.disc(self._inputs(obs, action))).squeeze(-1)
+    def transition_rewards(
+        self, obs: torch.Tensor, action: torch.Tensor, next_obs: torch.Tensor
+    ) -> torch.Tensor:
+        """Rewards ``(K,)`` of transitions ``o_t`` ``(K, *obs_shape)``, ``a_t`` ``(K, A)``,
+        ``o_{t+1}`` ``(K, *obs_shape)`` with the current discriminator."""
+        scored = obs if self.use_actions else next_obs
+        return self.scale * dac_reward(self.disc(self._inputs(scored, action))).squeeze(-1)
 
     def update(
         self,
@@ -143,8 +156,8 @@ class DACRewarder(TargetFeatureRewarder):
         """One discriminator step: agent ``(B_p, *obs_shape), (B_p, A)`` against expert
         ``(B_e, ...)`` pairs; the penalty interpolates the first ``min(B_p, B_e)`` of each.
         Returns float metrics."""
-        x_policy = self._inputs(policy_obs, policy_action)
-        x_expert = self._inputs(expert_obs, expert_action)
+        x_policy = self._inputs(self.aug(policy_obs.float()), policy_action)
+        x_expert = self._inputs(self.aug(expert_obs.float()), expert_action)
         l_expert, l_policy = self.disc(x_expert), self.disc(x_policy)
         bce = discriminator_loss(l_expert, l_policy)
         n = min(len(x_policy), len(x_expert))
@@ -172,9 +185,10 @@ class DACRewarder(TargetFeatureRewarder):
         """Count frames (target refresh) and set ``episode.rewards`` ``(T,)`` with the current
         discriminator: what the replay stores and the train log shows; batches are rescored."""
         self.count_frames(frames, feature_processor)
-        obs = self.episode_observations(episode)[:-1]
+        obs = self.episode_observations(episode)
         action = torch.as_tensor(episode.actions, device=self.device)
-        rewards = self.transition_rewards(obs, action).cpu().numpy().astype(np.float32)
+        rewards = self.transition_rewards(obs[:-1], action, obs[1:])
+        rewards = rewards.cpu().numpy().astype(np.float32)
         if not np.all(np.isfinite(rewards)):
             bad = int((~np.isfinite(rewards)).sum())
             raise FloatingPointError(f"DAC rewards are not finite ({bad} of {len(rewards)})")
