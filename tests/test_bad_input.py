@@ -81,3 +81,22 @@ def test_full_disk_keeps_the_last_good_checkpoint(tmp_path, monkeypatch):
     monkeypatch.undo()
     assert torch.equal(checkpoint.load(run / "checkpoints" / "last")["x"], torch.ones(2))
     assert not list(run.rglob("*.tmp"))
+
+
+@pytest.mark.parametrize(
+    "override,match",
+    [
+        ("rewarder.scale_rule=median", "rewarder.scale_rule='median' unknown"),
+        ("rewarder.scale_cap=-5", "rewarder.scale_cap must be > 0 or null"),
+        ("rewarder.target_update_frames=0", "rewarder.target_update_frames must be >= 1 or null"),
+        ("agent.bc.policy_reg=-1", "agent.bc.policy_reg must be >= 0"),
+        ("agent.bc.schedule_clock=frames", "agent.bc.schedule_clock='frames' unknown"),
+    ],
+)
+def test_bad_handoff_settings_name_the_key(tmp_path, override, match):
+    from hydra.errors import InstantiationException
+
+    cfg = _compose([*TINY, override])
+    # a ValueError of ours; hydra's instantiate wraps it, keeping our message
+    with pytest.raises((ValueError, InstantiationException), match=match):
+        Trainer(cfg, tmp_path / "run")
