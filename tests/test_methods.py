@@ -23,10 +23,13 @@ ALLOWED = {
     "agent.stddev_schedule",
     "agent.bc.regularize",
     "agent.bc.weight_type",
+    "agent.normalize_q",
+    "agent.bc.policy_reg",
 }
 # method: (BC init, rewarder, BC regularizer: None | weight type, from-scratch exploration)
 TABLE = {
     "rot": (True, "OTRewarder", "qfilter", False),
+    "rot_paper": (True, "OTRewarder", "qfilter", False),
     "ot": (False, "OTRewarder", None, True),
     "bc_ot": (True, "OTRewarder", None, False),
     "ot_bc_reg": (False, "OTRewarder", "qfilter", True),
@@ -72,6 +75,20 @@ def test_preset_sets_only_its_keys(method):
     # steps and a decaying std.
     expl = (2000, "linear(1.0,0.1,500000)") if scratch else (0, 0.1)
     assert (cfg.agent.num_expl_steps, cfg.agent.stddev_schedule) == expl
+
+
+def test_rot_paper_keeps_every_choice_of_the_paper():
+    cfg = _compose("train_rot", ["method=rot_paper"])
+    assert cfg.rewarder.scale_rule == "first_episode" and cfg.rewarder.scale_factor == 10
+    assert cfg.rewarder.scale_cap is None and cfg.rewarder.target_update_frames == 20000
+    assert cfg.rewarder.cost == "cosine" and cfg.rewarder.epsilon == 0.01
+    assert cfg.agent.bc.policy_reg == 0.0 and cfg.agent.normalize_q is False
+    assert (cfg.agent.bc.alpha, cfg.agent.bc.loss, cfg.agent.bc.sigma) == (
+        0.03,
+        "gaussian_nll",
+        0.1,
+    )
+    assert cfg.num_seed_frames == 12000 and cfg.critic_warmup_frames == 0
 
 
 def test_command_line_beats_the_preset():

@@ -1,0 +1,22 @@
+# @package _global_
+# ROT exactly as the paper and the 2022 code: BC init, Sinkhorn OT reward with the scale taken from
+# the first episode (10 / |its return|), target features refreshed every 20000 frames, soft
+# Q-filtered BC term on the demo only, no Q normalization. Reproduce the paper with this preset.
+# A method preset sets only these keys; override any of them after it on the command line.
+defaults:
+  - override /rewarder: sinkhorn_cosine
+
+load_bc: true
+bc_regularize: true
+bc_weight_type: qfilter
+rewarder:
+  scale_rule: first_episode
+  scale_factor: 10
+  scale_cap: null
+  target_update_frames: 20000
+agent:
+  num_expl_steps: 0
+  stddev_schedule: 0.1
+  normalize_q: false
+  bc:
+    policy_reg: 0.0
