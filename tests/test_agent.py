@@ -258,3 +258,25 @@ def test_actor_step_size_is_tracked_for_traces():
     m = agent.update(_batch(agent), _expert(agent), step=0)
     by_hand = float(torch.linalg.vector_norm(agent._actor_params() - before))
     assert m["train/actor_step"] == pytest.approx(by_hand, rel=1e-5) and by_hand > 0
+
+
+def test_constant_policy_reg_stays_on_when_lambda_is_zero():
+    bc = {"regularize": True, "weight_type": "linear", "linear_schedule": "0.0", "alpha": 0.5}
+    agent = _agent(bc={**bc, "policy_reg": 2.0, "policy_reg_weighting": "constant"})
+    other = _agent()
+    agent.load_bc({"encoder": other.encoder.state_dict(), "actor": other.actor.state_dict()}, False)
+    agent.critic = _ZeroCritic()
+    batch = _batch(agent, 32)
+    m = agent.update_actor(batch.obs, batch.obs, _expert(agent, 32), step=0)
+    # lambda = 0: the loss is -Q (0) + alpha * policy_reg * reg alone
+    assert m["bc/lambda"] == 0.0
+    assert m["train/actor_loss"] == pytest.approx(0.5 * 2.0 * float(m["bc/policy_reg_loss"]))
+    inside = _agent(bc={**bc, "policy_reg": 2.0})
+    inside.load_bc(
+        {"encoder": other.encoder.state_dict(), "actor": other.actor.state_dict()}, False
+    )
+    inside.critic = _ZeroCritic()
+    m = inside.update_actor(batch.obs, batch.obs, _expert(inside, 32), step=0)
+    assert m["train/actor_loss"] == pytest.approx(0.0, abs=1e-6)  # inside lambda: off with it
+    with pytest.raises(ValueError, match="policy_reg_weighting='always' unknown"):
+        _agent(bc={"policy_reg_weighting": "always"})

@@ -24,6 +24,8 @@ bc:
   # counted from step 0 (lambda 0.73 at its first update, step 6000): schedule_clock=agent_step.
   linear_schedule: linear(1.0,0.1,20000)
   schedule_clock: first_update     # first_update | agent_step
-  # > 0: policy_reg * BC-loss(pi(s), pi_BC(s)) on the replay batch's states joins the BC term
-  # (inside the lambda weight): a pull toward the frozen BC policy where the agent is.
+  # > 0: policy_reg * BC-loss(pi(s), pi_BC(s)) on the replay batch's states: a pull toward the
+  # frozen BC policy where the agent is; inside the lambda weight with the demo term (lambda) or
+  # weighted by alpha alone (constant).
   policy_reg: 0.0
+  policy_reg_weighting: lambda     # lambda | constant

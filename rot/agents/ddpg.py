@@ -19,6 +19,7 @@ from rot.replay import Batch
 from rot.schedules import parse_schedule
 
 SCHEDULE_CLOCKS = ("first_update", "agent_step")
+POLICY_REG_WEIGHTINGS = ("lambda", "constant")
 
 
 @dataclass
@@ -34,15 +35,22 @@ class BCConfig:
     # (schedule_clock=first_update) or since step 0 (agent_step, the 2022 code's clock).
     linear_schedule: str = "linear(1.0,0.1,20000)"
     schedule_clock: str = "first_update"
-    # > 0: add policy_reg * BC-loss(pi(s), pi_BC(s)) on the replay batch's states to the BC term
-    # (a pull toward the frozen BC policy where the agent is, not only on the demo's states).
+    # > 0: policy_reg * BC-loss(pi(s), pi_BC(s)) on the replay batch's states (a pull toward the
+    # frozen BC policy where the agent is, not only on the demo's states), weighted by
+    # alpha * lambda with the demo term (policy_reg_weighting=lambda) or by alpha alone (constant).
     policy_reg: float = 0.0
+    policy_reg_weighting: str = "lambda"
 
     def __post_init__(self) -> None:
         if self.schedule_clock not in SCHEDULE_CLOCKS:
             raise ValueError(
                 f"agent.bc.schedule_clock={self.schedule_clock!r} unknown; known: "
                 f"{list(SCHEDULE_CLOCKS)}"
+            )
+        if self.policy_reg_weighting not in POLICY_REG_WEIGHTINGS:
+            raise ValueError(
+                f"agent.bc.policy_reg_weighting={self.policy_reg_weighting!r} unknown; known: "
+                f"{list(POLICY_REG_WEIGHTINGS)}"
             )
         if self.policy_reg < 0:
             raise ValueError(f"agent.bc.policy_reg must be >= 0, got {self.policy_reg}")
@@ -289,15 +297,20 @@ class DDPGAgent:
                     self.actor.mean(h_expert), expert.action, self.bc.loss, self.bc.sigma
                 )
                 bc_action = self._bc_policy_action(obs_aug)  # None without a reference policy
+                reg = None
                 if self.bc.policy_reg > 0:
                     reg = losses.bc_loss(dist.mean, bc_action, self.bc.loss, self.bc.sigma)
                     extra["bc/policy_reg_loss"] = reg.detach()
                     extra["bc/expert_loss"] = bc.detach()
-                    bc = bc + self.bc.policy_reg * reg
+                    if self.bc.policy_reg_weighting == "lambda":
+                        bc, reg = bc + self.bc.policy_reg * reg, None
                 weight = self._bc_weight(h, bc_action, q, step, extra)
             loss, metrics = losses.actor_loss(
                 q, bc, weight, self.bc.alpha, self.bc.weight_type, self.normalize_q
             )
+            if reg is not None:  # constant weighting: outside lambda
+                loss = loss + self.bc.alpha * self.bc.policy_reg * reg
+                metrics["train/actor_loss"] = loss.detach()
             self.actor_opt.zero_grad(set_to_none=True)
             loss.backward()
             self.actor_opt.step()
