@@ -284,6 +284,7 @@ class DDPGAgent:
         # The critic is only differentiated w.r.t. the action: no wasted weight gradients.
         _set_requires_grad(self.critic, False)
         extra: dict[str, torch.Tensor] = {}
+        reg = None  # the replay-state regularizer, when weighted outside lambda
         try:
             q1, q2 = self.critic(h, action)
             q = torch.min(q1, q2)
@@ -297,7 +298,6 @@ class DDPGAgent:
                     self.actor.mean(h_expert), expert.action, self.bc.loss, self.bc.sigma
                 )
                 bc_action = self._bc_policy_action(obs_aug)  # None without a reference policy
-                reg = None
                 if self.bc.policy_reg > 0:
                     reg = losses.bc_loss(dist.mean, bc_action, self.bc.loss, self.bc.sigma)
                     extra["bc/policy_reg_loss"] = reg.detach()
