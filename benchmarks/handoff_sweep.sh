@@ -12,6 +12,7 @@
 #       bash benchmarks/handoff_sweep.sh
 #   python scripts/plot.py $OUT/sweep --reference rot_paper --profile $OUT/profiles.png
 #
+# EXTRA: more overrides (swept ones too: then name their values in SUBDIR, a hydra.sweep.subdir).
 # CODE=<dir> runs a frozen copy of rot/, cfgs/, scripts/ (a worktree at a fixed commit).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -47,4 +48,4 @@ done
     num_train_frames=$FRAMES eval_every_frames=$EVAL_EVERY num_eval_episodes=$EVAL_EPISODES \
     save_every_frames=5000 ${EXTRA:-} \
     hydra.sweep.dir=$OUT/sweep \
-    'hydra.sweep.subdir=${task.name}_${hydra:runtime.choices.method}_s${seed}'
+    "hydra.sweep.subdir=${SUBDIR:-\${task.name\}_\${hydra:runtime.choices.method\}_s\${seed\}}"
