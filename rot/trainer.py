@@ -77,6 +77,7 @@ class Trainer:
         self.next_eval = self.next_save = 0
         self._last_eval_frame = -1
         self._last_eval: dict[str, float] = {}
+        self._start_eval: dict[str, float] = {}  # the frame-0 eval: the BC start
         self._next_log = 0
         if resume is not None:
             self._restore(resume, Path(resume_from))
@@ -91,14 +92,21 @@ class Trainer:
             self.agent.track_step_size = True
 
     @property
+    def start_eval(self) -> dict[str, float]:
+        """The frame-0 eval's metrics (the BC start, before any update); {} before it ran."""
+        return dict(self._start_eval)
+
+    @property
     def frame(self) -> int:
         return self.step * self.action_repeat
 
-    def eval(self) -> dict[str, float]:
+    def eval(self, num_episodes: int | None = None) -> dict[str, float]:
+        """Evaluate on the run's fixed eval episodes (``num_eval_episodes`` unless given); the
+        first eval (frame 0, before any update) is kept as the run's start."""
         metrics = evaluate(
             self.agent,
             self.eval_env,
-            self.cfg.num_eval_episodes,
+            num_episodes or self.cfg.num_eval_episodes,
             self.step,
             self.cfg.suite.strict_success_steps,
             self.video,
@@ -107,8 +115,11 @@ class Trainer:
             success_at_end=self.cfg.suite.success_at_end,
         )
         metrics["eval/episode"] = float(self.episode)
+        metrics["eval/num_episodes"] = float(num_episodes or self.cfg.num_eval_episodes)
         self._last_eval_frame = self.frame
         self._last_eval = metrics
+        if self.frame == 0 and not self._start_eval:
+            self._start_eval = dict(metrics)
         self.logger.log("eval", self.frame, self.step, metrics)
         print(
             summary_line(
@@ -141,6 +152,7 @@ class Trainer:
                 "log_rows": self.logger.rows(),
             },
             "last_eval": dict(self._last_eval),
+            "start_eval": dict(self._start_eval),
             "rng": rng_state(),
             "replay": self.replay.state_dict(),
             "store": self.store.state_dict() if self.store is not None else None,
@@ -169,6 +181,7 @@ class Trainer:
         self.next_eval, self.next_save = int(c["next_eval"]), int(c["next_save"])
         self._next_log, self._last_eval_frame = int(c["next_log"]), int(c["last_eval_frame"])
         self._last_eval = dict(state["last_eval"])
+        self._start_eval = dict(state.get("start_eval", {}))
         self.store.load_state_dict(state["store"])
         self.store.drop_after(self.episode - 1)  # written after the checkpoint: replayed anew
         kept = list(self.store.kept)
@@ -223,8 +236,9 @@ class Trainer:
                     ts = self.train_env.step(action)
                 builder.add(action, ts)
                 self.step += 1
-            if self._last_eval_frame != self.frame:  # always end on an eval
-                eval_metrics = self.eval()
+            final = cfg.final_eval_episodes or cfg.num_eval_episodes
+            if self._last_eval_frame != self.frame or final > cfg.num_eval_episodes:
+                eval_metrics = self.eval(final)  # always end on an eval, of final_eval_episodes
             self.save()
         finally:
             self.close()

@@ -18,12 +18,21 @@ def main(cfg: DictConfig) -> float:
     method = hydra_cfg.runtime.choices.get("method")
     run_dir, ckpt = resume.resolve(cfg, hydra_cfg.runtime.output_dir, method)
     print(f"run dir: {run_dir}", flush=True)
-    metrics = Trainer(cfg, run_dir, resume_from=ckpt).train()
+    trainer = Trainer(cfg, run_dir, resume_from=ckpt)
+    metrics = trainer.train()
+    start = trainer.start_eval
     print(
-        f"final eval: success_rate {metrics['eval/success_rate']:.2f} "
+        f"final eval ({int(metrics.get('eval/num_episodes', cfg.num_eval_episodes))} episodes, "
+        f"frame {trainer.frame}): success_rate {metrics['eval/success_rate']:.2f} "
         f"episode_reward {metrics['eval/episode_reward']:.1f}",
         flush=True,
     )
+    if start:
+        print(
+            f"start (frame 0, before any update): success_rate {start['eval/success_rate']:.2f} "
+            f"episode_reward {start['eval/episode_reward']:.1f}",
+            flush=True,
+        )
     return metrics["eval/success_rate"]
 
 

@@ -30,6 +30,7 @@ def expert(tmp_path_factory):
         "num_train_frames=3000",
         "eval_every_frames=3000",
         "num_eval_episodes=1",
+        "final_eval_episodes=1",
         "use_tensorboard=false",
         f"expert_path={path}",
         f"demo_dir={root / 'no_demos_here'}",  # DrQ-v2 with the env reward reads no demos

@@ -14,6 +14,7 @@ TINY = [
     "agent.hidden_dim=32",
     "agent.feature_dim=16",
     "num_eval_episodes=1",
+    "final_eval_episodes=1",
     "use_tensorboard=true",
 ]
 

@@ -19,6 +19,7 @@ def _cfg(tmp_path, *extra):
         "agent.feature_dim=16",
         "batch_size=16",
         "num_eval_episodes=1",
+        "final_eval_episodes=1",
         "num_seed_frames=252",
         "num_train_frames=504",
         "eval_every_frames=252",

@@ -6,5 +6,6 @@ TINY = [
     "agent.feature_dim=16",
     "batch_size=16",
     "num_eval_episodes=1",
+    "final_eval_episodes=1",
     "use_tensorboard=false",
 ]
