@@ -108,10 +108,20 @@ def config_value(cfg: dict, key: str):
 
 def run_label(cfg: dict, method: str, group_by: list[str] | None) -> str:
     """The group a run is averaged in: its method, or the values of the ``group_by`` keys
-    joined by ``,`` (the pseudo-key ``method`` is the method preset)."""
+    joined by ``,`` (the pseudo-key ``method`` is the method preset; a key a run's config does
+    not have, e.g. one added after it ran, reads ``-``)."""
     if not group_by:
         return method
-    return ",".join(str(method if k == "method" else config_value(cfg, k)) for k in group_by)
+
+    def value(key: str) -> str:
+        if key == "method":
+            return method
+        try:
+            return str(config_value(cfg, key))
+        except KeyError:
+            return "-"
+
+    return ",".join(value(k) for k in group_by)
 
 
 def load_run(

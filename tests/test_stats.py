@@ -103,5 +103,7 @@ def test_group_by_config_keys(tmp_path):
         for p in plotting.find_runs([tmp_path])
     ]
     assert sorted(r.method for r in runs) == ["first_episode", "null_reference"]
+    run = plotting.load_run(tmp_path / "first_episode", group_by=["rewarder.nope", "method"])
+    assert run.method == "-,rot"  # a key the run's config lacks
     with pytest.raises(KeyError, match="no key 'rewarder.nope'"):
-        plotting.load_run(tmp_path / "first_episode", group_by=["rewarder.nope"])
+        plotting.config_value(run.config, "rewarder.nope")
