@@ -280,3 +280,22 @@ def test_constant_policy_reg_stays_on_when_lambda_is_zero():
     assert m["train/actor_loss"] == pytest.approx(0.0, abs=1e-6)  # inside lambda: off with it
     with pytest.raises(ValueError, match="policy_reg_weighting='always' unknown"):
         _agent(bc={"policy_reg_weighting": "always"})
+
+
+def test_policy_reg_schedule_lets_go_after_the_first_updates():
+    bc = {"regularize": True, "weight_type": "fixed", "alpha": 1.0}
+    agent = _agent(bc={**bc, "policy_reg": "linear(2.0,0.0,100)"})
+    other = _agent()
+    agent.load_bc({"encoder": other.encoder.state_dict(), "actor": other.actor.state_dict()}, False)
+    agent.critic = _ZeroCritic()
+    batch = _batch(agent, 16)
+    m = agent.update_actor(batch.obs, batch.obs, _expert(agent, 16), step=40)  # clock 0
+    assert float(m["bc/policy_reg"]) == pytest.approx(2.0)
+    m = agent.update_actor(batch.obs, batch.obs, _expert(agent, 16), step=90)  # clock 50
+    assert float(m["bc/policy_reg"]) == pytest.approx(1.0)
+    total = float(m["bc/expert_loss"]) + 1.0 * float(m["bc/policy_reg_loss"])
+    assert float(m["bc/loss"]) == pytest.approx(total, rel=1e-5)
+    m = agent.update_actor(batch.obs, batch.obs, _expert(agent, 16), step=200)  # past the end
+    assert "bc/policy_reg_loss" not in m
+    with pytest.raises(ValueError, match="policy_reg must be >= 0"):
+        _agent(bc={"policy_reg": "linear(1.0,-1.0,10)"})

@@ -38,7 +38,9 @@ class BCConfig:
     # > 0: policy_reg * BC-loss(pi(s), pi_BC(s)) on the replay batch's states (a pull toward the
     # frozen BC policy where the agent is, not only on the demo's states), weighted by
     # alpha * lambda with the demo term (policy_reg_weighting=lambda) or by alpha alone (constant).
-    policy_reg: float = 0.0
+    # A number or a schedule 'linear(init,final,duration)' on the schedule_clock (a trust region
+    # on the first actor updates that lets go later).
+    policy_reg: float | str = 0.0
     policy_reg_weighting: str = "lambda"
 
     def __post_init__(self) -> None:
@@ -52,7 +54,8 @@ class BCConfig:
                 f"agent.bc.policy_reg_weighting={self.policy_reg_weighting!r} unknown; known: "
                 f"{list(POLICY_REG_WEIGHTINGS)}"
             )
-        if self.policy_reg < 0:
+        reg = parse_schedule(self.policy_reg)
+        if min(reg(0), reg(float("inf"))) < 0:
             raise ValueError(f"agent.bc.policy_reg must be >= 0, got {self.policy_reg}")
         if self.weight_type not in losses.BC_WEIGHT_TYPES:
             raise ValueError(
@@ -134,6 +137,8 @@ class DDPGAgent:
         self.stddev_clip = stddev_clip
         self.bc = bc if isinstance(bc, BCConfig) else BCConfig(**(bc or {}))
         self._bc_schedule = parse_schedule(self.bc.linear_schedule)
+        self._policy_reg = parse_schedule(self.bc.policy_reg)
+        self._uses_policy_reg = max(self._policy_reg(0), self._policy_reg(float("inf"))) > 0
         self.normalize_q = bool(normalize_q)
         self.first_actor_step: int | None = None  # the BC schedule's clock starts here
         self.track_step_size = False  # True: report the actor's parameter step (traces)
@@ -298,18 +303,22 @@ class DDPGAgent:
                     self.actor.mean(h_expert), expert.action, self.bc.loss, self.bc.sigma
                 )
                 bc_action = self._bc_policy_action(obs_aug)  # None without a reference policy
-                if self.bc.policy_reg > 0:
+                beta = self._policy_reg(self._clock(step))
+                if beta > 0:
                     reg = losses.bc_loss(dist.mean, bc_action, self.bc.loss, self.bc.sigma)
                     extra["bc/policy_reg_loss"] = reg.detach()
                     extra["bc/expert_loss"] = bc.detach()
+                    extra["bc/policy_reg"] = torch.tensor(beta, device=self.device)
                     if self.bc.policy_reg_weighting == "lambda":
-                        bc, reg = bc + self.bc.policy_reg * reg, None
+                        bc, reg = bc + beta * reg, None
+                    else:
+                        reg = beta * reg
                 weight = self._bc_weight(h, bc_action, q, step, extra)
             loss, metrics = losses.actor_loss(
                 q, bc, weight, self.bc.alpha, self.bc.weight_type, self.normalize_q
             )
             if reg is not None:  # constant weighting: outside lambda
-                loss = loss + self.bc.alpha * self.bc.policy_reg * reg
+                loss = loss + self.bc.alpha * reg
                 metrics["train/actor_loss"] = loss.detach()
             self.actor_opt.zero_grad(set_to_none=True)
             loss.backward()
@@ -329,7 +338,7 @@ class DDPGAgent:
     def _bc_policy_action(self, obs_aug: torch.Tensor) -> torch.Tensor | None:
         """The frozen BC policy's mean action ``(B, A)`` on the augmented observations, when
         the Q-filter or the replay-state regularizer needs it."""
-        needed = self.bc.weight_type == "qfilter" or self.bc.policy_reg > 0
+        needed = self.bc.weight_type == "qfilter" or self._uses_policy_reg
         if not needed:
             return None
         if self.bc_actor is None:
@@ -340,10 +349,15 @@ class DDPGAgent:
         with torch.no_grad():
             return self.bc_actor.mean(self._encode(self.bc_encoder, obs_aug))
 
+    def _clock(self, step: int) -> int:
+        """The BC schedules' time: agent steps since the first actor update (or since 0)."""
+        if self.bc.schedule_clock == "agent_step" or self.first_actor_step is None:
+            return step
+        return step - self.first_actor_step
+
     def _bc_weight(self, h, bc_action, q_policy, step, metrics) -> torch.Tensor | float:
         if self.bc.weight_type == "linear":
-            clock = self.first_actor_step if self.bc.schedule_clock == "first_update" else 0
-            return self._bc_schedule(step - clock)
+            return self._bc_schedule(self._clock(step))
         if self.bc.weight_type == "fixed":
             return 1.0
         with torch.no_grad():
