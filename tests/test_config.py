@@ -97,6 +97,6 @@ def test_drqv2_exploration_schedule_per_task(task):
 
 def test_handoff_keys_and_their_defaults():
     cfg = _compose("train_rot")
-    assert cfg.rewarder.scale_rule == "first_episode" and cfg.rewarder.scale_cap is None
+    assert cfg.rewarder.scale_rule == "null_reference" and cfg.rewarder.scale_cap is None
     assert cfg.agent.bc.policy_reg == 0.0 and cfg.agent.normalize_q is False
     assert cfg.agent.bc.schedule_clock == "first_update" and cfg.trace_updates == 0

@@ -37,7 +37,9 @@ def _ot_return(x, y):
 
 def test_first_episode_rule_is_the_papers():
     demos = np.stack([_traj(20, 0.0)])
-    rw = OTRewarder(demos, nn.Identity(), "features", 1, "cpu", scale_factor=10.0)
+    rw = OTRewarder(
+        demos, nn.Identity(), "features", 1, "cpu", scale_rule="first_episode", scale_factor=10.0
+    )
     first = _traj(20, 0.3)
     rw.relabel(_episode(first), nn.Identity(), frames=40)
     assert rw.scale == pytest.approx(10.0 / abs(_ot_return(first, demos[0])), rel=1e-4)
@@ -48,9 +50,7 @@ def test_first_episode_rule_is_the_papers():
 
 def test_null_reference_rule_by_hand():
     demos = np.stack([_traj(20, 0.0), _traj(20, 0.7)])
-    rw = OTRewarder(
-        demos, nn.Identity(), "features", 1, "cpu", scale_rule="null_reference", scale_factor=10.0
-    )
+    rw = OTRewarder(demos, nn.Identity(), "features", 1, "cpu", scale_factor=10.0)  # the default
     # no rollout involved: each demo's first observation held still, against that demo
     nulls = [_ot_return(np.repeat(d[:1], len(d), 0), d) for d in demos]
     expect = 10.0 / np.mean(np.abs(nulls))
@@ -94,18 +94,31 @@ def test_fixed_rule_cap_and_state_roundtrip():
     rw = OTRewarder(demos, nn.Identity(), "features", 1, "cpu", scale_rule="fixed", scale=7.0)
     rw.relabel(_episode(_traj(20, 0.2)), nn.Identity(), frames=40)
     assert rw.scale == 7.0
-    capped = OTRewarder(demos, nn.Identity(), "features", 1, "cpu", scale_cap=3.0)
+    capped = OTRewarder(
+        demos, nn.Identity(), "features", 1, "cpu", scale_rule="first_episode", scale_cap=3.0
+    )
     capped.relabel(_episode(_traj(20, 0.01)), nn.Identity(), frames=40)  # close match: huge
     first = 10.0 / abs(_ot_return(_traj(20, 0.01), demos[0]))
     assert first > 3.0 and capped.scale == 3.0
-    other = OTRewarder(demos, nn.Identity(), "features", 1, "cpu", scale_cap=3.0)
+    other = OTRewarder(
+        demos, nn.Identity(), "features", 1, "cpu", scale_rule="first_episode", scale_cap=3.0
+    )
     other.load_state_dict(capped.state_dict())
     assert other.scale == 3.0 and other.reward_scale.set
 
 
 def test_degenerate_first_return_warns_and_falls_back():
     demos = np.stack([_traj(10, 0.0)])
-    rw = StepwiseRewarder(demos, nn.Identity(), "features", 1, "cpu", cost="euclidean", scale=2.5)
+    rw = StepwiseRewarder(
+        demos,
+        nn.Identity(),
+        "features",
+        1,
+        "cpu",
+        cost="euclidean",
+        scale_rule="first_episode",
+        scale=2.5,
+    )
     with pytest.warns(RuntimeWarning, match="fallback scale 2.5"):
         m = rw.relabel(_episode(demos[0].copy()), nn.Identity(), frames=20)  # cost exactly 0
     assert rw.scale == 2.5 and m["ot/scale_fallback"] == 1.0

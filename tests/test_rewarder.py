@@ -43,7 +43,7 @@ def _rewarder(demos, fp, **kw):
 def test_picks_closest_demo_and_auto_scales():
     demos = np.stack([_traj(20, 1.5), _traj(20, 0.0), _traj(20, -1.0)])
     fp = CountingIdentity()
-    rw = _rewarder(demos, fp, scale_factor=10.0)
+    rw = _rewarder(demos, fp, scale_rule="first_episode", scale_factor=10.0)
     ep = _episode(_traj(20, 0.05))
     m = rw.relabel(ep, fp, frames=40)
     assert m["ot/demo"] == 1.0

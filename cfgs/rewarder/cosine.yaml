@@ -2,10 +2,11 @@
 # the 2022 code's 'cosine' reward): r_t = -scale * cost(o_t, e_min(t, T_e)), target features.
 _target_: rot.rewarders.StepwiseRewarder
 cost: cosine
-# Reward scale (rot/rewarders/scale.py): first_episode = the paper (scale_factor / |first episode's
-# return|) | null_reference (scale_factor / |return of a demo's first observation held still|) |
-# fixed (scale). scale_cap bounds any rule. The replay keeps raw rewards; batches get the scale.
-scale_rule: first_episode
+# Reward scale (rot/rewarders/scale.py): null_reference (scale_factor / |return of a demo's first
+# observation held still|; the default, benchmarks/RESULTS.md section 7) | first_episode (the paper:
+# scale_factor / |first episode's return|; method=rot_paper) | fixed (scale). scale_cap bounds any
+# rule. The replay keeps raw rewards; batches get the current scale.
+scale_rule: null_reference
 scale: 1.0                # the fixed rule's scale; the other rules' fallback
 scale_factor: 10
 scale_cap: null

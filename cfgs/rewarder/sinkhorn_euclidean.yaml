@@ -5,10 +5,11 @@ epsilon: 0.01
 num_iters: 100
 tol: 0.0                  # > 0: stop once the column marginals are within tol (relative)
 precision: mixed          # float64 costs, float32 kernel iterations: rewards ~1e-7 from float64
-# Reward scale (rot/rewarders/scale.py): first_episode = the paper (scale_factor / |first episode's
-# return|) | null_reference (scale_factor / |return of a demo's first observation held still|) |
-# fixed (scale). scale_cap bounds any rule. The replay keeps raw rewards; batches get the scale.
-scale_rule: first_episode
+# Reward scale (rot/rewarders/scale.py): null_reference (scale_factor / |return of a demo's first
+# observation held still|; the default, benchmarks/RESULTS.md section 7) | first_episode (the paper:
+# scale_factor / |first episode's return|; method=rot_paper) | fixed (scale). scale_cap bounds any
+# rule. The replay keeps raw rewards; batches get the current scale.
+scale_rule: null_reference
 scale: 1.0                # the fixed rule's scale; the other rules' fallback
 scale_factor: 10
 scale_cap: null

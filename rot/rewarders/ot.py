@@ -67,7 +67,7 @@ class OTRewarder(TargetFeatureRewarder):
         num_iters: int = 100,
         tol: float = 0.0,
         precision: str = "mixed",
-        scale_rule: str = "first_episode",
+        scale_rule: str = "null_reference",
         scale: float = 1.0,
         scale_factor: float = 10.0,
         scale_cap: float | None = None,
