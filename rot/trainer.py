@@ -214,8 +214,9 @@ class Trainer:
         try:
             while True:
                 if self.frame >= self.next_eval:
-                    with self._stats.timed("eval"):
-                        eval_metrics = self.eval()
+                    with self._stats.timed("eval"):  # the start is measured as the end is
+                        start = self.frame == 0 and cfg.final_eval_episodes
+                        eval_metrics = self.eval(cfg.final_eval_episodes if start else None)
                     self.next_eval += cfg.eval_every_frames
                 if ts.last:
                     self._end_episode(builder.build())

@@ -73,12 +73,23 @@ def test_nan_in_update_stops_without_overwriting_the_last_checkpoint(tmp_path, m
 
 
 def test_first_eval_is_the_starting_policy(tmp_path):
-    trainer = Trainer(_cfg(tmp_path), tmp_path / "run")
+    trainer = Trainer(_cfg(tmp_path, "rewarder.scale_rule=first_episode"), tmp_path / "run")
     trainer.train()
     rows = _read(tmp_path / "run" / "eval.csv")
     assert rows[0]["frame"] == "0" and rows[0]["step"] == "0"
+    assert trainer.start_eval["eval/success_rate"] == float(rows[0]["success_rate"])
     train = _read(tmp_path / "run" / "train.csv")
-    assert np.isclose(float(train[0]["ot/return"]), -10.0, rtol=1e-4)  # auto scale
+    assert np.isclose(float(train[0]["ot/return"]), -10.0, rtol=1e-4)  # the paper's scale
+
+
+def test_default_scale_is_the_null_reference(tmp_path):
+    trainer = Trainer(_cfg(tmp_path), tmp_path / "run")
+    trainer.train()
+    train = _read(tmp_path / "run" / "train.csv")
+    # no refresh within 504 frames: the same target scores the null reference now
+    expect = 10.0 / float(trainer.rewarder.null_returns().abs().mean())
+    assert np.isclose(float(train[0]["ot/scale"]), expect, rtol=1e-4)
+    assert all(float(r["ot/scale"]) == float(train[0]["ot/scale"]) for r in train)
 
 
 def test_critic_warmup_then_actor_updates_with_expert_batches(tmp_path):
