@@ -1,7 +1,8 @@
 """Copy the small, committed part of sweep runs (eval.csv, the resolved config, train.csv
 gzipped) into benchmarks/results/<name>/, leaving checkpoints, episodes and traces behind.
 
-    python benchmarks/keep_results.py runs/bench/handoff_pilot/sweep benchmarks/results/handoff_pilot
+    python benchmarks/keep_results.py runs/bench/handoff_pilot/sweep \
+        benchmarks/results/handoff_pilot/runs
 """
 
 from __future__ import annotations
