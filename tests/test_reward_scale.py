@@ -4,29 +4,13 @@ sample time to the raw rewards it stores."""
 import numpy as np
 import pytest
 import torch
+from test_rewarder import _episode, _traj
 from torch import nn
 
-from rot.episode import Episode
 from rot.ot import cosine_cost, ot_rewards, sinkhorn
 from rot.replay import ReplayBuffer
 from rot.rewarders import OTRewarder, StepwiseRewarder
 from rot.rewarders.scale import RewardScale
-
-
-def _traj(t, phase):
-    s = np.linspace(0, 1, t + 1, dtype=np.float32)
-    return np.stack([np.cos(3 * s + phase), np.sin(3 * s + phase), s + 1], -1)
-
-
-def _episode(obs):
-    t = len(obs) - 1
-    return Episode(
-        features=obs,
-        pixels=None,
-        actions=np.zeros((t, 1), np.float32),
-        env_rewards=np.zeros(t, np.float32),
-        successes=np.zeros(t, bool),
-    )
 
 
 def _ot_return(x, y):

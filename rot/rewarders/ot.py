@@ -131,12 +131,12 @@ class OTRewarder(TargetFeatureRewarder):
         n_demos, t_e = y.shape[:2]
         # one matrix product against every demo step, viewed as (N, T+1, T_e+1)
         cost = self.cost_fn(x, y.reshape(n_demos * t_e, -1)).view(len(x), n_demos, t_e)
+        return self._sinkhorn_rewards(cost.transpose(0, 1))
+
+    def _sinkhorn_rewards(self, cost: torch.Tensor) -> torch.Tensor:
+        """``(N, T+1, T_e+1)`` costs -> ``(N, T+1)`` float32 rewards ``-sum_j C_tj P_tj``."""
         rewards = ot.sinkhorn_rewards(
-            cost.transpose(0, 1),
-            self.epsilon,
-            self.num_iters,
-            tol=self.tol,
-            kernel_dtype=self.kernel_dtype,
+            cost, self.epsilon, self.num_iters, tol=self.tol, kernel_dtype=self.kernel_dtype
         )
         return rewards.float()
 
@@ -149,15 +149,7 @@ class OTRewarder(TargetFeatureRewarder):
         Returns:
             ``(N, T+1)``.
         """
-        x, y = x.to(self.cost_dtype), y.to(self.cost_dtype)
-        rewards = ot.sinkhorn_rewards(
-            self.cost_fn(x, y),
-            self.epsilon,
-            self.num_iters,
-            tol=self.tol,
-            kernel_dtype=self.kernel_dtype,
-        )
-        return rewards.float()
+        return self._sinkhorn_rewards(self.cost_fn(x.to(self.cost_dtype), y.to(self.cost_dtype)))
 
     @torch.no_grad()
     def null_returns(self) -> torch.Tensor:
