@@ -84,7 +84,8 @@ def test_bc_then_rot_then_eval(tmp_path, demo_file, obs_type):
         "log_every_frames=126",
         f"hydra.run.dir={run_dir}",
     )
-    assert "final eval: success_rate" in proc.stdout
+    assert "final eval (1 episodes, frame 630): success_rate" in proc.stdout
+    assert "start (frame 0, before any update): success_rate" in proc.stdout
     evals = _rows(run_dir / "eval.csv")
     assert evals[0]["frame"] == "0"  # the BC starting point is on the curve
     assert {"frame", "step", "episode_reward", "success_rate", "success_rate_strict"} <= set(
