@@ -1,6 +1,6 @@
 """Learning test (slow, ~10-15 min on 2 cores): ROT improves over its BC start on drawer-close.
 
-Run with ``make test-slow``. BC from 1 demo, then ROT for 30k frames (features, paper defaults);
+Run with ``make test-slow``. BC from 1 demo, then ROT for 30k frames (features, the default method);
 the claim tested is the paper's: finetuning beats the BC policy it starts from. The BC policy is the
 frame-0 eval of the same run (same 20 eval episodes).
 """
