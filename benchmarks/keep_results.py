@@ -1,5 +1,7 @@
 """Copy the small, committed part of sweep runs (eval.csv, the resolved config, train.csv
 gzipped) into benchmarks/results/<name>/, leaving checkpoints, episodes and traces behind.
+Absolute paths in the configs are made relative to the repository root (``/x/y/runs/...`` ->
+``runs/...``; the code roots themselves -> ``.``), so the copies name no machine.
 
     python benchmarks/keep_results.py runs/bench/handoff_pilot/sweep \
         benchmarks/results/handoff_pilot/runs
@@ -9,8 +11,22 @@ from __future__ import annotations
 
 import argparse
 import gzip
+import re
 import shutil
 from pathlib import Path
+
+_ROOTED = re.compile(
+    r"(?<![\w/.-])(/[^\s'\",:\[\]=]+?)/(runs|cfgs|scripts|expert_demos|weights)(?=/|\b)"
+)
+
+
+def relative_paths(text: str) -> str:
+    """Absolute paths below a checkout made relative to it (see the module docstring)."""
+    roots = {m.group(1) for m in _ROOTED.finditer(text)}
+    text = _ROOTED.sub(lambda m: m.group(2), text)
+    for root in sorted(roots, key=len, reverse=True):
+        text = re.sub(re.escape(root) + r"(?![\w/.-])", ".", text)
+    return text
 
 
 def main() -> None:
@@ -25,7 +41,8 @@ def main() -> None:
         shutil.copy(run / "eval.csv", dest / "eval.csv")
         for name in ("config.yaml", "hydra.yaml", "overrides.yaml"):
             if (run / ".hydra" / name).is_file():
-                shutil.copy(run / ".hydra" / name, dest / ".hydra" / name)
+                text = (run / ".hydra" / name).read_text()
+                (dest / ".hydra" / name).write_text(relative_paths(text))
         if (run / "train.csv").is_file():
             with open(run / "train.csv", "rb") as src, gzip.open(dest / "train.csv.gz", "wb") as f:
                 shutil.copyfileobj(src, f)

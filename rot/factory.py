@@ -12,7 +12,7 @@ from rot import checkpoint, paths
 from rot.agents import DDPGAgent
 from rot.demos import Demos, load_demos
 from rot.envs import Env, make_env
-from rot.schedules import parse_schedule
+from rot.schedules import schedule_range
 
 
 def make_train_eval_envs(cfg: DictConfig, record_eval_pixels: bool = False) -> tuple[Env, Env]:
@@ -102,8 +102,8 @@ def bc_checkpoint_file(cfg: DictConfig) -> Path:
 def needs_bc_checkpoint(cfg: DictConfig) -> bool:
     """BC initialization (``load_bc``) or the reference policy of the soft Q-filter or of the
     replay-state regularizer (``agent.bc.policy_reg``) needs one."""
-    reg = parse_schedule(cfg.agent.bc.policy_reg)
-    reference = cfg.agent.bc.weight_type == "qfilter" or max(reg(0), reg(float("inf"))) > 0
+    uses_reg = schedule_range(cfg.agent.bc.policy_reg)[1] > 0
+    reference = cfg.agent.bc.weight_type == "qfilter" or uses_reg
     return bool(cfg.load_bc or (cfg.bc_regularize and reference))
 
 

@@ -37,3 +37,10 @@ def parse_schedule(spec: str | float):
 def schedule(spec: str | float, step: float) -> float:
     """Value of ``spec`` at ``step``."""
     return parse_schedule(spec)(step)
+
+
+def schedule_range(spec: str | float) -> tuple[float, float]:
+    """``(min, max)`` a schedule takes over all steps (a linear one's ends)."""
+    fn = parse_schedule(spec)
+    ends = (fn(0), fn(float("inf")))
+    return min(ends), max(ends)

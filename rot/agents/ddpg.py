@@ -16,7 +16,7 @@ from torch import nn
 from rot.agents import losses
 from rot.networks import Actor, Critic, RandomShiftsAug, make_encoder
 from rot.replay import Batch
-from rot.schedules import parse_schedule
+from rot.schedules import parse_schedule, schedule_range
 
 SCHEDULE_CLOCKS = ("first_update", "agent_step")
 POLICY_REG_WEIGHTINGS = ("lambda", "constant")
@@ -54,8 +54,7 @@ class BCConfig:
                 f"agent.bc.policy_reg_weighting={self.policy_reg_weighting!r} unknown; known: "
                 f"{list(POLICY_REG_WEIGHTINGS)}"
             )
-        reg = parse_schedule(self.policy_reg)
-        if min(reg(0), reg(float("inf"))) < 0:
+        if schedule_range(self.policy_reg)[0] < 0:
             raise ValueError(f"agent.bc.policy_reg must be >= 0, got {self.policy_reg}")
         if self.weight_type not in losses.BC_WEIGHT_TYPES:
             raise ValueError(
@@ -138,7 +137,7 @@ class DDPGAgent:
         self.bc = bc if isinstance(bc, BCConfig) else BCConfig(**(bc or {}))
         self._bc_schedule = parse_schedule(self.bc.linear_schedule)
         self._policy_reg = parse_schedule(self.bc.policy_reg)
-        self._uses_policy_reg = max(self._policy_reg(0), self._policy_reg(float("inf"))) > 0
+        self._uses_policy_reg = schedule_range(self.bc.policy_reg)[1] > 0
         self.normalize_q = bool(normalize_q)
         self.first_actor_step: int | None = None  # the BC schedule's clock starts here
         self.track_step_size = False  # True: report the actor's parameter step (traces)
