@@ -242,6 +242,42 @@ def test_policy_reg_pulls_toward_the_bc_policy_on_replay_states():
     assert gap < 0.5 * gap0
 
 
+def test_policy_reg_toward_replay_actions_needs_no_bc_policy():
+    bc = {"regularize": True, "weight_type": "fixed", "alpha": 1.0, "policy_reg": 2.0}
+    agent = _agent(bc={**bc, "policy_reg_target": "replay_action"})
+    agent.critic = _ZeroCritic()
+    batch = _batch(agent, 32)
+    with torch.no_grad():  # stored actions the actor can reach: another policy's
+        batch.action.copy_(_agent().actor.mean(batch.obs))
+        mu = agent.actor.mean(batch.obs)
+    const = 2 * (np.log(0.1) + 0.5 * np.log(2 * np.pi))
+    expect = float(((mu - batch.action) ** 2).sum(-1).mean() / (2 * 0.1**2)) + const
+    m = agent.update_actor(batch.obs, batch.obs, _expert(agent, 32), 0, batch.action)
+    assert float(m["bc/policy_reg_loss"]) == pytest.approx(expect, rel=1e-5)
+    gap0 = float(((mu - batch.action) ** 2).mean())
+    for _ in range(100):  # expert = the replay actions too: every step pulls toward them
+        agent.update_actor(
+            batch.obs, batch.obs, ExpertBatch(batch.obs, batch.action), 0, batch.action
+        )
+    with torch.no_grad():
+        gap = float(((agent.actor.mean(batch.obs) - batch.action) ** 2).mean())
+    assert gap < 0.5 * gap0
+    with pytest.raises(ValueError, match="needs the batch's actions"):
+        agent.update_actor(batch.obs, batch.obs, _expert(agent, 32), 0)
+
+
+def test_q_filter_margin_keeps_the_bc_term_on_small_q_gaps():
+    agent = _agent(bc={"regularize": True, "q_filter_margin": 0.5})
+    q_pi = torch.full((8, 1), 0.3)
+    bc_action = torch.zeros(8, 2)
+    agent.critic = _ZeroCritic()
+    metrics: dict = {}
+    # Q(pi_BC) = 0, Q(pi) = 0.3: a gap below the margin keeps lambda at 1; the paper's 0
+    assert float(agent._bc_weight(None, bc_action, q_pi, 0, metrics)) == 1.0
+    agent.bc.q_filter_margin = 0.0
+    assert float(agent._bc_weight(None, bc_action, q_pi, 0, metrics)) == 0.0
+
+
 def test_policy_reg_without_a_reference_policy_is_refused():
     agent = _agent(bc={"regularize": True, "weight_type": "fixed", "policy_reg": 1.0})
     with pytest.raises(ValueError, match="need the BC policy"):

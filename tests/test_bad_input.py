@@ -91,6 +91,8 @@ def test_full_disk_keeps_the_last_good_checkpoint(tmp_path, monkeypatch):
         ("rewarder.target_update_frames=0", "rewarder.target_update_frames must be >= 1 or null"),
         ("agent.bc.policy_reg=-1", "agent.bc.policy_reg must be >= 0"),
         ("agent.bc.schedule_clock=frames", "agent.bc.schedule_clock='frames' unknown"),
+        ("agent.bc.q_filter_margin=-0.1", "agent.bc.q_filter_margin must be >= 0"),
+        ("agent.bc.policy_reg_target=demo", "agent.bc.policy_reg_target='demo' unknown"),
     ],
 )
 def test_bad_handoff_settings_name_the_key(tmp_path, override, match):

@@ -47,6 +47,9 @@ def test_qfilter_weight():
     q_pi = torch.tensor([[1.0], [2.0], [3.0], [4.0]])
     q_bc = torch.tensor([[2.0], [2.0], [0.0], [5.0]])  # strictly greater on rows 0 and 3
     assert losses.qfilter_weight(q_pi, q_bc).item() == pytest.approx(0.5)
+    # margin 1.5: also rows 1 (2 + 1.5 > 2); row 2 (0 + 1.5 < 3) stays off
+    assert losses.qfilter_weight(q_pi, q_bc, margin=1.5).item() == pytest.approx(0.75)
+    assert losses.qfilter_weight(q_pi, q_bc, margin=3.5).item() == pytest.approx(1.0)
 
 
 def test_actor_loss_weights():

@@ -25,6 +25,7 @@ ALLOWED = {
     "agent.bc.weight_type",
     "agent.normalize_q",
     "agent.bc.policy_reg",
+    "agent.bc.q_filter_margin",
 }
 # method: (BC init, rewarder, BC regularizer: None | weight type, from-scratch exploration)
 TABLE = {

@@ -29,3 +29,8 @@ bc:
   # weighted by alpha alone (constant).
   policy_reg: 0.0
   policy_reg_weighting: lambda     # lambda | constant
+  # the pull's target: pi_BC(s) (bc_policy) or the action stored with s (replay_action: a trust
+  # region that follows the data the agent collects)
+  policy_reg_target: bc_policy     # bc_policy | replay_action
+  # qfilter: lambda = mean 1[Q(s, pi_BC(s)) + margin > Q(s, pi(s))]; 0 is the paper's Eq. 3
+  q_filter_margin: 0.0

@@ -20,3 +20,4 @@ agent:
   normalize_q: false
   bc:
     policy_reg: 0.0
+    q_filter_margin: 0.0

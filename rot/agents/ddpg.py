@@ -20,6 +20,7 @@ from rot.schedules import parse_schedule, schedule_range
 
 SCHEDULE_CLOCKS = ("first_update", "agent_step")
 POLICY_REG_WEIGHTINGS = ("lambda", "constant")
+POLICY_REG_TARGETS = ("bc_policy", "replay_action")
 
 
 @dataclass
@@ -42,6 +43,12 @@ class BCConfig:
     # on the first actor updates that lets go later).
     policy_reg: float | str = 0.0
     policy_reg_weighting: str = "lambda"
+    # What the pull is toward: the frozen BC policy's action pi_BC(s) (bc_policy), or the action
+    # stored with s in the replay (replay_action: a trust region that follows the data the agent
+    # collected, so it holds the BC start while the replay is BC data and relaxes as it is not).
+    policy_reg_target: str = "bc_policy"
+    # weight_type=qfilter: lambda = mean 1[Q(s, pi_BC(s)) + margin > Q(s, pi(s))] (0: Eq. 3).
+    q_filter_margin: float = 0.0
 
     def __post_init__(self) -> None:
         if self.schedule_clock not in SCHEDULE_CLOCKS:
@@ -54,6 +61,13 @@ class BCConfig:
                 f"agent.bc.policy_reg_weighting={self.policy_reg_weighting!r} unknown; known: "
                 f"{list(POLICY_REG_WEIGHTINGS)}"
             )
+        if self.policy_reg_target not in POLICY_REG_TARGETS:
+            raise ValueError(
+                f"agent.bc.policy_reg_target={self.policy_reg_target!r} unknown; known: "
+                f"{list(POLICY_REG_TARGETS)}"
+            )
+        if self.q_filter_margin < 0:
+            raise ValueError(f"agent.bc.q_filter_margin must be >= 0, got {self.q_filter_margin}")
         if schedule_range(self.policy_reg)[0] < 0:
             raise ValueError(f"agent.bc.policy_reg must be >= 0, got {self.policy_reg}")
         if self.weight_type not in losses.BC_WEIGHT_TYPES:
@@ -247,7 +261,7 @@ class DDPGAgent:
             h_next = self._encode(self.encoder, next_obs)
         metrics = self.update_critic(h, batch.action, batch.reward, batch.discount, h_next, step)
         if update_actor:
-            metrics.update(self.update_actor(h.detach(), obs, expert, step))
+            metrics.update(self.update_actor(h.detach(), obs, expert, step, batch.action))
         self.soft_update_target()
         return self._floats(metrics)
 
@@ -275,10 +289,16 @@ class DDPGAgent:
         return metrics
 
     def update_actor(
-        self, h: torch.Tensor, obs_aug: torch.Tensor, expert: ExpertBatch | None, step: int
+        self,
+        h: torch.Tensor,
+        obs_aug: torch.Tensor,
+        expert: ExpertBatch | None,
+        step: int,
+        replay_action: torch.Tensor | None = None,
     ) -> dict[str, torch.Tensor]:
         """Actor step on detached features ``h`` ``(B, repr_dim)``; ``obs_aug`` is the augmented
-        raw observation the frozen BC policy reads for the Q-filter."""
+        raw observation the frozen BC policy reads for the Q-filter; ``replay_action`` ``(B, A)``
+        the batch's stored actions (the pull's target with ``policy_reg_target=replay_action``)."""
         if self.first_actor_step is None:
             self.first_actor_step = int(step)
         std = self._stddev(step)
@@ -304,7 +324,8 @@ class DDPGAgent:
                 bc_action = self._bc_policy_action(obs_aug)  # None without a reference policy
                 beta = self._policy_reg(self._clock(step))
                 if beta > 0:
-                    reg = losses.bc_loss(dist.mean, bc_action, self.bc.loss, self.bc.sigma)
+                    target = self._pull_target(bc_action, replay_action)
+                    reg = losses.bc_loss(dist.mean, target, self.bc.loss, self.bc.sigma)
                     extra["bc/policy_reg_loss"] = reg.detach()
                     extra["bc/expert_loss"] = bc.detach()
                     extra["bc/policy_reg"] = torch.tensor(beta, device=self.device)
@@ -337,7 +358,9 @@ class DDPGAgent:
     def _bc_policy_action(self, obs_aug: torch.Tensor) -> torch.Tensor | None:
         """The frozen BC policy's mean action ``(B, A)`` on the augmented observations, when
         the Q-filter or the replay-state regularizer needs it."""
-        needed = self.bc.weight_type == "qfilter" or self._uses_policy_reg
+        needed = self.bc.weight_type == "qfilter" or (
+            self._uses_policy_reg and self.bc.policy_reg_target == "bc_policy"
+        )
         if not needed:
             return None
         if self.bc_actor is None:
@@ -347,6 +370,16 @@ class DDPGAgent:
             )
         with torch.no_grad():
             return self.bc_actor.mean(self._encode(self.bc_encoder, obs_aug))
+
+    def _pull_target(
+        self, bc_action: torch.Tensor | None, replay_action: torch.Tensor | None
+    ) -> torch.Tensor:
+        """The replay-state pull's target actions ``(B, A)`` (``bc.policy_reg_target``)."""
+        if self.bc.policy_reg_target == "bc_policy":
+            return bc_action
+        if replay_action is None:
+            raise ValueError("bc.policy_reg_target=replay_action needs the batch's actions")
+        return replay_action.float()
 
     def _clock(self, step: int) -> int:
         """The BC schedules' time: agent steps since the first actor update (or since 0)."""
@@ -362,7 +395,7 @@ class DDPGAgent:
         with torch.no_grad():
             q_bc = torch.min(*self.critic(h, bc_action))
         metrics["bc/q_gap"] = (q_policy.detach() - q_bc).mean()
-        return losses.qfilter_weight(q_policy.detach(), q_bc)
+        return losses.qfilter_weight(q_policy.detach(), q_bc, self.bc.q_filter_margin)
 
     @torch.no_grad()
     def soft_update_target(self) -> None:

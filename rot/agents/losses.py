@@ -64,15 +64,20 @@ def bc_loss(
     raise ValueError(f"unknown bc loss {kind!r}; known: {BC_LOSSES}")
 
 
-def qfilter_weight(q_policy: torch.Tensor, q_bc: torch.Tensor) -> torch.Tensor:
-    """Soft Q-filter ``lambda = mean_batch 1[Q(s, pi_BC(s)) > Q(s, pi(s))]`` (paper Eq. 3).
+def qfilter_weight(q_policy: torch.Tensor, q_bc: torch.Tensor, margin: float = 0.0) -> torch.Tensor:
+    """Soft Q-filter ``lambda = mean_batch 1[Q(s, pi_BC(s)) + margin > Q(s, pi(s))]``.
+
+    ``margin=0`` is the paper's Eq. 3. A margin ``m > 0`` (in Q units) turns the BC term off on a
+    state only where the actor's action beats the BC policy's by more than ``m``: a critic a few
+    hundred updates old ranks actions it has never seen by differences of 0.01-0.1 (RESULTS 7.1).
 
     Args:
         q_policy, q_bc: ``(B, 1)`` critic values of the current and the BC policy's actions.
+        margin: ``>= 0``.
     Returns:
         scalar in [0, 1], no gradient.
     """
-    return (q_bc > q_policy).float().mean().detach()
+    return (q_bc + margin > q_policy).float().mean().detach()
 
 
 def actor_loss(
