@@ -335,3 +335,17 @@ def test_policy_reg_schedule_lets_go_after_the_first_updates():
     assert "bc/policy_reg_loss" not in m
     with pytest.raises(ValueError, match="policy_reg must be >= 0"):
         _agent(bc={"policy_reg": "linear(1.0,-1.0,10)"})
+
+
+def test_soft_target_update_by_hand():
+    # theta' <- (1 - tau) theta' + tau theta (DrQ-v2); tau = 0.01 moves the target 1% of the way
+    agent = _agent(critic_target_tau=0.01)
+    with torch.no_grad():
+        for p in agent.critic.parameters():
+            p.add_(1.0)
+    online = [p.detach().clone() for p in agent.critic.parameters()]
+    target = [p.detach().clone() for p in agent.critic_target.parameters()]
+    agent.soft_update_target()
+    for p, th, th_t in zip(agent.critic_target.parameters(), online, target, strict=True):
+        torch.testing.assert_close(p, 0.99 * th_t + 0.01 * th)
+        assert not torch.allclose(p, 0.01 * th_t + 0.99 * th)  # tau and 1 - tau differ here

@@ -68,10 +68,21 @@ def test_top_level_keys_reach_the_agent():
     assert cfg.agent.bc.regularize is False and cfg.agent.bc.weight_type == "linear"
 
 
-@pytest.mark.parametrize("name", ["pretrain_bc", "collect_demos", "eval"])
-def test_other_scripts_compose(name):
-    overrides = ["checkpoint=x"] if name == "eval" else []
-    assert _compose(name, overrides)
+def test_other_scripts_compose():
+    bc = _compose("pretrain_bc", ["task=hammer", "bc_steps=7"])
+    assert (bc.task.name, bc.suite.name, bc.bc_steps) == ("hammer", "metaworld", 7)
+    assert bc.agent._target_ == "rot.agents.DDPGAgent" and bc.agent.hidden_dim == 1024
+    collect = _compose("collect_demos", ["suite=dmc", "task=cartpole_swingup", "num_demos=3"])
+    assert (collect.suite.name, collect.task.name, collect.num_demos) == (
+        "dmc",
+        "cartpole_swingup",
+        3,
+    )
+    assert collect.expert_path == "weights/experts/dmc_cartpole_swingup/expert.pt"
+    ev = _compose("eval", ["checkpoint=x"])
+    assert (ev.checkpoint, ev.num_eval_episodes, ev.save_video) == ("x", 20, False)
+    with pytest.raises(Exception, match="checkpoint"):  # required: ??? is missing
+        _ = _compose("eval").checkpoint
 
 
 def test_unknown_task_or_rewarder():

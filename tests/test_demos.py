@@ -1,5 +1,6 @@
 """Demo file format: round trip, byte reproducibility, and every bad file a clear error."""
 
+import time
 import zipfile
 
 import numpy as np
@@ -170,7 +171,14 @@ def test_shipped_demos_are_valid(task):
     assert d.pixels.shape[2:] == (3, 84, 84)
 
 
-def test_npz_is_a_zip(tmp_path):
-    save_demos(tmp_path / "z.npz", _demos())
-    with zipfile.ZipFile(tmp_path / "z.npz") as zf:
-        assert all(i.date_time == (1980, 1, 1, 0, 0, 0) for i in zf.infolist())
+def test_demo_file_is_a_plain_npz_and_byte_reproducible(tmp_path, monkeypatch):
+    save_demos(tmp_path / "a.npz", _demos())
+    later = time.time() + 3600  # a write an hour later must not differ (no timestamps)
+    monkeypatch.setattr(time, "time", lambda: later)
+    save_demos(tmp_path / "b.npz", _demos())
+    monkeypatch.undo()
+    assert (tmp_path / "a.npz").read_bytes() == (tmp_path / "b.npz").read_bytes()
+    with np.load(tmp_path / "a.npz", allow_pickle=False) as z:  # numpy reads it, no pickle
+        np.testing.assert_array_equal(z["actions"], _demos().actions)
+    with zipfile.ZipFile(tmp_path / "a.npz") as zf:
+        assert zf.testzip() is None

@@ -133,7 +133,10 @@ def test_method_runs_end_to_end(method, bc_weights, tmp_path):
     assert (trainer.agent.bc_actor is not None) is (init or reg == "qfilter")
     assert type(trainer.rewarder).__name__ == rewarder
     metrics = trainer.train()
-    assert 0.0 <= metrics["eval/success_rate"] <= 1.0
+    evals = (tmp_path / "run" / "eval.csv").read_text().splitlines()
+    last = dict(zip(evals[0].split(","), evals[-1].split(","), strict=True))
+    assert float(last["success_rate"]) == pytest.approx(metrics["eval/success_rate"])
+    assert metrics["eval/success_rate"] in (0.0, 1.0)  # one final-eval episode (TINY)
     train = (tmp_path / "run" / "train.csv").read_text().splitlines()
     header = train[0].split(",")
     assert ("bc/lambda" in header) is (reg is not None)
