@@ -276,6 +276,11 @@ def test_q_filter_margin_keeps_the_bc_term_on_small_q_gaps():
     assert float(agent._bc_weight(None, bc_action, q_pi, 0, metrics)) == 1.0
     agent.bc.q_filter_margin = 0.0
     assert float(agent._bc_weight(None, bc_action, q_pi, 0, metrics)) == 0.0
+    # a margin from the twin critics' disagreement: 2 * spread; spread 0.2 on half the states
+    agent.bc.q_filter_spread = 2.0
+    spread = torch.tensor([[0.2]] * 4 + [[0.1]] * 4)  # margins 0.4 (> 0.3 gap) and 0.2 (< 0.3)
+    assert float(agent._bc_weight(None, bc_action, q_pi, 0, metrics, spread)) == 0.5
+    assert float(metrics["bc/q_spread"]) == pytest.approx(0.15)
 
 
 def test_policy_reg_without_a_reference_policy_is_refused():

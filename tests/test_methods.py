@@ -26,6 +26,7 @@ ALLOWED = {
     "agent.normalize_q",
     "agent.bc.policy_reg",
     "agent.bc.q_filter_margin",
+    "agent.bc.q_filter_spread",
 }
 # method: (BC init, rewarder, BC regularizer: None | weight type, from-scratch exploration)
 TABLE = {

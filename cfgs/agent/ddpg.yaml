@@ -32,5 +32,7 @@ bc:
   # the pull's target: pi_BC(s) (bc_policy) or the action stored with s (replay_action: a trust
   # region that follows the data the agent collects)
   policy_reg_target: bc_policy     # bc_policy | replay_action
-  # qfilter: lambda = mean 1[Q(s, pi_BC(s)) + margin > Q(s, pi(s))]; 0 is the paper's Eq. 3
+  # qfilter: lambda = mean 1[Q(s, pi_BC(s)) + m(s) > Q(s, pi(s))], the margin
+  # m(s) = q_filter_margin + q_filter_spread * |Q1(s, pi(s)) - Q2(s, pi(s))|; 0, 0 is Eq. 3
   q_filter_margin: 0.0
+  q_filter_spread: 0.0

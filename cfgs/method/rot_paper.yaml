@@ -21,3 +21,4 @@ agent:
   bc:
     policy_reg: 0.0
     q_filter_margin: 0.0
+    q_filter_spread: 0.0

@@ -47,8 +47,11 @@ class BCConfig:
     # stored with s in the replay (replay_action: a trust region that follows the data the agent
     # collected, so it holds the BC start while the replay is BC data and relaxes as it is not).
     policy_reg_target: str = "bc_policy"
-    # weight_type=qfilter: lambda = mean 1[Q(s, pi_BC(s)) + margin > Q(s, pi(s))] (0: Eq. 3).
+    # weight_type=qfilter: lambda = mean 1[Q(s, pi_BC(s)) + m(s) > Q(s, pi(s))] with the margin
+    # m(s) = q_filter_margin + q_filter_spread * |Q1(s, pi(s)) - Q2(s, pi(s))| (0, 0: Eq. 3). The
+    # twin critics' disagreement at the actor's action is large where they have seen no data.
     q_filter_margin: float = 0.0
+    q_filter_spread: float = 0.0
 
     def __post_init__(self) -> None:
         if self.schedule_clock not in SCHEDULE_CLOCKS:
@@ -66,8 +69,9 @@ class BCConfig:
                 f"agent.bc.policy_reg_target={self.policy_reg_target!r} unknown; known: "
                 f"{list(POLICY_REG_TARGETS)}"
             )
-        if self.q_filter_margin < 0:
-            raise ValueError(f"agent.bc.q_filter_margin must be >= 0, got {self.q_filter_margin}")
+        for key in ("q_filter_margin", "q_filter_spread"):
+            if getattr(self, key) < 0:
+                raise ValueError(f"agent.bc.{key} must be >= 0, got {getattr(self, key)}")
         if schedule_range(self.policy_reg)[0] < 0:
             raise ValueError(f"agent.bc.policy_reg must be >= 0, got {self.policy_reg}")
         if self.weight_type not in losses.BC_WEIGHT_TYPES:
@@ -333,7 +337,7 @@ class DDPGAgent:
                         bc, reg = bc + beta * reg, None
                     else:
                         reg = beta * reg
-                weight = self._bc_weight(h, bc_action, q, step, extra)
+                weight = self._bc_weight(h, bc_action, q, step, extra, (q1 - q2).abs())
             loss, metrics = losses.actor_loss(
                 q, bc, weight, self.bc.alpha, self.bc.weight_type, self.normalize_q
             )
@@ -387,7 +391,11 @@ class DDPGAgent:
             return step
         return step - self.first_actor_step
 
-    def _bc_weight(self, h, bc_action, q_policy, step, metrics) -> torch.Tensor | float:
+    def _bc_weight(
+        self, h, bc_action, q_policy, step, metrics, q_spread=None
+    ) -> torch.Tensor | float:
+        """lambda: the schedule's value, 1 (fixed), or the soft Q-filter on the replay states
+        (``q_spread`` ``(B, 1)``: the twin critics' ``|Q1 - Q2|`` at the actor's action)."""
         if self.bc.weight_type == "linear":
             return self._bc_schedule(self._clock(step))
         if self.bc.weight_type == "fixed":
@@ -395,7 +403,11 @@ class DDPGAgent:
         with torch.no_grad():
             q_bc = torch.min(*self.critic(h, bc_action))
         metrics["bc/q_gap"] = (q_policy.detach() - q_bc).mean()
-        return losses.qfilter_weight(q_policy.detach(), q_bc, self.bc.q_filter_margin)
+        margin = self.bc.q_filter_margin
+        if self.bc.q_filter_spread > 0 and q_spread is not None:
+            margin = margin + self.bc.q_filter_spread * q_spread.detach()
+            metrics["bc/q_spread"] = q_spread.detach().mean()
+        return losses.qfilter_weight(q_policy.detach(), q_bc, margin)
 
     @torch.no_grad()
     def soft_update_target(self) -> None:

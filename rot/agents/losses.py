@@ -64,7 +64,9 @@ def bc_loss(
     raise ValueError(f"unknown bc loss {kind!r}; known: {BC_LOSSES}")
 
 
-def qfilter_weight(q_policy: torch.Tensor, q_bc: torch.Tensor, margin: float = 0.0) -> torch.Tensor:
+def qfilter_weight(
+    q_policy: torch.Tensor, q_bc: torch.Tensor, margin: float | torch.Tensor = 0.0
+) -> torch.Tensor:
     """Soft Q-filter ``lambda = mean_batch 1[Q(s, pi_BC(s)) + margin > Q(s, pi(s))]``.
 
     ``margin=0`` is the paper's Eq. 3. A margin ``m > 0`` (in Q units) turns the BC term off on a
@@ -73,7 +75,7 @@ def qfilter_weight(q_policy: torch.Tensor, q_bc: torch.Tensor, margin: float = 0
 
     Args:
         q_policy, q_bc: ``(B, 1)`` critic values of the current and the BC policy's actions.
-        margin: ``>= 0``.
+        margin: ``>= 0``, a number or one per state ``(B, 1)``.
     Returns:
         scalar in [0, 1], no gradient.
     """
