@@ -1,0 +1,15 @@
+- suite=fetch
+- obs_type=features
+- num_demos=50
+- device=cpu
+- agent.hidden_dim=256
+- weights_dir=runs/bench/handoff_fetch/weights
+- use_tensorboard=False
+- seed=3
+- task=fetch_reach
+- method=rot
+- num_train_frames=30000
+- eval_every_frames=2500
+- num_eval_episodes=20
+- save_every_frames=5000
+- rewarder.scale_rule=null_reference

@@ -1,0 +1,16 @@
+- suite=metaworld
+- obs_type=features
+- num_demos=1
+- device=cpu
+- agent.hidden_dim=256
+- weights_dir=runs/bench/handoff_pilot/weights
+- use_tensorboard=False
+- seed=2
+- task=drawer_close
+- rewarder.scale_rule=null_reference
+- agent.bc.policy_reg=0
+- num_train_frames=30000
+- eval_every_frames=2500
+- num_eval_episodes=20
+- trace_updates=2000
+- save_every_frames=5000
