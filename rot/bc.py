@@ -9,7 +9,7 @@ from omegaconf import DictConfig
 
 from rot import checkpoint, factory
 from rot.demos import ExpertSampler
-from rot.evaluate import evaluate
+from rot.eval_episodes import evaluate
 from rot.logger import Logger
 from rot.utils import resolve_device, rng_state, set_seed
 

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import math
-
 import torch
 import torch.nn.functional as F
 from torch import nn
@@ -170,6 +168,3 @@ class RandomShiftsAug(nn.Module):
         shift *= 2.0 / (h + 2 * self.pad)
         return F.grid_sample(x, base_grid + shift, padding_mode="zeros", align_corners=False)
 
-
-def num_params(module: nn.Module) -> int:
-    return sum(math.prod(p.shape) for p in module.parameters())

@@ -15,7 +15,7 @@ from rot import checkpoint, factory
 from rot.demos import ExpertSampler
 from rot.episode import EpisodeBuilder
 from rot.episode_store import EpisodeStore
-from rot.evaluate import evaluate
+from rot.eval_episodes import evaluate
 from rot.logger import Logger, summary_line
 from rot.replay import ReplayBuffer
 from rot.utils import resolve_device, rng_state, set_rng_state, set_seed

@@ -10,7 +10,7 @@ def main(cfg: DictConfig) -> float:
     from rot.utils import setup_rendering
 
     setup_rendering()
-    from rot.evaluation_run import evaluate_checkpoint
+    from rot.eval_checkpoint import evaluate_checkpoint
 
     metrics = evaluate_checkpoint(cfg, HydraConfig.get().runtime.output_dir)
     print(" | ".join(f"{k} {v:.3f}" for k, v in metrics.items()))

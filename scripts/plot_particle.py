@@ -16,7 +16,7 @@ def main() -> None:
     setup_rendering()
     from omegaconf import OmegaConf
 
-    from rot import checkpoint, factory, trajectories
+    from rot import checkpoint, factory, particle_trajectories
     from rot.demos import load_demos
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -34,8 +34,8 @@ def main() -> None:
     demo = load_demos(factory.demo_file(cfg), num_demos=1).features[0]
     paths = {"demo": [demo[:, :2]]}
     for method, ckpt in ckpts.items():
-        paths[method] = [trajectories.rollout(ckpt, s) for s in starts]
-    trajectories.plot(paths, cfg.task, starts, args.out)
+        paths[method] = [particle_trajectories.rollout(ckpt, s) for s in starts]
+    particle_trajectories.plot(paths, cfg.task, starts, args.out)
     goal = cfg.task.goal
     for method, per_start in paths.items():
         if method == "demo":

@@ -8,7 +8,7 @@ from pathlib import Path
 from omegaconf import DictConfig, OmegaConf
 
 from rot import checkpoint, factory, paths
-from rot.evaluate import evaluate
+from rot.eval_episodes import evaluate
 from rot.utils import resolve_device, set_seed
 from rot.video import VideoRecorder
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from hydra import compose, initialize_config_dir
 
-from rot import trajectories
+from rot import particle_trajectories
 from rot.bc import pretrain_bc
 
 CFGS = str(Path(__file__).resolve().parents[1] / "cfgs")
@@ -37,10 +37,10 @@ def bc_ckpt(tmp_path_factory):
 def test_rollout_starts_where_asked_and_plot_writes_png(bc_ckpt, tmp_path):
     path, cfg = bc_ckpt
     starts = [(0.1, 0.9), (0.05, 0.6)]
-    paths = [trajectories.rollout(path, s) for s in starts]
+    paths = [particle_trajectories.rollout(path, s) for s in starts]
     for p, s in zip(paths, starts, strict=True):
         assert p.shape == (61, 2) and np.allclose(p[0], s)  # no start noise in the figure
         assert (np.linalg.norm(p - 0.5, axis=1) >= 0.3 - 1e-6).all()  # never inside the obstacle
     out = tmp_path / "fig.png"
-    trajectories.plot({"demo": [paths[0]], "bc": paths}, cfg.task, starts, out)
+    particle_trajectories.plot({"demo": [paths[0]], "bc": paths}, cfg.task, starts, out)
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
