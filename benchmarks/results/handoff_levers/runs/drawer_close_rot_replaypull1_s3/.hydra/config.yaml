@@ -1,0 +1,88 @@
+seed: 3
+device: cpu
+obs_type: features
+num_demos: 1
+demo_dir: expert_demos
+demo_path: null
+weights_dir: runs/bench/handoff_matrix/weights
+bc_checkpoint: null
+eval_seed_offset: 1000
+eval_variation_seed: null
+num_eval_episodes: 50
+final_eval_episodes: 50
+save_video: false
+use_tensorboard: false
+batch_size: ${oc.select:task.batch_size,256}
+bc_regularize: true
+bc_weight_type: qfilter
+tune_malloc: true
+suite:
+  name: metaworld
+  action_repeat: 2
+  frame_stack: 3
+  img_size: 84
+  strict_success_steps: 10
+  success_at_end: false
+  has_success: true
+task:
+  name: drawer_close
+  suite: metaworld
+  env_name: drawer-close-v3
+  episode_frames: 125
+  camera: corner
+  num_train_frames: 1000000
+  stddev_schedule_drq: linear(1.0,0.1,500000)
+agent:
+  _target_: rot.agents.DDPGAgent
+  lr: 0.0001
+  feature_dim: 50
+  hidden_dim: 256
+  critic_target_tau: 0.01
+  num_expl_steps: 0
+  stddev_schedule: 0.1
+  stddev_clip: 0.3
+  augmentation_pad: 4
+  normalize_q: false
+  bf16_encoder: false
+  bc:
+    regularize: ${bc_regularize}
+    weight_type: ${bc_weight_type}
+    alpha: 0.03
+    loss: gaussian_nll
+    sigma: 0.1
+    linear_schedule: linear(1.0,0.1,20000)
+    schedule_clock: first_update
+    policy_reg: 1
+    policy_reg_weighting: constant
+    policy_reg_target: replay_action
+    q_filter_margin: 0.0
+    q_filter_spread: 0.0
+rewarder:
+  _target_: rot.rewarders.OTRewarder
+  cost: cosine
+  epsilon: 0.01
+  num_iters: 100
+  tol: 0.0
+  precision: mixed
+  scale_rule: null_reference
+  scale: 1.0
+  scale_factor: 10
+  scale_cap: null
+  target_update_frames: 20000
+  encode_batch_size: 512
+load_bc: true
+num_train_frames: 50000
+num_seed_frames: 12000
+critic_warmup_frames: 0
+agent_update_every_steps: 2
+expert_batch_size: ${batch_size}
+eval_every_frames: 5000
+save_every_frames: 5000
+log_every_frames: 2000
+trace_updates: 0
+replay_buffer_size: 150000
+resume: auto
+keep_episodes: true
+nstep: ${oc.select:task.nstep,3}
+discount: 0.99
+pretrain_missing_bc: false

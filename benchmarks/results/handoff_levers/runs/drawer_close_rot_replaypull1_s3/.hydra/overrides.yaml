@@ -1,0 +1,17 @@
+- suite=metaworld
+- obs_type=features
+- num_demos=1
+- device=cpu
+- agent.hidden_dim=256
+- weights_dir=runs/bench/handoff_matrix/weights
+- use_tensorboard=False
+- seed=3
+- task=drawer_close
+- method=rot
+- num_train_frames=50000
+- eval_every_frames=5000
+- num_eval_episodes=50
+- save_every_frames=5000
+- agent.bc.policy_reg=1
+- agent.bc.policy_reg_weighting=constant
+- agent.bc.policy_reg_target=replay_action
