@@ -167,4 +167,3 @@ class RandomShiftsAug(nn.Module):
         )
         shift *= 2.0 / (h + 2 * self.pad)
         return F.grid_sample(x, base_grid + shift, padding_mode="zeros", align_corners=False)
-

@@ -354,3 +354,24 @@ def test_soft_target_update_by_hand():
     for p, th, th_t in zip(agent.critic_target.parameters(), online, target, strict=True):
         torch.testing.assert_close(p, 0.99 * th_t + 0.01 * th)
         assert not torch.allclose(p, 0.01 * th_t + 0.99 * th)  # tau and 1 - tau differ here
+
+
+def test_conservative_weight_lowers_q_at_the_actors_actions():
+    torch.manual_seed(0)
+    plain, cons = _agent(), _agent(conservative_weight=10.0)
+    cons.load_state_dict(plain.state_dict())
+    batch = _batch(plain, 64)
+    m = cons.update_critic(batch.obs, batch.action, batch.reward, batch.discount, batch.obs, 0)
+    assert "train/conservative_gap" in m
+    for _ in range(200):
+        for agent in (plain, cons):
+            agent.update_critic(batch.obs, batch.action, batch.reward, batch.discount, batch.obs, 0)
+
+    def gap(agent):  # Q at the actor's mean action minus Q at the replay's actions
+        with torch.no_grad():
+            q_pi = torch.min(*agent.critic(batch.obs, agent.actor.mean(batch.obs)))
+            q_data = torch.min(*agent.critic(batch.obs, batch.action))
+        return float((q_pi - q_data).mean())
+
+    # same start, same data: only the penalty differs; it pushes Q(s, a_pi) below Q(s, a_data)
+    assert gap(cons) < min(gap(plain), 0.0)

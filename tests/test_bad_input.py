@@ -93,6 +93,7 @@ def test_full_disk_keeps_the_last_good_checkpoint(tmp_path, monkeypatch):
         ("agent.bc.schedule_clock=frames", "agent.bc.schedule_clock='frames' unknown"),
         ("agent.bc.q_filter_margin=-0.1", "agent.bc.q_filter_margin must be >= 0"),
         ("agent.bc.q_filter_spread=-1", "agent.bc.q_filter_spread must be >= 0"),
+        ("agent.conservative_weight=-1", "agent.conservative_weight must be >= 0"),
         ("agent.bc.policy_reg_target=demo", "agent.bc.policy_reg_target='demo' unknown"),
     ],
 )

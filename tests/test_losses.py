@@ -43,6 +43,13 @@ def test_bc_losses_and_their_equivalence():
         losses.bc_loss(mu, a, "l1", 0.1)
 
 
+def test_conservative_penalty_by_hand():
+    q1_pi, q2_pi = torch.tensor([[1.0], [3.0]]), torch.tensor([[2.0], [0.0]])
+    q1_d, q2_d = torch.tensor([[0.5], [1.0]]), torch.tensor([[1.0], [1.0]])
+    # rows: (1 - 0.5) + (2 - 1) = 1.5 and (3 - 1) + (0 - 1) = 1.0; mean 1.25
+    assert losses.conservative_penalty(q1_pi, q2_pi, q1_d, q2_d).item() == pytest.approx(1.25)
+
+
 def test_qfilter_weight():
     q_pi = torch.tensor([[1.0], [2.0], [3.0], [4.0]])
     q_bc = torch.tensor([[2.0], [2.0], [0.0], [5.0]])  # strictly greater on rows 0 and 3

@@ -24,6 +24,7 @@ ALLOWED = {
     "agent.bc.regularize",
     "agent.bc.weight_type",
     "agent.normalize_q",
+    "agent.conservative_weight",
     "agent.bc.policy_reg",
     "agent.bc.q_filter_margin",
     "agent.bc.q_filter_spread",

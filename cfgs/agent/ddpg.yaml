@@ -9,6 +9,7 @@ stddev_schedule: 0.1          # ROT: 0.1 (OT/DAC: linear(1,0.1,500000))
 stddev_clip: 0.3
 augmentation_pad: 4           # random shift for pixels (features: none)
 normalize_q: false            # actor's Q term / detached batch mean |Q| (TD3+BC)
+conservative_weight: 0.0      # > 0: critic loss + w * mean[Q(s, a_pi) - Q(s, a_replay)] (CQL-like)
 bf16_encoder: false           # pixels: bf16 autocast convolutions (a CPU pixel update 1.2 -> 0.9 s)
 bc:
   regularize: ${bc_regularize}

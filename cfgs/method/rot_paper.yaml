@@ -18,6 +18,7 @@ agent:
   num_expl_steps: 0
   stddev_schedule: 0.1
   normalize_q: false
+  conservative_weight: 0.0
   bc:
     policy_reg: 0.0
     q_filter_margin: 0.0

@@ -119,6 +119,8 @@ class DDPGAgent:
         bc: the BC regularizer (``BCConfig`` or its dict).
         normalize_q: divide the actor's Q term by its detached batch mean ``|Q|`` (TD3+BC), so
             the BC/RL balance does not depend on the reward's size.
+        conservative_weight: > 0 adds this times ``losses.conservative_penalty`` (the critics'
+            values at the actor's actions minus those at the replay's) to the critic loss.
         bf16_encoder: run the pixel encoder's convolutions under bf16 autocast (weights, their
             gradients and everything after the encoder stay float32). On the 2-vCPU AVX512-BF16
             box: conv kernels ~2x faster, a pixel update 1.21 -> 0.90 s; BC learned the same
@@ -142,6 +144,7 @@ class DDPGAgent:
         bc: BCConfig | dict | None = None,
         normalize_q: bool = False,
         bf16_encoder: bool = False,
+        conservative_weight: float = 0.0,
     ) -> None:
         self.obs_shape = tuple(obs_shape)
         self.action_shape = tuple(action_shape)
@@ -157,6 +160,9 @@ class DDPGAgent:
         self._policy_reg = parse_schedule(self.bc.policy_reg)
         self._uses_policy_reg = schedule_range(self.bc.policy_reg)[1] > 0
         self.normalize_q = bool(normalize_q)
+        if conservative_weight < 0:
+            raise ValueError(f"agent.conservative_weight must be >= 0, got {conservative_weight}")
+        self.conservative_weight = float(conservative_weight)
         self.first_actor_step: int | None = None  # the BC schedule's clock starts here
         self.track_step_size = False  # True: report the actor's parameter step (traces)
         action_dim = self.action_shape[0]
@@ -283,6 +289,12 @@ class DDPGAgent:
             target = losses.td_target(reward, discount, target_q1, target_q2)
         q1, q2 = self.critic(h, action)
         loss, metrics = losses.critic_loss(q1, q2, target)
+        if self.conservative_weight > 0:
+            with torch.no_grad():
+                pi_action = self.actor(h.detach(), self._stddev(step)).sample(clip=self.stddev_clip)
+            gap = losses.conservative_penalty(*self.critic(h, pi_action), q1, q2)
+            loss = loss + self.conservative_weight * gap
+            metrics["train/conservative_gap"] = gap.detach()
         if self.encoder_opt is not None:
             self.encoder_opt.zero_grad(set_to_none=True)
         self.critic_opt.zero_grad(set_to_none=True)

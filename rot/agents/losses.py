@@ -39,6 +39,26 @@ def critic_loss(
     }
 
 
+def conservative_penalty(
+    q1_policy: torch.Tensor,
+    q2_policy: torch.Tensor,
+    q1_data: torch.Tensor,
+    q2_data: torch.Tensor,
+) -> torch.Tensor:
+    """``mean_batch sum_i [Q_i(s, a_pi) - Q_i(s, a_data)]``: a CQL-style gap (Kumar et al. 2020,
+    with one policy action in place of the log-sum-exp), added to the critic loss times a weight.
+    It lowers the critics' values of the actor's own actions relative to the replay's, so the
+    actor cannot climb values the critic has no data for.
+
+    Args:
+        q1_policy, q2_policy: ``(B, 1)`` at the actor's (noisy, detached) actions.
+        q1_data, q2_data: ``(B, 1)`` at the replay batch's actions.
+    Returns:
+        scalar.
+    """
+    return ((q1_policy - q1_data) + (q2_policy - q2_data)).mean()
+
+
 def bc_loss(
     mean_action: torch.Tensor, expert_action: torch.Tensor, kind: str, sigma: float
 ) -> torch.Tensor:
