@@ -62,4 +62,4 @@ replay_buffer_size: 150000
 nstep: ${oc.select:task.nstep,3}
 discount: 0.99
 pretrain_missing_bc: false
-expert_path: /work/main/weights/experts/dmc_cartpole_swingup/expert.pt
+expert_path: weights/experts/dmc_cartpole_swingup/expert.pt

@@ -4,4 +4,4 @@
 - device=cpu
 - use_tensorboard=false
 - num_train_frames=300000
-- expert_path=/work/main/weights/experts/dmc_cartpole_swingup/expert.pt
+- expert_path=weights/experts/dmc_cartpole_swingup/expert.pt

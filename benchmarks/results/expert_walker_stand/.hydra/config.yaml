@@ -66,4 +66,4 @@ keep_episodes: true
 nstep: ${oc.select:task.nstep,3}
 discount: 0.99
 pretrain_missing_bc: false
-expert_path: /work/main/weights/experts/dmc_walker_stand/expert.pt
+expert_path: weights/experts/dmc_walker_stand/expert.pt

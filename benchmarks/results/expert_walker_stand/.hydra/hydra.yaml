@@ -1,6 +1,6 @@
 hydra:
   run:
-    dir: /work/main/runs/bench/expert_walker_stand
+    dir: runs/bench/expert_walker_stand
   sweep:
     dir: runs/multirun/${now:%Y%m%d_%H%M%S}
     subdir: ${hydra.job.num}_${hydra:runtime.choices.method}_${task.name}_s${seed}
@@ -113,7 +113,7 @@ hydra:
   output_subdir: .hydra
   overrides:
     hydra:
-    - hydra.run.dir=/work/main/runs/bench/expert_walker_stand
+    - hydra.run.dir=runs/bench/expert_walker_stand
     - hydra.mode=RUN
     task:
     - suite=dmc
@@ -122,11 +122,11 @@ hydra:
     - device=cpu
     - use_tensorboard=false
     - num_train_frames=300000
-    - expert_path=/work/main/weights/experts/dmc_walker_stand/expert.pt
+    - expert_path=weights/experts/dmc_walker_stand/expert.pt
   job:
     name: train_expert
     chdir: false
-    override_dirname: device=cpu,expert_path=/work/main/weights/experts/dmc_walker_stand/expert.pt,num_train_frames=300000,seed=1,suite=dmc,task=walker_stand,use_tensorboard=false
+    override_dirname: device=cpu,expert_path=weights/experts/dmc_walker_stand/expert.pt,num_train_frames=300000,seed=1,suite=dmc,task=walker_stand,use_tensorboard=false
     id: ???
     num: ???
     config_name: train_expert
@@ -140,18 +140,18 @@ hydra:
   runtime:
     version: 1.3.8
     version_base: '1.3'
-    cwd: /work/main
+    cwd: .
     config_sources:
     - path: hydra.conf
       schema: pkg
       provider: hydra
-    - path: /tmp/benchcode4/cfgs
+    - path: cfgs
       schema: file
       provider: main
     - path: ''
       schema: structured
       provider: schema
-    output_dir: /work/main/runs/bench/expert_walker_stand
+    output_dir: runs/bench/expert_walker_stand
     choices:
       method: drqv2
       rewarder: env

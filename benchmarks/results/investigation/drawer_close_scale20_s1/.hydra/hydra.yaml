@@ -1,6 +1,6 @@
 hydra:
   run:
-    dir: /work/main/runs/bench/investigation/drawer_close_scale20_s1
+    dir: runs/bench/investigation/drawer_close_scale20_s1
   sweep:
     dir: runs/multirun/${now:%Y%m%d_%H%M%S}
     subdir: ${hydra.job.num}_${hydra:runtime.choices.method}_${task.name}_s${seed}
@@ -113,7 +113,7 @@ hydra:
   output_subdir: .hydra
   overrides:
     hydra:
-    - hydra.run.dir=/work/main/runs/bench/investigation/drawer_close_scale20_s1
+    - hydra.run.dir=runs/bench/investigation/drawer_close_scale20_s1
     - hydra.mode=RUN
     task:
     - suite=metaworld
@@ -123,7 +123,7 @@ hydra:
     - seed=1
     - device=cpu
     - agent.hidden_dim=256
-    - weights_dir=/work/main/runs/bench/methods_drawer_close/weights
+    - weights_dir=runs/bench/methods_drawer_close/weights
     - num_eval_episodes=20
     - use_tensorboard=false
     - num_train_frames=30000
@@ -133,7 +133,7 @@ hydra:
   job:
     name: train_rot
     chdir: false
-    override_dirname: agent.hidden_dim=256,device=cpu,eval_every_frames=5000,num_demos=1,num_eval_episodes=20,num_train_frames=30000,obs_type=features,rewarder.auto_scale=false,rewarder.scale=20,seed=1,suite=metaworld,task=drawer_close,use_tensorboard=false,weights_dir=/work/main/runs/bench/methods_drawer_close/weights
+    override_dirname: agent.hidden_dim=256,device=cpu,eval_every_frames=5000,num_demos=1,num_eval_episodes=20,num_train_frames=30000,obs_type=features,rewarder.auto_scale=false,rewarder.scale=20,seed=1,suite=metaworld,task=drawer_close,use_tensorboard=false,weights_dir=runs/bench/methods_drawer_close/weights
     id: ???
     num: ???
     config_name: train_rot
@@ -147,18 +147,18 @@ hydra:
   runtime:
     version: 1.3.8
     version_base: '1.3'
-    cwd: /work/main
+    cwd: .
     config_sources:
     - path: hydra.conf
       schema: pkg
       provider: hydra
-    - path: /tmp/benchcode4/cfgs
+    - path: cfgs
       schema: file
       provider: main
     - path: ''
       schema: structured
       provider: schema
-    output_dir: /work/main/runs/bench/investigation/drawer_close_scale20_s1
+    output_dir: runs/bench/investigation/drawer_close_scale20_s1
     choices:
       method: rot
       rewarder: sinkhorn_cosine

@@ -1,6 +1,6 @@
 hydra:
   run:
-    dir: /work/main/runs/bench/investigation/fetch_reach_scale20_s2
+    dir: runs/bench/investigation/fetch_reach_scale20_s2
   sweep:
     dir: runs/multirun/${now:%Y%m%d_%H%M%S}
     subdir: ${hydra.job.num}_${hydra:runtime.choices.method}_${task.name}_s${seed}
@@ -113,7 +113,7 @@ hydra:
   output_subdir: .hydra
   overrides:
     hydra:
-    - hydra.run.dir=/work/main/runs/bench/investigation/fetch_reach_scale20_s2
+    - hydra.run.dir=runs/bench/investigation/fetch_reach_scale20_s2
     - hydra.mode=RUN
     task:
     - suite=fetch
@@ -123,7 +123,7 @@ hydra:
     - seed=2
     - device=cpu
     - agent.hidden_dim=256
-    - weights_dir=/work/main/runs/bench/rot_vs_bc_fetch_reach/weights
+    - weights_dir=runs/bench/rot_vs_bc_fetch_reach/weights
     - num_eval_episodes=20
     - use_tensorboard=false
     - num_train_frames=30000
@@ -133,7 +133,7 @@ hydra:
   job:
     name: train_rot
     chdir: false
-    override_dirname: agent.hidden_dim=256,device=cpu,eval_every_frames=2500,num_demos=50,num_eval_episodes=20,num_train_frames=30000,obs_type=features,rewarder.auto_scale=false,rewarder.scale=20,seed=2,suite=fetch,task=fetch_reach,use_tensorboard=false,weights_dir=/work/main/runs/bench/rot_vs_bc_fetch_reach/weights
+    override_dirname: agent.hidden_dim=256,device=cpu,eval_every_frames=2500,num_demos=50,num_eval_episodes=20,num_train_frames=30000,obs_type=features,rewarder.auto_scale=false,rewarder.scale=20,seed=2,suite=fetch,task=fetch_reach,use_tensorboard=false,weights_dir=runs/bench/rot_vs_bc_fetch_reach/weights
     id: ???
     num: ???
     config_name: train_rot
@@ -147,18 +147,18 @@ hydra:
   runtime:
     version: 1.3.8
     version_base: '1.3'
-    cwd: /work/main
+    cwd: .
     config_sources:
     - path: hydra.conf
       schema: pkg
       provider: hydra
-    - path: /tmp/benchcode4/cfgs
+    - path: cfgs
       schema: file
       provider: main
     - path: ''
       schema: structured
       provider: schema
-    output_dir: /work/main/runs/bench/investigation/fetch_reach_scale20_s2
+    output_dir: runs/bench/investigation/fetch_reach_scale20_s2
     choices:
       method: rot
       rewarder: sinkhorn_cosine

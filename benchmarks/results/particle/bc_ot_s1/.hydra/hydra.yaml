@@ -1,6 +1,6 @@
 hydra:
   run:
-    dir: /work/main/runs/bench/particle/bc_ot_s1
+    dir: runs/bench/particle/bc_ot_s1
   sweep:
     dir: runs/multirun/${now:%Y%m%d_%H%M%S}
     subdir: ${hydra.job.num}_${hydra:runtime.choices.method}_${task.name}_s${seed}
@@ -113,7 +113,7 @@ hydra:
   output_subdir: .hydra
   overrides:
     hydra:
-    - hydra.run.dir=/work/main/runs/bench/particle/bc_ot_s1
+    - hydra.run.dir=runs/bench/particle/bc_ot_s1
     - hydra.mode=RUN
     task:
     - suite=particle
@@ -123,7 +123,7 @@ hydra:
     - seed=1
     - device=cpu
     - agent.hidden_dim=256
-    - weights_dir=/work/main/runs/bench/particle/weights
+    - weights_dir=runs/bench/particle/weights
     - num_eval_episodes=20
     - use_tensorboard=false
     - method=bc_ot
@@ -134,7 +134,7 @@ hydra:
   job:
     name: train_rot
     chdir: false
-    override_dirname: agent.hidden_dim=256,device=cpu,eval_every_frames=2000,method=bc_ot,num_demos=1,num_eval_episodes=20,num_seed_frames=2000,num_train_frames=20000,obs_type=features,rewarder=sinkhorn_euclidean,seed=1,suite=particle,task=particle_around,use_tensorboard=false,weights_dir=/work/main/runs/bench/particle/weights
+    override_dirname: agent.hidden_dim=256,device=cpu,eval_every_frames=2000,method=bc_ot,num_demos=1,num_eval_episodes=20,num_seed_frames=2000,num_train_frames=20000,obs_type=features,rewarder=sinkhorn_euclidean,seed=1,suite=particle,task=particle_around,use_tensorboard=false,weights_dir=runs/bench/particle/weights
     id: ???
     num: ???
     config_name: train_rot
@@ -148,18 +148,18 @@ hydra:
   runtime:
     version: 1.3.8
     version_base: '1.3'
-    cwd: /work/main
+    cwd: .
     config_sources:
     - path: hydra.conf
       schema: pkg
       provider: hydra
-    - path: /tmp/benchcode4/cfgs
+    - path: cfgs
       schema: file
       provider: main
     - path: ''
       schema: structured
       provider: schema
-    output_dir: /work/main/runs/bench/particle/bc_ot_s1
+    output_dir: runs/bench/particle/bc_ot_s1
     choices:
       method: bc_ot
       rewarder: sinkhorn_euclidean

@@ -1,6 +1,6 @@
 hydra:
   run:
-    dir: /work/main/runs/bench/particle/bc_s1
+    dir: runs/bench/particle/bc_s1
   sweep:
     dir: multirun/${now:%Y-%m-%d}/${now:%H-%M-%S}
     subdir: ${hydra.job.num}
@@ -110,7 +110,7 @@ hydra:
   output_subdir: .hydra
   overrides:
     hydra:
-    - hydra.run.dir=/work/main/runs/bench/particle/bc_s1
+    - hydra.run.dir=runs/bench/particle/bc_s1
     - hydra.mode=RUN
     task:
     - suite=particle
@@ -120,13 +120,13 @@ hydra:
     - seed=1
     - device=cpu
     - agent.hidden_dim=256
-    - weights_dir=/work/main/runs/bench/particle/weights
+    - weights_dir=runs/bench/particle/weights
     - num_eval_episodes=20
     - use_tensorboard=false
   job:
     name: pretrain_bc
     chdir: false
-    override_dirname: agent.hidden_dim=256,device=cpu,num_demos=1,num_eval_episodes=20,obs_type=features,seed=1,suite=particle,task=particle_around,use_tensorboard=false,weights_dir=/work/main/runs/bench/particle/weights
+    override_dirname: agent.hidden_dim=256,device=cpu,num_demos=1,num_eval_episodes=20,obs_type=features,seed=1,suite=particle,task=particle_around,use_tensorboard=false,weights_dir=runs/bench/particle/weights
     id: ???
     num: ???
     config_name: pretrain_bc
@@ -140,18 +140,18 @@ hydra:
   runtime:
     version: 1.3.8
     version_base: '1.3'
-    cwd: /tmp/benchcode4
+    cwd: .
     config_sources:
     - path: hydra.conf
       schema: pkg
       provider: hydra
-    - path: /tmp/benchcode4/cfgs
+    - path: cfgs
       schema: file
       provider: main
     - path: ''
       schema: structured
       provider: schema
-    output_dir: /work/main/runs/bench/particle/bc_s1
+    output_dir: runs/bench/particle/bc_s1
     choices:
       agent: ddpg
       task: particle_around

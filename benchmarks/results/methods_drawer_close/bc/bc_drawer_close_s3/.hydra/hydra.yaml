@@ -2,7 +2,7 @@ hydra:
   run:
     dir: runs/pretrain_bc/${suite.name}_${task.name}_${obs_type}/${now:%Y%m%d_%H%M%S}_s${seed}
   sweep:
-    dir: /work/main/runs/bench/methods_drawer_close/bc
+    dir: runs/bench/methods_drawer_close/bc
     subdir: bc_drawer_close_s${seed}
   launcher:
     _target_: hydra._internal.core_plugins.basic_launcher.BasicLauncher
@@ -110,7 +110,7 @@ hydra:
   output_subdir: .hydra
   overrides:
     hydra:
-    - hydra.sweep.dir=/work/main/runs/bench/methods_drawer_close/bc
+    - hydra.sweep.dir=runs/bench/methods_drawer_close/bc
     - hydra.sweep.subdir=bc_drawer_close_s${seed}
     - hydra.mode=MULTIRUN
     task:
@@ -120,14 +120,14 @@ hydra:
     - num_demos=1
     - device=cpu
     - agent.hidden_dim=256
-    - weights_dir=/work/main/runs/bench/methods_drawer_close/weights
+    - weights_dir=runs/bench/methods_drawer_close/weights
     - num_eval_episodes=20
     - use_tensorboard=False
     - seed=3
   job:
     name: pretrain_bc
     chdir: false
-    override_dirname: agent.hidden_dim=256,device=cpu,num_demos=1,num_eval_episodes=20,obs_type=features,seed=3,suite=metaworld,task=drawer_close,use_tensorboard=False,weights_dir=/work/main/runs/bench/methods_drawer_close/weights
+    override_dirname: agent.hidden_dim=256,device=cpu,num_demos=1,num_eval_episodes=20,obs_type=features,seed=3,suite=metaworld,task=drawer_close,use_tensorboard=False,weights_dir=runs/bench/methods_drawer_close/weights
     id: '2'
     num: 2
     config_name: pretrain_bc
@@ -141,18 +141,18 @@ hydra:
   runtime:
     version: 1.3.8
     version_base: '1.3'
-    cwd: /tmp/benchcode
+    cwd: .
     config_sources:
     - path: hydra.conf
       schema: pkg
       provider: hydra
-    - path: /tmp/benchcode/cfgs
+    - path: cfgs
       schema: file
       provider: main
     - path: ''
       schema: structured
       provider: schema
-    output_dir: /work/main/runs/bench/methods_drawer_close/bc/bc_drawer_close_s3
+    output_dir: runs/bench/methods_drawer_close/bc/bc_drawer_close_s3
     choices:
       agent: ddpg
       task: drawer_close

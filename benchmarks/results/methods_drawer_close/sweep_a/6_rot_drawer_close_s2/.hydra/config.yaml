@@ -4,7 +4,7 @@ obs_type: features
 num_demos: 1
 demo_dir: expert_demos
 demo_path: null
-weights_dir: /work/main/runs/bench/methods_drawer_close/weights
+weights_dir: runs/bench/methods_drawer_close/weights
 bc_checkpoint: null
 eval_seed_offset: 1000
 eval_variation_seed: null

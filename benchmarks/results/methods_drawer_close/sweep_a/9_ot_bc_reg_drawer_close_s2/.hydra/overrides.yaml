@@ -4,7 +4,7 @@
 - num_demos=1
 - device=cpu
 - agent.hidden_dim=256
-- weights_dir=/work/main/runs/bench/methods_drawer_close/weights
+- weights_dir=runs/bench/methods_drawer_close/weights
 - num_eval_episodes=20
 - use_tensorboard=False
 - seed=2

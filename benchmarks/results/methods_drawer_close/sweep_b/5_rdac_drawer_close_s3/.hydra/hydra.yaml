@@ -2,7 +2,7 @@ hydra:
   run:
     dir: runs/train_rot/${suite.name}_${task.name}_${obs_type}/${now:%Y%m%d_%H%M%S}_${hydra:runtime.choices.method}_s${seed}
   sweep:
-    dir: /work/main/runs/bench/methods_drawer_close/sweep_b
+    dir: runs/bench/methods_drawer_close/sweep_b
     subdir: ${hydra.job.num}_${hydra:runtime.choices.method}_${task.name}_s${seed}
   launcher:
     _target_: hydra._internal.core_plugins.basic_launcher.BasicLauncher
@@ -110,7 +110,7 @@ hydra:
   output_subdir: .hydra
   overrides:
     hydra:
-    - hydra.sweep.dir=/work/main/runs/bench/methods_drawer_close/sweep_b
+    - hydra.sweep.dir=runs/bench/methods_drawer_close/sweep_b
     - hydra.mode=MULTIRUN
     task:
     - suite=metaworld
@@ -119,7 +119,7 @@ hydra:
     - num_demos=1
     - device=cpu
     - agent.hidden_dim=256
-    - weights_dir=/work/main/runs/bench/methods_drawer_close/weights
+    - weights_dir=runs/bench/methods_drawer_close/weights
     - num_eval_episodes=20
     - use_tensorboard=False
     - seed=3
@@ -129,7 +129,7 @@ hydra:
   job:
     name: train_rot
     chdir: false
-    override_dirname: agent.hidden_dim=256,device=cpu,eval_every_frames=5000,method=rdac,num_demos=1,num_eval_episodes=20,num_train_frames=30000,obs_type=features,seed=3,suite=metaworld,task=drawer_close,use_tensorboard=False,weights_dir=/work/main/runs/bench/methods_drawer_close/weights
+    override_dirname: agent.hidden_dim=256,device=cpu,eval_every_frames=5000,method=rdac,num_demos=1,num_eval_episodes=20,num_train_frames=30000,obs_type=features,seed=3,suite=metaworld,task=drawer_close,use_tensorboard=False,weights_dir=runs/bench/methods_drawer_close/weights
     id: '5'
     num: 5
     config_name: train_rot
@@ -143,18 +143,18 @@ hydra:
   runtime:
     version: 1.3.8
     version_base: '1.3'
-    cwd: /tmp/benchcode2
+    cwd: .
     config_sources:
     - path: hydra.conf
       schema: pkg
       provider: hydra
-    - path: /tmp/benchcode2/cfgs
+    - path: cfgs
       schema: file
       provider: main
     - path: ''
       schema: structured
       provider: schema
-    output_dir: /work/main/runs/bench/methods_drawer_close/sweep_b/5_rdac_drawer_close_s3
+    output_dir: runs/bench/methods_drawer_close/sweep_b/5_rdac_drawer_close_s3
     choices:
       method: rdac
       rewarder: dac

@@ -2,7 +2,7 @@ hydra:
   run:
     dir: runs/pretrain_bc/${suite.name}_${task.name}_${obs_type}/${now:%Y%m%d_%H%M%S}_s${seed}
   sweep:
-    dir: /work/main/runs/bench/methods_hammer/bc
+    dir: runs/bench/methods_hammer/bc
     subdir: bc_hammer_s${seed}
   launcher:
     _target_: hydra._internal.core_plugins.basic_launcher.BasicLauncher
@@ -110,7 +110,7 @@ hydra:
   output_subdir: .hydra
   overrides:
     hydra:
-    - hydra.sweep.dir=/work/main/runs/bench/methods_hammer/bc
+    - hydra.sweep.dir=runs/bench/methods_hammer/bc
     - hydra.sweep.subdir=bc_hammer_s${seed}
     - hydra.mode=MULTIRUN
     task:
@@ -120,14 +120,14 @@ hydra:
     - num_demos=1
     - device=cpu
     - agent.hidden_dim=256
-    - weights_dir=/work/main/runs/bench/methods_hammer/weights
+    - weights_dir=runs/bench/methods_hammer/weights
     - num_eval_episodes=20
     - use_tensorboard=False
     - seed=1
   job:
     name: pretrain_bc
     chdir: false
-    override_dirname: agent.hidden_dim=256,device=cpu,num_demos=1,num_eval_episodes=20,obs_type=features,seed=1,suite=metaworld,task=hammer,use_tensorboard=False,weights_dir=/work/main/runs/bench/methods_hammer/weights
+    override_dirname: agent.hidden_dim=256,device=cpu,num_demos=1,num_eval_episodes=20,obs_type=features,seed=1,suite=metaworld,task=hammer,use_tensorboard=False,weights_dir=runs/bench/methods_hammer/weights
     id: '0'
     num: 0
     config_name: pretrain_bc
@@ -141,18 +141,18 @@ hydra:
   runtime:
     version: 1.3.8
     version_base: '1.3'
-    cwd: /tmp/benchcode2
+    cwd: .
     config_sources:
     - path: hydra.conf
       schema: pkg
       provider: hydra
-    - path: /tmp/benchcode2/cfgs
+    - path: cfgs
       schema: file
       provider: main
     - path: ''
       schema: structured
       provider: schema
-    output_dir: /work/main/runs/bench/methods_hammer/bc/bc_hammer_s1
+    output_dir: runs/bench/methods_hammer/bc/bc_hammer_s1
     choices:
       agent: ddpg
       task: hammer

@@ -5,7 +5,7 @@
 - seed=1
 - device=cpu
 - agent.hidden_dim=256
-- weights_dir=/work/main/runs/bench/particle/weights
+- weights_dir=runs/bench/particle/weights
 - num_eval_episodes=20
 - use_tensorboard=false
 - method=bc_ot

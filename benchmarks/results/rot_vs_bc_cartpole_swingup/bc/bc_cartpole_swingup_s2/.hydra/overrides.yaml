@@ -4,7 +4,7 @@
 - num_demos=10
 - device=cpu
 - agent.hidden_dim=256
-- weights_dir=/work/main/runs/bench/rot_vs_bc_cartpole_swingup/weights
+- weights_dir=runs/bench/rot_vs_bc_cartpole_swingup/weights
 - num_eval_episodes=10
 - use_tensorboard=False
 - seed=2

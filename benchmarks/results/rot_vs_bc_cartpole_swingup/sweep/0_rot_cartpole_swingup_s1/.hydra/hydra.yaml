@@ -2,7 +2,7 @@ hydra:
   run:
     dir: runs/train_rot/${suite.name}_${task.name}_${obs_type}/${now:%Y%m%d_%H%M%S}_${hydra:runtime.choices.method}_s${seed}
   sweep:
-    dir: /work/main/runs/bench/rot_vs_bc_cartpole_swingup/sweep
+    dir: runs/bench/rot_vs_bc_cartpole_swingup/sweep
     subdir: ${hydra.job.num}_${hydra:runtime.choices.method}_${task.name}_s${seed}
   launcher:
     _target_: hydra._internal.core_plugins.basic_launcher.BasicLauncher
@@ -113,7 +113,7 @@ hydra:
   output_subdir: .hydra
   overrides:
     hydra:
-    - hydra.sweep.dir=/work/main/runs/bench/rot_vs_bc_cartpole_swingup/sweep
+    - hydra.sweep.dir=runs/bench/rot_vs_bc_cartpole_swingup/sweep
     - hydra.mode=MULTIRUN
     task:
     - suite=dmc
@@ -122,7 +122,7 @@ hydra:
     - num_demos=10
     - device=cpu
     - agent.hidden_dim=256
-    - weights_dir=/work/main/runs/bench/rot_vs_bc_cartpole_swingup/weights
+    - weights_dir=runs/bench/rot_vs_bc_cartpole_swingup/weights
     - num_eval_episodes=10
     - use_tensorboard=False
     - seed=1
@@ -132,7 +132,7 @@ hydra:
   job:
     name: train_rot
     chdir: false
-    override_dirname: agent.hidden_dim=256,device=cpu,eval_every_frames=10000,method=rot,num_demos=10,num_eval_episodes=10,num_train_frames=100000,obs_type=features,seed=1,suite=dmc,task=cartpole_swingup,use_tensorboard=False,weights_dir=/work/main/runs/bench/rot_vs_bc_cartpole_swingup/weights
+    override_dirname: agent.hidden_dim=256,device=cpu,eval_every_frames=10000,method=rot,num_demos=10,num_eval_episodes=10,num_train_frames=100000,obs_type=features,seed=1,suite=dmc,task=cartpole_swingup,use_tensorboard=False,weights_dir=runs/bench/rot_vs_bc_cartpole_swingup/weights
     id: '0'
     num: 0
     config_name: train_rot
@@ -146,18 +146,18 @@ hydra:
   runtime:
     version: 1.3.8
     version_base: '1.3'
-    cwd: /tmp/benchcode3
+    cwd: .
     config_sources:
     - path: hydra.conf
       schema: pkg
       provider: hydra
-    - path: /tmp/benchcode3/cfgs
+    - path: cfgs
       schema: file
       provider: main
     - path: ''
       schema: structured
       provider: schema
-    output_dir: /work/main/runs/bench/rot_vs_bc_cartpole_swingup/sweep/0_rot_cartpole_swingup_s1
+    output_dir: runs/bench/rot_vs_bc_cartpole_swingup/sweep/0_rot_cartpole_swingup_s1
     choices:
       method: rot
       rewarder: sinkhorn_cosine

@@ -2,7 +2,7 @@ hydra:
   run:
     dir: runs/pretrain_bc/${suite.name}_${task.name}_${obs_type}/${now:%Y%m%d_%H%M%S}_s${seed}
   sweep:
-    dir: /work/main/runs/bench/rot_vs_bc_fetch_reach/bc
+    dir: runs/bench/rot_vs_bc_fetch_reach/bc
     subdir: bc_fetch_reach_s${seed}
   launcher:
     _target_: hydra._internal.core_plugins.basic_launcher.BasicLauncher
@@ -110,7 +110,7 @@ hydra:
   output_subdir: .hydra
   overrides:
     hydra:
-    - hydra.sweep.dir=/work/main/runs/bench/rot_vs_bc_fetch_reach/bc
+    - hydra.sweep.dir=runs/bench/rot_vs_bc_fetch_reach/bc
     - hydra.sweep.subdir=bc_fetch_reach_s${seed}
     - hydra.mode=MULTIRUN
     task:
@@ -120,14 +120,14 @@ hydra:
     - num_demos=50
     - device=cpu
     - agent.hidden_dim=256
-    - weights_dir=/work/main/runs/bench/rot_vs_bc_fetch_reach/weights
+    - weights_dir=runs/bench/rot_vs_bc_fetch_reach/weights
     - num_eval_episodes=20
     - use_tensorboard=False
     - seed=2
   job:
     name: pretrain_bc
     chdir: false
-    override_dirname: agent.hidden_dim=256,device=cpu,num_demos=50,num_eval_episodes=20,obs_type=features,seed=2,suite=fetch,task=fetch_reach,use_tensorboard=False,weights_dir=/work/main/runs/bench/rot_vs_bc_fetch_reach/weights
+    override_dirname: agent.hidden_dim=256,device=cpu,num_demos=50,num_eval_episodes=20,obs_type=features,seed=2,suite=fetch,task=fetch_reach,use_tensorboard=False,weights_dir=runs/bench/rot_vs_bc_fetch_reach/weights
     id: '1'
     num: 1
     config_name: pretrain_bc
@@ -141,18 +141,18 @@ hydra:
   runtime:
     version: 1.3.8
     version_base: '1.3'
-    cwd: /tmp/benchcode3
+    cwd: .
     config_sources:
     - path: hydra.conf
       schema: pkg
       provider: hydra
-    - path: /tmp/benchcode3/cfgs
+    - path: cfgs
       schema: file
       provider: main
     - path: ''
       schema: structured
       provider: schema
-    output_dir: /work/main/runs/bench/rot_vs_bc_fetch_reach/bc/bc_fetch_reach_s2
+    output_dir: runs/bench/rot_vs_bc_fetch_reach/bc/bc_fetch_reach_s2
     choices:
       agent: ddpg
       task: fetch_reach

@@ -2,7 +2,7 @@ hydra:
   run:
     dir: runs/train_rot/${suite.name}_${task.name}_${obs_type}/${now:%Y%m%d_%H%M%S}_${hydra:runtime.choices.method}_s${seed}
   sweep:
-    dir: /work/main/runs/bench/rot_vs_bc_fetch_reach/sweep
+    dir: runs/bench/rot_vs_bc_fetch_reach/sweep
     subdir: ${hydra.job.num}_${hydra:runtime.choices.method}_${task.name}_s${seed}
   launcher:
     _target_: hydra._internal.core_plugins.basic_launcher.BasicLauncher
@@ -113,7 +113,7 @@ hydra:
   output_subdir: .hydra
   overrides:
     hydra:
-    - hydra.sweep.dir=/work/main/runs/bench/rot_vs_bc_fetch_reach/sweep
+    - hydra.sweep.dir=runs/bench/rot_vs_bc_fetch_reach/sweep
     - hydra.mode=MULTIRUN
     task:
     - suite=fetch
@@ -122,7 +122,7 @@ hydra:
     - num_demos=50
     - device=cpu
     - agent.hidden_dim=256
-    - weights_dir=/work/main/runs/bench/rot_vs_bc_fetch_reach/weights
+    - weights_dir=runs/bench/rot_vs_bc_fetch_reach/weights
     - num_eval_episodes=20
     - use_tensorboard=False
     - seed=1
@@ -132,7 +132,7 @@ hydra:
   job:
     name: train_rot
     chdir: false
-    override_dirname: agent.hidden_dim=256,device=cpu,eval_every_frames=2500,method=rot,num_demos=50,num_eval_episodes=20,num_train_frames=30000,obs_type=features,seed=1,suite=fetch,task=fetch_reach,use_tensorboard=False,weights_dir=/work/main/runs/bench/rot_vs_bc_fetch_reach/weights
+    override_dirname: agent.hidden_dim=256,device=cpu,eval_every_frames=2500,method=rot,num_demos=50,num_eval_episodes=20,num_train_frames=30000,obs_type=features,seed=1,suite=fetch,task=fetch_reach,use_tensorboard=False,weights_dir=runs/bench/rot_vs_bc_fetch_reach/weights
     id: '0'
     num: 0
     config_name: train_rot
@@ -146,18 +146,18 @@ hydra:
   runtime:
     version: 1.3.8
     version_base: '1.3'
-    cwd: /tmp/benchcode3
+    cwd: .
     config_sources:
     - path: hydra.conf
       schema: pkg
       provider: hydra
-    - path: /tmp/benchcode3/cfgs
+    - path: cfgs
       schema: file
       provider: main
     - path: ''
       schema: structured
       provider: schema
-    output_dir: /work/main/runs/bench/rot_vs_bc_fetch_reach/sweep/0_rot_fetch_reach_s1
+    output_dir: runs/bench/rot_vs_bc_fetch_reach/sweep/0_rot_fetch_reach_s1
     choices:
       method: rot
       rewarder: sinkhorn_cosine

@@ -4,7 +4,7 @@
 - num_demos=50
 - device=cpu
 - agent.hidden_dim=256
-- weights_dir=/work/main/runs/bench/rot_vs_bc_fetch_reach/weights
+- weights_dir=runs/bench/rot_vs_bc_fetch_reach/weights
 - num_eval_episodes=20
 - use_tensorboard=False
 - seed=2
