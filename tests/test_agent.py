@@ -281,6 +281,11 @@ def test_q_filter_margin_keeps_the_bc_term_on_small_q_gaps():
     spread = torch.tensor([[0.2]] * 4 + [[0.1]] * 4)  # margins 0.4 (> 0.3 gap) and 0.2 (< 0.3)
     assert float(agent._bc_weight(None, bc_action, q_pi, 0, metrics, spread)) == 0.5
     assert float(metrics["bc/q_spread"]) == pytest.approx(0.15)
+    # through update(): the spread is computed (and logged) only when the margin uses it
+    for k, logged in ((1.0, True), (0.0, False)):
+        a = _agent(bc={"regularize": True, "q_filter_spread": k})
+        a.load_bc({"encoder": a.encoder.state_dict(), "actor": a.actor.state_dict()})
+        assert ("bc/q_spread" in a.update(_batch(a), _expert(a), step=0)) is logged
 
 
 def test_policy_reg_without_a_reference_policy_is_refused():

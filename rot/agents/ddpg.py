@@ -349,7 +349,8 @@ class DDPGAgent:
                         bc, reg = bc + beta * reg, None
                     else:
                         reg = beta * reg
-                weight = self._bc_weight(h, bc_action, q, step, extra, (q1 - q2).abs())
+                spread = (q1 - q2).abs() if self.bc.q_filter_spread > 0 else None
+                weight = self._bc_weight(h, bc_action, q, step, extra, spread)
             loss, metrics = losses.actor_loss(
                 q, bc, weight, self.bc.alpha, self.bc.weight_type, self.normalize_q
             )
@@ -407,7 +408,8 @@ class DDPGAgent:
         self, h, bc_action, q_policy, step, metrics, q_spread=None
     ) -> torch.Tensor | float:
         """lambda: the schedule's value, 1 (fixed), or the soft Q-filter on the replay states
-        (``q_spread`` ``(B, 1)``: the twin critics' ``|Q1 - Q2|`` at the actor's action)."""
+        (``q_spread`` ``(B, 1)``: the twin critics' ``|Q1 - Q2|`` at the actor's action, given
+        only when ``bc.q_filter_spread > 0``)."""
         if self.bc.weight_type == "linear":
             return self._bc_schedule(self._clock(step))
         if self.bc.weight_type == "fixed":
@@ -416,7 +418,7 @@ class DDPGAgent:
             q_bc = torch.min(*self.critic(h, bc_action))
         metrics["bc/q_gap"] = (q_policy.detach() - q_bc).mean()
         margin = self.bc.q_filter_margin
-        if self.bc.q_filter_spread > 0 and q_spread is not None:
+        if q_spread is not None:
             margin = margin + self.bc.q_filter_spread * q_spread.detach()
             metrics["bc/q_spread"] = q_spread.detach().mean()
         return losses.qfilter_weight(q_policy.detach(), q_bc, margin)
