@@ -13,7 +13,9 @@ min_return: null        # keep only demos with at least this return (DMC: the ex
 weights_dir: weights
 expert_path: ${weights_dir}/experts/${suite.name}_${task.name}/expert.pt   # expert=trained
 record_pixels: true
-out: null               # default: expert_demos/<suite>/<task>/demos.npz
+demo_dir: expert_demos  # as training reads them (cfgs/common.yaml)
+demo_path: null         # default: <demo_dir>/<suite>/<task>/demos.npz
+debug: false            # true: a user error raises with its traceback (default: one line)
 
 hydra:
   run:

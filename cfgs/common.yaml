@@ -16,4 +16,5 @@ use_tensorboard: true
 batch_size: ${oc.select:task.batch_size,256}   # Walker tasks: 512 (paper)
 bc_regularize: true
 bc_weight_type: qfilter
+debug: false                 # true: a user error raises with its traceback (default: one line)
 tune_malloc: true            # keep freed memory for reuse (glibc; benchmarks/update_step.py)

@@ -9,6 +9,8 @@ from pathlib import Path
 
 import torch
 
+from rot.errors import CheckpointError, MissingFileError
+
 FORMAT_VERSION = 1
 
 
@@ -34,13 +36,13 @@ def load(path: str | Path, map_location="cpu") -> dict:
     if path.is_dir():
         path = path / "state.pt"
     if not path.is_file():
-        raise FileNotFoundError(f"checkpoint {path} not found")
+        raise MissingFileError(f"checkpoint {path} not found")
     try:
         state = torch.load(path, map_location=map_location, weights_only=True)
     except Exception as e:  # noqa: BLE001 - any unpickling failure is a bad file
-        raise ValueError(f"{path}: not a readable checkpoint ({type(e).__name__}: {e})") from e
+        raise CheckpointError(f"{path}: not a readable checkpoint ({type(e).__name__}: {e})") from e
     if not isinstance(state, dict) or state.get("format_version") != FORMAT_VERSION:
-        raise ValueError(f"{path}: not a rot checkpoint of format {FORMAT_VERSION}")
+        raise CheckpointError(f"{path}: not a rot checkpoint of format {FORMAT_VERSION}")
     return state
 
 

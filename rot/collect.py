@@ -8,9 +8,11 @@ import numpy as np
 from omegaconf import DictConfig
 
 from rot import paths
+from rot.config_check import check_config
 from rot.demos import Demos, save_demos
 from rot.envs import Env, make_env
 from rot.episode import Episode, EpisodeBuilder
+from rot.errors import CheckpointError
 
 
 def trained_expert(path: str | Path, cfg: DictConfig, env: Env, device="cpu"):
@@ -25,7 +27,7 @@ def trained_expert(path: str | Path, cfg: DictConfig, env: Env, device="cpu"):
     want = {"suite": cfg.suite.name, "task": cfg.task.name, "obs_type": "features"}
     for k, v in want.items():
         if meta.get(k) != v:
-            raise ValueError(f"expert {path} was trained for {k}={meta.get(k)!r}, not {v!r}")
+            raise CheckpointError(f"expert {path} was trained for {k}={meta.get(k)!r}, not {v!r}")
     agent = factory.make_agent(OmegaConf.create(state["config"]), env, device)
     agent.load_state_dict(state["agent"])
     agent.train(False)
@@ -52,6 +54,7 @@ def collect_demos(cfg: DictConfig, out: Path) -> Demos:
     Episode ``i`` uses env seed ``cfg.seed + i`` (so the file is reproducible and each demo's seed
     is stored). At most ``cfg.max_attempts`` episodes are tried; then it fails clearly.
     """
+    check_config(cfg)
     kept: list = []
     seeds: list[int] = []
     trained = None  # the loaded expert, when not scripted

@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from rot.envs.base import stack_frames
+from rot.errors import UserError
 
 SCHEMA_VERSION = 1
 _REQUIRED = (
@@ -41,7 +42,7 @@ _REQUIRED = (
 )
 
 
-class DemoError(ValueError):
+class DemoError(UserError, ValueError):
     """A demo file is missing, malformed, or does not fit the requested task."""
 
 

@@ -8,6 +8,7 @@ from pathlib import Path
 from omegaconf import DictConfig, OmegaConf
 
 from rot import checkpoint, factory, paths
+from rot.config_check import check_config
 from rot.eval_episodes import evaluate
 from rot.utils import resolve_device, set_seed
 from rot.video import VideoRecorder
@@ -16,6 +17,7 @@ from rot.video import VideoRecorder
 def evaluate_checkpoint(cfg: DictConfig, out_dir: str | Path) -> dict[str, float]:
     """Load ``cfg.checkpoint`` with its own saved config, run ``cfg.num_eval_episodes`` episodes,
     write ``eval.json`` (and a video) to ``out_dir``."""
+    check_config(cfg, nullable=("seed",))
     state = checkpoint.load(paths.resolve(cfg.checkpoint))
     run_cfg = OmegaConf.create(state["config"])
     seed = cfg.seed if cfg.seed is not None else run_cfg.seed + run_cfg.eval_seed_offset

@@ -10,8 +10,9 @@ from omegaconf import DictConfig, OmegaConf
 
 from rot import checkpoint, paths
 from rot.agents import DDPGAgent
-from rot.demos import Demos, load_demos
+from rot.demos import DemoError, Demos, load_demos
 from rot.envs import Env, make_env
+from rot.errors import CheckpointError, MissingFileError
 from rot.schedules import schedule_range
 
 
@@ -39,34 +40,28 @@ def make_eval_env(cfg: DictConfig, seed: int | None = None, record_pixels: bool 
     )
 
 
-def demo_file(cfg: DictConfig) -> Path:
-    if cfg.get("demo_path"):
-        return paths.resolve(cfg.demo_path)
-    return paths.demo_path(cfg.demo_dir, cfg.suite.name, cfg.task.name)
-
-
 def load_task_demos(cfg: DictConfig, env: Env) -> Demos:
     """The first ``cfg.num_demos`` demos of the task, checked against the env's shapes."""
     demos = load_demos(
-        demo_file(cfg),
+        paths.demo_file(cfg),
         num_demos=cfg.num_demos,
         suite=cfg.suite.name,
         task=cfg.task.name,
         require_pixels=cfg.obs_type == "pixels",
     )
-    where = demo_file(cfg)
+    where = paths.demo_file(cfg)
     if demos.actions.shape[-1] != env.action_shape[0]:
-        raise ValueError(
+        raise DemoError(
             f"{where}: action dim {demos.actions.shape[-1]} != env's {env.action_shape}"
         )
     if demos.pixels is not None and cfg.obs_type == "pixels":
         size = (cfg.suite.img_size, cfg.suite.img_size)
         if tuple(demos.pixels.shape[-2:]) != size:
-            raise ValueError(
+            raise DemoError(
                 f"{where}: demo frames are {demos.pixels.shape[-2:]}, suite needs {size}"
             )
     if demos.features.shape[-1] != env.suite_env.features_dim:
-        raise ValueError(
+        raise DemoError(
             f"{where}: features dim {demos.features.shape[-1]} != env's "
             f"{env.suite_env.features_dim}"
         )
@@ -113,7 +108,7 @@ def load_bc_into(agent: DDPGAgent, cfg: DictConfig) -> Path:
     path = bc_checkpoint_file(cfg)
     if not path.is_file():
         why = "load_bc=true" if cfg.load_bc else "the soft Q-filter (bc_weight_type=qfilter)"
-        raise FileNotFoundError(
+        raise MissingFileError(
             f"{why} needs the BC policy but there is no BC checkpoint at {path}. "
             f"Create it with:\n"
             f"  python scripts/pretrain_bc.py suite={cfg.suite.name} task={cfg.task.name} "
@@ -131,13 +126,15 @@ def load_bc_into(agent: DDPGAgent, cfg: DictConfig) -> Path:
     }
     for k, v in expect.items():
         if meta.get(k) != v:
-            raise ValueError(
+            raise CheckpointError(
                 f"BC checkpoint {path} was trained for {k}={meta.get(k)!r}, this run needs {v!r}"
             )
     try:
         agent.load_bc(state["agent"], init=bool(cfg.load_bc))
     except RuntimeError as e:  # shape mismatch (e.g. another hidden_dim)
-        raise ValueError(f"BC checkpoint {path} does not fit this agent's networks: {e}") from e
+        raise CheckpointError(
+            f"BC checkpoint {path} does not fit this agent's networks: {e}"
+        ) from e
     return path
 
 

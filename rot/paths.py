@@ -18,6 +18,14 @@ def demo_path(demo_dir: str | Path, suite: str, task: str) -> Path:
     return resolve(demo_dir) / suite / task / "demos.npz"
 
 
+def demo_file(cfg) -> Path:
+    """A run's demo file: ``cfg.demo_path``, else ``<cfg.demo_dir>/<suite>/<task>/demos.npz``
+    (training reads it, ``scripts/collect_demos.py`` writes it)."""
+    if cfg.get("demo_path"):
+        return resolve(cfg.demo_path)
+    return demo_path(cfg.demo_dir, cfg.suite.name, cfg.task.name)
+
+
 def bc_checkpoint_path(
     weights_dir: str | Path, suite: str, task: str, obs_type: str, seed: int
 ) -> Path:

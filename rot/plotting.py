@@ -331,10 +331,10 @@ def expert_performance(run: Run, metric: str) -> float:
     """The demos' own score on ``metric``: success at any step, or the mean env return."""
     from omegaconf import OmegaConf
 
-    from rot import factory
     from rot.demos import load_demos
+    from rot.paths import demo_file
 
-    demos = load_demos(factory.demo_file(OmegaConf.create(run.config)))
+    demos = load_demos(demo_file(OmegaConf.create(run.config)))
     if metric.startswith("success_rate"):
         return demos.success_rate(bool(run.config.get("suite", {}).get("success_at_end", False)))
     if metric == "episode_reward":

@@ -7,6 +7,8 @@ from pathlib import Path
 
 from omegaconf import DictConfig
 
+from rot.errors import ConfigError, MissingFileError, RunDirError
+
 RESUME_CHOICES = ("auto", True, False)
 LOG_FILES = ("train.csv", "eval.csv")
 
@@ -33,11 +35,11 @@ def resolve(
     """
     resume = cfg.resume
     if resume not in RESUME_CHOICES:
-        raise ValueError(f"resume must be auto, true or false, got {resume!r}")
+        raise ConfigError(f"resume must be auto, true or false, got {resume!r}")
     run_dir = Path(run_dir)
     if _has_checkpoint(run_dir):
         if resume is False:
-            raise FileExistsError(
+            raise RunDirError(
                 f"{run_dir} already holds a run; pass resume=true (or auto) to continue it, "
                 f"or choose another hydra.run.dir"
             )
@@ -50,7 +52,7 @@ def resolve(
             if d != run_dir and d.is_dir() and _has_checkpoint(d)
         )
         if not earlier:
-            raise FileNotFoundError(
+            raise MissingFileError(
                 f"resume=true: no checkpoint in {run_dir} nor in an earlier '*{suffix}' run under "
                 f"{run_dir.parent}; pass hydra.run.dir=<the run to continue>"
             )
@@ -59,7 +61,7 @@ def resolve(
         return earlier[-1], earlier[-1] / "checkpoints" / "last"
     if _has_logs(run_dir):
         if resume is False:
-            raise FileExistsError(f"{run_dir} already holds a run's logs; choose another dir")
+            raise RunDirError(f"{run_dir} already holds a run's logs; choose another dir")
         for f in LOG_FILES:
             (run_dir / f).unlink(missing_ok=True)
         for d in ("episodes", "tb", "checkpoints"):

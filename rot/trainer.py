@@ -12,9 +12,11 @@ import numpy as np
 from omegaconf import DictConfig
 
 from rot import checkpoint, factory
+from rot.config_check import check_config
 from rot.demos import ExpertSampler
 from rot.episode import EpisodeBuilder
 from rot.episode_store import EpisodeStore
+from rot.errors import CheckpointError
 from rot.eval_episodes import evaluate
 from rot.logger import Logger, summary_line
 from rot.replay import ReplayBuffer
@@ -35,7 +37,7 @@ class Trainer:
     ) -> None:
         self.cfg = cfg
         self.run_dir = Path(run_dir)
-        _check_config(cfg)
+        check_config(cfg)
         resume = checkpoint.load(resume_from) if resume_from is not None else None
         set_seed(cfg.seed)
         self.device = resolve_device(cfg.device)
@@ -165,12 +167,12 @@ class Trainer:
         """Load a :meth:`save` checkpoint and rebuild the replay from the episode files."""
         meta = factory.meta(self.cfg, self.agent)
         if state.get("meta") != meta:
-            raise ValueError(
+            raise CheckpointError(
                 f"cannot resume from {where}: it was trained for {state.get('meta')}, this run "
                 f"is {meta}"
             )
         if state.get("store") is None or self.store is None:
-            raise ValueError(
+            raise CheckpointError(
                 f"cannot resume from {where}: the run kept no episode files (keep_episodes=false),"
                 f" so its replay buffer is lost"
             )
@@ -387,21 +389,3 @@ class _EpisodeStats:
         self.update_sums.clear()
         self.update_counts.clear()
         return row
-
-
-def _check_config(cfg: DictConfig) -> None:
-    """Fail at start, not thousands of steps in."""
-    if cfg.eval_every_frames <= 0:
-        raise ValueError(f"eval_every_frames must be > 0, got {cfg.eval_every_frames}")
-    if not 0 <= cfg.critic_warmup_frames <= cfg.num_seed_frames:
-        raise ValueError(
-            f"critic_warmup_frames must be in [0, num_seed_frames={cfg.num_seed_frames}], "
-            f"got {cfg.critic_warmup_frames}"
-        )
-    if cfg.agent_update_every_steps < 1:
-        raise ValueError("agent_update_every_steps must be >= 1")
-    if cfg.batch_size < 1 or cfg.expert_batch_size < 1:
-        raise ValueError(
-            f"batch_size and expert_batch_size must be >= 1, got {cfg.batch_size} and "
-            f"{cfg.expert_batch_size}"
-        )

@@ -2,7 +2,7 @@
 anything in the pickle.
 
     python scripts/convert_demos.py old/expert_demos.pkl --suite metaworld --task hammer \\
-        [--out expert_demos/metaworld/hammer/demos.npz] [--frame-stack 3] [--successful]
+        [--demo-path expert_demos/metaworld/hammer/demos.npz] [--frame-stack 3] [--successful]
 """
 
 from __future__ import annotations
@@ -19,15 +19,15 @@ def main() -> None:
     parser.add_argument("pickle")
     parser.add_argument("--suite", required=True)
     parser.add_argument("--task", required=True)
-    parser.add_argument("--out", default=None, help="default: expert_demos/<suite>/<task>/")
+    parser.add_argument("--demo-path", default=None, help="default: expert_demos/<suite>/<task>/")
     parser.add_argument("--frame-stack", type=int, default=3)
     parser.add_argument(
         "--successful", action="store_true", help="mark every demo successful at its last step"
     )
     args = parser.parse_args()
     out = (
-        paths.resolve(args.out)
-        if args.out
+        paths.resolve(args.demo_path)
+        if args.demo_path
         else paths.demo_path("expert_demos", args.suite, args.task)
     )
     demos = convert(

@@ -7,14 +7,16 @@ from omegaconf import DictConfig
 
 @hydra.main(config_path="../cfgs", config_name="eval", version_base="1.3")
 def main(cfg: DictConfig) -> float:
+    from rot.cli import user_errors
     from rot.utils import setup_rendering
 
     setup_rendering()
-    from rot.eval_checkpoint import evaluate_checkpoint
+    with user_errors(cfg):
+        from rot.eval_checkpoint import evaluate_checkpoint
 
-    metrics = evaluate_checkpoint(cfg, HydraConfig.get().runtime.output_dir)
-    print(" | ".join(f"{k} {v:.3f}" for k, v in metrics.items()))
-    return metrics["eval/success_rate"]
+        metrics = evaluate_checkpoint(cfg, HydraConfig.get().runtime.output_dir)
+        print(" | ".join(f"{k} {v:.3f}" for k, v in metrics.items()))
+        return metrics["eval/success_rate"]
 
 
 if __name__ == "__main__":

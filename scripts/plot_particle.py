@@ -16,8 +16,9 @@ def main() -> None:
     setup_rendering()
     from omegaconf import OmegaConf
 
-    from rot import checkpoint, factory, particle_trajectories
+    from rot import checkpoint, particle_trajectories
     from rot.demos import load_demos
+    from rot.paths import demo_file
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("policies", nargs="+", help="method=checkpoint pairs")
@@ -31,7 +32,7 @@ def main() -> None:
     starts = [tuple(float(v) for v in s.split(",")) for s in args.starts.split(";")]
     ckpts = dict(p.split("=", 1) for p in args.policies)
     cfg = OmegaConf.create(checkpoint.load(next(iter(ckpts.values())))["config"])
-    demo = load_demos(factory.demo_file(cfg), num_demos=1).features[0]
+    demo = load_demos(demo_file(cfg), num_demos=1).features[0]
     paths = {"demo": [demo[:, :2]]}
     for method, ckpt in ckpts.items():
         paths[method] = [particle_trajectories.rollout(ckpt, s) for s in starts]

@@ -8,10 +8,16 @@ from omegaconf import DictConfig
 
 @hydra.main(config_path="../cfgs", config_name="train_expert", version_base="1.3")
 def main(cfg: DictConfig) -> float:
+    from rot.cli import user_errors
     from rot.utils import setup_rendering, tune_malloc
 
     setup_rendering()
     tune_malloc(cfg.tune_malloc)
+    with user_errors(cfg):
+        return train_expert(cfg)
+
+
+def train_expert(cfg: DictConfig) -> float:
     from rot import checkpoint, factory, paths, resume
     from rot.trainer import Trainer
 

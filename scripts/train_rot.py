@@ -7,10 +7,16 @@ from omegaconf import DictConfig
 
 @hydra.main(config_path="../cfgs", config_name="train_rot", version_base="1.3")
 def main(cfg: DictConfig) -> float:
+    from rot.cli import user_errors
     from rot.utils import setup_rendering, tune_malloc
 
     setup_rendering()
     tune_malloc(cfg.tune_malloc)
+    with user_errors(cfg):
+        return train(cfg)
+
+
+def train(cfg: DictConfig) -> float:
     from rot import resume
     from rot.trainer import Trainer
 

@@ -11,7 +11,9 @@ from hydra.errors import ConfigCompositionException, MissingConfigException
 from tiny import TINY as TINY_BASE
 
 from rot import checkpoint
+from rot.config_check import check_config
 from rot.demos import Demos, save_demos
+from rot.errors import ConfigError
 from rot.trainer import Trainer
 
 CFGS = str(Path(__file__).resolve().parents[1] / "cfgs")
@@ -86,21 +88,66 @@ def test_full_disk_keeps_the_last_good_checkpoint(tmp_path, monkeypatch):
 @pytest.mark.parametrize(
     "override,match",
     [
-        ("rewarder.scale_rule=median", "rewarder.scale_rule='median' unknown"),
-        ("rewarder.scale_cap=-5", "rewarder.scale_cap must be > 0 or null"),
-        ("rewarder.target_update_frames=0", "rewarder.target_update_frames must be >= 1 or null"),
-        ("agent.bc.policy_reg=-1", "agent.bc.policy_reg must be >= 0"),
-        ("agent.bc.schedule_clock=frames", "agent.bc.schedule_clock='frames' unknown"),
-        ("agent.bc.q_filter_margin=-0.1", "agent.bc.q_filter_margin must be >= 0"),
-        ("agent.bc.q_filter_spread=-1", "agent.bc.q_filter_spread must be >= 0"),
-        ("agent.conservative_weight=-1", "agent.conservative_weight must be >= 0"),
-        ("agent.bc.policy_reg_target=demo", "agent.bc.policy_reg_target='demo' unknown"),
+        ("num_demos=0", "num_demos must be an integer >= 1, got 0"),
+        ("num_train_frames=-5", "num_train_frames must be an integer >= 1, got -5"),
+        ("batch_size=0", "batch_size must be an integer >= 1, got 0"),
+        ("discount=1.5", "discount must be a number > 0 and <= 1, got 1.5"),
+        ("device=gpu", "device must be auto, cpu, cuda, cuda:<index> or mps, got 'gpu'"),
+        ("nstep=1.5", "nstep must be an integer >= 1, got 1.5"),
+        ("critic_warmup_frames=300", "critic_warmup_frames must be <= num_seed_frames=252"),
+        ("agent.lr=nan", "agent.lr must be a number > 0, got nan"),
+        ("agent.stddev_schedule='linear(1,0.1,0)'", "agent.stddev_schedule must be a number or"),
+        ("rewarder.scale_rule=median", "rewarder.scale_rule must be one of .*, got 'median'"),
+        ("rewarder.scale_cap=-5", "rewarder.scale_cap must be a number > 0 or null, got -5"),
+        (
+            "rewarder.target_update_frames=0",
+            "rewarder.target_update_frames must be an integer >= 1 or null",
+        ),
+        ("agent.bc.policy_reg=-1", "agent.bc.policy_reg must be a number >= 0, got -1"),
+        (
+            "agent.bc.schedule_clock=frames",
+            "agent.bc.schedule_clock must be one of .*, got 'frames'",
+        ),
+        ("agent.bc.q_filter_margin=-0.1", "agent.bc.q_filter_margin must be a number >= 0"),
+        ("agent.bc.q_filter_spread=-1", "agent.bc.q_filter_spread must be a number >= 0"),
+        ("agent.conservative_weight=-1", "agent.conservative_weight must be a number >= 0"),
+        ("agent.bc.policy_reg_target=demo", "agent.bc.policy_reg_target must be one of .*'demo'"),
     ],
 )
-def test_bad_handoff_settings_name_the_key(tmp_path, override, match):
-    from hydra.errors import InstantiationException
-
-    cfg = _compose([*TINY, override])
-    # a ValueError of ours; hydra's instantiate wraps it, keeping our message
-    with pytest.raises((ValueError, InstantiationException), match=match):
+def test_bad_values_fail_at_start_naming_the_key(tmp_path, override, match):
+    cfg = _compose([*TINY, "num_seed_frames=252", override])
+    with pytest.raises(ConfigError, match=match):
         Trainer(cfg, tmp_path / "run")
+    assert not (tmp_path / "run").exists()  # nothing built, nothing written
+
+
+@pytest.mark.parametrize(
+    "script,overrides,match",
+    [
+        ("pretrain_bc", ["bc_steps=0"], "bc_steps must be an integer >= 1, got 0"),
+        ("pretrain_bc", ["batch_size=0"], "batch_size must be an integer >= 1, got 0"),
+        ("collect_demos", ["max_attempts=0"], "max_attempts must be an integer >= 1"),
+        ("eval", ["checkpoint=x", "num_eval_episodes=0"], "num_eval_episodes must be an integer"),
+    ],
+)
+def test_every_script_config_is_checked(script, overrides, match):
+    with initialize_config_dir(config_dir=CFGS, version_base="1.3"):
+        cfg = compose(script, overrides)
+    with pytest.raises(ConfigError, match=match):
+        check_config(cfg, nullable=("seed",))
+
+
+def test_every_default_config_passes_the_check():
+    with initialize_config_dir(config_dir=CFGS, version_base="1.3"):
+        for script, overrides in [
+            ("train_rot", []),
+            ("pretrain_bc", []),
+            ("collect_demos", []),
+            ("train_expert", ["suite=dmc", "task=cartpole_swingup"]),
+        ]:
+            check_config(compose(script, overrides))
+        for method in sorted(p.stem for p in (Path(CFGS) / "method").glob("*.yaml")):
+            check_config(compose("train_rot", [f"method={method}"]))
+        check_config(compose("eval", ["checkpoint=x"]), nullable=("seed",))
+        with pytest.raises(ConfigError, match="seed must be an integer, got None"):
+            check_config(compose("eval", ["checkpoint=x"]))

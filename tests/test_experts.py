@@ -44,13 +44,15 @@ def expert(tmp_path_factory):
 def test_collect_demos_from_trained_expert(expert, tmp_path):
     out = tmp_path / "demos.npz"
     common = ["suite=dmc", "task=cartpole_swingup", f"expert={expert}", "num_demos=2"]
-    proc = _run("collect_demos.py", *common, f"out={out}")
+    proc = _run("collect_demos.py", *common, f"demo_path={out}")
     assert proc.returncode == 0, proc.stderr[-3000:]
     demos = load_demos(out, suite="dmc", task="cartpole_swingup", require_pixels=True)
     assert demos.features.shape == (2, 501, 5) and demos.pixels.shape == (2, 501, 3, 84, 84)
     assert demos.actions.shape == (2, 500, 1)
     # a return threshold the expert cannot reach: bounded attempts, then a clear error
-    proc = _run("collect_demos.py", *common, "min_return=1e9", "max_attempts=2", f"out={out}.x")
+    proc = _run(
+        "collect_demos.py", *common, "min_return=1e9", "max_attempts=2", f"demo_path={out}.x"
+    )
     assert proc.returncode != 0 and "0 of 2 cartpole_swingup demos passed" in proc.stderr
     # an expert of another task is refused
     proc = _run("collect_demos.py", "suite=dmc", "task=walker_walk", f"expert={expert}")

@@ -48,7 +48,7 @@ def test_script_converts_and_validates(tmp_path):
         "metaworld",
         "--task",
         "hammer",
-        "--out",
+        "--demo-path",
         str(out),
     ]
     proc = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)

@@ -36,7 +36,11 @@ def run(script, *overrides, ok=True):
 def demo_file(tmp_path_factory):
     out = tmp_path_factory.mktemp("demos") / "demos.npz"
     proc = run(
-        "collect_demos.py", "suite=metaworld", "task=drawer_close", "num_demos=2", f"out={out}"
+        "collect_demos.py",
+        "suite=metaworld",
+        "task=drawer_close",
+        "num_demos=2",
+        f"demo_path={out}",
     )
     assert "wrote 2 demos" in proc.stdout
     return out
@@ -125,7 +129,8 @@ def test_missing_bc_checkpoint_names_the_command(tmp_path, demo_file):
         f"hydra.run.dir={tmp_path / 'r'}",
         ok=False,
     )
-    assert proc.returncode != 0
+    assert proc.returncode == 1 and "Traceback" not in proc.stderr  # one clear error
+    assert proc.stderr.startswith("error: load_bc=true needs the BC policy")
     assert "python scripts/pretrain_bc.py suite=metaworld task=drawer_close" in proc.stderr
 
 
@@ -151,8 +156,30 @@ def test_bc_checkpoint_of_another_task_is_rejected(tmp_path, demo_file):
         f"hydra.run.dir={tmp_path / 'r'}",
         ok=False,
     )
-    assert proc.returncode != 0
+    assert proc.returncode == 1 and "Traceback" not in proc.stderr
     assert "was trained for task='drawer_close', this run needs 'hammer'" in proc.stderr
+
+
+@pytest.mark.parametrize(
+    "script,override,message",
+    [
+        ("train_rot.py", "num_train_frames=-5", "num_train_frames must be an integer >= 1"),
+        ("train_rot.py", "num_demos=0", "num_demos must be an integer >= 1, got 0"),
+        ("pretrain_bc.py", "batch_size=0", "batch_size must be an integer >= 1, got 0"),
+        ("pretrain_bc.py", "demo_path=/nonexistent/demos.npz", "demo file /nonexistent"),
+    ],
+)
+def test_a_user_error_is_one_line_and_a_non_zero_exit(tmp_path, script, override, message):
+    proc = run(script, override, *TINY, f"hydra.run.dir={tmp_path / 'r'}", ok=False)
+    assert proc.returncode == 1, proc.stdout[-2000:] + proc.stderr[-2000:]
+    first, hint = proc.stderr.strip().splitlines()[-2:]
+    assert first.startswith(f"error: {message}") and "debug=true" in hint
+    assert "Traceback" not in proc.stderr
+    assert not (tmp_path / "r" / "eval.csv").exists()
+    # the traceback stays one override away
+    proc = run(script, override, "debug=true", *TINY, f"hydra.run.dir={tmp_path / 'd'}", ok=False)
+    assert proc.returncode != 0 and message.split(",")[0] in proc.stderr
+    assert "Traceback" in proc.stderr or "HYDRA_FULL_ERROR" in proc.stderr
 
 
 def test_unknown_task_is_a_clear_error(tmp_path):

@@ -129,7 +129,7 @@ def test_bad_run_configs_fail_at_start(tmp_path):
         Trainer(_cfg(tmp_path, "eval_every_frames=0"), tmp_path / "r2")
     with pytest.raises(ValueError, match="critic_warmup_frames"):
         Trainer(_cfg(tmp_path, "critic_warmup_frames=300"), tmp_path / "r3")
-    with pytest.raises(ValueError, match="expert_batch_size must be >= 1"):
+    with pytest.raises(ValueError, match="expert_batch_size must be an integer >= 1, got 0"):
         Trainer(_cfg(tmp_path, "expert_batch_size=0"), tmp_path / "r4")
 
 

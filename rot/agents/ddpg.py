@@ -14,6 +14,7 @@ import torch
 from torch import nn
 
 from rot.agents import losses
+from rot.errors import ConfigError
 from rot.networks import Actor, Critic, RandomShiftsAug, make_encoder
 from rot.replay import Batch
 from rot.schedules import parse_schedule, schedule_range
@@ -55,31 +56,31 @@ class BCConfig:
 
     def __post_init__(self) -> None:
         if self.schedule_clock not in SCHEDULE_CLOCKS:
-            raise ValueError(
+            raise ConfigError(
                 f"agent.bc.schedule_clock={self.schedule_clock!r} unknown; known: "
                 f"{list(SCHEDULE_CLOCKS)}"
             )
         if self.policy_reg_weighting not in POLICY_REG_WEIGHTINGS:
-            raise ValueError(
+            raise ConfigError(
                 f"agent.bc.policy_reg_weighting={self.policy_reg_weighting!r} unknown; known: "
                 f"{list(POLICY_REG_WEIGHTINGS)}"
             )
         if self.policy_reg_target not in POLICY_REG_TARGETS:
-            raise ValueError(
+            raise ConfigError(
                 f"agent.bc.policy_reg_target={self.policy_reg_target!r} unknown; known: "
                 f"{list(POLICY_REG_TARGETS)}"
             )
         for key in ("q_filter_margin", "q_filter_spread"):
             if getattr(self, key) < 0:
-                raise ValueError(f"agent.bc.{key} must be >= 0, got {getattr(self, key)}")
+                raise ConfigError(f"agent.bc.{key} must be >= 0, got {getattr(self, key)}")
         if schedule_range(self.policy_reg)[0] < 0:
-            raise ValueError(f"agent.bc.policy_reg must be >= 0, got {self.policy_reg}")
+            raise ConfigError(f"agent.bc.policy_reg must be >= 0, got {self.policy_reg}")
         if self.weight_type not in losses.BC_WEIGHT_TYPES:
-            raise ValueError(
+            raise ConfigError(
                 f"bc weight_type {self.weight_type!r} unknown; known: {losses.BC_WEIGHT_TYPES}"
             )
         if self.loss not in losses.BC_LOSSES:
-            raise ValueError(f"bc loss {self.loss!r} unknown; known: {losses.BC_LOSSES}")
+            raise ConfigError(f"bc loss {self.loss!r} unknown; known: {losses.BC_LOSSES}")
         parse_schedule(self.linear_schedule)
 
 
@@ -161,7 +162,7 @@ class DDPGAgent:
         self._uses_policy_reg = schedule_range(self.bc.policy_reg)[1] > 0
         self.normalize_q = bool(normalize_q)
         if conservative_weight < 0:
-            raise ValueError(f"agent.conservative_weight must be >= 0, got {conservative_weight}")
+            raise ConfigError(f"agent.conservative_weight must be >= 0, got {conservative_weight}")
         self.conservative_weight = float(conservative_weight)
         self.first_actor_step: int | None = None  # the BC schedule's clock starts here
         self.track_step_size = False  # True: report the actor's parameter step (traces)

@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from rot.envs.base import OBS_TYPES, Env, SuiteEnv, TimeStep, stack_frames
+from rot.errors import ConfigError
 
 
 def _make_metaworld(task_cfg, seed: int, variation_seed: int, img_size: int) -> SuiteEnv:
@@ -82,14 +83,14 @@ def make_env(
         record_pixels: render frames even for ``features`` (demo collection, videos).
     """
     if suite_cfg.name not in SUITES:
-        raise ValueError(f"unknown suite {suite_cfg.name!r}; known: {sorted(SUITES)}")
+        raise ConfigError(f"unknown suite {suite_cfg.name!r}; known: {sorted(SUITES)}")
     if task_cfg.suite != suite_cfg.name:
-        raise ValueError(
+        raise ConfigError(
             f"task {task_cfg.name!r} belongs to suite {task_cfg.suite!r}, not {suite_cfg.name!r}: "
             f"pass suite={task_cfg.suite} task={task_cfg.name}"
         )
     if obs_type not in OBS_TYPES:
-        raise ValueError(f"obs_type must be one of {OBS_TYPES}, got {obs_type!r}")
+        raise ConfigError(f"obs_type must be one of {OBS_TYPES}, got {obs_type!r}")
     if variation_seed is None:
         variation_seed = seed
     suite_env = SUITES[suite_cfg.name](task_cfg, seed, variation_seed, suite_cfg.img_size)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from rot.envs.base import SuiteEnv
+from rot.errors import ConfigError
 
 
 class DMCEnv(SuiteEnv):
@@ -22,7 +23,7 @@ class DMCEnv(SuiteEnv):
 
         if (domain, task) not in suite.ALL_TASKS:
             known = sorted(f"{d}_{t}" for d, t in suite.ALL_TASKS)
-            raise ValueError(f"unknown DMC task {domain}_{task}; known: {known}")
+            raise ConfigError(f"unknown DMC task {domain}_{task}; known: {known}")
         self._env = suite.load(domain, task, task_kwargs={"random": seed})
         spec = self._env.action_spec()
         self._low = spec.minimum.astype(np.float32)

@@ -12,6 +12,7 @@ import numpy as np
 
 from rot.envs.base import SuiteEnv
 from rot.envs.render import FastRenderer
+from rot.errors import ConfigError
 
 TASKS = ("FetchReach-v4", "FetchPush-v4", "FetchPickAndPlace-v4")
 
@@ -41,7 +42,7 @@ class FetchEnv(SuiteEnv):
         import gymnasium_robotics
 
         if env_id not in TASKS:
-            raise ValueError(f"unknown Fetch task {env_id!r}; known: {list(TASKS)}")
+            raise ConfigError(f"unknown Fetch task {env_id!r}; known: {list(TASKS)}")
         gym.register_envs(gymnasium_robotics)
         self._env = gym.make(env_id, disable_env_checker=True)
         self._u = self._env.unwrapped

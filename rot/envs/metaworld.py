@@ -6,6 +6,7 @@ import numpy as np
 
 from rot.envs.base import SuiteEnv
 from rot.envs.render import FastRenderer
+from rot.errors import ConfigError
 
 
 class MetaWorldEnv(SuiteEnv):
@@ -32,7 +33,7 @@ class MetaWorldEnv(SuiteEnv):
         except ImportError as e:  # pragma: no cover - dependency of the package
             raise ImportError("suite=metaworld needs the 'metaworld' package") from e
         if env_name not in metaworld.ALL_V3_ENVIRONMENTS:
-            raise ValueError(
+            raise ConfigError(
                 f"unknown Meta-World env {env_name!r}; "
                 f"known: {sorted(metaworld.ALL_V3_ENVIRONMENTS)}"
             )

@@ -13,6 +13,7 @@ from torch import nn
 
 from rot import ot
 from rot.episode import Episode
+from rot.errors import ConfigError
 from rot.rewarders.scale import RewardScale
 from rot.rewarders.target import TargetFeatureRewarder
 
@@ -75,7 +76,7 @@ class OTRewarder(TargetFeatureRewarder):
         encode_batch_size: int = 512,
     ) -> None:
         if cost not in COSTS:
-            raise ValueError(f"unknown OT cost {cost!r}; known: {sorted(COSTS)}")
+            raise ConfigError(f"unknown OT cost {cost!r}; known: {sorted(COSTS)}")
         super().__init__(
             feature_processor,
             obs_type,
@@ -87,7 +88,7 @@ class OTRewarder(TargetFeatureRewarder):
         self.demo_obs = torch.as_tensor(np.asarray(demo_obs), device=self.device)
         self.cost_fn = COSTS[cost]
         if precision not in PRECISIONS:
-            raise ValueError(f"OT precision {precision!r} unknown; known: {sorted(PRECISIONS)}")
+            raise ConfigError(f"OT precision {precision!r} unknown; known: {sorted(PRECISIONS)}")
         self.epsilon, self.num_iters, self.tol = epsilon, num_iters, tol
         self.cost_dtype, self.kernel_dtype = PRECISIONS[precision]
         self.reward_scale = RewardScale(scale_rule, scale_factor, scale, scale_cap)

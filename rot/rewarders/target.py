@@ -9,6 +9,7 @@ from torch import nn
 
 from rot.envs.base import stack_frames
 from rot.episode import Episode
+from rot.errors import ConfigError
 
 
 class TargetFeatureRewarder:
@@ -40,7 +41,7 @@ class TargetFeatureRewarder:
         encode_batch_size: int,
     ) -> None:
         if target_update_frames is not None and target_update_frames < 1:
-            raise ValueError(
+            raise ConfigError(
                 f"rewarder.target_update_frames must be >= 1 or null (never), got "
                 f"{target_update_frames}"
             )

@@ -1,0 +1,193 @@
+"""Every config key's range, checked in one place when a run starts.
+
+:func:`check_config` reads the keys of :data:`RULES` that the config has (each script composes a
+subset) and raises one :class:`~rot.errors.ConfigError` naming the key, the value and what it must
+be: ``num_demos must be an integer >= 1, got 0``. The entry points that take a config
+(:class:`rot.trainer.Trainer`, :func:`rot.bc.pretrain_bc`, :func:`rot.collect.collect_demos`,
+:func:`rot.eval_checkpoint.evaluate_checkpoint`) call it first, so a bad value fails before an env
+is built, never thousands of steps in. A new key with a range gets one line here.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass
+
+from omegaconf import DictConfig, OmegaConf
+
+from rot.agents.ddpg import POLICY_REG_TARGETS, POLICY_REG_WEIGHTINGS, SCHEDULE_CLOCKS
+from rot.agents.losses import BC_LOSSES, BC_WEIGHT_TYPES
+from rot.envs.base import OBS_TYPES
+from rot.errors import ConfigError
+from rot.rewarders.ot import PRECISIONS
+from rot.rewarders.scale import SCALE_RULES
+from rot.schedules import parse_schedule
+
+_ABSENT = object()
+_DEVICE = re.compile(r"^(auto|cpu|mps|cuda(:\d+)?)$")
+
+
+@dataclass(frozen=True)
+class Number:
+    """A number in ``[low, high]`` (``(low, ...`` with ``open_low``), an integer if ``integer``."""
+
+    low: float = -math.inf
+    high: float = math.inf
+    integer: bool = False
+    open_low: bool = False
+    nullable: bool = False
+
+    def problem(self, value) -> str | None:
+        kind = "an integer" if self.integer else "a number"
+        ok_type = isinstance(value, int) if self.integer else isinstance(value, (int, float))
+        if isinstance(value, bool) or not ok_type or (not self.integer and math.isnan(value)):
+            return self._requirement(kind)
+        below = value <= self.low if self.open_low else value < self.low
+        if below or value > self.high:
+            return self._requirement(kind)
+        return None
+
+    def _requirement(self, kind: str) -> str:
+        parts = []
+        if self.low > -math.inf:
+            parts.append(f"{'>' if self.open_low else '>='} {self.low:g}")
+        if self.high < math.inf:
+            parts.append(f"<= {self.high:g}")
+        text = f"{kind} {' and '.join(parts)}".strip()
+        return text + (" or null" if self.nullable else "")
+
+
+@dataclass(frozen=True)
+class OneOf:
+    """One of ``choices``."""
+
+    choices: tuple
+    nullable: bool = False
+
+    def problem(self, value) -> str | None:
+        if value in self.choices:
+            return None
+        return f"one of {list(self.choices)}" + (" or null" if self.nullable else "")
+
+
+@dataclass(frozen=True)
+class Pattern:
+    """A string matching ``regex`` (``shown`` is what the error says it must be)."""
+
+    regex: re.Pattern
+    shown: str
+
+    def problem(self, value) -> str | None:
+        return None if isinstance(value, str) and self.regex.match(value) else self.shown
+
+
+@dataclass(frozen=True)
+class Schedule:
+    """A number or ``linear(init,final,duration)`` (:mod:`rot.schedules`)."""
+
+    def problem(self, value) -> str | None:
+        try:
+            parse_schedule(value)
+        except ValueError:
+            return "a number or 'linear(init,final,duration)' with duration > 0"
+        return None
+
+
+def _int(low: float = -math.inf, nullable: bool = False) -> Number:
+    return Number(low=low, integer=True, nullable=nullable)
+
+
+def _positive(nullable: bool = False) -> Number:
+    return Number(low=0.0, open_low=True, nullable=nullable)
+
+
+_NON_NEGATIVE = Number(low=0.0)
+
+RULES: dict[str, Number | OneOf | Pattern | Schedule] = {
+    # every script (cfgs/common.yaml, eval.yaml, collect_demos.yaml)
+    "seed": _int(),
+    "device": Pattern(_DEVICE, "auto, cpu, cuda, cuda:<index> or mps"),
+    "obs_type": OneOf(OBS_TYPES),
+    "num_demos": _int(1),
+    "num_eval_episodes": _int(1),
+    "final_eval_episodes": _int(1, nullable=True),
+    "eval_seed_offset": _int(),
+    "eval_variation_seed": _int(nullable=True),
+    "batch_size": _int(1),
+    # phase 1 (cfgs/pretrain_bc.yaml)
+    "bc_steps": _int(1),
+    "eval_every_steps": _int(1),
+    "log_every_steps": _int(1),
+    # phase 2 (cfgs/train_rot.yaml)
+    "num_train_frames": _int(1),
+    "num_seed_frames": _int(0),
+    "critic_warmup_frames": _int(0),
+    "agent_update_every_steps": _int(1),
+    "expert_batch_size": _int(1),
+    "eval_every_frames": _int(1),
+    "save_every_frames": _int(1),
+    "log_every_frames": _int(1),
+    "trace_updates": _int(0),
+    "replay_buffer_size": _int(1),
+    "nstep": _int(1),
+    "discount": Number(low=0.0, high=1.0, open_low=True),
+    "resume": OneOf((True, False, "auto")),
+    # the agent (cfgs/agent/ddpg.yaml)
+    "agent.lr": _positive(),
+    "agent.feature_dim": _int(1),
+    "agent.hidden_dim": _int(1),
+    "agent.critic_target_tau": Number(low=0.0, high=1.0, open_low=True),
+    "agent.num_expl_steps": _int(0),
+    "agent.stddev_schedule": Schedule(),
+    "agent.stddev_clip": _NON_NEGATIVE,
+    "agent.augmentation_pad": _int(0),
+    "agent.conservative_weight": _NON_NEGATIVE,
+    "agent.bc.weight_type": OneOf(BC_WEIGHT_TYPES),
+    "agent.bc.alpha": _NON_NEGATIVE,
+    "agent.bc.loss": OneOf(BC_LOSSES),
+    "agent.bc.sigma": _positive(),
+    "agent.bc.linear_schedule": Schedule(),
+    "agent.bc.schedule_clock": OneOf(SCHEDULE_CLOCKS),
+    "agent.bc.policy_reg": _NON_NEGATIVE,
+    "agent.bc.policy_reg_weighting": OneOf(POLICY_REG_WEIGHTINGS),
+    "agent.bc.policy_reg_target": OneOf(POLICY_REG_TARGETS),
+    "agent.bc.q_filter_margin": _NON_NEGATIVE,
+    "agent.bc.q_filter_spread": _NON_NEGATIVE,
+    # the rewarder (cfgs/rewarder/*.yaml)
+    "rewarder.epsilon": _positive(),
+    "rewarder.num_iters": _int(1),
+    "rewarder.tol": _NON_NEGATIVE,
+    "rewarder.precision": OneOf(tuple(PRECISIONS)),
+    "rewarder.scale_rule": OneOf(SCALE_RULES),
+    "rewarder.scale": _positive(),
+    "rewarder.scale_factor": _positive(),
+    "rewarder.scale_cap": _positive(nullable=True),
+    "rewarder.target_update_frames": _int(1, nullable=True),
+    "rewarder.encode_batch_size": _int(1),
+    "rewarder.grad_penalty": _NON_NEGATIVE,
+    # expert demos (cfgs/collect_demos.yaml)
+    "max_attempts": _int(1),
+    "min_return": Number(nullable=True),
+}
+
+
+def check_config(cfg: DictConfig, nullable: tuple[str, ...] = ()) -> None:
+    """Raise :class:`ConfigError` on the first key of ``cfg`` outside its rule in :data:`RULES`,
+    or on keys that do not fit together. Keys the config does not have are skipped; the keys in
+    ``nullable`` may also be null (a script's own default, e.g. ``eval.py``'s ``seed``)."""
+    for key, rule in RULES.items():
+        value = OmegaConf.select(cfg, key, default=_ABSENT)
+        if value is _ABSENT or (
+            value is None and (key in nullable or getattr(rule, "nullable", False))
+        ):
+            continue
+        problem = rule.problem(value)
+        if problem is not None:
+            raise ConfigError(f"{key} must be {problem}, got {value!r}")
+    warmup = OmegaConf.select(cfg, "critic_warmup_frames", default=None)
+    seed_frames = OmegaConf.select(cfg, "num_seed_frames", default=None)
+    if warmup is not None and seed_frames is not None and warmup > seed_frames:
+        raise ConfigError(
+            f"critic_warmup_frames must be <= num_seed_frames={seed_frames}, got {warmup}"
+        )
