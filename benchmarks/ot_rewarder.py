@@ -113,6 +113,7 @@ def _case(obs_type, t, n, kind, rng, device, repeats) -> str:
     from rot import networks
     from rot.ot import sinkhorn
     from rot.rewarders.ot import OTRewarder
+    from rot.sinkhorn_cpu import sinkhorn_cpu
 
     if kind == "shipped":
         episode, demos = _shipped(*SHIPPED[(t, n)], obs_type, n, t)
@@ -154,7 +155,10 @@ def _case(obs_type, t, n, kind, rng, device, repeats) -> str:
         if name == "mixed":
             x = rw.encode(ep).double()
             cost = rw.cost_fn(x.unsqueeze(0).expand(n, -1, -1), rw.demo_features().double())
-            plan = sinkhorn(cost, 0.01, 100, kernel_dtype=torch.float32)
+            if cost.device.type == "cpu":
+                plan = sinkhorn_cpu(cost, 0.01, 100, kernel_dtype=torch.float32)
+            else:
+                plan = sinkhorn(cost, 0.01, 100)
             mass = float(plan.sum((-1, -2)).min())
     old_ms, old_lo, old_hi, (old, mass_old) = _time(
         lambda: _reference_2022(target, ep, dm), max(1, repeats // 2), device
