@@ -152,12 +152,6 @@ class ReplayBuffer:
         bootstrap = self.gamma**steps * alive[:, -1]
         return slots, weights, bootstrap, (idx + steps) % self.capacity
 
-    def nstep_returns(self, idx: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """For start slots ``idx`` ``(B,)``: ``(return (B,), bootstrap gamma^m * not_done (B,),
-        next slot (B,))`` from the stored rewards."""
-        slots, weights, bootstrap, next_idx = self.nstep_window(idx)
-        return self._stored_returns(slots, weights), bootstrap.astype(np.float32), next_idx
-
     def _stored_returns(
         self, slots: np.ndarray, weights: np.ndarray, scale: float = 1.0
     ) -> np.ndarray:

@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 import torch
+from test_replay import batch_at
 from torch import nn
 
 from rot.episode import Episode
@@ -156,7 +157,7 @@ def test_batch_rewards_are_rescored_with_the_current_discriminator():
 
     idx, batch = sample(5)
     np.testing.assert_allclose(batch.reward[:, 0].numpy(), by_hand(idx), rtol=1e-5, atol=1e-6)
-    stored_ret, _, _ = rb.nstep_returns(idx)  # what the episode-end rewards give: the same now
+    stored_ret, _, _ = batch_at(rb, idx)  # what the episode-end rewards give: the same now
     np.testing.assert_allclose(batch.reward[:, 0].numpy(), stored_ret, rtol=1e-5, atol=1e-6)
     assert np.array_equal(rb.reward[: len(stored)], stored.astype(np.float32))
 

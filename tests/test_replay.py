@@ -19,11 +19,22 @@ def _episode(t, obs_dim=2, start=0.0, rewards=None):
     )
 
 
+def batch_at(rb: ReplayBuffer, idx: np.ndarray, **sample_kwargs):
+    """``rb.sample`` (the agent's path) drawing the start slots ``idx``: ``(return (B,),
+    bootstrap (B,), next obs's first feature (B,))`` as numpy (features here = the step index)."""
+    rb.sample_indices = lambda batch_size: idx
+    try:
+        batch = rb.sample(len(idx), **sample_kwargs)
+    finally:
+        del rb.sample_indices
+    return batch.reward[:, 0].numpy(), batch.discount[:, 0].numpy(), batch.next_obs[:, 0].numpy()
+
+
 def test_nstep_return_by_hand():
     rb = ReplayBuffer(100, (2,), np.float32, 1, nstep=3, discount=0.9)
     rb.add_episode(_episode(5), "features")  # rewards 1..5, obs 0..5
     idx = np.array([0, 1, 2, 3, 4])
-    ret, boot, nxt = rb.nstep_returns(idx)
+    ret, boot, nxt = batch_at(rb, idx)
     # t=0: 1 + .9*2 + .81*3 ; t=2: 3 + .9*4 + .81*5 ; t=3: 4 + .9*5 (2 steps left) ; t=4: 5
     np.testing.assert_allclose(
         ret, [1 + 1.8 + 2.43, 2 + 2.7 + 3.24, 3 + 3.6 + 4.05, 4 + 4.5, 5], rtol=1e-6
@@ -39,7 +50,7 @@ def test_nstep_return_by_hand():
 def test_terminal_stops_bootstrap_and_rewards():
     rb = ReplayBuffer(100, (2,), np.float32, 1, nstep=3, discount=0.5)
     rb.add_episode(_episode(4), "features", terminal=True)  # o_4 terminal
-    ret, boot, _ = rb.nstep_returns(np.array([0, 1, 2, 3]))
+    ret, boot, _ = batch_at(rb, np.array([0, 1, 2, 3]))
     np.testing.assert_allclose(ret, [1 + 1.0 + 0.75, 2 + 1.5 + 1.0, 3 + 2.0, 4.0])
     # t=0 ends at o_3 (not terminal): bootstrap 0.5^3; every later window reaches terminal o_4
     np.testing.assert_allclose(boot, [0.125, 0.0, 0.0, 0.0])

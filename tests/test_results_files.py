@@ -1,9 +1,10 @@
-"""Committed results name no machine: their configs and tables hold no absolute paths."""
+"""Committed results and reference data: no machine paths; the reference curves in the repo."""
 
 import re
 from pathlib import Path
 
-RESULTS = Path(__file__).resolve().parents[1] / "benchmarks" / "results"
+ROOT = Path(__file__).resolve().parents[1]
+RESULTS = ROOT / "benchmarks" / "results"
 MACHINE_PATH = re.compile(r"(?<![\w.])/(work|root|tmp|home|Users)/")
 
 
@@ -12,3 +13,17 @@ def test_committed_results_hold_no_machine_paths():
     assert texts, "no result files found"
     bad = [str(p.relative_to(RESULTS)) for p in texts if MACHINE_PATH.search(p.read_text())]
     assert not bad, f"absolute machine paths in {bad[:5]} (run benchmarks/keep_results.py)"
+
+
+def test_drqv2_reference_curves_are_in_the_repository():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(
+        "drqv2_reference", ROOT / "benchmarks" / "drqv2_reference.py"
+    )
+    ref = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(ref)
+    at_300k = ref.returns_at("cartpole_swingup", 300000)
+    assert len(at_300k) == 10  # seeds
+    # the range RESULTS quotes for our cartpole expert's check
+    assert round(min(at_300k.values())) == 776 and round(max(at_300k.values())) == 867
