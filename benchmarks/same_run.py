@@ -1,0 +1,138 @@
+"""Does a refactor leave training unchanged? Tiny runs of every method and lever in this checkout
+and in another commit's, compared row by row (every logged number but the timings).
+
+    git worktree add /tmp/rot_old <commit>
+    python benchmarks/same_run.py --old /tmp/rot_old            # all cases
+    python benchmarks/same_run.py --old /tmp/rot_old --cases rot dac
+
+Each case: BC (50 steps) then ROT for 756 frames (252 seed frames, ~126 updates) on the shipped
+drawer_close demo, features, tiny networks, one thread, seed 1. Prints one row per case and exits
+1 unless every eval.csv and train.csv is identical. A case's overrides may differ between the
+checkouts (a renamed key): ``CASES[name] = (new, old)``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import os
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+TINY = [
+    "suite=metaworld",
+    "task=drawer_close",
+    "obs_type=features",
+    "num_demos=1",
+    "seed=1",
+    "device=cpu",
+    "agent.hidden_dim=32",
+    "agent.feature_dim=16",
+    "batch_size=16",
+    "use_tensorboard=false",
+]
+RUN = [
+    "num_seed_frames=252",
+    "num_train_frames=756",
+    "eval_every_frames=252",
+    "num_eval_episodes=1",
+    "final_eval_episodes=1",
+    "log_every_frames=126",
+    "save_every_frames=100000",
+]
+# name -> (overrides in this checkout, overrides in the old one; None: the same)
+CASES: dict[str, tuple[list[str], list[str] | None]] = {
+    "rot": (["method=rot"], None),
+    "rot_paper": (["method=rot_paper"], None),
+    "fixed_schedule": (["method=fixed_schedule"], None),
+    "fixed_weight": (["method=fixed_weight"], None),
+    "bc_ot": (["method=bc_ot"], None),
+    "ot_bc_reg": (["method=ot_bc_reg"], None),
+    "ot": (["method=ot"], None),
+    "dac": (["method=dac"], None),
+    "rdac": (["method=rdac"], None),
+    "drqv2": (["method=drqv2"], None),
+    "demo_drqv2": (["method=demo_drqv2"], None),
+    "policy_reg": (["method=rot", "agent.bc.policy_reg=1"], None),
+    "policy_reg_const": (
+        ["method=rot", "agent.bc.policy_reg=1", "agent.bc.policy_reg_weighting=constant"],
+        None,
+    ),
+    "replay_pull": (
+        ["method=rot", "agent.bc.policy_reg=1", "agent.bc.policy_reg_target=replay_action"],
+        None,
+    ),
+    "margin_spread": (
+        ["method=rot", "agent.bc.q_filter_margin=0.05", "agent.bc.q_filter_spread=1"],
+        None,
+    ),
+    "normalize_q": (["method=rot", "agent.normalize_q=true"], None),
+    "conservative": (["method=rot", "agent.conservative_weight=0.1"], None),
+    "critic_warmup": (["method=rot", "critic_warmup_frames=126"], None),
+}
+TIMING = ("time", "fps", "wall", "hour")
+
+
+def _rows(path: Path) -> list[dict[str, str]]:
+    with path.open() as f:
+        return [
+            {k: v for k, v in row.items() if not any(t in k for t in TIMING)}
+            for row in csv.DictReader(f)
+        ]
+
+
+def _run(code: Path, work: Path, overrides: list[str]) -> Path:
+    """BC then the case's ROT run with the ``rot`` package and scripts of ``code``."""
+    env = {**os.environ, "PYTHONPATH": str(code), "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+    weights = work / "weights"
+    common = [*TINY, f"weights_dir={weights}"]
+    if not (weights / "metaworld_features").exists():
+        subprocess.run(
+            [sys.executable, str(code / "scripts" / "pretrain_bc.py"), *common, "bc_steps=50",
+             "eval_every_steps=50", "num_eval_episodes=1", f"hydra.run.dir={work / 'bc'}"],
+            env=env, check=True, capture_output=True,
+        )  # fmt: skip
+    run_dir = work / "run"
+    proc = subprocess.run(
+        [sys.executable, str(code / "scripts" / "train_rot.py"), *common, *RUN, *overrides,
+         f"hydra.run.dir={run_dir}"],
+        env=env, capture_output=True, text=True,
+    )  # fmt: skip
+    if proc.returncode != 0:
+        raise RuntimeError(f"{code}: {overrides} failed:\n{proc.stderr[-3000:]}")
+    return run_dir
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--old", type=Path, required=True, help="a checkout of the other commit")
+    parser.add_argument("--cases", nargs="+", default=list(CASES), choices=list(CASES))
+    args = parser.parse_args()
+    print("| case | eval rows | train rows | identical |\n|---|---|---|---|", flush=True)
+    all_same = True
+    with tempfile.TemporaryDirectory() as tmp:
+        for name in args.cases:
+            new, old = CASES[name]
+            runs = [
+                _run(code, Path(tmp) / side / name, ov)
+                for side, code, ov in (("new", ROOT, new), ("old", args.old, old or new))
+            ]
+            same = {}
+            for log in ("eval.csv", "train.csv"):
+                a, b = (_rows(r / log) for r in runs)
+                same[log] = (len(a), a == b)
+            ok = all(s for _, s in same.values())
+            all_same &= ok
+            print(
+                f"| {name} | {same['eval.csv'][0]} | {same['train.csv'][0]} | "
+                f"{'yes' if ok else 'NO'} |",
+                flush=True,
+            )
+    sys.exit(0 if all_same else 1)
+
+
+if __name__ == "__main__":
+    main()
