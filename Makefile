@@ -19,7 +19,7 @@ train: venv
 	$(PY) scripts/pretrain_bc.py suite=metaworld task=drawer_close obs_type=features \
 		num_demos=1 seed=$(SEED) device=cpu
 	$(PY) scripts/train_rot.py suite=metaworld task=drawer_close obs_type=features \
-		num_demos=1 seed=$(SEED) device=cpu load_bc=true bc_regularize=true \
+		num_demos=1 seed=$(SEED) device=cpu load_bc=true \
 		num_train_frames=20000 eval_every_frames=5000
 
 test: venv

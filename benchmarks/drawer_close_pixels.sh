@@ -15,6 +15,6 @@ $PY scripts/pretrain_bc.py suite=metaworld task=drawer_close obs_type=pixels num
     device=cpu bc_steps=$BC_STEPS eval_every_steps=$BC_STEPS num_eval_episodes=$EVAL_EPISODES \
     hydra.run.dir=$OUT/bc_s1 $EXTRA
 /usr/bin/time -f "wall %e s" $PY scripts/train_rot.py suite=metaworld task=drawer_close \
-    obs_type=pixels num_demos=1 seed=1 device=cpu load_bc=true bc_regularize=true \
+    obs_type=pixels num_demos=1 seed=1 device=cpu load_bc=true \
     num_seed_frames=4000 num_train_frames=$TRAIN_FRAMES eval_every_frames=2000 \
     num_eval_episodes=$EVAL_EPISODES save_video=true log_every_frames=500 hydra.run.dir=$OUT/rot_s1 $EXTRA

@@ -11,7 +11,7 @@ for s in $SEEDS; do
   $PY scripts/pretrain_bc.py suite=metaworld task=drawer_close obs_type=features num_demos=1 \
       seed=$s device=cpu num_eval_episodes=20 hydra.run.dir=$OUT/bc_s$s
   /usr/bin/time -f "wall %e s" $PY scripts/train_rot.py suite=metaworld task=drawer_close \
-      obs_type=features num_demos=1 seed=$s device=cpu load_bc=true bc_regularize=true \
+      obs_type=features num_demos=1 seed=$s device=cpu load_bc=true \
       num_train_frames=50000 eval_every_frames=5000 num_eval_episodes=20 \
       hydra.run.dir=$OUT/rot_s$s
 done

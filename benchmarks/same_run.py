@@ -56,22 +56,28 @@ CASES: dict[str, tuple[list[str], list[str] | None]] = {
     "rdac": (["method=rdac"], None),
     "drqv2": (["method=drqv2"], None),
     "demo_drqv2": (["method=demo_drqv2"], None),
-    "policy_reg": (["method=rot", "agent.bc.policy_reg=1"], None),
+    # cfgs/regularizer replaced agent.bc (commit after 10f1d03): old keys for older checkouts
+    "policy_reg": (["regularizer.policy_reg=1"], ["agent.bc.policy_reg=1"]),
     "policy_reg_const": (
-        ["method=rot", "agent.bc.policy_reg=1", "agent.bc.policy_reg_weighting=constant"],
-        None,
+        ["regularizer.policy_reg=1", "regularizer.policy_reg_weighting=constant"],
+        ["agent.bc.policy_reg=1", "agent.bc.policy_reg_weighting=constant"],
     ),
     "replay_pull": (
-        ["method=rot", "agent.bc.policy_reg=1", "agent.bc.policy_reg_target=replay_action"],
-        None,
+        ["regularizer.policy_reg=1", "regularizer.policy_reg_target=replay_action"],
+        ["agent.bc.policy_reg=1", "agent.bc.policy_reg_target=replay_action"],
     ),
     "margin_spread": (
-        ["method=rot", "agent.bc.q_filter_margin=0.05", "agent.bc.q_filter_spread=1"],
-        None,
+        ["regularizer.margin=0.05", "regularizer.spread=1"],
+        ["agent.bc.q_filter_margin=0.05", "agent.bc.q_filter_spread=1"],
     ),
-    "normalize_q": (["method=rot", "agent.normalize_q=true"], None),
-    "conservative": (["method=rot", "agent.conservative_weight=0.1"], None),
-    "critic_warmup": (["method=rot", "critic_warmup_frames=126"], None),
+    "linear_agent_clock": (
+        ["method=fixed_schedule", "regularizer.schedule_clock=agent_step"],
+        ["method=fixed_schedule", "agent.bc.schedule_clock=agent_step"],
+    ),
+    "mse_loss": (["regularizer.loss=mse"], ["agent.bc.loss=mse"]),
+    "normalize_q": (["agent.normalize_q=true"], None),
+    "conservative": (["agent.conservative_weight=0.1"], None),
+    "critic_warmup": (["critic_warmup_frames=126"], None),
 }
 TIMING = ("time", "fps", "wall", "hour")
 

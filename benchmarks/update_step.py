@@ -35,6 +35,7 @@ from torch.utils.flop_counter import FlopCounterMode
 
 from rot.agents import DDPGAgent, losses
 from rot.agents.ddpg import ExpertBatch
+from rot.agents.regularizers import QFilter
 from rot.replay import Batch
 
 TABLE1 = dict(
@@ -44,8 +45,8 @@ TABLE1 = dict(
     critic_target_tau=0.01,
     stddev_schedule=0.1,
     stddev_clip=0.3,
-    bc=dict(regularize=True, weight_type="qfilter", alpha=0.03, loss="gaussian_nll", sigma=0.1),
 )
+REGULARIZER = dict(alpha=0.03, loss="gaussian_nll", sigma=0.1)  # Table 1's soft Q-filter
 
 
 class Agent2022(DDPGAgent):
@@ -69,16 +70,18 @@ class Agent2022(DDPGAgent):
         for p, tp in zip(self.critic.parameters(), self.critic_target.parameters(), strict=True):
             tp.data.copy_(t * p.data + (1 - t) * tp.data)
 
-    def update_actor(self, h, obs_aug, expert, step):
+    def update_actor(self, h, obs_aug, expert, step, replay_action=None):
         # the critic keeps requires_grad: backward also computes its weight gradients
         std = self._stddev(step)
         action = self.actor(h, std).sample(clip=self.stddev_clip)
         q = torch.min(*self.critic(h, action))
+        reg = self.regularizer
         with torch.no_grad():
             h_expert = self.encoder(self.aug(expert.obs.float()))
-        bc = losses.bc_loss(self.actor.mean(h_expert), expert.action, self.bc.loss, self.bc.sigma)
-        weight = self._bc_weight(h, obs_aug, q, step)
-        loss, metrics = losses.actor_loss(q, bc, weight, self.bc.alpha, self.bc.weight_type)
+            q_bc = torch.min(*self.critic(h, self._bc_policy_action(obs_aug)))
+        bc = reg.bc_loss(self.actor.mean(h_expert), expert.action)
+        weight = reg.weight(q.detach(), q_bc, step)
+        loss, metrics = losses.actor_loss(q, bc, *reg.coefficients(weight))
         self.actor_opt.zero_grad(set_to_none=True)
         loss.backward()
         self.actor_opt.step()
@@ -87,7 +90,10 @@ class Agent2022(DDPGAgent):
 
 def _make(obs: str, cls, device, batch_size: int, bf16_encoder: bool = False):
     obs_shape = (39,) if obs == "features" else (9, 84, 84)
-    agent = cls(obs_shape, (4,), obs, device, bf16_encoder=bf16_encoder, **TABLE1)
+    agent = cls(
+        obs_shape, (4,), obs, device, bf16_encoder=bf16_encoder,
+        regularizer=QFilter(**REGULARIZER), **TABLE1,
+    )  # fmt: skip
     agent.load_bc({"encoder": agent.encoder.state_dict(), "actor": agent.actor.state_dict()})
     g = torch.Generator().manual_seed(0)
 

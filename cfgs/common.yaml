@@ -14,7 +14,5 @@ final_eval_episodes: 50      # train_rot's first (frame 0: the BC start) and las
 save_video: false
 use_tensorboard: true
 batch_size: ${oc.select:task.batch_size,256}   # Walker tasks: 512 (paper)
-bc_regularize: true
-bc_weight_type: qfilter
 debug: false                 # true: a user error raises with its traceback (default: one line)
 tune_malloc: true            # keep freed memory for reuse (glibc; benchmarks/update_step.py)

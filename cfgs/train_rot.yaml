@@ -5,6 +5,7 @@ defaults:
   - task: drawer_close
   - agent: ddpg
   - rewarder: sinkhorn_cosine
+  - regularizer: qfilter      # the actor loss's BC term: none | qfilter | linear | fixed
   - _self_
   - method: rot               # a preset of the keys below (cfgs/method/): rot, ot, bc_ot, ...
 

@@ -16,13 +16,13 @@ from dataclasses import dataclass
 
 from omegaconf import DictConfig, OmegaConf
 
-from rot.agents.ddpg import POLICY_REG_TARGETS, POLICY_REG_WEIGHTINGS, SCHEDULE_CLOCKS
-from rot.agents.losses import BC_LOSSES, BC_WEIGHT_TYPES
+from rot.agents.losses import BC_LOSSES
+from rot.agents.regularizers import POLICY_REG_TARGETS, POLICY_REG_WEIGHTINGS, SCHEDULE_CLOCKS
 from rot.envs.base import OBS_TYPES
 from rot.errors import ConfigError
 from rot.rewarders.ot import PRECISIONS
 from rot.rewarders.scale import SCALE_RULES
-from rot.schedules import parse_schedule
+from rot.schedules import parse_schedule, schedule_range
 
 _ABSENT = object()
 _DEVICE = re.compile(r"^(auto|cpu|mps|cuda(:\d+)?)$")
@@ -84,13 +84,18 @@ class Pattern:
 
 @dataclass(frozen=True)
 class Schedule:
-    """A number or ``linear(init,final,duration)`` (:mod:`rot.schedules`)."""
+    """A number or ``linear(init,final,duration)`` (:mod:`rot.schedules`), never below ``low``."""
+
+    low: float = -math.inf
 
     def problem(self, value) -> str | None:
+        shape = "a number or 'linear(init,final,duration)' with duration > 0"
         try:
             parse_schedule(value)
         except ValueError:
-            return "a number or 'linear(init,final,duration)' with duration > 0"
+            return shape
+        if schedule_range(value)[0] < self.low:
+            return f"{shape}, never below {self.low:g}"
         return None
 
 
@@ -143,17 +148,17 @@ RULES: dict[str, Number | OneOf | Pattern | Schedule] = {
     "agent.stddev_clip": _NON_NEGATIVE,
     "agent.augmentation_pad": _int(0),
     "agent.conservative_weight": _NON_NEGATIVE,
-    "agent.bc.weight_type": OneOf(BC_WEIGHT_TYPES),
-    "agent.bc.alpha": _NON_NEGATIVE,
-    "agent.bc.loss": OneOf(BC_LOSSES),
-    "agent.bc.sigma": _positive(),
-    "agent.bc.linear_schedule": Schedule(),
-    "agent.bc.schedule_clock": OneOf(SCHEDULE_CLOCKS),
-    "agent.bc.policy_reg": _NON_NEGATIVE,
-    "agent.bc.policy_reg_weighting": OneOf(POLICY_REG_WEIGHTINGS),
-    "agent.bc.policy_reg_target": OneOf(POLICY_REG_TARGETS),
-    "agent.bc.q_filter_margin": _NON_NEGATIVE,
-    "agent.bc.q_filter_spread": _NON_NEGATIVE,
+    # the BC term (cfgs/regularizer/*.yaml)
+    "regularizer.alpha": _NON_NEGATIVE,
+    "regularizer.loss": OneOf(BC_LOSSES),
+    "regularizer.sigma": _positive(),
+    "regularizer.schedule_clock": OneOf(SCHEDULE_CLOCKS),
+    "regularizer.policy_reg": Schedule(low=0.0),
+    "regularizer.policy_reg_weighting": OneOf(POLICY_REG_WEIGHTINGS),
+    "regularizer.policy_reg_target": OneOf(POLICY_REG_TARGETS),
+    "regularizer.margin": _NON_NEGATIVE,
+    "regularizer.spread": _NON_NEGATIVE,
+    "regularizer.schedule": Schedule(),
     # the rewarder (cfgs/rewarder/*.yaml)
     "rewarder.epsilon": _positive(),
     "rewarder.num_iters": _int(1),

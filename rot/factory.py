@@ -10,10 +10,10 @@ from omegaconf import DictConfig, OmegaConf
 
 from rot import checkpoint, paths
 from rot.agents import DDPGAgent
+from rot.agents.regularizers import BCRegularizer, NoRegularizer
 from rot.demos import DemoError, Demos, load_demos
 from rot.envs import Env, make_env
 from rot.errors import CheckpointError, MissingFileError
-from rot.schedules import schedule_range
 
 
 def make_train_eval_envs(cfg: DictConfig, record_eval_pixels: bool = False) -> tuple[Env, Env]:
@@ -75,9 +75,21 @@ def observation_shape(cfg: DictConfig, env: Env) -> tuple[int, ...]:
     return env.observation_shape
 
 
+def make_regularizer(cfg: DictConfig) -> BCRegularizer | NoRegularizer:
+    """The actor loss's BC term (``cfg.regularizer``); none for configs without one (BC
+    pretraining, and checkpoints saved before the regularizer became a config group)."""
+    if cfg.get("regularizer") is None:
+        return NoRegularizer()
+    return instantiate(cfg.regularizer, _convert_="all")
+
+
 def make_agent(cfg: DictConfig, env: Env, device) -> DDPGAgent:
+    agent_cfg = cfg.agent
+    if "bc" in agent_cfg:  # the agent.bc block of checkpoints saved before cfgs/regularizer
+        agent_cfg = OmegaConf.masked_copy(agent_cfg, [k for k in agent_cfg if k != "bc"])
     return instantiate(
-        cfg.agent,
+        agent_cfg,
+        regularizer=make_regularizer(cfg),
         obs_shape=observation_shape(cfg, env),
         action_shape=env.action_shape,
         obs_type=cfg.obs_type,
@@ -95,11 +107,9 @@ def bc_checkpoint_file(cfg: DictConfig) -> Path:
 
 
 def needs_bc_checkpoint(cfg: DictConfig) -> bool:
-    """BC initialization (``load_bc``) or the reference policy of the soft Q-filter or of the
-    replay-state regularizer (``agent.bc.policy_reg``) needs one."""
-    uses_reg = schedule_range(cfg.agent.bc.policy_reg)[1] > 0
-    reference = cfg.agent.bc.weight_type == "qfilter" or uses_reg
-    return bool(cfg.load_bc or (cfg.bc_regularize and reference))
+    """BC initialization (``load_bc``) or the regularizer's reference policy (the soft Q-filter,
+    a pull toward the BC policy) needs one."""
+    return bool(cfg.load_bc or make_regularizer(cfg).needs_reference_policy)
 
 
 def load_bc_into(agent: DDPGAgent, cfg: DictConfig) -> Path:
@@ -107,7 +117,9 @@ def load_bc_into(agent: DDPGAgent, cfg: DictConfig) -> Path:
     policy, and as the starting encoder + actor when ``cfg.load_bc``."""
     path = bc_checkpoint_file(cfg)
     if not path.is_file():
-        why = "load_bc=true" if cfg.load_bc else "the soft Q-filter (bc_weight_type=qfilter)"
+        why = "load_bc=true"
+        if not cfg.load_bc:
+            why = f"the {type(make_regularizer(cfg)).__name__} regularizer (regularizer=)"
         raise MissingFileError(
             f"{why} needs the BC policy but there is no BC checkpoint at {path}. "
             f"Create it with:\n"
@@ -141,7 +153,8 @@ def load_bc_into(agent: DDPGAgent, cfg: DictConfig) -> Path:
 def needs_demos(cfg: DictConfig) -> bool:
     """Demos are needed for a demo-based reward (OT, DAC), BC init or a BC term."""
     uses = getattr(get_class(cfg.rewarder._target_), "uses_demos", True)
-    return bool(uses or cfg.load_bc or cfg.bc_regularize)
+    return bool(uses or cfg.load_bc or make_regularizer(cfg).active)
+
 
 
 def make_rewarder(cfg: DictConfig, demos: Demos | None, agent: DDPGAgent, device):

@@ -251,7 +251,7 @@ class Trainer:
         """One agent update on a replay batch (and an expert batch when the actor regularizes)."""
         rewarder = self.rewarder
         learned_reward = rewarder.recomputes_rewards
-        bc_term = self.cfg.bc_regularize and update_actor
+        bc_term = self.agent.needs_expert_batch and update_actor
         with self._stats.timed("sample"):
             reward_fn = rewarder.transition_rewards if learned_reward else None
             batch = self.replay.sample(self.cfg.batch_size, reward_fn, rewarder.replay_scale)

@@ -25,7 +25,7 @@ def main() -> None:
         "--group-by",
         default="",
         help="comma-separated dotted config keys that name a run's group instead of its method "
-        "(e.g. rewarder.scale_rule,agent.bc.policy_reg; 'method' is the preset)",
+        "(e.g. rewarder.scale_rule,regularizer.policy_reg; 'method' is the preset)",
     )
     parser.add_argument("--reference", default=None, help="P(method > reference) in the table")
     parser.add_argument("--at-frame", type=int, default=None, help="score the last eval <= this")

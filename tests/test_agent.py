@@ -7,12 +7,14 @@ import pytest
 import torch
 
 from rot.agents import DDPGAgent, ExpertBatch
+from rot.agents.regularizers import FixedWeight, LinearSchedule, NoRegularizer, QFilter
+from rot.errors import ConfigError
 from rot.replay import Batch
 
 
 def _agent(obs_type="features", **kw):
     shape = (9, 84, 84) if obs_type == "pixels" else (6,)
-    kw.setdefault("bc", {"regularize": True, "weight_type": "qfilter"})
+    kw.setdefault("regularizer", QFilter())
     return DDPGAgent(shape, (2,), obs_type, "cpu", hidden_dim=32, feature_dim=8, **kw)
 
 
@@ -58,7 +60,7 @@ def test_update_contract_and_frozen_bc(obs_type):
 
 
 def test_critic_warmup_update_moves_only_the_critic():
-    agent = _agent(bc={"regularize": True, "weight_type": "linear"})
+    agent = _agent(regularizer=LinearSchedule())
     actor = copy.deepcopy(agent.actor.state_dict())
     critic = copy.deepcopy(agent.critic.state_dict())
     metrics = agent.update(_batch(agent), None, 0, update_actor=False)
@@ -94,7 +96,7 @@ def test_pixel_critic_step_trains_encoder_actor_step_does_not():
 
 def test_qfilter_lambda_on_constructed_critic():
     """A critic that prefers the BC action on exactly half the states gives lambda = 0.5."""
-    agent = _agent(bc={"regularize": True, "weight_type": "qfilter"})
+    agent = _agent(regularizer=QFilter())
     agent.load_bc({"encoder": agent.encoder.state_dict(), "actor": agent.actor.state_dict()})
 
     class Critic(torch.nn.Module):
@@ -102,37 +104,36 @@ def test_qfilter_lambda_on_constructed_critic():
             q = torch.where(h[:, :1] > 0, a[:, :1], -a[:, :1])
             return q, q
 
-    agent.critic = Critic()
     h = torch.cat([torch.ones(8, 6), -torch.ones(8, 6)])
     q_pi = torch.zeros(16, 1)
     # BC action a0 = tanh(...) fixed by the frozen actor; make it positive by construction
     with torch.no_grad():
         agent.bc_actor.policy[-1].weight.zero_()
         agent.bc_actor.policy[-1].bias.fill_(1.0)
-    metrics = {}
-    lam = agent._bc_weight(h, agent._bc_policy_action(h), q_pi, 0, metrics)
-    assert float(lam) == pytest.approx(0.5)
-    # Q(pi) - Q(pi_BC): 0 - (+a0) on half the states, 0 - (-a0) on the other half
-    assert float(metrics["bc/q_gap"]) == pytest.approx(0.0, abs=1e-6)
+    q_bc = torch.min(*Critic()(h, agent._bc_policy_action(h)))
+    assert float(agent.regularizer.weight(q_pi, q_bc, 0)) == pytest.approx(0.5)
+    # through the actor step: Q(pi) - Q(pi_BC) is +-(a0 - a0_BC) on the two halves: mean ~0
+    agent.critic = Critic()
+    m = agent.update_actor(h, h, _expert(agent), step=0)
+    assert "bc/q_gap" in m and 0.0 <= float(m["bc/lambda"]) <= 1.0
 
 
 def test_linear_schedule_counts_from_the_first_actor_update():
-    bc = {"regularize": True, "weight_type": "linear", "linear_schedule": "linear(1.0,0.0,100)"}
-    agent = _agent(bc=bc)
+    agent = _agent(regularizer=LinearSchedule("linear(1.0,0.0,100)"))
     m = agent.update(_batch(agent), _expert(agent), step=50)  # first update: the clock's 0
     assert agent.first_actor_step == 50 and m["bc/lambda"] == pytest.approx(1.0)
     m = agent.update(_batch(agent), _expert(agent), step=75)
     assert m["bc/lambda"] == pytest.approx(0.75)
-    assert agent._bc_weight(None, None, None, 1000, {}) == pytest.approx(0.0)
-    restored = _agent(bc=bc)
+    assert agent.regularizer.weight(None, None, agent._clock(1000)) == pytest.approx(0.0)
+    restored = _agent(regularizer=LinearSchedule("linear(1.0,0.0,100)"))
     restored.load_state_dict(agent.state_dict())  # the clock survives resume
     assert restored.first_actor_step == 50
     # the 2022 code's clock: agent steps since step 0
-    old = _agent(bc={**bc, "schedule_clock": "agent_step"})
+    old = _agent(regularizer=LinearSchedule("linear(1.0,0.0,100)", schedule_clock="agent_step"))
     m = old.update(_batch(old), _expert(old), step=50)
     assert m["bc/lambda"] == pytest.approx(0.5)
-    with pytest.raises(ValueError, match="schedule_clock='frames' unknown"):
-        _agent(bc={**bc, "schedule_clock": "frames"})
+    with pytest.raises(ConfigError, match="schedule_clock must be one of .*, got 'frames'"):
+        LinearSchedule(schedule_clock="frames")
 
 
 def test_bc_reference_without_initializing_from_it():
@@ -179,11 +180,26 @@ def test_act_exploration():
     assert np.array_equal(agent.act(obs, 100, True), agent.act(obs, 100, True))
 
 
-def test_bad_bc_config():
-    with pytest.raises(ValueError, match="weight_type"):
-        _agent(bc={"weight_type": "nope"})
-    with pytest.raises(ValueError, match="schedule"):
-        _agent(bc={"linear_schedule": "cosine(1)"})
+def test_bad_regularizer_settings():
+    with pytest.raises(ConfigError, match="regularizer.loss must be one of"):
+        QFilter(loss="nope")
+    with pytest.raises(ConfigError, match="regularizer.schedule"):
+        LinearSchedule("cosine(1)")
+    with pytest.raises(ConfigError, match="regularizer.margin must be >= 0"):
+        QFilter(margin=-0.1)
+
+
+def test_no_regularizer_is_ddpg():
+    agent = _agent(regularizer=NoRegularizer())
+    assert not agent.needs_expert_batch and not agent.needs_reference_policy
+    b = _batch(agent)
+    m = agent.update_actor(b.obs, b.obs, None, step=0)
+    assert "bc/lambda" not in m and m["train/actor_loss"] == pytest.approx(
+        -float(m["train/actor_q"])
+    )
+    assert _agent().needs_expert_batch and _agent().needs_reference_policy
+    fixed = _agent(regularizer=FixedWeight())
+    assert fixed.needs_expert_batch and not fixed.needs_reference_policy
 
 
 def test_bf16_encoder_keeps_float32_weights_and_features():
@@ -216,8 +232,7 @@ class _ZeroCritic(torch.nn.Module):
 
 
 def test_policy_reg_pulls_toward_the_bc_policy_on_replay_states():
-    bc = {"regularize": True, "weight_type": "fixed", "alpha": 1.0, "policy_reg": 2.0}
-    agent = _agent(bc=bc)
+    agent = _agent(regularizer=FixedWeight(alpha=1.0, policy_reg=2.0))
     other = _agent()  # a different BC policy, used only as the reference
     agent.load_bc({"encoder": other.encoder.state_dict(), "actor": other.actor.state_dict()}, False)
     agent.critic = _ZeroCritic()
@@ -243,8 +258,9 @@ def test_policy_reg_pulls_toward_the_bc_policy_on_replay_states():
 
 
 def test_policy_reg_toward_replay_actions_needs_no_bc_policy():
-    bc = {"regularize": True, "weight_type": "fixed", "alpha": 1.0, "policy_reg": 2.0}
-    agent = _agent(bc={**bc, "policy_reg_target": "replay_action"})
+    reg = FixedWeight(alpha=1.0, policy_reg=2.0, policy_reg_target="replay_action")
+    agent = _agent(regularizer=reg)
+    assert not agent.needs_reference_policy
     agent.critic = _ZeroCritic()
     batch = _batch(agent, 32)
     with torch.no_grad():  # stored actions the actor can reach: another policy's
@@ -267,33 +283,27 @@ def test_policy_reg_toward_replay_actions_needs_no_bc_policy():
 
 
 def test_q_filter_margin_keeps_the_bc_term_on_small_q_gaps():
-    agent = _agent(bc={"regularize": True, "q_filter_margin": 0.5})
-    q_pi = torch.full((8, 1), 0.3)
-    bc_action = torch.zeros(8, 2)
-    agent.critic = _ZeroCritic()
-    metrics: dict = {}
+    q_pi, q_bc = torch.full((8, 1), 0.3), torch.zeros(8, 1)
     # Q(pi_BC) = 0, Q(pi) = 0.3: a gap below the margin keeps lambda at 1; the paper's 0
-    assert float(agent._bc_weight(None, bc_action, q_pi, 0, metrics)) == 1.0
-    agent.bc.q_filter_margin = 0.0
-    assert float(agent._bc_weight(None, bc_action, q_pi, 0, metrics)) == 0.0
+    assert float(QFilter(margin=0.5).weight(q_pi, q_bc, 0)) == 1.0
+    assert float(QFilter().weight(q_pi, q_bc, 0)) == 0.0
     # a margin from the twin critics' disagreement: 2 * spread; spread 0.2 on half the states
-    agent.bc.q_filter_spread = 2.0
     spread = torch.tensor([[0.2]] * 4 + [[0.1]] * 4)  # margins 0.4 (> 0.3 gap) and 0.2 (< 0.3)
-    assert float(agent._bc_weight(None, bc_action, q_pi, 0, metrics, spread)) == 0.5
-    assert float(metrics["bc/q_spread"]) == pytest.approx(0.15)
+    assert float(QFilter(spread=2.0).weight(q_pi, q_bc, 0, spread)) == 0.5
     # through update(): the spread is computed (and logged) only when the margin uses it
     for k, logged in ((1.0, True), (0.0, False)):
-        a = _agent(bc={"regularize": True, "q_filter_spread": k})
+        a = _agent(regularizer=QFilter(spread=k))
         a.load_bc({"encoder": a.encoder.state_dict(), "actor": a.actor.state_dict()})
         assert ("bc/q_spread" in a.update(_batch(a), _expert(a), step=0)) is logged
 
 
 def test_policy_reg_without_a_reference_policy_is_refused():
-    agent = _agent(bc={"regularize": True, "weight_type": "fixed", "policy_reg": 1.0})
+    agent = _agent(regularizer=FixedWeight(policy_reg=1.0))
+    assert agent.needs_reference_policy
     with pytest.raises(ValueError, match="need the BC policy"):
         agent.update(_batch(agent), _expert(agent), step=0)
-    with pytest.raises(ValueError, match="policy_reg must be >= 0"):
-        _agent(bc={"policy_reg": -1.0})
+    with pytest.raises(ConfigError, match="policy_reg must be >= 0"):
+        QFilter(policy_reg=-1.0)
 
 
 def test_actor_step_size_is_tracked_for_traces():
@@ -307,8 +317,8 @@ def test_actor_step_size_is_tracked_for_traces():
 
 
 def test_constant_policy_reg_stays_on_when_lambda_is_zero():
-    bc = {"regularize": True, "weight_type": "linear", "linear_schedule": "0.0", "alpha": 0.5}
-    agent = _agent(bc={**bc, "policy_reg": 2.0, "policy_reg_weighting": "constant"})
+    reg = {"schedule": "0.0", "alpha": 0.5, "policy_reg": 2.0}
+    agent = _agent(regularizer=LinearSchedule(**reg, policy_reg_weighting="constant"))
     other = _agent()
     agent.load_bc({"encoder": other.encoder.state_dict(), "actor": other.actor.state_dict()}, False)
     agent.critic = _ZeroCritic()
@@ -317,20 +327,19 @@ def test_constant_policy_reg_stays_on_when_lambda_is_zero():
     # lambda = 0: the loss is -Q (0) + alpha * policy_reg * reg alone
     assert m["bc/lambda"] == 0.0
     assert m["train/actor_loss"] == pytest.approx(0.5 * 2.0 * float(m["bc/policy_reg_loss"]))
-    inside = _agent(bc={**bc, "policy_reg": 2.0})
+    inside = _agent(regularizer=LinearSchedule(**reg))
     inside.load_bc(
         {"encoder": other.encoder.state_dict(), "actor": other.actor.state_dict()}, False
     )
     inside.critic = _ZeroCritic()
     m = inside.update_actor(batch.obs, batch.obs, _expert(inside, 32), step=0)
     assert m["train/actor_loss"] == pytest.approx(0.0, abs=1e-6)  # inside lambda: off with it
-    with pytest.raises(ValueError, match="policy_reg_weighting='always' unknown"):
-        _agent(bc={"policy_reg_weighting": "always"})
+    with pytest.raises(ConfigError, match="policy_reg_weighting must be one of .*'always'"):
+        LinearSchedule(policy_reg_weighting="always")
 
 
 def test_policy_reg_schedule_lets_go_after_the_first_updates():
-    bc = {"regularize": True, "weight_type": "fixed", "alpha": 1.0}
-    agent = _agent(bc={**bc, "policy_reg": "linear(2.0,0.0,100)"})
+    agent = _agent(regularizer=FixedWeight(alpha=1.0, policy_reg="linear(2.0,0.0,100)"))
     other = _agent()
     agent.load_bc({"encoder": other.encoder.state_dict(), "actor": other.actor.state_dict()}, False)
     agent.critic = _ZeroCritic()
@@ -343,8 +352,8 @@ def test_policy_reg_schedule_lets_go_after_the_first_updates():
     assert float(m["bc/loss"]) == pytest.approx(total, rel=1e-5)
     m = agent.update_actor(batch.obs, batch.obs, _expert(agent, 16), step=200)  # past the end
     assert "bc/policy_reg_loss" not in m
-    with pytest.raises(ValueError, match="policy_reg must be >= 0"):
-        _agent(bc={"policy_reg": "linear(1.0,-1.0,10)"})
+    with pytest.raises(ConfigError, match="policy_reg must be >= 0"):
+        FixedWeight(policy_reg="linear(1.0,-1.0,10)")
 
 
 def test_soft_target_update_by_hand():

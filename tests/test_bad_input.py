@@ -103,19 +103,25 @@ def test_full_disk_keeps_the_last_good_checkpoint(tmp_path, monkeypatch):
             "rewarder.target_update_frames=0",
             "rewarder.target_update_frames must be an integer >= 1 or null",
         ),
-        ("agent.bc.policy_reg=-1", "agent.bc.policy_reg must be a number >= 0, got -1"),
         (
-            "agent.bc.schedule_clock=frames",
-            "agent.bc.schedule_clock must be one of .*, got 'frames'",
+            "regularizer.policy_reg=-1",
+            "regularizer.policy_reg must be a number or .* never below 0",
         ),
-        ("agent.bc.q_filter_margin=-0.1", "agent.bc.q_filter_margin must be a number >= 0"),
-        ("agent.bc.q_filter_spread=-1", "agent.bc.q_filter_spread must be a number >= 0"),
+        (
+            "regularizer.schedule_clock=frames",
+            "regularizer.schedule_clock must be one of .*, got 'frames'",
+        ),
+        ("regularizer.margin=-0.1", "regularizer.margin must be a number >= 0"),
+        ("regularizer.spread=-1", "regularizer.spread must be a number >= 0"),
         ("agent.conservative_weight=-1", "agent.conservative_weight must be a number >= 0"),
-        ("agent.bc.policy_reg_target=demo", "agent.bc.policy_reg_target must be one of .*'demo'"),
+        (
+            "regularizer.policy_reg_target=demo",
+            "regularizer.policy_reg_target must be one of .*'demo'",
+        ),
     ],
 )
 def test_bad_values_fail_at_start_naming_the_key(tmp_path, override, match):
-    cfg = _compose([*TINY, "num_seed_frames=252", override])
+    cfg = _compose([*TINY, "num_seed_frames=252", "regularizer=qfilter", override])
     with pytest.raises(ConfigError, match=match):
         Trainer(cfg, tmp_path / "run")
     assert not (tmp_path / "run").exists()  # nothing built, nothing written

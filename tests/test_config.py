@@ -46,7 +46,9 @@ def test_train_config_per_task(task):
     assert cfg.replay_buffer_size == 150000
     assert cfg.rewarder.epsilon == 0.01 and cfg.rewarder.num_iters == 100
     assert cfg.rewarder.scale_factor == 10 and cfg.rewarder.target_update_frames == 20000
-    assert cfg.agent.bc.alpha == 0.03 and cfg.agent.bc.linear_schedule == "linear(1.0,0.1,20000)"
+    assert cfg.regularizer.alpha == 0.03 and cfg.regularizer._target_.endswith("QFilter")
+    linear = _compose("train_rot", [f"suite={suite}", f"task={task}", "method=fixed_schedule"])
+    assert linear.regularizer.schedule == "linear(1.0,0.1,20000)"
     frames, budget, repeat = SUITE_FACTS[suite]
     assert cfg.task.episode_frames == (175 if task == "bin_picking" else frames)
     assert cfg.num_train_frames == budget and cfg.suite.action_repeat == repeat
@@ -63,9 +65,22 @@ def test_task_and_suite_must_match():
         make_env(cfg.suite, cfg.task, "features", seed=0)
 
 
-def test_top_level_keys_reach_the_agent():
-    cfg = _compose("train_rot", ["bc_regularize=false", "bc_weight_type=linear"])
-    assert cfg.agent.bc.regularize is False and cfg.agent.bc.weight_type == "linear"
+def test_the_regularizer_is_a_config_group():
+    from rot import factory
+    from rot.agents.regularizers import FixedWeight, LinearSchedule, NoRegularizer, QFilter
+
+    kinds = {"none": NoRegularizer, "qfilter": QFilter, "linear": LinearSchedule}
+    kinds["fixed"] = FixedWeight
+    for choice, cls in kinds.items():
+        reg = factory.make_regularizer(_compose("train_rot", [f"regularizer={choice}"]))
+        assert type(reg) is cls
+    # the shared keys reach every BC term; a weighting's own keys only its own
+    reg = factory.make_regularizer(
+        _compose("train_rot", ["regularizer=linear", "regularizer.alpha=0.5"])
+    )
+    assert reg.alpha == 0.5 and reg.schedule == "linear(1.0,0.1,20000)"
+    with pytest.raises(Exception, match="margin"):
+        _compose("train_rot", ["regularizer=linear", "regularizer.margin=0.1"])
 
 
 def test_other_scripts_compose():
@@ -109,5 +124,26 @@ def test_drqv2_exploration_schedule_per_task(task):
 def test_handoff_keys_and_their_defaults():
     cfg = _compose("train_rot")
     assert cfg.rewarder.scale_rule == "null_reference" and cfg.rewarder.scale_cap is None
-    assert cfg.agent.bc.policy_reg == 0.0 and cfg.agent.normalize_q is False
-    assert cfg.agent.bc.schedule_clock == "first_update" and cfg.trace_updates == 0
+    assert cfg.regularizer.policy_reg == 0.0 and cfg.agent.normalize_q is False
+    assert cfg.regularizer.schedule_clock == "first_update" and cfg.trace_updates == 0
+
+
+def test_a_checkpoint_config_from_before_the_regularizer_group_still_builds_its_agent():
+    # checkpoints keep their run's config; eval.py rebuilds the agent from it
+    from omegaconf import OmegaConf
+
+    from rot import factory
+    from rot.agents.regularizers import NoRegularizer
+    from rot.envs import make_env
+
+    cfg = OmegaConf.to_container(_compose("train_rot", ["agent.hidden_dim=32"]), resolve=True)
+    del cfg["regularizer"]
+    cfg["agent"]["bc"] = {"regularize": True, "weight_type": "qfilter", "alpha": 0.03}
+    cfg = OmegaConf.create(cfg)
+    env = make_env(cfg.suite, cfg.task, "features", seed=0)
+    try:
+        agent = factory.make_agent(cfg, env, "cpu")
+    finally:
+        env.close()
+    assert isinstance(agent.regularizer, NoRegularizer)  # acting needs no BC term
+    assert agent.actor.policy[0].out_features == 32  # hidden_dim from the saved config

@@ -6,6 +6,7 @@ import pytest
 import torch
 
 from rot.agents import losses
+from rot.agents.regularizers import FixedWeight, LinearSchedule, QFilter
 
 
 def test_td_target_by_hand():
@@ -62,22 +63,24 @@ def test_qfilter_weight():
 def test_actor_loss_weights():
     q = torch.tensor([[2.0], [4.0]])
     bc = torch.tensor(0.5)
-    loss, m = losses.actor_loss(q, bc, 0.25, alpha=0.03, weight_type="qfilter")
+    # the Q-filter's and a schedule's coefficients: (1 - lambda, alpha * lambda), lambda 0.25
+    q_coef, bc_coef = QFilter(alpha=0.03).coefficients(0.25)
+    loss, m = losses.actor_loss(q, bc, q_coef, bc_coef)
     assert loss.item() == pytest.approx(0.75 * -3.0 + 0.03 * 0.25 * 0.5)
-    assert m["bc/lambda"].item() == 0.25
-    loss, _ = losses.actor_loss(q, bc, 0.25, alpha=0.03, weight_type="fixed")
+    assert m["bc/loss"].item() == 0.5
+    assert LinearSchedule(alpha=0.03).coefficients(0.25) == (q_coef, bc_coef)
+    # the fixed weight: -Q + alpha * BC, whatever lambda
+    loss, _ = losses.actor_loss(q, bc, *FixedWeight(alpha=0.03).coefficients(0.25))
     assert loss.item() == pytest.approx(-3.0 + 0.03 * 0.5)
-    loss, _ = losses.actor_loss(q, None, 0.0, alpha=0.03, weight_type="qfilter")
+    loss, _ = losses.actor_loss(q, None)
     assert loss.item() == pytest.approx(-3.0)
-    with pytest.raises(ValueError):
-        losses.actor_loss(q, bc, 0.1, 0.03, "cosine")
 
 
 def test_normalize_q_divides_by_the_detached_mean_abs_q():
     from rot.agents.losses import actor_loss
 
     q = torch.tensor([[2.0], [-4.0]], requires_grad=True)
-    loss, _ = actor_loss(q, None, 0.0, 0.03, "qfilter", normalize_q=True)
+    loss, _ = actor_loss(q, None, normalize_q=True)
     assert float(loss.detach()) == pytest.approx(1.0 / 3.0)  # -mean(Q) / mean|Q| = 1/3
     loss.backward()
     # the denominator is detached: d/dQ_i = -1 / (B * mean|Q|) = -1/6

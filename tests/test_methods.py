@@ -14,20 +14,13 @@ from rot.trainer import Trainer
 
 CFGS = str(Path(__file__).resolve().parents[1] / "cfgs")
 METHODS = sorted(p.stem for p in Path(CFGS, "method").glob("*.yaml"))
-# The keys a preset may set (rewarder.* through its rewarder choice; agent.bc.* interpolate them).
+# The keys a preset may set (rewarder.* and regularizer.* through its choices of those groups).
 ALLOWED = {
     "load_bc",
-    "bc_regularize",
-    "bc_weight_type",
     "agent.num_expl_steps",
     "agent.stddev_schedule",
-    "agent.bc.regularize",
-    "agent.bc.weight_type",
     "agent.normalize_q",
     "agent.conservative_weight",
-    "agent.bc.policy_reg",
-    "agent.bc.q_filter_margin",
-    "agent.bc.q_filter_spread",
 }
 # method: (BC init, rewarder, BC regularizer: None | weight type, from-scratch exploration)
 TABLE = {
@@ -68,12 +61,12 @@ def test_preset_sets_only_its_keys(method):
     cfg = _compose("train_rot", [f"method={method}"])
     flat = _flat(OmegaConf.to_container(cfg, resolve=True))
     changed = {k for k in base.keys() | flat.keys() if base.get(k) != flat.get(k)}
-    assert {k for k in changed if not k.startswith("rewarder.")} <= ALLOWED, changed
+    groups = ("rewarder.", "regularizer.")
+    assert {k for k in changed if not k.startswith(groups)} <= ALLOWED, changed
     init, rewarder, reg, scratch = TABLE[method]
     assert cfg.load_bc is init and cfg.rewarder._target_.endswith(rewarder)
-    assert cfg.bc_regularize is (reg is not None)
-    if reg is not None:
-        assert cfg.bc_weight_type == reg
+    weighting = {None: "NoRegularizer", "qfilter": "QFilter", "linear": "LinearSchedule"}
+    assert cfg.regularizer._target_.endswith({**weighting, "fixed": "FixedWeight"}[reg])
     # Table 1: ROT explores with std 0.1 from the start; OT/DAC/DrQ-v2 from scratch 2000 uniform
     # steps and a decaying std.
     expl = (2000, "linear(1.0,0.1,500000)") if scratch else (0, 0.1)
@@ -85,8 +78,9 @@ def test_rot_paper_keeps_every_choice_of_the_paper():
     assert cfg.rewarder.scale_rule == "first_episode" and cfg.rewarder.scale_factor == 10
     assert cfg.rewarder.scale_cap is None and cfg.rewarder.target_update_frames == 20000
     assert cfg.rewarder.cost == "cosine" and cfg.rewarder.epsilon == 0.01
-    assert cfg.agent.bc.policy_reg == 0.0 and cfg.agent.normalize_q is False
-    assert (cfg.agent.bc.alpha, cfg.agent.bc.loss, cfg.agent.bc.sigma) == (
+    assert cfg.regularizer.policy_reg == 0.0 and cfg.agent.normalize_q is False
+    assert (cfg.regularizer.margin, cfg.regularizer.spread) == (0.0, 0.0)
+    assert (cfg.regularizer.alpha, cfg.regularizer.loss, cfg.regularizer.sigma) == (
         0.03,
         "gaussian_nll",
         0.1,
@@ -225,7 +219,7 @@ def test_dac_runs_on_pixels(tmp_path):
 @pytest.mark.parametrize(
     "overrides",
     [
-        ["method=rdac", "bc_weight_type=linear"],  # the 2022 DAC agent raised AttributeError here
+        ["method=rdac", "regularizer=linear"],  # the 2022 DAC agent raised AttributeError here
         ["method=dac", "rewarder.use_actions=true"],
     ],
 )
@@ -248,4 +242,4 @@ def test_dac_variants_run(overrides, bc_weights, tmp_path):
     assert trainer.rewarder.disc.net[0].in_features == 16 + (4 if use_actions else 0)
     trainer.train()
     header = (tmp_path / "run" / "train.csv").read_text().splitlines()[0].split(",")
-    assert "dac/loss" in header and ("bc/lambda" in header) is cfg.bc_regularize
+    assert "dac/loss" in header and ("bc/lambda" in header) is trainer.agent.needs_expert_batch

@@ -78,7 +78,6 @@ def test_bc_then_rot_then_eval(tmp_path, demo_file, obs_type):
         "train_rot.py",
         *common,
         "load_bc=true",
-        "bc_regularize=true",
         "num_seed_frames=252",
         "num_train_frames=630",
         "eval_every_frames=252",

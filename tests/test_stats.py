@@ -107,3 +107,13 @@ def test_group_by_config_keys(tmp_path):
     assert run.method == "-,rot"  # a key the run's config lacks
     with pytest.raises(KeyError, match="no key 'rewarder.nope'"):
         plotting.config_value(run.config, "rewarder.nope")
+
+
+def test_runs_saved_with_agent_bc_answer_to_the_regularizer_keys():
+    old = {"agent": {"bc": {"policy_reg": 1.0, "q_filter_margin": 0.05}}}
+    new = {"regularizer": {"policy_reg": 0.0, "margin": 0.1}}
+    assert plotting.config_value(old, "regularizer.policy_reg") == 1.0
+    assert plotting.config_value(old, "regularizer.margin") == 0.05  # renamed, not only moved
+    assert plotting.config_value(new, "regularizer.margin") == 0.1
+    with pytest.raises(KeyError, match="no key 'regularizer.spread'"):
+        plotting.config_value(old, "regularizer.spread")

@@ -26,7 +26,7 @@ def _cfg(tmp_path, *extra):
         "save_every_frames=252",
         "use_tensorboard=false",
         "load_bc=false",
-        "bc_weight_type=linear",
+        "regularizer=linear",
         f"weights_dir={tmp_path}",
         *extra,
     ]
@@ -123,8 +123,8 @@ def test_critic_warmup_then_actor_updates_with_expert_batches(tmp_path):
 
 def test_bad_run_configs_fail_at_start(tmp_path):
     # the soft Q-filter needs the BC policy even when the actor starts from random weights
-    with pytest.raises(FileNotFoundError, match="soft Q-filter .* no BC checkpoint"):
-        Trainer(_cfg(tmp_path, "bc_weight_type=qfilter"), tmp_path / "r1")
+    with pytest.raises(FileNotFoundError, match="QFilter regularizer .* no BC checkpoint"):
+        Trainer(_cfg(tmp_path, "regularizer=qfilter"), tmp_path / "r1")
     with pytest.raises(ValueError, match="eval_every_frames"):
         Trainer(_cfg(tmp_path, "eval_every_frames=0"), tmp_path / "r2")
     with pytest.raises(ValueError, match="critic_warmup_frames"):

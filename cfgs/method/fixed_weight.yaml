@@ -3,10 +3,9 @@
 # A method preset sets only these keys; override any of them after it on the command line.
 defaults:
   - override /rewarder: sinkhorn_cosine
+  - override /regularizer: fixed
 
 load_bc: true
-bc_regularize: true
-bc_weight_type: fixed
 agent:
   num_expl_steps: 0
   stddev_schedule: 0.1

@@ -3,10 +3,9 @@
 # A method preset sets only these keys; override any of them after it on the command line.
 defaults:
   - override /rewarder: sinkhorn_cosine
+  - override /regularizer: none
 
 load_bc: false
-bc_regularize: false
-bc_weight_type: qfilter
 agent:
   num_expl_steps: 2000
   stddev_schedule: linear(1.0,0.1,500000)

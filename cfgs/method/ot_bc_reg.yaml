@@ -4,10 +4,9 @@
 # A method preset sets only these keys; override any of them after it on the command line.
 defaults:
   - override /rewarder: sinkhorn_cosine
+  - override /regularizer: qfilter
 
 load_bc: false
-bc_regularize: true
-bc_weight_type: qfilter
 agent:
   num_expl_steps: 2000
   stddev_schedule: linear(1.0,0.1,500000)

@@ -3,10 +3,9 @@
 # A method preset sets only these keys; override any of them after it on the command line.
 defaults:
   - override /rewarder: dac
+  - override /regularizer: qfilter
 
 load_bc: true
-bc_regularize: true
-bc_weight_type: qfilter
 agent:
   num_expl_steps: 0
   stddev_schedule: 0.1

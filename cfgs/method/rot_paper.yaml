@@ -5,10 +5,9 @@
 # A method preset sets only these keys; override any of them after it on the command line.
 defaults:
   - override /rewarder: sinkhorn_cosine
+  - override /regularizer: qfilter
 
 load_bc: true
-bc_regularize: true
-bc_weight_type: qfilter
 rewarder:
   scale_rule: first_episode
   scale_factor: 10
@@ -19,7 +18,7 @@ agent:
   stddev_schedule: 0.1
   normalize_q: false
   conservative_weight: 0.0
-  bc:
-    policy_reg: 0.0
-    q_filter_margin: 0.0
-    q_filter_spread: 0.0
+regularizer:
+  policy_reg: 0.0
+  margin: 0.0
+  spread: 0.0

@@ -1,5 +1,5 @@
 """Agents: one DDPG family whose variants are selected by config."""
 
-from rot.agents.ddpg import BCConfig, DDPGAgent, ExpertBatch
+from rot.agents.ddpg import DDPGAgent, ExpertBatch
 
-__all__ = ["BCConfig", "DDPGAgent", "ExpertBatch"]
+__all__ = ["DDPGAgent", "ExpertBatch"]

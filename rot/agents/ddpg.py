@@ -1,7 +1,8 @@
 """n-step DDPG (DrQ-v2) with an optional BC regularizer weighted by soft Q-filtering (ROT).
 
 One agent class for every method: BC pretraining (``bc_update``), plain DDPG/DrQ-v2, and ROT
-finetuning (``load_bc`` + ``bc.regularize``). Methods differ by config, not by copied classes.
+finetuning (``load_bc`` + a regularizer of ``rot/agents/regularizers.py``). Methods differ by
+config, not by copied classes.
 """
 
 from __future__ import annotations
@@ -14,74 +15,11 @@ import torch
 from torch import nn
 
 from rot.agents import losses
+from rot.agents.regularizers import BCRegularizer, NoRegularizer
 from rot.errors import ConfigError
 from rot.networks import Actor, Critic, RandomShiftsAug, make_encoder
 from rot.replay import Batch
-from rot.schedules import parse_schedule, schedule_range
-
-SCHEDULE_CLOCKS = ("first_update", "agent_step")
-POLICY_REG_WEIGHTINGS = ("lambda", "constant")
-POLICY_REG_TARGETS = ("bc_policy", "replay_action")
-
-
-@dataclass
-class BCConfig:
-    """BC regularizer settings (``cfg.agent.bc``)."""
-
-    regularize: bool = False
-    weight_type: str = "qfilter"  # qfilter | linear | fixed
-    alpha: float = 0.03
-    loss: str = "gaussian_nll"  # gaussian_nll | mse
-    sigma: float = 0.1
-    # weight_type=linear: lambda(k), k = agent steps since the first actor update
-    # (schedule_clock=first_update) or since step 0 (agent_step, the 2022 code's clock).
-    linear_schedule: str = "linear(1.0,0.1,20000)"
-    schedule_clock: str = "first_update"
-    # > 0: policy_reg * BC-loss(pi(s), pi_BC(s)) on the replay batch's states (a pull toward the
-    # frozen BC policy where the agent is, not only on the demo's states), weighted by
-    # alpha * lambda with the demo term (policy_reg_weighting=lambda) or by alpha alone (constant).
-    # A number or a schedule 'linear(init,final,duration)' on the schedule_clock (a trust region
-    # on the first actor updates that lets go later).
-    policy_reg: float | str = 0.0
-    policy_reg_weighting: str = "lambda"
-    # What the pull is toward: the frozen BC policy's action pi_BC(s) (bc_policy), or the action
-    # stored with s in the replay (replay_action: a trust region that follows the data the agent
-    # collected, so it holds the BC start while the replay is BC data and relaxes as it is not).
-    policy_reg_target: str = "bc_policy"
-    # weight_type=qfilter: lambda = mean 1[Q(s, pi_BC(s)) + m(s) > Q(s, pi(s))] with the margin
-    # m(s) = q_filter_margin + q_filter_spread * |Q1(s, pi(s)) - Q2(s, pi(s))| (0, 0: Eq. 3). The
-    # twin critics' disagreement at the actor's action is large where they have seen no data.
-    q_filter_margin: float = 0.0
-    q_filter_spread: float = 0.0
-
-    def __post_init__(self) -> None:
-        if self.schedule_clock not in SCHEDULE_CLOCKS:
-            raise ConfigError(
-                f"agent.bc.schedule_clock={self.schedule_clock!r} unknown; known: "
-                f"{list(SCHEDULE_CLOCKS)}"
-            )
-        if self.policy_reg_weighting not in POLICY_REG_WEIGHTINGS:
-            raise ConfigError(
-                f"agent.bc.policy_reg_weighting={self.policy_reg_weighting!r} unknown; known: "
-                f"{list(POLICY_REG_WEIGHTINGS)}"
-            )
-        if self.policy_reg_target not in POLICY_REG_TARGETS:
-            raise ConfigError(
-                f"agent.bc.policy_reg_target={self.policy_reg_target!r} unknown; known: "
-                f"{list(POLICY_REG_TARGETS)}"
-            )
-        for key in ("q_filter_margin", "q_filter_spread"):
-            if getattr(self, key) < 0:
-                raise ConfigError(f"agent.bc.{key} must be >= 0, got {getattr(self, key)}")
-        if schedule_range(self.policy_reg)[0] < 0:
-            raise ConfigError(f"agent.bc.policy_reg must be >= 0, got {self.policy_reg}")
-        if self.weight_type not in losses.BC_WEIGHT_TYPES:
-            raise ConfigError(
-                f"bc weight_type {self.weight_type!r} unknown; known: {losses.BC_WEIGHT_TYPES}"
-            )
-        if self.loss not in losses.BC_LOSSES:
-            raise ConfigError(f"bc loss {self.loss!r} unknown; known: {losses.BC_LOSSES}")
-        parse_schedule(self.linear_schedule)
+from rot.schedules import parse_schedule
 
 
 @dataclass
@@ -117,7 +55,8 @@ class DDPGAgent:
         device: torch device.
         lr, feature_dim, hidden_dim, critic_target_tau, num_expl_steps, stddev_schedule,
         stddev_clip, augmentation_pad: DrQ-v2 hyperparameters (paper Table 1).
-        bc: the BC regularizer (``BCConfig`` or its dict).
+        regularizer: the actor loss's BC term and its weight (``rot/agents/regularizers.py``);
+            None: no BC term.
         normalize_q: divide the actor's Q term by its detached batch mean ``|Q|`` (TD3+BC), so
             the BC/RL balance does not depend on the reward's size.
         conservative_weight: > 0 adds this times ``losses.conservative_penalty`` (the critics'
@@ -142,7 +81,7 @@ class DDPGAgent:
         stddev_schedule: str | float = 0.1,
         stddev_clip: float = 0.3,
         augmentation_pad: int = 4,
-        bc: BCConfig | dict | None = None,
+        regularizer: BCRegularizer | NoRegularizer | None = None,
         normalize_q: bool = False,
         bf16_encoder: bool = False,
         conservative_weight: float = 0.0,
@@ -156,15 +95,12 @@ class DDPGAgent:
         self.stddev_schedule = stddev_schedule
         self._stddev = parse_schedule(stddev_schedule)
         self.stddev_clip = stddev_clip
-        self.bc = bc if isinstance(bc, BCConfig) else BCConfig(**(bc or {}))
-        self._bc_schedule = parse_schedule(self.bc.linear_schedule)
-        self._policy_reg = parse_schedule(self.bc.policy_reg)
-        self._uses_policy_reg = schedule_range(self.bc.policy_reg)[1] > 0
+        self.regularizer = NoRegularizer() if regularizer is None else regularizer
         self.normalize_q = bool(normalize_q)
         if conservative_weight < 0:
             raise ConfigError(f"agent.conservative_weight must be >= 0, got {conservative_weight}")
         self.conservative_weight = float(conservative_weight)
-        self.first_actor_step: int | None = None  # the BC schedule's clock starts here
+        self.first_actor_step: int | None = None  # the regularizer's schedule clock starts here
         self.track_step_size = False  # True: report the actor's parameter step (traces)
         action_dim = self.action_shape[0]
 
@@ -227,12 +163,22 @@ class DDPGAgent:
         encoder + actor trunk (for features the encoder is the identity)."""
         return nn.Sequential(self.encoder, self.actor.trunk)
 
+    @property
+    def needs_expert_batch(self) -> bool:
+        """Whether :meth:`update` needs an expert batch (the regularizer's BC term)."""
+        return self.regularizer.active
+
+    @property
+    def needs_reference_policy(self) -> bool:
+        """Whether the regularizer reads the frozen BC policy (:meth:`load_bc` first)."""
+        return self.regularizer.active and self.regularizer.needs_reference_policy
+
     # ------------------------------------------------------------------ BC (phase 1)
     def bc_update(self, expert: ExpertBatch) -> dict[str, float]:
         """One supervised step of encoder + actor on expert pairs (paper Eq. 1, MSE on the mean)."""
         obs = self.aug(expert.obs.float())
         mean = self.actor.mean(self._encode(self.encoder, obs))
-        loss = losses.bc_loss(mean, expert.action, "mse", self.bc.sigma)
+        loss = losses.bc_loss(mean, expert.action, "mse")
         for opt in (self.encoder_opt, self.actor_opt):
             if opt is not None:
                 opt.zero_grad(set_to_none=True)
@@ -324,66 +270,78 @@ class DDPGAgent:
         before = self._actor_params() if self.track_step_size else None
         # The critic is only differentiated w.r.t. the action: no wasted weight gradients.
         _set_requires_grad(self.critic, False)
-        extra: dict[str, torch.Tensor] = {}
-        reg = None  # the replay-state regularizer, when weighted outside lambda
         try:
             q1, q2 = self.critic(h, action)
             q = torch.min(q1, q2)
-            bc, weight = None, 0.0
-            if self.bc.regularize:
-                if expert is None:
-                    raise ValueError("bc.regularize=true needs an expert batch")
-                with torch.no_grad():
-                    h_expert = self._encode(self.encoder, self.aug(expert.obs.float()))
-                bc = losses.bc_loss(
-                    self.actor.mean(h_expert), expert.action, self.bc.loss, self.bc.sigma
-                )
-                bc_action = self._bc_policy_action(obs_aug)  # None without a reference policy
-                beta = self._policy_reg(self._clock(step))
-                if beta > 0:
-                    target = self._pull_target(bc_action, replay_action)
-                    reg = losses.bc_loss(dist.mean, target, self.bc.loss, self.bc.sigma)
-                    extra["bc/policy_reg_loss"] = reg.detach()
-                    extra["bc/expert_loss"] = bc.detach()
-                    extra["bc/policy_reg"] = torch.tensor(beta, device=self.device)
-                    if self.bc.policy_reg_weighting == "lambda":
-                        bc, reg = bc + beta * reg, None
-                    else:
-                        reg = beta * reg
-                spread = (q1 - q2).abs() if self.bc.q_filter_spread > 0 else None
-                weight = self._bc_weight(h, bc_action, q, step, extra, spread)
-            loss, metrics = losses.actor_loss(
-                q, bc, weight, self.bc.alpha, self.bc.weight_type, self.normalize_q
-            )
-            if reg is not None:  # constant weighting: outside lambda
-                loss = loss + self.bc.alpha * reg
-                metrics["train/actor_loss"] = loss.detach()
+            if self.regularizer.active:
+                loss, metrics = self._regularized_loss(h, obs_aug, expert, step, replay_action,
+                                                       dist, q1, q2, q)  # fmt: skip
+            else:
+                loss, metrics = losses.actor_loss(q, None, normalize_q=self.normalize_q)
             self.actor_opt.zero_grad(set_to_none=True)
             loss.backward()
             self.actor_opt.step()
         finally:
             _set_requires_grad(self.critic, True)
-        metrics.update(extra)
         metrics["train/actor_std"] = torch.tensor(std, device=self.device)
         if before is not None:
             after = self._actor_params()
             metrics["train/actor_step"] = torch.linalg.vector_norm(after - before)
         return metrics
 
+    def _regularized_loss(self, h, obs_aug, expert, step, replay_action, dist, q1, q2, q):
+        """The actor loss with the regularizer's BC term (and replay-state pull), its metrics."""
+        reg = self.regularizer
+        if expert is None:
+            raise ValueError("a BC regularizer needs an expert batch")
+        extra: dict[str, torch.Tensor] = {}
+        with torch.no_grad():
+            h_expert = self._encode(self.encoder, self.aug(expert.obs.float()))
+        bc = reg.bc_loss(self.actor.mean(h_expert), expert.action)
+        bc_action = self._bc_policy_action(obs_aug)  # None without a reference policy
+        t = self._clock(step)
+        beta = reg.pull_weight(t)
+        pull = None  # the replay-state pull, when weighted outside lambda
+        if beta > 0:
+            target = self._pull_target(bc_action, replay_action)
+            pull = reg.bc_loss(dist.mean, target)
+            extra["bc/policy_reg_loss"] = pull.detach()
+            extra["bc/expert_loss"] = bc.detach()
+            extra["bc/policy_reg"] = torch.tensor(beta, device=self.device)
+            if reg.policy_reg_weighting == "lambda":
+                bc, pull = bc + beta * pull, None
+            else:
+                pull = beta * pull
+        q_bc = None
+        if reg.needs_q_bc:
+            with torch.no_grad():
+                q_bc = torch.min(*self.critic(h, bc_action))
+            extra["bc/q_gap"] = (q.detach() - q_bc).mean()
+        spread = None
+        if reg.uses_q_spread:
+            spread = (q1 - q2).abs().detach()
+            extra["bc/q_spread"] = spread.mean()
+        weight = reg.weight(q.detach(), q_bc, t, spread)
+        q_coef, bc_coef = reg.coefficients(weight)
+        loss, metrics = losses.actor_loss(q, bc, q_coef, bc_coef, self.normalize_q)
+        if pull is not None:  # constant weighting: outside lambda
+            loss = loss + reg.alpha * pull
+            metrics["train/actor_loss"] = loss.detach()
+        metrics["bc/lambda"] = torch.as_tensor(weight, dtype=loss.dtype, device=loss.device)
+        metrics.update(extra)
+        return loss, metrics
+
     def _actor_params(self) -> torch.Tensor:
         return torch.cat([p.detach().reshape(-1) for p in self.actor.parameters()])
 
     def _bc_policy_action(self, obs_aug: torch.Tensor) -> torch.Tensor | None:
         """The frozen BC policy's mean action ``(B, A)`` on the augmented observations, when
-        the Q-filter or the replay-state regularizer needs it."""
-        needed = self.bc.weight_type == "qfilter" or (
-            self._uses_policy_reg and self.bc.policy_reg_target == "bc_policy"
-        )
-        if not needed:
+        the Q-filter or the replay-state pull needs it."""
+        if not self.regularizer.needs_reference_policy:
             return None
         if self.bc_actor is None:
             raise ValueError(
-                "bc weight_type=qfilter and bc.policy_reg > 0 need the BC policy: call "
+                "the soft Q-filter and a pull toward the BC policy need the BC policy: call "
                 "load_bc(<BC checkpoint>) first"
             )
         with torch.no_grad():
@@ -392,37 +350,18 @@ class DDPGAgent:
     def _pull_target(
         self, bc_action: torch.Tensor | None, replay_action: torch.Tensor | None
     ) -> torch.Tensor:
-        """The replay-state pull's target actions ``(B, A)`` (``bc.policy_reg_target``)."""
-        if self.bc.policy_reg_target == "bc_policy":
+        """The replay-state pull's target actions ``(B, A)`` (``policy_reg_target``)."""
+        if self.regularizer.policy_reg_target == "bc_policy":
             return bc_action
         if replay_action is None:
-            raise ValueError("bc.policy_reg_target=replay_action needs the batch's actions")
+            raise ValueError("policy_reg_target=replay_action needs the batch's actions")
         return replay_action.float()
 
     def _clock(self, step: int) -> int:
-        """The BC schedules' time: agent steps since the first actor update (or since 0)."""
-        if self.bc.schedule_clock == "agent_step" or self.first_actor_step is None:
+        """The regularizer's schedule time: agent steps since the first actor update (or 0)."""
+        if self.regularizer.schedule_clock == "agent_step" or self.first_actor_step is None:
             return step
         return step - self.first_actor_step
-
-    def _bc_weight(
-        self, h, bc_action, q_policy, step, metrics, q_spread=None
-    ) -> torch.Tensor | float:
-        """lambda: the schedule's value, 1 (fixed), or the soft Q-filter on the replay states
-        (``q_spread`` ``(B, 1)``: the twin critics' ``|Q1 - Q2|`` at the actor's action, given
-        only when ``bc.q_filter_spread > 0``)."""
-        if self.bc.weight_type == "linear":
-            return self._bc_schedule(self._clock(step))
-        if self.bc.weight_type == "fixed":
-            return 1.0
-        with torch.no_grad():
-            q_bc = torch.min(*self.critic(h, bc_action))
-        metrics["bc/q_gap"] = (q_policy.detach() - q_bc).mean()
-        margin = self.bc.q_filter_margin
-        if q_spread is not None:
-            margin = margin + self.bc.q_filter_spread * q_spread.detach()
-            metrics["bc/q_spread"] = q_spread.detach().mean()
-        return losses.qfilter_weight(q_policy.detach(), q_bc, margin)
 
     @torch.no_grad()
     def soft_update_target(self) -> None:

@@ -8,7 +8,6 @@ import torch
 import torch.nn.functional as F
 
 BC_LOSSES = ("gaussian_nll", "mse")
-BC_WEIGHT_TYPES = ("qfilter", "linear", "fixed")
 Q_NORM_FLOOR = 1e-6  # normalize_q: the smallest mean |Q| divided by (a division guard, not a knob)
 
 
@@ -60,7 +59,10 @@ def conservative_penalty(
 
 
 def bc_loss(
-    mean_action: torch.Tensor, expert_action: torch.Tensor, kind: str, sigma: float
+    mean_action: torch.Tensor,
+    expert_action: torch.Tensor,
+    kind: str = "mse",
+    sigma: float | None = None,
 ) -> torch.Tensor:
     """Behaviour-cloning loss, summed over action dims and averaged over the batch.
 
@@ -73,11 +75,14 @@ def bc_loss(
     Args:
         mean_action: ``(B, A)`` the policy's mean action on expert observations.
         expert_action: ``(B, A)``.
+        kind: ``mse`` or ``gaussian_nll``; sigma: the latter's std.
     """
     sq = (mean_action - expert_action).pow(2).sum(-1)
     if kind == "mse":
         return sq.mean()
     if kind == "gaussian_nll":
+        if sigma is None:
+            raise ValueError("bc loss gaussian_nll needs sigma")
         a = mean_action.shape[-1]
         const = a * (math.log(sigma) + 0.5 * math.log(2 * math.pi))
         return (sq / (2 * sigma**2)).mean() + const
@@ -105,21 +110,21 @@ def qfilter_weight(
 def actor_loss(
     q_policy: torch.Tensor,
     bc: torch.Tensor | None,
-    weight: torch.Tensor | float,
-    alpha: float,
-    weight_type: str,
+    q_coef: torch.Tensor | float = 1.0,
+    bc_coef: torch.Tensor | float = 0.0,
     normalize_q: bool = False,
 ) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
-    """ROT actor loss ``(1 - lambda) * (-Q(s, pi(s))) + alpha * lambda * BC`` (paper Eq. 2).
+    """ROT actor loss ``q_coef * (-Q(s, pi(s))) + bc_coef * BC`` (paper Eq. 2).
 
-    ``weight_type=fixed`` ignores lambda, as the paper's fixed-weight ablation: ``-Q + alpha * BC``.
-    With ``bc=None`` (no regularizer) it is DDPG's ``-Q``. ``normalize_q`` uses
-    ``-Q / mean_batch |Q|`` (detached denominator, TD3+BC) as the Q term.
+    The soft Q-filter and a schedule give ``q_coef = 1 - lambda``, ``bc_coef = alpha * lambda``;
+    the fixed-weight ablation ``1, alpha`` (``rot/agents/regularizers.py``). With ``bc=None`` (no
+    regularizer) it is DDPG's ``-Q``. ``normalize_q`` uses ``-Q / mean_batch |Q|`` (detached
+    denominator, TD3+BC) as the Q term.
 
     Args:
         q_policy: ``(B, 1)`` min of the twin critics at the policy's action.
         bc: scalar BC loss on an expert batch, or None.
-        weight: lambda in [0, 1] (qfilter or schedule value).
+        q_coef, bc_coef: the two terms' coefficients (numbers or scalar tensors).
     """
     q_term = -q_policy.mean()
     if normalize_q:
@@ -127,17 +132,9 @@ def actor_loss(
     if bc is None:
         q_mean = q_policy.detach().mean()
         return q_term, {"train/actor_loss": q_term.detach(), "train/actor_q": q_mean}
-    if weight_type == "fixed":
-        q_coef, bc_coef = 1.0, alpha
-    elif weight_type in ("qfilter", "linear"):
-        q_coef, bc_coef = 1.0 - weight, alpha * weight
-    else:
-        raise ValueError(f"unknown bc weight type {weight_type!r}; known: {BC_WEIGHT_TYPES}")
     loss = q_coef * q_term + bc_coef * bc
-    weight_t = torch.as_tensor(weight, dtype=loss.dtype, device=loss.device)
     return loss, {
         "train/actor_loss": loss.detach(),
         "train/actor_q": q_policy.detach().mean(),
         "bc/loss": bc.detach(),
-        "bc/lambda": weight_t.detach(),
     }
