@@ -156,7 +156,6 @@ def needs_demos(cfg: DictConfig) -> bool:
     return bool(uses or cfg.load_bc or make_regularizer(cfg).active)
 
 
-
 def make_rewarder(cfg: DictConfig, demos: Demos | None, agent: DDPGAgent, device):
     """The ``cfg.rewarder`` class with the run's demos (None for the env reward) and the agent's
     feature processor (and the action dim, for rewarders that score actions: DAC)."""

@@ -33,7 +33,7 @@ def test_rot_improves_over_bc_on_drawer_close(tmp_path):
             "train_rot.py",
             [
                 "load_bc=true",
-                        "num_train_frames=30000",
+                "num_train_frames=30000",
                 "eval_every_frames=2500",
                 f"hydra.run.dir={tmp_path / 'rot'}",
             ],
