@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import inspect
 from pathlib import Path
 
 from hydra.utils import get_class, instantiate
@@ -13,7 +12,8 @@ from rot.agents import DDPGAgent
 from rot.agents.regularizers import BCRegularizer, NoRegularizer
 from rot.demos import DemoError, Demos, load_demos
 from rot.envs import Env, make_env
-from rot.errors import CheckpointError, MissingFileError
+from rot.errors import CheckpointError, ConfigError, MissingFileError
+from rot.rewarders.base import Rewarder, RewarderContext
 
 
 def make_train_eval_envs(cfg: DictConfig, record_eval_pixels: bool = False) -> tuple[Env, Env]:
@@ -156,23 +156,23 @@ def needs_demos(cfg: DictConfig) -> bool:
     return bool(uses or cfg.load_bc or make_regularizer(cfg).active)
 
 
-def make_rewarder(cfg: DictConfig, demos: Demos | None, agent: DDPGAgent, device):
-    """The ``cfg.rewarder`` class with the run's demos (None for the env reward) and the agent's
-    feature processor (and the action dim, for rewarders that score actions: DAC)."""
-    demo_obs = None if demos is None else demos.observations(cfg.obs_type, cfg.suite.frame_stack)
-    extra = {}
-    if "action_dim" in inspect.signature(get_class(cfg.rewarder._target_)).parameters:
-        extra["action_dim"] = agent.action_shape[0]
-    return instantiate(
-        cfg.rewarder,
-        demo_obs=demo_obs,
+def make_rewarder(cfg: DictConfig, demos: Demos | None, agent: DDPGAgent, device) -> Rewarder:
+    """The ``cfg.rewarder`` class, built from its settings and the run's context (demos, the
+    agent's feature processor, ...: ``rot/rewarders/base.py``)."""
+    cls = get_class(cfg.rewarder._target_)
+    if not (isinstance(cls, type) and issubclass(cls, Rewarder)):
+        raise ConfigError(f"rewarder._target_={cfg.rewarder._target_} is not a rot Rewarder")
+    context = RewarderContext(
+        demo_obs=None if demos is None else demos.observations(cfg.obs_type, cfg.suite.frame_stack),
         feature_processor=agent.feature_processor(),
         obs_type=cfg.obs_type,
         frame_stack=cfg.suite.frame_stack,
         device=device,
-        _convert_="all",
-        **extra,
+        action_dim=agent.action_shape[0],
     )
+    settings = OmegaConf.to_container(cfg.rewarder, resolve=True)
+    settings.pop("_target_")
+    return cls.build(context, **settings)
 
 
 def meta(cfg: DictConfig, agent: DDPGAgent) -> dict:

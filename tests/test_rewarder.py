@@ -169,3 +169,61 @@ def test_precision_choices_agree_and_unknown_is_refused():
         assert np.abs(out["float32"][i] - ref).max() / scale < 1e-2
     with pytest.raises(ValueError, match="precision"):
         _rewarder(demos, fp, precision="float16")
+
+
+@pytest.mark.parametrize(
+    "rewarder,cls,uses_demos,learned",
+    [
+        ("sinkhorn_cosine", "OTRewarder", True, False),
+        ("sinkhorn_euclidean", "OTRewarder", True, False),
+        ("cosine", "StepwiseRewarder", True, False),
+        ("euclidean", "StepwiseRewarder", True, False),
+        ("dac", "DACRewarder", True, True),
+        ("env", "EnvRewarder", False, False),
+    ],
+)
+def test_every_rewarder_config_builds_through_the_contract(rewarder, cls, uses_demos, learned):
+    from pathlib import Path
+
+    from hydra import compose, initialize_config_dir
+
+    from rot import factory
+    from rot.agents import DDPGAgent
+    from rot.rewarders import LearnedRewarder, Rewarder
+
+    cfgs = str(Path(__file__).resolve().parents[1] / "cfgs")
+    with initialize_config_dir(config_dir=cfgs, version_base="1.3"):
+        overrides = [f"rewarder={rewarder}", "load_bc=false", "regularizer=none"]
+        cfg = compose("train_rot", overrides)
+    agent = DDPGAgent((3,), (2,), "features", "cpu", hidden_dim=16, feature_dim=4)
+
+    class Demos:  # what make_rewarder reads of a demo file
+        def observations(self, obs_type, frame_stack):
+            return np.stack([_traj(20, 0.0), _traj(20, 0.5)])
+
+    rw = factory.make_rewarder(cfg, Demos(), agent, "cpu")
+    assert type(rw).__name__ == cls and isinstance(rw, Rewarder)
+    assert rw.uses_demos is uses_demos and factory.needs_demos(cfg) is uses_demos
+    assert isinstance(rw, LearnedRewarder) is learned is rw.recomputes_rewards
+    ep = _episode(_traj(20, 0.1))
+    metrics = rw.relabel(ep, agent.feature_processor(), frames=21)
+    assert ep.rewards.shape == (20,) and np.isfinite(ep.rewards).all()
+    assert isinstance(metrics, dict)
+    rw.load_state_dict(rw.state_dict())
+
+
+def test_a_target_that_is_not_a_rewarder_is_refused():
+    from pathlib import Path
+
+    from hydra import compose, initialize_config_dir
+
+    from rot import factory
+    from rot.agents import DDPGAgent
+    from rot.errors import ConfigError
+
+    cfgs = str(Path(__file__).resolve().parents[1] / "cfgs")
+    with initialize_config_dir(config_dir=cfgs, version_base="1.3"):
+        cfg = compose("train_rot", ["rewarder=env", "rewarder._target_=torch.nn.Identity"])
+    agent = DDPGAgent((3,), (2,), "features", "cpu", hidden_dim=16, feature_dim=4)
+    with pytest.raises(ConfigError, match="not a rot Rewarder"):
+        factory.make_rewarder(cfg, None, agent, "cpu")

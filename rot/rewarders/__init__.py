@@ -1,6 +1,17 @@
-"""Rewarders relabel finished episodes before they enter the replay (DAC also rescores batches)."""
+"""Rewarders relabel finished episodes before they enter the replay (DAC also rescores batches);
+the contract every one follows is in ``rot/rewarders/base.py``."""
 
+from rot.rewarders.base import EnvRewarder, LearnedRewarder, Rewarder, RewarderContext
 from rot.rewarders.dac import DACRewarder
-from rot.rewarders.ot import EnvRewarder, OTRewarder, StepwiseRewarder
+from rot.rewarders.ot import ClosestDemoRewarder, OTRewarder, StepwiseRewarder
 
-__all__ = ["DACRewarder", "EnvRewarder", "OTRewarder", "StepwiseRewarder"]
+__all__ = [
+    "ClosestDemoRewarder",
+    "DACRewarder",
+    "EnvRewarder",
+    "LearnedRewarder",
+    "OTRewarder",
+    "Rewarder",
+    "RewarderContext",
+    "StepwiseRewarder",
+]

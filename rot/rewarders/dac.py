@@ -17,6 +17,7 @@ from torch import nn
 
 from rot.episode import Episode
 from rot.networks import RandomShiftsAug, mlp, weight_init
+from rot.rewarders.base import LearnedRewarder, RewarderContext
 from rot.rewarders.target import TargetFeatureRewarder
 
 
@@ -70,7 +71,7 @@ def dac_reward(logits: torch.Tensor) -> torch.Tensor:
     return logits
 
 
-class DACRewarder(TargetFeatureRewarder):
+class DACRewarder(TargetFeatureRewarder, LearnedRewarder):
     """Adversarial imitation reward of transition ``o_t -> o_{t+1}``:
     ``scale * logit D(f_target(o_{t+1}))`` (state only, the default) or
     ``scale * logit D(f_target(o_t), a_t)`` (``use_actions``, DAC's own form).
@@ -97,8 +98,15 @@ class DACRewarder(TargetFeatureRewarder):
             step (the agent's ``augmentation_pad``; features: unused).
     """
 
-    recomputes_rewards = True
     replay_scale = 1.0  # batches are rescored by transition_rewards (scale included)
+
+    @classmethod
+    def build(cls, context: RewarderContext, **settings) -> DACRewarder:
+        c = context
+        return cls(
+            c.demo_obs, c.feature_processor, c.obs_type, c.frame_stack, c.device,
+            action_dim=c.action_dim, **settings,
+        )  # fmt: skip
 
     def __init__(
         self,

@@ -26,8 +26,11 @@ PRECISIONS = {
 }
 
 
-class OTRewarder(TargetFeatureRewarder):
-    """Entropic-OT trajectory matching reward.
+class ClosestDemoRewarder(TargetFeatureRewarder):
+    """Base of the trajectory-matching rewards: each episode is scored against every demo in the
+    target features, and the demo with the highest total gives its per-step rewards, scaled by
+    a scale rule (``rot/rewarders/scale.py``). Subclasses say how an episode is scored against
+    the demos (:meth:`rewards`, :meth:`paired_rewards`).
 
     Args:
         demo_obs: ``(N, T_e+1, *obs_shape)`` expert observations as the agent sees them
@@ -36,14 +39,8 @@ class OTRewarder(TargetFeatureRewarder):
             is taken now and refreshed every ``target_update_frames`` frames.
         obs_type: ``features`` or ``pixels`` (which observations of an episode to read).
         frame_stack: frames stacked for pixels.
-        device: where the features and Sinkhorn run.
+        device: where the features and costs are computed.
         cost: ``cosine`` or ``euclidean``.
-        epsilon, num_iters: Sinkhorn settings.
-        tol: stop the Sinkhorn iterations early once the column marginals are within ``tol``
-            (relative); 0 runs all ``num_iters``.
-        precision: ``mixed`` (costs and potentials in float64, iterations on a float32 kernel:
-            rewards within ~1e-7 of all-float64), ``float64``, or ``float32`` (costs rounded
-            before the exponential: ~1e-4 off on unconverged plans).
         scale_rule: how the reward scale is set (``rot/rewarders/scale.py``): ``first_episode``
             (the paper: ``scale_factor / |first episode's return|``), ``null_reference``
             (``scale_factor / |return of the demo's first observation held still|``, from the
@@ -64,10 +61,6 @@ class OTRewarder(TargetFeatureRewarder):
         frame_stack: int,
         device,
         cost: str = "cosine",
-        epsilon: float = 0.01,
-        num_iters: int = 100,
-        tol: float = 0.0,
-        precision: str = "mixed",
         scale_rule: str = "null_reference",
         scale: float = 1.0,
         scale_factor: float = 10.0,
@@ -87,12 +80,17 @@ class OTRewarder(TargetFeatureRewarder):
         )
         self.demo_obs = torch.as_tensor(np.asarray(demo_obs), device=self.device)
         self.cost_fn = COSTS[cost]
-        if precision not in PRECISIONS:
-            raise ConfigError(f"OT precision {precision!r} unknown; known: {sorted(PRECISIONS)}")
-        self.epsilon, self.num_iters, self.tol = epsilon, num_iters, tol
-        self.cost_dtype, self.kernel_dtype = PRECISIONS[precision]
         self.reward_scale = RewardScale(scale_rule, scale_factor, scale, scale_cap)
         self._demo_features: torch.Tensor | None = None  # cache, valid until the next refresh
+
+    def rewards(self, obs: torch.Tensor) -> torch.Tensor:
+        """``(T+1, *obs_shape)`` observations -> ``(N, T+1)`` unscaled rewards per demo."""
+        raise NotImplementedError
+
+    def paired_rewards(self, x: torch.Tensor, y: torch.Tensor) -> torch.Tensor:
+        """Unscaled rewards ``(N, T+1)`` of feature sequence ``x[n]`` ``(N, T+1, f)`` against
+        demo features ``y[n]`` ``(N, T_e+1, f)``."""
+        raise NotImplementedError
 
     def refresh(self, feature_processor: nn.Module) -> None:
         """Copy the online weights into the target and drop the cached demo features."""
@@ -117,40 +115,6 @@ class OTRewarder(TargetFeatureRewarder):
             flat = self.demo_obs.reshape(n * t, *self.demo_obs.shape[2:])
             self._demo_features = self.encode(flat).reshape(n, t, -1)
         return self._demo_features
-
-    @torch.no_grad()
-    def rewards(self, obs: torch.Tensor) -> torch.Tensor:
-        """Unscaled OT rewards of each observation against each demo.
-
-        Args:
-            obs: ``(T+1, *obs_shape)`` agent observations.
-        Returns:
-            ``(N, T+1)`` rewards ``-sum_j C_tj P_tj`` per demo.
-        """
-        x = self.encode(obs).to(self.cost_dtype)  # (T+1, f), encoded once, not once per demo
-        y = self.demo_features().to(self.cost_dtype)  # (N, T_e+1, f)
-        n_demos, t_e = y.shape[:2]
-        # one matrix product against every demo step, viewed as (N, T+1, T_e+1)
-        cost = self.cost_fn(x, y.reshape(n_demos * t_e, -1)).view(len(x), n_demos, t_e)
-        return self._sinkhorn_rewards(cost.transpose(0, 1))
-
-    def _sinkhorn_rewards(self, cost: torch.Tensor) -> torch.Tensor:
-        """``(N, T+1, T_e+1)`` costs -> ``(N, T+1)`` float32 rewards ``-sum_j C_tj P_tj``."""
-        rewards = ot.sinkhorn_rewards(
-            cost, self.epsilon, self.num_iters, tol=self.tol, kernel_dtype=self.kernel_dtype
-        )
-        return rewards.float()
-
-    @torch.no_grad()
-    def paired_rewards(self, x: torch.Tensor, y: torch.Tensor) -> torch.Tensor:
-        """Unscaled rewards of feature sequence ``x[n]`` against demo features ``y[n]``.
-
-        Args:
-            x: ``(N, T+1, f)``; y: ``(N, T_e+1, f)``.
-        Returns:
-            ``(N, T+1)``.
-        """
-        return self._sinkhorn_rewards(self.cost_fn(x.to(self.cost_dtype), y.to(self.cost_dtype)))
 
     @torch.no_grad()
     def null_returns(self) -> torch.Tensor:
@@ -211,10 +175,80 @@ class OTRewarder(TargetFeatureRewarder):
         self._demo_features = None
 
 
-class StepwiseRewarder(OTRewarder):
+class OTRewarder(ClosestDemoRewarder):
+    """Entropic-OT trajectory matching reward (paper Eq. 4): per demo, one Sinkhorn plan between
+    the episode's and the demo's target features, ``r_t = -sum_j C_tj P_tj``.
+
+    Args:
+        demo_obs, feature_processor, obs_type, frame_stack, device, cost, scale_rule, scale,
+            scale_factor, scale_cap, target_update_frames, encode_batch_size: as
+            :class:`ClosestDemoRewarder`.
+        epsilon, num_iters: Sinkhorn settings.
+        tol: stop the Sinkhorn iterations early once the column marginals are within ``tol``
+            (relative); 0 runs all ``num_iters``.
+        precision: ``mixed`` (costs and potentials in float64, iterations on a float32 kernel:
+            rewards within ~1e-7 of all-float64), ``float64``, or ``float32`` (costs rounded
+            before the exponential: ~1e-4 off on unconverged plans).
+    """
+
+    def __init__(
+        self,
+        demo_obs: np.ndarray,
+        feature_processor: nn.Module,
+        obs_type: str,
+        frame_stack: int,
+        device,
+        epsilon: float = 0.01,
+        num_iters: int = 100,
+        tol: float = 0.0,
+        precision: str = "mixed",
+        **matching,
+    ) -> None:
+        super().__init__(demo_obs, feature_processor, obs_type, frame_stack, device, **matching)
+        if precision not in PRECISIONS:
+            raise ConfigError(f"OT precision {precision!r} unknown; known: {sorted(PRECISIONS)}")
+        self.epsilon, self.num_iters, self.tol = epsilon, num_iters, tol
+        self.cost_dtype, self.kernel_dtype = PRECISIONS[precision]
+
+    @torch.no_grad()
+    def rewards(self, obs: torch.Tensor) -> torch.Tensor:
+        """Unscaled OT rewards of each observation against each demo.
+
+        Args:
+            obs: ``(T+1, *obs_shape)`` agent observations.
+        Returns:
+            ``(N, T+1)`` rewards ``-sum_j C_tj P_tj`` per demo.
+        """
+        x = self.encode(obs).to(self.cost_dtype)  # (T+1, f), encoded once, not once per demo
+        y = self.demo_features().to(self.cost_dtype)  # (N, T_e+1, f)
+        n_demos, t_e = y.shape[:2]
+        # one matrix product against every demo step, viewed as (N, T+1, T_e+1)
+        cost = self.cost_fn(x, y.reshape(n_demos * t_e, -1)).view(len(x), n_demos, t_e)
+        return self._sinkhorn_rewards(cost.transpose(0, 1))
+
+    def _sinkhorn_rewards(self, cost: torch.Tensor) -> torch.Tensor:
+        """``(N, T+1, T_e+1)`` costs -> ``(N, T+1)`` float32 rewards ``-sum_j C_tj P_tj``."""
+        rewards = ot.sinkhorn_rewards(
+            cost, self.epsilon, self.num_iters, tol=self.tol, kernel_dtype=self.kernel_dtype
+        )
+        return rewards.float()
+
+    @torch.no_grad()
+    def paired_rewards(self, x: torch.Tensor, y: torch.Tensor) -> torch.Tensor:
+        """Unscaled rewards of feature sequence ``x[n]`` against demo features ``y[n]``.
+
+        Args:
+            x: ``(N, T+1, f)``; y: ``(N, T_e+1, f)``.
+        Returns:
+            ``(N, T+1)``.
+        """
+        return self._sinkhorn_rewards(self.cost_fn(x.to(self.cost_dtype), y.to(self.cost_dtype)))
+
+
+class StepwiseRewarder(ClosestDemoRewarder):
     """Step-aligned trajectory matching without OT (the paper's ``cosine``/``euclidean`` reward
     ablation): ``r_t = -scale * C(o_t, e_min(t, T_e))`` against each demo, the closest demo chosen
-    as for OT. Same target features, scale and refresh as :class:`OTRewarder`."""
+    as for OT. Same target features, scale and refresh as :class:`OTRewarder`; no Sinkhorn."""
 
     @torch.no_grad()
     def rewards(self, obs: torch.Tensor) -> torch.Tensor:
@@ -231,27 +265,3 @@ class StepwiseRewarder(OTRewarder):
         aligned = torch.arange(x.shape[1], device=x.device).clamp_max(y.shape[1] - 1)
         index = aligned.view(1, -1, 1).expand(len(y), -1, 1)
         return -cost.gather(-1, index).squeeze(-1)
-
-
-class EnvRewarder:
-    """Keeps the environment reward (DrQ-v2 with task reward). Takes the OTRewarder's arguments
-    so that ``rewarder=env`` is a config override; it ignores them."""
-
-    recomputes_rewards = False
-    uses_demos = False  # DrQ-v2 with the task reward runs without any demo file
-    replay_scale = 1.0
-
-    def __init__(self, **_: object) -> None:
-        pass
-
-    def relabel(
-        self, episode: Episode, feature_processor: nn.Module, frames: int
-    ) -> dict[str, float]:
-        episode.rewards = episode.env_rewards.astype(np.float32)
-        return {}
-
-    def state_dict(self) -> dict:
-        return {}
-
-    def load_state_dict(self, state: dict) -> None:
-        pass

@@ -10,9 +10,10 @@ from torch import nn
 from rot.envs.base import stack_frames
 from rot.episode import Episode
 from rot.errors import ConfigError
+from rot.rewarders.base import Rewarder, RewarderContext
 
 
-class TargetFeatureRewarder:
+class TargetFeatureRewarder(Rewarder):
     """Base of the rewarders that score observations in the agent's feature space.
 
     Holds a frozen copy of the online ``f_phi`` (encoder + trunk), refreshed every
@@ -29,7 +30,11 @@ class TargetFeatureRewarder:
         encode_batch_size: chunk size when encoding observations.
     """
 
-    recomputes_rewards = False  # True: rewards are recomputed when replay batches are drawn
+    @classmethod
+    def build(cls, context: RewarderContext, **settings) -> TargetFeatureRewarder:
+        """``cls(demo_obs, feature_processor, obs_type, frame_stack, device, **settings)``."""
+        c = context
+        return cls(c.demo_obs, c.feature_processor, c.obs_type, c.frame_stack, c.device, **settings)
 
     def __init__(
         self,
