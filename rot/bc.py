@@ -63,15 +63,7 @@ def pretrain_bc(cfg: DictConfig, run_dir: str | Path) -> tuple[Path, dict[str, f
                 )
         path = factory.bc_checkpoint_file(cfg)
         checkpoint.save(
-            path,
-            {
-                "kind": "bc",
-                "meta": factory.meta(cfg, agent),
-                "config": factory.config_yaml(cfg),
-                "agent": agent.state_dict(),
-                "eval": metrics,
-                "rng": rng_state(),
-            },
+            path, checkpoint.agent_checkpoint(cfg, agent, "bc", eval=metrics, rng=rng_state())
         )
         print(f"BC checkpoint written to {path}", flush=True)
         return path, metrics

@@ -1,5 +1,10 @@
 """Checkpoints: a dict of state_dicts + counters + the resolved config, written atomically and
-read with ``torch.load(weights_only=True)``."""
+read with ``torch.load(weights_only=True)``.
+
+Every checkpoint (BC weights, a trained expert, a run's) starts from :func:`agent_checkpoint`:
+what it was trained for (``meta``), the run's resolved config and the agent's state; whoever
+loads one checks its ``meta`` with :func:`check_meta`.
+"""
 
 from __future__ import annotations
 
@@ -8,10 +13,48 @@ import shutil
 from pathlib import Path
 
 import torch
+from omegaconf import DictConfig, OmegaConf
 
 from rot.errors import CheckpointError, MissingFileError
 
 FORMAT_VERSION = 1
+
+
+def meta(cfg: DictConfig, agent) -> dict:
+    """What a checkpoint was trained for (checked when it is loaded): suite, task, obs type and
+    shapes, seed."""
+    return {
+        "suite": cfg.suite.name,
+        "task": cfg.task.name,
+        "obs_type": cfg.obs_type,
+        "obs_shape": list(agent.obs_shape),
+        "action_shape": list(agent.action_shape),
+        "seed": int(cfg.seed),
+    }
+
+
+def agent_checkpoint(cfg: DictConfig, agent, kind: str, **extra) -> dict:
+    """The dict every checkpoint starts from: ``kind`` (``bc``, ``expert``, ``run``), :func:`meta`,
+    the resolved config (the agent is rebuilt from it), the agent's state, and ``extra``."""
+    return {
+        "kind": kind,
+        "meta": meta(cfg, agent),
+        "config": OmegaConf.to_yaml(cfg, resolve=True),
+        "agent": agent.state_dict(),
+        **extra,
+    }
+
+
+def check_meta(state: dict, expect: dict, what: str) -> None:
+    """Raise :class:`CheckpointError` unless ``state``'s meta has every ``expect`` value.
+
+    ``what`` names the checkpoint in the message: ``BC checkpoint <path>``."""
+    got = state.get("meta", {})
+    for key, want in expect.items():
+        if got.get(key) != want:
+            raise CheckpointError(
+                f"{what} was trained for {key}={got.get(key)!r}, this run needs {want!r}"
+            )
 
 
 def save(path: str | Path, state: dict) -> None:

@@ -12,7 +12,6 @@ from rot.config_check import check_config
 from rot.demos import Demos, save_demos
 from rot.envs import Env, make_env
 from rot.episode import Episode, EpisodeBuilder
-from rot.errors import CheckpointError
 
 
 def trained_expert(path: str | Path, cfg: DictConfig, env: Env, device="cpu"):
@@ -23,11 +22,8 @@ def trained_expert(path: str | Path, cfg: DictConfig, env: Env, device="cpu"):
     from rot import checkpoint, factory
 
     state = checkpoint.load(path)
-    meta = state.get("meta", {})
     want = {"suite": cfg.suite.name, "task": cfg.task.name, "obs_type": "features"}
-    for k, v in want.items():
-        if meta.get(k) != v:
-            raise CheckpointError(f"expert {path} was trained for {k}={meta.get(k)!r}, not {v!r}")
+    checkpoint.check_meta(state, want, f"expert {path}")
     agent = factory.make_agent(OmegaConf.create(state["config"]), env, device)
     agent.load_state_dict(state["agent"])
     agent.train(False)

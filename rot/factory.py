@@ -128,19 +128,8 @@ def load_bc_into(agent: DDPGAgent, cfg: DictConfig) -> Path:
             f"or pass bc_checkpoint=<path>."
         )
     state = checkpoint.load(path)
-    meta = state.get("meta", {})
-    expect = {
-        "suite": cfg.suite.name,
-        "task": cfg.task.name,
-        "obs_type": cfg.obs_type,
-        "obs_shape": list(agent.obs_shape),
-        "action_shape": list(agent.action_shape),
-    }
-    for k, v in expect.items():
-        if meta.get(k) != v:
-            raise CheckpointError(
-                f"BC checkpoint {path} was trained for {k}={meta.get(k)!r}, this run needs {v!r}"
-            )
+    expect = {k: v for k, v in checkpoint.meta(cfg, agent).items() if k != "seed"}
+    checkpoint.check_meta(state, expect, f"BC checkpoint {path}")
     try:
         agent.load_bc(state["agent"], init=bool(cfg.load_bc))
     except RuntimeError as e:  # shape mismatch (e.g. another hidden_dim)
@@ -173,19 +162,3 @@ def make_rewarder(cfg: DictConfig, demos: Demos | None, agent: DDPGAgent, device
     settings = OmegaConf.to_container(cfg.rewarder, resolve=True)
     settings.pop("_target_")
     return cls.build(context, **settings)
-
-
-def meta(cfg: DictConfig, agent: DDPGAgent) -> dict:
-    """What a checkpoint was trained for (checked when it is loaded)."""
-    return {
-        "suite": cfg.suite.name,
-        "task": cfg.task.name,
-        "obs_type": cfg.obs_type,
-        "obs_shape": list(agent.obs_shape),
-        "action_shape": list(agent.action_shape),
-        "seed": int(cfg.seed),
-    }
-
-
-def config_yaml(cfg: DictConfig) -> str:
-    return OmegaConf.to_yaml(cfg, resolve=True)

@@ -16,6 +16,7 @@ import numpy as np
 import torch
 
 from rot.episode import Episode
+from rot.episode_store import EpisodeStore
 
 
 class Batch(NamedTuple):
@@ -195,6 +196,17 @@ class ReplayBuffer:
             discount=torch.from_numpy(bootstrap.astype(np.float32)).unsqueeze(1).to(dev),
             next_obs=torch.from_numpy(self._stack(next_idx)).to(dev, non_blocking=True),
         )
+
+    def rebuild_from(self, store: EpisodeStore, obs_type: str) -> None:
+        """Refill the ring from the episode files ``store`` keeps, each in the slots it had
+        (then :meth:`load_state_dict` restores the RNG and checks the ring)."""
+        kept = list(store.kept)
+        if kept:
+            self.head = kept[0][1]
+        for index, head, _ in kept:
+            if self.head != head:
+                raise RuntimeError(f"episode {index}: replay slot {self.head} != {head}")
+            self.add_episode(store.load(index), obs_type)
 
     def state_dict(self) -> dict:
         """Sampling RNG and counters (the contents are rebuilt from the episode files)."""

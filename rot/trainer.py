@@ -138,12 +138,12 @@ class Trainer:
         """Everything a killed run needs to continue exactly (taken between episodes): agent,
         optimizers and targets, rewarder (scale, target, refresh counter), counters, RNGs (global,
         replay, expert sampler, train env), the replay's episode files and the log position."""
-        state = {
-            "meta": factory.meta(self.cfg, self.agent),
-            "config": factory.config_yaml(self.cfg),
-            "agent": self.agent.state_dict(),
-            "rewarder": self.rewarder.state_dict(),
-            "counters": {
+        state = checkpoint.agent_checkpoint(
+            self.cfg,
+            self.agent,
+            "run",
+            rewarder=self.rewarder.state_dict(),
+            counters={
                 "step": self.step,
                 "episode": self.episode,
                 "frame": self.frame,
@@ -153,24 +153,19 @@ class Trainer:
                 "last_eval_frame": self._last_eval_frame,
                 "log_rows": self.logger.rows(),
             },
-            "last_eval": dict(self._last_eval),
-            "start_eval": dict(self._start_eval),
-            "rng": rng_state(),
-            "replay": self.replay.state_dict(),
-            "store": self.store.state_dict() if self.store is not None else None,
-            "expert_rng": self.expert.generator.get_state() if self.expert is not None else None,
-            "train_env_rng": self.train_env.suite_env.get_rng_state(),
-        }
+            last_eval=dict(self._last_eval),
+            start_eval=dict(self._start_eval),
+            rng=rng_state(),
+            replay=self.replay.state_dict(),
+            store=self.store.state_dict() if self.store is not None else None,
+            expert_rng=self.expert.generator.get_state() if self.expert is not None else None,
+            train_env_rng=self.train_env.suite_env.get_rng_state(),
+        )
         return checkpoint.save_run_checkpoint(self.run_dir, self.frame, state)
 
     def _restore(self, state: dict, where: Path) -> None:
         """Load a :meth:`save` checkpoint and rebuild the replay from the episode files."""
-        meta = factory.meta(self.cfg, self.agent)
-        if state.get("meta") != meta:
-            raise CheckpointError(
-                f"cannot resume from {where}: it was trained for {state.get('meta')}, this run "
-                f"is {meta}"
-            )
+        checkpoint.check_meta(state, checkpoint.meta(self.cfg, self.agent), f"resume: {where}")
         if state.get("store") is None or self.store is None:
             raise CheckpointError(
                 f"cannot resume from {where}: the run kept no episode files (keep_episodes=false),"
@@ -186,13 +181,7 @@ class Trainer:
         self._start_eval = dict(state.get("start_eval", {}))
         self.store.load_state_dict(state["store"])
         self.store.drop_after(self.episode - 1)  # written after the checkpoint: replayed anew
-        kept = list(self.store.kept)
-        if kept:
-            self.replay.head = kept[0][1]
-        for index, head, _ in kept:
-            if self.replay.head != head:
-                raise RuntimeError(f"episode {index}: replay slot {self.replay.head} != {head}")
-            self.replay.add_episode(self.store.load(index), self.cfg.obs_type)
+        self.replay.rebuild_from(self.store, self.cfg.obs_type)
         self.replay.load_state_dict(state["replay"])
         if self.expert is not None and state["expert_rng"] is not None:
             self.expert.generator.set_state(state["expert_rng"])

@@ -18,7 +18,7 @@ def main(cfg: DictConfig) -> float:
 
 
 def train_expert(cfg: DictConfig) -> float:
-    from rot import checkpoint, factory, paths, resume
+    from rot import checkpoint, paths, resume
     from rot.trainer import Trainer
 
     hydra_cfg = HydraConfig.get()
@@ -27,15 +27,7 @@ def train_expert(cfg: DictConfig) -> float:
     trainer = Trainer(cfg, run_dir, resume_from=ckpt)
     metrics = trainer.train()
     out = paths.resolve(cfg.expert_path)
-    checkpoint.save(
-        out,
-        {
-            "meta": factory.meta(cfg, trainer.agent),
-            "config": factory.config_yaml(cfg),
-            "agent": trainer.agent.state_dict(),
-            "eval": metrics,
-        },
-    )
+    checkpoint.save(out, checkpoint.agent_checkpoint(cfg, trainer.agent, "expert", eval=metrics))
     print(f"expert eval return {metrics['eval/episode_reward']:.1f}; saved to {out}", flush=True)
     return metrics["eval/episode_reward"]
 

@@ -59,3 +59,30 @@ def test_logger_namespaces(tmp_path):
     with open(tmp_path / "eval.csv") as f:
         row = next(csv.DictReader(f))
     assert row == {"frame": "10", "step": "5", "success_rate": "1.0", "bc/lambda": "0.5"}
+
+
+def test_every_checkpoint_kind_shares_one_layout_and_one_meta_check():
+    from types import SimpleNamespace
+
+    from omegaconf import OmegaConf
+
+    from rot.errors import CheckpointError
+
+    cfg = OmegaConf.create(
+        {"suite": {"name": "metaworld"}, "task": {"name": "hammer"}, "obs_type": "features",
+         "seed": 3}
+    )  # fmt: skip
+    agent = SimpleNamespace(obs_shape=(39,), action_shape=(4,), state_dict=lambda: {"w": 1})
+    state = checkpoint.agent_checkpoint(cfg, agent, "bc", eval={"x": 1.0})
+    assert state["kind"] == "bc" and state["agent"] == {"w": 1} and state["eval"] == {"x": 1.0}
+    assert state["meta"] == {
+        "suite": "metaworld", "task": "hammer", "obs_type": "features", "obs_shape": [39],
+        "action_shape": [4], "seed": 3,
+    }  # fmt: skip
+    assert OmegaConf.create(state["config"]).task.name == "hammer"  # the agent is rebuilt from it
+    checkpoint.check_meta(state, {"task": "hammer", "obs_shape": [39]}, "BC checkpoint x")
+    with pytest.raises(CheckpointError, match="BC checkpoint x was trained for task='hammer', this "
+                       "run needs 'drawer_close'"):  # fmt: skip
+        checkpoint.check_meta(state, {"task": "drawer_close"}, "BC checkpoint x")
+    with pytest.raises(CheckpointError, match="was trained for seed=None"):
+        checkpoint.check_meta({}, {"seed": 1}, "resume: y")
