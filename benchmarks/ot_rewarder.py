@@ -89,11 +89,13 @@ def _shipped(suite: str, task: str, obs_type: str, n: int, t: int):
     """Episode and demos from a shipped demo file: the episode is demo 0 three steps late (and,
     for features, with noise); the demos are the first ``n``."""
     from rot.demos import load_demos
+    from rot.obs_spec import ObsSpec
     from rot.paths import REPO_ROOT
 
     path = REPO_ROOT / "expert_demos" / suite / task / "demos.npz"
     demos = load_demos(path, require_pixels=obs_type == "pixels")
-    obs = demos.observations(obs_type, 3)[:n, : t + 1]
+    spec = ObsSpec.pixels(84, 3) if obs_type == "pixels" else ObsSpec.features(39)
+    obs = demos.observations(spec)[:n, : t + 1]
     late = np.concatenate([obs[0, :1].repeat(3, 0), obs[0, :-3]])
     if obs_type == "features":
         late = late + 0.01 * np.random.default_rng(0).normal(size=late.shape).astype(np.float32)
@@ -111,6 +113,7 @@ SHIPPED = {(63, 1): ("metaworld", "drawer_close"), (500, 10): ("dmc", "cartpole_
 def _case(obs_type, t, n, kind, rng, device, repeats) -> str:
     """One table row: time every path on the same episode and demos, errors vs float64."""
     from rot import networks
+    from rot.obs_spec import ObsSpec
     from rot.ot import sinkhorn
     from rot.rewarders.ot import OTRewarder
     from rot.sinkhorn_cpu import sinkhorn_cpu
@@ -147,7 +150,8 @@ def _case(obs_type, t, n, kind, rng, device, repeats) -> str:
     }
     medians = {}
     for name, kw in variants.items():
-        rw = OTRewarder(demos, target, obs_type, 3, device, scale_rule="fixed", **kw)
+        spec = ObsSpec.pixels(84, 3) if obs_type == "pixels" else ObsSpec.features(demos.shape[-1])
+        rw = OTRewarder(demos, target, spec, device, scale_rule="fixed", **kw)
         med, lo, hi, ours = _time(lambda rw=rw: rw.rewards(ep), repeats, device)  # demo cache warm
         err = float((ours.cpu().double() - ref).abs().max() / scale)
         medians[name] = med

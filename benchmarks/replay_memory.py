@@ -39,11 +39,11 @@ def _rss_gb() -> float:
 
 def synthetic() -> None:
     from rot.episode import Episode
+    from rot.obs_spec import ObsSpec
     from rot.replay import ReplayBuffer
 
     before = _rss_gb()
-    replay = ReplayBuffer(CAPACITY, (3, 84, 84), np.uint8, 1, nstep=3, discount=0.99,
-                          frame_stack=3)  # fmt: skip
+    replay = ReplayBuffer(CAPACITY, ObsSpec.pixels(84, 3), 1, nstep=3, discount=0.99)
     allocated = _rss_gb()
     rng = np.random.default_rng(0)
     frames = rng.integers(0, 256, (501, 3, 84, 84), dtype=np.uint8)
@@ -57,7 +57,7 @@ def synthetic() -> None:
             successes=np.zeros(500, bool),
             rewards=np.zeros(500, np.float32),
         )
-        replay.add_episode(ep, "pixels")
+        replay.add_episode(ep)
         episodes += 1
     full = _rss_gb()
     replay.sample(256)

@@ -26,6 +26,7 @@ from timing import fmt, time_ms
 from torch.utils.data import DataLoader, IterableDataset, get_worker_info
 
 from rot.episode import Episode
+from rot.obs_spec import ObsSpec
 from rot.replay import ReplayBuffer
 
 NSTEP, DISCOUNT, BATCH = 3, 0.99, 256
@@ -103,18 +104,16 @@ def _write_drqv2(episodes: list[Episode], obs: str, directory: Path) -> None:
 
 
 def _ours(episodes, obs: str) -> ReplayBuffer:
-    pixels = obs == "pixels"
+    spec = ObsSpec.pixels(84, 3) if obs == "pixels" else ObsSpec.features(39)
     replay = ReplayBuffer(
         capacity=sum(len(e) + 1 for e in episodes),
-        obs_shape=(3, 84, 84) if pixels else (39,),
-        obs_dtype=np.uint8 if pixels else np.float32,
+        obs_spec=spec,
         action_dim=4,
         nstep=NSTEP,
         discount=DISCOUNT,
-        frame_stack=3 if pixels else 1,
     )
     for ep in episodes:
-        replay.add_episode(ep, obs)
+        replay.add_episode(ep)
     return replay
 
 

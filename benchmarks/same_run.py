@@ -78,6 +78,8 @@ CASES: dict[str, tuple[list[str], list[str] | None]] = {
     "normalize_q": (["agent.normalize_q=true"], None),
     "conservative": (["agent.conservative_weight=0.1"], None),
     "critic_warmup": (["critic_warmup_frames=126"], None),
+    "pixels": (["obs_type=pixels"], None),
+    "pixels_dac": (["obs_type=pixels", "method=dac"], None),
 }
 TIMING = ("time", "fps", "wall", "hour")
 
@@ -95,9 +97,10 @@ def _run(code: Path, work: Path, overrides: list[str]) -> Path:
     env = {**os.environ, "PYTHONPATH": str(code), "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
     weights = work / "weights"
     common = [*TINY, f"weights_dir={weights}"]
-    if not (weights / "metaworld_features").exists():
+    obs = [o for o in overrides if o.startswith("obs_type=")]  # BC of the same observations
+    if not weights.exists():
         subprocess.run(
-            [sys.executable, str(code / "scripts" / "pretrain_bc.py"), *common, "bc_steps=50",
+            [sys.executable, str(code / "scripts" / "pretrain_bc.py"), *common, *obs, "bc_steps=50",
              "eval_every_steps=50", "num_eval_episodes=1", f"hydra.run.dir={work / 'bc'}"],
             env=env, check=True, capture_output=True,
         )  # fmt: skip

@@ -29,7 +29,7 @@ def pretrain_bc(cfg: DictConfig, run_dir: str | Path) -> tuple[Path, dict[str, f
     try:
         demos = factory.load_task_demos(cfg, train_env)
         agent = factory.make_agent(cfg, train_env, device)
-        sampler = ExpertSampler(demos, cfg.obs_type, cfg.suite.frame_stack, device, seed=cfg.seed)
+        sampler = ExpertSampler(demos, train_env.obs_spec, device, seed=cfg.seed)
         print(
             f"BC on {len(demos)} demo(s), {len(sampler)} (obs, action) pairs, {cfg.bc_steps} steps",
             flush=True,

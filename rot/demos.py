@@ -26,8 +26,8 @@ from pathlib import Path
 
 import numpy as np
 
-from rot.envs.base import stack_frames
 from rot.errors import UserError
+from rot.obs_spec import ObsSpec
 
 SCHEMA_VERSION = 1
 _REQUIRED = (
@@ -62,12 +62,12 @@ class Demos:
     def __len__(self) -> int:
         return len(self.actions)
 
-    def observations(self, obs_type: str, frame_stack: int) -> np.ndarray:
-        """What the agent sees, ``(N, T+1, *obs_shape)``: features, or frame-stacked pixels."""
-        if obs_type == "pixels":
+    def observations(self, obs_spec: ObsSpec) -> np.ndarray:
+        """What the agent sees, ``(N, T+1, *obs_spec.shape)``: features, or stacked pixels."""
+        if obs_spec.is_pixels:
             if self.pixels is None:
                 raise DemoError(f"demos of {self.suite}/{self.task} have no pixels")
-            return np.stack([stack_frames(p, frame_stack) for p in self.pixels])
+            return np.stack([obs_spec.stack(p) for p in self.pixels])
         return self.features
 
     def select(self, num: int) -> Demos:
@@ -212,15 +212,15 @@ class ExpertSampler:
 
     Args:
         demos: the expert episodes.
-        obs_type, frame_stack: how observations are built.
+        obs_spec: the run's observations (how demos become them).
         device: torch device for batches.
         seed: sampling seed.
     """
 
-    def __init__(self, demos: Demos, obs_type: str, frame_stack: int, device, seed: int = 0):
+    def __init__(self, demos: Demos, obs_spec: ObsSpec, device, seed: int = 0):
         import torch
 
-        obs = demos.observations(obs_type, frame_stack)[:, :-1]  # (N, T, ...)
+        obs = demos.observations(obs_spec)[:, :-1]  # (N, T, ...)
         self.obs = torch.as_tensor(obs.reshape(-1, *obs.shape[2:]), device=device)
         self.action = torch.as_tensor(
             demos.actions.reshape(-1, demos.actions.shape[-1]), device=device

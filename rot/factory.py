@@ -13,6 +13,7 @@ from rot.agents.regularizers import BCRegularizer, NoRegularizer
 from rot.demos import DemoError, Demos, load_demos
 from rot.envs import Env, make_env
 from rot.errors import CheckpointError, ConfigError, MissingFileError
+from rot.obs_spec import ObsSpec
 from rot.rewarders.base import Rewarder, RewarderContext
 
 
@@ -42,20 +43,21 @@ def make_eval_env(cfg: DictConfig, seed: int | None = None, record_pixels: bool 
 
 def load_task_demos(cfg: DictConfig, env: Env) -> Demos:
     """The first ``cfg.num_demos`` demos of the task, checked against the env's shapes."""
+    spec = env.obs_spec
     demos = load_demos(
         paths.demo_file(cfg),
         num_demos=cfg.num_demos,
         suite=cfg.suite.name,
         task=cfg.task.name,
-        require_pixels=cfg.obs_type == "pixels",
+        require_pixels=spec.is_pixels,
     )
     where = paths.demo_file(cfg)
     if demos.actions.shape[-1] != env.action_shape[0]:
         raise DemoError(
             f"{where}: action dim {demos.actions.shape[-1]} != env's {env.action_shape}"
         )
-    if demos.pixels is not None and cfg.obs_type == "pixels":
-        size = (cfg.suite.img_size, cfg.suite.img_size)
+    if demos.pixels is not None and spec.is_pixels:
+        size = spec.frame_shape[1:]
         if tuple(demos.pixels.shape[-2:]) != size:
             raise DemoError(
                 f"{where}: demo frames are {demos.pixels.shape[-2:]}, suite needs {size}"
@@ -66,13 +68,6 @@ def load_task_demos(cfg: DictConfig, env: Env) -> Demos:
             f"{env.suite_env.features_dim}"
         )
     return demos
-
-
-def observation_shape(cfg: DictConfig, env: Env) -> tuple[int, ...]:
-    if cfg.obs_type == "pixels":
-        s = cfg.suite.img_size
-        return (3 * cfg.suite.frame_stack, s, s)
-    return env.observation_shape
 
 
 def make_regularizer(cfg: DictConfig) -> BCRegularizer | NoRegularizer:
@@ -90,9 +85,9 @@ def make_agent(cfg: DictConfig, env: Env, device) -> DDPGAgent:
     return instantiate(
         agent_cfg,
         regularizer=make_regularizer(cfg),
-        obs_shape=observation_shape(cfg, env),
+        obs_shape=env.obs_spec.shape,
         action_shape=env.action_shape,
-        obs_type=cfg.obs_type,
+        obs_type=env.obs_spec.kind,
         device=device,
         _convert_="all",
     )
@@ -145,17 +140,18 @@ def needs_demos(cfg: DictConfig) -> bool:
     return bool(uses or cfg.load_bc or make_regularizer(cfg).active)
 
 
-def make_rewarder(cfg: DictConfig, demos: Demos | None, agent: DDPGAgent, device) -> Rewarder:
+def make_rewarder(
+    cfg: DictConfig, demos: Demos | None, agent: DDPGAgent, obs_spec: ObsSpec, device
+) -> Rewarder:
     """The ``cfg.rewarder`` class, built from its settings and the run's context (demos, the
-    agent's feature processor, ...: ``rot/rewarders/base.py``)."""
+    agent's feature processor, the observations: ``rot/rewarders/base.py``)."""
     cls = get_class(cfg.rewarder._target_)
     if not (isinstance(cls, type) and issubclass(cls, Rewarder)):
         raise ConfigError(f"rewarder._target_={cfg.rewarder._target_} is not a rot Rewarder")
     context = RewarderContext(
-        demo_obs=None if demos is None else demos.observations(cfg.obs_type, cfg.suite.frame_stack),
+        demo_obs=None if demos is None else demos.observations(obs_spec),
         feature_processor=agent.feature_processor(),
-        obs_type=cfg.obs_type,
-        frame_stack=cfg.suite.frame_stack,
+        obs_spec=obs_spec,
         device=device,
         action_dim=agent.action_shape[0],
     )

@@ -17,6 +17,7 @@ import torch
 
 from rot.episode import Episode
 from rot.episode_store import EpisodeStore
+from rot.obs_spec import ObsSpec, stack_offsets
 
 
 class Batch(NamedTuple):
@@ -42,11 +43,11 @@ class ReplayBuffer:
 
     Args:
         capacity: number of observation slots (about one transition each).
-        obs_shape: unstacked observation shape, ``(3, H, W)`` or ``(d,)``.
-        obs_dtype: ``np.uint8`` for pixels, ``np.float32`` for features.
+        obs_spec: the run's observations: each slot holds one unstacked record
+            (``obs_spec.frame_shape``, ``obs_spec.dtype``); samples are stacked to
+            ``obs_spec.shape``.
         action_dim: A.
         nstep, discount: n-step return settings.
-        frame_stack: frames stacked at sample time (1 for features).
         device: where batches go.
         seed: sampling RNG seed.
     """
@@ -54,23 +55,22 @@ class ReplayBuffer:
     def __init__(
         self,
         capacity: int,
-        obs_shape: tuple[int, ...],
-        obs_dtype,
+        obs_spec: ObsSpec,
         action_dim: int,
         nstep: int,
         discount: float,
-        frame_stack: int = 1,
         device="cpu",
         seed: int = 0,
     ) -> None:
         if nstep < 1:
             raise ValueError(f"nstep must be >= 1, got {nstep}")
         self.capacity = int(capacity)
-        self.obs_shape = tuple(obs_shape)
+        self.obs_spec = obs_spec
+        self.obs_shape = obs_spec.frame_shape
         self.nstep, self.gamma = nstep, discount
-        self.frame_stack = frame_stack
+        self.frame_stack = obs_spec.frame_stack
         self.device = torch.device(device)
-        self.obs = np.empty((self.capacity, *self.obs_shape), dtype=obs_dtype)
+        self.obs = np.empty((self.capacity, *self.obs_shape), dtype=obs_spec.dtype)
         self.action = np.zeros((self.capacity, action_dim), dtype=np.float32)
         self.reward = np.zeros(self.capacity, dtype=np.float32)
         self.not_done = np.ones(self.capacity, dtype=np.float32)  # 0 where o_{t+1} is terminal
@@ -87,11 +87,11 @@ class ReplayBuffer:
     def __len__(self) -> int:
         return len(self._valid_idx)
 
-    def add_episode(self, episode: Episode, obs_type: str, terminal: bool = False) -> None:
+    def add_episode(self, episode: Episode, terminal: bool = False) -> None:
         """Store an episode whose ``rewards`` are set (raises otherwise)."""
         if episode.rewards is None:
             raise ValueError("episode has no rewards: relabel it with a rewarder first")
-        obs = episode.observations(obs_type)
+        obs = episode.observations(self.obs_spec.kind)
         t = len(episode)
         if t + 1 > self.capacity:
             raise ValueError(f"episode of {t} steps does not fit a replay of {self.capacity}")
@@ -122,8 +122,7 @@ class ReplayBuffer:
         """Frame-stacked observations of slots ``idx`` (first frame repeated at episode start)."""
         if self.frame_stack == 1:
             return self.obs[idx]
-        back = np.arange(self.frame_stack - 1, -1, -1)  # k-1 .. 0
-        offsets = np.minimum(back[None, :], self.pos[idx][:, None])  # (B, k)
+        offsets = stack_offsets(self.pos[idx], self.frame_stack)  # (B, k)
         slots = (idx[:, None] - offsets) % self.capacity
         frames = self.obs[slots]  # (B, k, C, H, W)
         return frames.reshape(len(idx), -1, *self.obs_shape[1:])
@@ -197,7 +196,7 @@ class ReplayBuffer:
             next_obs=torch.from_numpy(self._stack(next_idx)).to(dev, non_blocking=True),
         )
 
-    def rebuild_from(self, store: EpisodeStore, obs_type: str) -> None:
+    def rebuild_from(self, store: EpisodeStore) -> None:
         """Refill the ring from the episode files ``store`` keeps, each in the slots it had
         (then :meth:`load_state_dict` restores the RNG and checks the ring)."""
         kept = list(store.kept)
@@ -206,7 +205,7 @@ class ReplayBuffer:
         for index, head, _ in kept:
             if self.head != head:
                 raise RuntimeError(f"episode {index}: replay slot {self.head} != {head}")
-            self.add_episode(store.load(index), obs_type)
+            self.add_episode(store.load(index))
 
     def state_dict(self) -> dict:
         """Sampling RNG and counters (the contents are rebuilt from the episode files)."""

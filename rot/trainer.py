@@ -52,19 +52,17 @@ class Trainer:
         self.expert = None
         if self.demos is not None:
             self.expert = ExpertSampler(
-                self.demos, cfg.obs_type, cfg.suite.frame_stack, self.device, seed=cfg.seed
+                self.demos, self.train_env.obs_spec, self.device, seed=cfg.seed
             )
-        self.rewarder = factory.make_rewarder(cfg, self.demos, self.agent, self.device)
-        unstacked = (3, cfg.suite.img_size, cfg.suite.img_size)
-        pixels = cfg.obs_type == "pixels"
+        self.rewarder = factory.make_rewarder(
+            cfg, self.demos, self.agent, self.train_env.obs_spec, self.device
+        )
         self.replay = ReplayBuffer(
             capacity=cfg.replay_buffer_size,
-            obs_shape=unstacked if pixels else self.train_env.observation_shape,
-            obs_dtype=np.uint8 if pixels else np.float32,
+            obs_spec=self.train_env.obs_spec,
             action_dim=self.train_env.action_shape[0],
             nstep=cfg.nstep,
             discount=cfg.discount,
-            frame_stack=cfg.suite.frame_stack if pixels else 1,
             device=self.device,
             seed=cfg.seed,
         )
@@ -181,7 +179,7 @@ class Trainer:
         self._start_eval = dict(state.get("start_eval", {}))
         self.store.load_state_dict(state["store"])
         self.store.drop_after(self.episode - 1)  # written after the checkpoint: replayed anew
-        self.replay.rebuild_from(self.store, self.cfg.obs_type)
+        self.replay.rebuild_from(self.store)
         self.replay.load_state_dict(state["replay"])
         if self.expert is not None and state["expert_rng"] is not None:
             self.expert.generator.set_state(state["expert_rng"])
@@ -283,7 +281,7 @@ class Trainer:
                 ) from e
         with self._stats.timed("store"):  # the replay and the episode file on disk
             head = self.replay.head
-            self.replay.add_episode(episode, self.cfg.obs_type)
+            self.replay.add_episode(episode)
             if self.store is not None:
                 self.store.add(self.episode, episode, head)
         self.episode += 1

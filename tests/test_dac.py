@@ -9,6 +9,7 @@ from test_replay import batch_at
 from torch import nn
 
 from rot.episode import Episode
+from rot.obs_spec import ObsSpec
 from rot.replay import ReplayBuffer
 from rot.rewarders.dac import (
     DACRewarder,
@@ -86,7 +87,7 @@ def _fp(dim=3, feat=4):
 
 def _rewarder(fp, **kw):
     demo_obs = np.zeros((1, 6, 3), np.float32)
-    return DACRewarder(demo_obs, fp, "features", 1, "cpu", action_dim=2, hidden_dim=32, **kw)
+    return DACRewarder(demo_obs, fp, ObsSpec.features(3), "cpu", action_dim=2, hidden_dim=32, **kw)
 
 
 def test_discriminator_separates_and_never_trains_the_agent_encoder():
@@ -126,14 +127,14 @@ def test_batch_rewards_are_rescored_with_the_current_discriminator():
     rng = np.random.default_rng(0)
     fp = _fp()
     rw = _rewarder(fp, lr=1e-2)
-    rb = ReplayBuffer(100, (3,), np.float32, 2, nstep=3, discount=0.9, seed=1)
+    rb = ReplayBuffer(100, ObsSpec.features(3), 2, nstep=3, discount=0.9, seed=1)
     episodes = []
     for t in (7, 5):
         ep = _episode(rng.normal(size=(t + 1, 3)).astype(np.float32), rng.normal(size=(t, 2)))
         ep.actions = ep.actions.astype(np.float32)
         rw.relabel(ep, fp, frames=2 * t)
         episodes.append(ep)
-        rb.add_episode(ep, "features")
+        rb.add_episode(ep)
     stored = np.concatenate([episodes[0].rewards, [0.0], episodes[1].rewards, [0.0]])
 
     def by_hand(idx):

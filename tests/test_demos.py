@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from rot.demos import DemoError, Demos, ExpertSampler, load_demos, save_demos
+from rot.obs_spec import ObsSpec
 
 SHIPPED = [
     "hammer",
@@ -61,7 +62,7 @@ def test_roundtrip_and_reproducible_bytes(tmp_path):
     back = load_demos(tmp_path / "a.npz", num_demos=2, suite="metaworld", task="drawer_close")
     assert len(back) == 2
     np.testing.assert_array_equal(back.pixels, d.pixels[:2])
-    obs = back.observations("pixels", 3)
+    obs = back.observations(ObsSpec.pixels(8, 3))
     assert obs.shape == (2, 6, 9, 8, 8)
     np.testing.assert_array_equal(obs[0, 0, 0:3], obs[0, 0, 6:9])  # first frame repeated
 
@@ -118,7 +119,7 @@ def test_request_mismatches(tmp_path):
 
 def test_expert_sampler_pairs():
     d = _demos(n=2, t=4, pixels=False)
-    s = ExpertSampler(d, "features", 1, "cpu", seed=0)
+    s = ExpertSampler(d, ObsSpec.features(39), "cpu", seed=0)
     assert len(s) == 8
     b = s.sample(64)
     feats = d.features[:, :-1].reshape(-1, 39)

@@ -43,7 +43,7 @@ def _rollout(env, actions):
 def test_features_spec_length_and_expert_success():
     env = make_env(SUITE, _task(), "features", seed=0)
     try:
-        assert env.observation_shape == (39,) and env.action_shape == (4,)
+        assert env.obs_spec.shape == (39,) and env.action_shape == (4,)
         ts = env.reset()
         assert ts.first and ts.observation.dtype == np.float32 and ts.pixels is None
         steps, success = 0, False

@@ -51,7 +51,7 @@ SPECS = [
 def test_specs_length_and_determinism(suite, task, dim, adim, steps):
     envs = [_env(suite, task, seed=4) for _ in range(2)]
     try:
-        assert envs[0].observation_shape == (dim,) and envs[0].action_shape == (adim,)
+        assert envs[0].obs_spec.shape == (dim,) and envs[0].action_shape == (adim,)
         rng = np.random.default_rng(0)
         actions = rng.uniform(-1, 1, (steps, adim)).astype(np.float32)
         runs = []

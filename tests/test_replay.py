@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from rot.episode import Episode
+from rot.obs_spec import ObsSpec
 from rot.replay import ReplayBuffer
 
 
@@ -31,8 +32,8 @@ def batch_at(rb: ReplayBuffer, idx: np.ndarray, **sample_kwargs):
 
 
 def test_nstep_return_by_hand():
-    rb = ReplayBuffer(100, (2,), np.float32, 1, nstep=3, discount=0.9)
-    rb.add_episode(_episode(5), "features")  # rewards 1..5, obs 0..5
+    rb = ReplayBuffer(100, ObsSpec.features(2), 1, nstep=3, discount=0.9)
+    rb.add_episode(_episode(5))  # rewards 1..5, obs 0..5
     idx = np.array([0, 1, 2, 3, 4])
     ret, boot, nxt = batch_at(rb, idx)
     # t=0: 1 + .9*2 + .81*3 ; t=2: 3 + .9*4 + .81*5 ; t=3: 4 + .9*5 (2 steps left) ; t=4: 5
@@ -48,8 +49,8 @@ def test_nstep_return_by_hand():
 
 
 def test_terminal_stops_bootstrap_and_rewards():
-    rb = ReplayBuffer(100, (2,), np.float32, 1, nstep=3, discount=0.5)
-    rb.add_episode(_episode(4), "features", terminal=True)  # o_4 terminal
+    rb = ReplayBuffer(100, ObsSpec.features(2), 1, nstep=3, discount=0.5)
+    rb.add_episode(_episode(4), terminal=True)  # o_4 terminal
     ret, boot, _ = batch_at(rb, np.array([0, 1, 2, 3]))
     np.testing.assert_allclose(ret, [1 + 1.0 + 0.75, 2 + 1.5 + 1.0, 3 + 2.0, 4.0])
     # t=0 ends at o_3 (not terminal): bootstrap 0.5^3; every later window reaches terminal o_4
@@ -57,9 +58,9 @@ def test_terminal_stops_bootstrap_and_rewards():
 
 
 def test_last_observation_never_sampled_and_episodes_kept_apart():
-    rb = ReplayBuffer(100, (2,), np.float32, 1, nstep=3, discount=0.99, seed=1)
-    rb.add_episode(_episode(3, start=0.0), "features")
-    rb.add_episode(_episode(3, start=100.0), "features")
+    rb = ReplayBuffer(100, ObsSpec.features(2), 1, nstep=3, discount=0.99, seed=1)
+    rb.add_episode(_episode(3, start=0.0))
+    rb.add_episode(_episode(3, start=100.0))
     assert len(rb) == 6  # 2 episodes x 3 transitions
     b = rb.sample(500)
     o, n = b.obs[:, 0].numpy(), b.next_obs[:, 0].numpy()
@@ -78,14 +79,14 @@ def test_frame_stack_repeats_first_frame():
         successes=np.zeros(t, bool),
         rewards=np.zeros(t, np.float32),
     )
-    rb = ReplayBuffer(50, (3, 2, 2), np.uint8, 1, nstep=1, discount=0.99, frame_stack=3)
-    rb.add_episode(ep, "pixels")
+    rb = ReplayBuffer(50, ObsSpec("pixels", (3, 2, 2), 3), 1, nstep=1, discount=0.99)
+    rb.add_episode(ep)
     stacked = rb._stack(np.arange(t + 1))[:, ::3, 0, 0]  # one channel per stacked frame
     np.testing.assert_array_equal(stacked, [[0, 0, 0], [0, 0, 1], [0, 1, 2], [1, 2, 3], [2, 3, 4]])
 
 
 def test_ring_overwrite_invalidates_broken_stacks():
-    rb = ReplayBuffer(10, (3, 1, 1), np.uint8, 1, nstep=1, discount=0.99, frame_stack=3)
+    rb = ReplayBuffer(10, ObsSpec("pixels", (3, 1, 1), 3), 1, nstep=1, discount=0.99)
 
     def ep(v):
         px = np.full((5, 3, 1, 1), v, np.uint8)
@@ -98,23 +99,23 @@ def test_ring_overwrite_invalidates_broken_stacks():
             np.zeros(4, np.float32),
         )
 
-    rb.add_episode(ep(1), "pixels")  # slots 0-4
-    rb.add_episode(ep(2), "pixels")  # slots 5-9
-    rb.add_episode(ep(3), "pixels")  # slots 0-4 again; slots 5, 6 of ep 2 stay valid (pos 0, 1)?
+    rb.add_episode(ep(1))  # slots 0-4
+    rb.add_episode(ep(2))  # slots 5-9
+    rb.add_episode(ep(3))  # slots 0-4 again; slots 5, 6 of ep 2 stay valid (pos 0, 1)?
     # slot 5 is ep2's t=0 (looks back 0): valid; slot 6 (t=1) looks back into slot 5: valid;
     # nothing of ep2 looks back across into ep3 except via slot 5-1=4 which ep2 never reads.
     for _ in range(5):
         b = rb.sample(256)
         frames = b.obs.numpy().reshape(256, 3, 3)[:, :, 0]
         assert np.all(frames == frames[:, :1])  # every stack comes from a single episode
-    rb.add_episode(ep(4), "pixels")  # slots 5-9: ep 3 intact, ep 2 gone
+    rb.add_episode(ep(4))  # slots 5-9: ep 3 intact, ep 2 gone
     b = rb.sample(256)
     frames = b.obs.numpy().reshape(256, 3, 3)[:, :, 0]
     assert set(np.unique(frames)) == {3, 4}
 
 
 def test_wrap_mid_episode_invalidates_stale_tail():
-    rb = ReplayBuffer(7, (3, 1, 1), np.uint8, 1, nstep=1, discount=0.99, frame_stack=3)
+    rb = ReplayBuffer(7, ObsSpec("pixels", (3, 1, 1), 3), 1, nstep=1, discount=0.99)
 
     def ep(v, t):
         px = np.full((t + 1, 3, 1, 1), v, np.uint8)
@@ -127,8 +128,8 @@ def test_wrap_mid_episode_invalidates_stale_tail():
             np.zeros(t, np.float32),
         )
 
-    rb.add_episode(ep(1, 5), "pixels")  # slots 0-5 (pos 0..5)
-    rb.add_episode(ep(2, 2), "pixels")  # slots 6, 0, 1 -> ep1's slots 2, 3 lose their history
+    rb.add_episode(ep(1, 5))  # slots 0-5 (pos 0..5)
+    rb.add_episode(ep(2, 2))  # slots 6, 0, 1 -> ep1's slots 2, 3 lose their history
     assert not rb.valid[2] and not rb.valid[3]
     b = rb.sample(512)
     frames = b.obs.numpy().reshape(512, 3, 3)[:, :, 0]
@@ -136,12 +137,12 @@ def test_wrap_mid_episode_invalidates_stale_tail():
 
 
 def test_errors():
-    rb = ReplayBuffer(10, (2,), np.float32, 1, nstep=3, discount=0.99)
+    rb = ReplayBuffer(10, ObsSpec.features(2), 1, nstep=3, discount=0.99)
     with pytest.raises(ValueError, match="empty"):
         rb.sample(4)
     ep = _episode(3)
     ep.rewards = None
     with pytest.raises(ValueError, match="rewarder"):
-        rb.add_episode(ep, "features")
+        rb.add_episode(ep)
     with pytest.raises(ValueError, match="does not fit"):
-        rb.add_episode(_episode(20), "features")
+        rb.add_episode(_episode(20))

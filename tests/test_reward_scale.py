@@ -7,10 +7,13 @@ import torch
 from test_rewarder import _episode, _traj
 from torch import nn
 
+from rot.obs_spec import ObsSpec
 from rot.ot import cosine_cost, ot_rewards, sinkhorn
 from rot.replay import ReplayBuffer
 from rot.rewarders import OTRewarder, StepwiseRewarder
 from rot.rewarders.scale import RewardScale
+
+SPEC = ObsSpec.features(3)  # the test trajectories: 3 features per step
 
 
 def _ot_return(x, y):
@@ -22,7 +25,12 @@ def _ot_return(x, y):
 def test_first_episode_rule_is_the_papers():
     demos = np.stack([_traj(20, 0.0)])
     rw = OTRewarder(
-        demos, nn.Identity(), "features", 1, "cpu", scale_rule="first_episode", scale_factor=10.0
+        demos,
+        nn.Identity(),
+        ObsSpec.features(3),
+        "cpu",
+        scale_rule="first_episode",
+        scale_factor=10.0,
     )
     first = _traj(20, 0.3)
     rw.relabel(_episode(first), nn.Identity(), frames=40)
@@ -34,13 +42,17 @@ def test_first_episode_rule_is_the_papers():
 
 def test_null_reference_rule_by_hand():
     demos = np.stack([_traj(20, 0.0), _traj(20, 0.7)])
-    rw = OTRewarder(demos, nn.Identity(), "features", 1, "cpu", scale_factor=10.0)  # the default
+    rw = OTRewarder(
+        demos, nn.Identity(), ObsSpec.features(3), "cpu", scale_factor=10.0
+    )  # the default
     # no rollout involved: each demo's first observation held still, against that demo
     nulls = [_ot_return(np.repeat(d[:1], len(d), 0), d) for d in demos]
     expect = 10.0 / np.mean(np.abs(nulls))
     np.testing.assert_allclose(rw.null_returns().numpy(), nulls, rtol=1e-4)
     for phase in (0.05, 2.0):  # whatever the first episode is, the scale is the same
-        other = OTRewarder(demos, nn.Identity(), "features", 1, "cpu", scale_rule="null_reference")
+        other = OTRewarder(
+            demos, nn.Identity(), ObsSpec.features(3), "cpu", scale_rule="null_reference"
+        )
         other.relabel(_episode(_traj(20, phase)), nn.Identity(), frames=40)
         assert other.scale == pytest.approx(expect, rel=1e-4)
     # the null trajectory scores -c and the demo itself about 0 (the entropic floor)
@@ -60,7 +72,12 @@ def test_null_reference_recomputed_at_a_target_refresh():
     demos = np.stack([_traj(20, 0.0)])
     online = Scaled()
     rw = OTRewarder(
-        demos, online, "features", 1, "cpu", scale_rule="null_reference", target_update_frames=50
+        demos,
+        online,
+        ObsSpec.features(3),
+        "cpu",
+        scale_rule="null_reference",
+        target_update_frames=50,
     )
     rw.relabel(_episode(_traj(20, 0.1)), online, frames=40)
     s0 = rw.scale
@@ -75,17 +92,17 @@ def test_null_reference_recomputed_at_a_target_refresh():
 
 def test_fixed_rule_cap_and_state_roundtrip():
     demos = np.stack([_traj(20, 0.0)])
-    rw = OTRewarder(demos, nn.Identity(), "features", 1, "cpu", scale_rule="fixed", scale=7.0)
+    rw = OTRewarder(demos, nn.Identity(), ObsSpec.features(3), "cpu", scale_rule="fixed", scale=7.0)
     rw.relabel(_episode(_traj(20, 0.2)), nn.Identity(), frames=40)
     assert rw.scale == 7.0
     capped = OTRewarder(
-        demos, nn.Identity(), "features", 1, "cpu", scale_rule="first_episode", scale_cap=3.0
+        demos, nn.Identity(), ObsSpec.features(3), "cpu", scale_rule="first_episode", scale_cap=3.0
     )
     capped.relabel(_episode(_traj(20, 0.01)), nn.Identity(), frames=40)  # close match: huge
     first = 10.0 / abs(_ot_return(_traj(20, 0.01), demos[0]))
     assert first > 3.0 and capped.scale == 3.0
     other = OTRewarder(
-        demos, nn.Identity(), "features", 1, "cpu", scale_rule="first_episode", scale_cap=3.0
+        demos, nn.Identity(), ObsSpec.features(3), "cpu", scale_rule="first_episode", scale_cap=3.0
     )
     other.load_state_dict(capped.state_dict())
     assert other.scale == 3.0 and other.reward_scale.set
@@ -96,8 +113,7 @@ def test_degenerate_first_return_warns_and_falls_back():
     rw = StepwiseRewarder(
         demos,
         nn.Identity(),
-        "features",
-        1,
+        ObsSpec.features(3),
         "cpu",
         cost="euclidean",
         scale_rule="first_episode",
@@ -123,11 +139,11 @@ def test_bad_scale_settings_name_the_key(kw, match):
 
 
 def test_replay_stores_raw_rewards_and_scales_batches():
-    rb = ReplayBuffer(100, (3,), np.float32, 1, nstep=3, discount=0.9, seed=0)
+    rb = ReplayBuffer(100, ObsSpec.features(3), 1, nstep=3, discount=0.9, seed=0)
     ep = _episode(_traj(10, 0.0))
     raw = np.linspace(-1.0, -0.1, 10).astype(np.float32)
     ep.rewards = raw.copy()
-    rb.add_episode(ep, "features")
+    rb.add_episode(ep)
     np.testing.assert_array_equal(rb.reward[:10], raw)  # stored unscaled
     rb.rng = np.random.default_rng(1)
     b1 = rb.sample(64, reward_scale=1.0)
@@ -152,12 +168,12 @@ def test_sampled_returns_equal_the_old_prescaled_store_bit_for_bit():
     scale = 10.0 / float(raw_t.sum().abs())
     old_store = (scale * raw_t).numpy().astype(np.float32)  # what relabel stored before
     ep = _episode(rng.normal(size=(41, 3)).astype(np.float32))
-    new = ReplayBuffer(100, (3,), np.float32, 1, nstep=3, discount=0.99, seed=0)
-    old = ReplayBuffer(100, (3,), np.float32, 1, nstep=3, discount=0.99, seed=0)
+    new = ReplayBuffer(100, ObsSpec.features(3), 1, nstep=3, discount=0.99, seed=0)
+    old = ReplayBuffer(100, ObsSpec.features(3), 1, nstep=3, discount=0.99, seed=0)
     ep.rewards = raw_t.numpy()
-    new.add_episode(ep, "features")
+    new.add_episode(ep)
     ep.rewards = old_store
-    old.add_episode(ep, "features")
+    old.add_episode(ep)
     np.testing.assert_array_equal(
         new.sample(256, reward_scale=scale).reward.numpy(), old.sample(256).reward.numpy()
     )
@@ -165,9 +181,9 @@ def test_sampled_returns_equal_the_old_prescaled_store_bit_for_bit():
 
 def test_target_update_frames_null_never_refreshes_and_bad_value_is_refused():
     demos = np.stack([_traj(10, 0.0)])
-    rw = OTRewarder(demos, nn.Identity(), "features", 1, "cpu", target_update_frames=None)
+    rw = OTRewarder(demos, nn.Identity(), ObsSpec.features(3), "cpu", target_update_frames=None)
     for _ in range(50):
         rw.relabel(_episode(_traj(10, 0.3)), nn.Identity(), frames=1000)
     assert rw.num_refreshes == 0
     with pytest.raises(ValueError, match="target_update_frames must be >= 1 or null"):
-        OTRewarder(demos, nn.Identity(), "features", 1, "cpu", target_update_frames=0)
+        OTRewarder(demos, nn.Identity(), ObsSpec.features(3), "cpu", target_update_frames=0)

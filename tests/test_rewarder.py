@@ -6,6 +6,7 @@ import torch
 from torch import nn
 
 from rot.episode import Episode
+from rot.obs_spec import ObsSpec
 from rot.rewarders import EnvRewarder, OTRewarder
 
 
@@ -37,7 +38,7 @@ def _episode(obs):
 
 
 def _rewarder(demos, fp, **kw):
-    return OTRewarder(demos, fp, "features", 1, "cpu", **kw)
+    return OTRewarder(demos, fp, ObsSpec.features(3), "cpu", **kw)
 
 
 def test_picks_closest_demo_and_auto_scales():
@@ -129,7 +130,9 @@ def test_stepwise_reward_by_hand(cost):
     rng = np.random.default_rng(0)
     demos = rng.normal(size=(2, 5, 3)).astype(np.float32)  # T_e = 4
     obs = rng.normal(size=(8, 3)).astype(np.float32)  # T = 7 > T_e: the demo's last step repeats
-    rw = StepwiseRewarder(demos, nn.Identity(), "features", 1, "cpu", cost=cost, scale_rule="fixed")
+    rw = StepwiseRewarder(
+        demos, nn.Identity(), ObsSpec.features(3), "cpu", cost=cost, scale_rule="fixed"
+    )
     ep = _episode(obs)
     m = rw.relabel(ep, nn.Identity(), frames=14)
 
@@ -198,10 +201,10 @@ def test_every_rewarder_config_builds_through_the_contract(rewarder, cls, uses_d
     agent = DDPGAgent((3,), (2,), "features", "cpu", hidden_dim=16, feature_dim=4)
 
     class Demos:  # what make_rewarder reads of a demo file
-        def observations(self, obs_type, frame_stack):
+        def observations(self, obs_spec):
             return np.stack([_traj(20, 0.0), _traj(20, 0.5)])
 
-    rw = factory.make_rewarder(cfg, Demos(), agent, "cpu")
+    rw = factory.make_rewarder(cfg, Demos(), agent, ObsSpec.features(3), "cpu")
     assert type(rw).__name__ == cls and isinstance(rw, Rewarder)
     assert rw.uses_demos is uses_demos and factory.needs_demos(cfg) is uses_demos
     assert isinstance(rw, LearnedRewarder) is learned is rw.recomputes_rewards
@@ -226,4 +229,4 @@ def test_a_target_that_is_not_a_rewarder_is_refused():
         cfg = compose("train_rot", ["rewarder=env", "rewarder._target_=torch.nn.Identity"])
     agent = DDPGAgent((3,), (2,), "features", "cpu", hidden_dim=16, feature_dim=4)
     with pytest.raises(ConfigError, match="not a rot Rewarder"):
-        factory.make_rewarder(cfg, None, agent, "cpu")
+        factory.make_rewarder(cfg, None, agent, ObsSpec.features(3), "cpu")

@@ -4,8 +4,9 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from rot.envs.base import OBS_TYPES, Env, SuiteEnv, TimeStep, stack_frames
+from rot.envs.base import OBS_TYPES, Env, SuiteEnv, TimeStep
 from rot.errors import ConfigError
+from rot.obs_spec import ObsSpec, stack_frames
 
 
 def _make_metaworld(task_cfg, seed: int, variation_seed: int, img_size: int) -> SuiteEnv:
@@ -101,7 +102,17 @@ def make_env(
         episode_frames=task_cfg.episode_frames,
         frame_stack=suite_cfg.frame_stack,
         record_pixels=record_pixels,
+        img_size=suite_cfg.img_size,
     )
 
 
-__all__ = ["Env", "SuiteEnv", "TimeStep", "OBS_TYPES", "make_env", "stack_frames", "SUITES"]
+__all__ = [
+    "Env",
+    "ObsSpec",
+    "SuiteEnv",
+    "TimeStep",
+    "OBS_TYPES",
+    "make_env",
+    "stack_frames",
+    "SUITES",
+]

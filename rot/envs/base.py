@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-OBS_TYPES = ("features", "pixels")
+from rot.obs_spec import OBS_TYPES, ObsSpec
 
 
 class SuiteEnv(abc.ABC):
@@ -79,6 +79,9 @@ class Env:
         episode_frames: physics steps per episode (the last agent step may repeat fewer times).
         frame_stack: frames stacked along channels for ``pixels``.
         record_pixels: also render frames when ``obs_type=features`` (demo collection, videos).
+        img_size: the suite env's frame size (needed for ``pixels``).
+
+    ``obs_spec`` (:class:`~rot.obs_spec.ObsSpec`) describes the observations for everyone else.
     """
 
     def __init__(
@@ -89,9 +92,12 @@ class Env:
         episode_frames: int,
         frame_stack: int,
         record_pixels: bool = False,
+        img_size: int | None = None,
     ) -> None:
         if obs_type not in OBS_TYPES:
             raise ValueError(f"obs_type must be one of {OBS_TYPES}, got {obs_type!r}")
+        if obs_type == "pixels" and img_size is None:
+            raise ValueError("obs_type=pixels needs the frame size (img_size)")
         if action_repeat < 1 or episode_frames < 1 or frame_stack < 1:
             raise ValueError("action_repeat, episode_frames and frame_stack must be >= 1")
         self.suite_env = suite_env
@@ -105,10 +111,10 @@ class Env:
         self.render_seconds = 0.0  # time spent rendering observations (the trainer's time/render)
         self.episode_steps = -(-episode_frames // action_repeat)  # agent steps per episode
         self.action_shape = (suite_env.action_dim,)
-        if obs_type == "features":
-            self.observation_shape: tuple[int, ...] = (suite_env.features_dim,)
+        if obs_type == "pixels":
+            self.obs_spec = ObsSpec.pixels(img_size, frame_stack)
         else:
-            self.observation_shape = ()  # set at first reset from the frame size
+            self.obs_spec = ObsSpec.features(suite_env.features_dim)
 
     def _timestep(self, features, reward, success, first, last) -> TimeStep:
         features = np.asarray(features, dtype=np.float32)
@@ -117,13 +123,15 @@ class Env:
             t0 = time.perf_counter()
             pixels = self.suite_env.render()
             self.render_seconds += time.perf_counter() - t0
-        if self.obs_type == "pixels":
+        if self.obs_spec.is_pixels:
+            if pixels.shape != self.obs_spec.frame_shape:
+                raise ValueError(f"frames are {pixels.shape}, expected {self.obs_spec.frame_shape}")
+            # online frame stacking: the rule of rot.obs_spec.stack_frames (first frame repeated)
             if first:
                 self._frames.extend([pixels] * self.frame_stack)
             else:
                 self._frames.append(pixels)
             observation = np.concatenate(list(self._frames), axis=0)
-            self.observation_shape = observation.shape
         else:
             observation = features
         return TimeStep(observation, features, pixels, float(reward), bool(success), first, last)
@@ -156,17 +164,3 @@ class Env:
 
     def close(self) -> None:
         self.suite_env.close()
-
-
-def stack_frames(frames: np.ndarray, frame_stack: int) -> np.ndarray:
-    """Stack consecutive frames along channels as :class:`Env` does (first frame repeated).
-
-    Args:
-        frames: ``(T, C, H, W)``.
-    Returns:
-        ``(T, frame_stack*C, H, W)``; row t holds frames ``t-k+1 .. t`` (clipped at 0).
-    """
-    t = np.arange(len(frames))
-    idx = np.clip(t[:, None] + np.arange(-frame_stack + 1, 1)[None, :], 0, None)  # (T, k)
-    stacked = frames[idx]  # (T, k, C, H, W)
-    return stacked.reshape(len(frames), -1, *frames.shape[2:])

@@ -20,6 +20,7 @@ import torch
 from torch import nn
 
 from rot.episode import Episode
+from rot.obs_spec import ObsSpec
 
 
 @dataclass(frozen=True)
@@ -29,14 +30,13 @@ class RewarderContext:
     demo_obs: ``(N, T_e+1, *obs_shape)`` expert observations as the agent sees them (features,
     or frame-stacked uint8 pixels); None when the run has no demos (the env reward).
     feature_processor: the agent's online ``f_phi`` (encoder + actor trunk).
-    obs_type: ``features`` or ``pixels``; frame_stack: frames stacked for pixels.
+    obs_spec: the run's observations (:class:`~rot.obs_spec.ObsSpec`).
     device: where rewards are computed; action_dim: A.
     """
 
     demo_obs: np.ndarray | None
     feature_processor: nn.Module
-    obs_type: str
-    frame_stack: int
+    obs_spec: ObsSpec
     device: torch.device | str
     action_dim: int
 

@@ -17,6 +17,7 @@ from torch import nn
 
 from rot.episode import Episode
 from rot.networks import RandomShiftsAug, mlp, weight_init
+from rot.obs_spec import ObsSpec
 from rot.rewarders.base import LearnedRewarder, RewarderContext
 from rot.rewarders.target import TargetFeatureRewarder
 
@@ -86,7 +87,7 @@ class DACRewarder(TargetFeatureRewarder, LearnedRewarder):
     Args:
         demo_obs: ``(N, T_e+1, *obs_shape)`` expert observations (only their shape is used here:
             expert batches come from the trainer's expert sampler).
-        feature_processor, obs_type, frame_stack, device, target_update_frames,
+        feature_processor, obs_spec, device, target_update_frames,
             encode_batch_size: as :class:`~rot.rewarders.target.TargetFeatureRewarder`.
         action_dim: A.
         hidden_dim: discriminator width.
@@ -104,7 +105,7 @@ class DACRewarder(TargetFeatureRewarder, LearnedRewarder):
     def build(cls, context: RewarderContext, **settings) -> DACRewarder:
         c = context
         return cls(
-            c.demo_obs, c.feature_processor, c.obs_type, c.frame_stack, c.device,
+            c.demo_obs, c.feature_processor, c.obs_spec, c.device,
             action_dim=c.action_dim, **settings,
         )  # fmt: skip
 
@@ -112,8 +113,7 @@ class DACRewarder(TargetFeatureRewarder, LearnedRewarder):
         self,
         demo_obs: np.ndarray,
         feature_processor: nn.Module,
-        obs_type: str,
-        frame_stack: int,
+        obs_spec: ObsSpec,
         device,
         action_dim: int,
         hidden_dim: int = 1024,
@@ -127,8 +127,7 @@ class DACRewarder(TargetFeatureRewarder, LearnedRewarder):
     ) -> None:
         super().__init__(
             feature_processor,
-            obs_type,
-            frame_stack,
+            obs_spec,
             device,
             target_update_frames,
             encode_batch_size,
@@ -140,7 +139,7 @@ class DACRewarder(TargetFeatureRewarder, LearnedRewarder):
         self.grad_penalty = grad_penalty
         self.scale = float(scale)
         self.use_actions = use_actions
-        self.aug = RandomShiftsAug(augmentation_pad if obs_type == "pixels" else 0)
+        self.aug = RandomShiftsAug(augmentation_pad if obs_spec.is_pixels else 0)
 
     def _inputs(self, obs: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
         return self.disc.inputs(self.encode(obs), action.float())

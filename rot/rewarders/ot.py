@@ -14,6 +14,7 @@ from torch import nn
 from rot import ot
 from rot.episode import Episode
 from rot.errors import ConfigError
+from rot.obs_spec import ObsSpec
 from rot.rewarders.scale import RewardScale
 from rot.rewarders.target import TargetFeatureRewarder
 
@@ -37,8 +38,7 @@ class ClosestDemoRewarder(TargetFeatureRewarder):
             (features, or frame-stacked uint8 pixels).
         feature_processor: the agent's online ``f_phi`` (encoder + trunk); a frozen target copy
             is taken now and refreshed every ``target_update_frames`` frames.
-        obs_type: ``features`` or ``pixels`` (which observations of an episode to read).
-        frame_stack: frames stacked for pixels.
+        obs_spec: the run's observations (:class:`~rot.obs_spec.ObsSpec`).
         device: where the features and costs are computed.
         cost: ``cosine`` or ``euclidean``.
         scale_rule: how the reward scale is set (``rot/rewarders/scale.py``): ``first_episode``
@@ -57,8 +57,7 @@ class ClosestDemoRewarder(TargetFeatureRewarder):
         self,
         demo_obs: np.ndarray,
         feature_processor: nn.Module,
-        obs_type: str,
-        frame_stack: int,
+        obs_spec: ObsSpec,
         device,
         cost: str = "cosine",
         scale_rule: str = "null_reference",
@@ -72,8 +71,7 @@ class ClosestDemoRewarder(TargetFeatureRewarder):
             raise ConfigError(f"unknown OT cost {cost!r}; known: {sorted(COSTS)}")
         super().__init__(
             feature_processor,
-            obs_type,
-            frame_stack,
+            obs_spec,
             device,
             target_update_frames,
             encode_batch_size,
@@ -180,7 +178,7 @@ class OTRewarder(ClosestDemoRewarder):
     the episode's and the demo's target features, ``r_t = -sum_j C_tj P_tj``.
 
     Args:
-        demo_obs, feature_processor, obs_type, frame_stack, device, cost, scale_rule, scale,
+        demo_obs, feature_processor, obs_spec, device, cost, scale_rule, scale,
             scale_factor, scale_cap, target_update_frames, encode_batch_size: as
             :class:`ClosestDemoRewarder`.
         epsilon, num_iters: Sinkhorn settings.
@@ -195,8 +193,7 @@ class OTRewarder(ClosestDemoRewarder):
         self,
         demo_obs: np.ndarray,
         feature_processor: nn.Module,
-        obs_type: str,
-        frame_stack: int,
+        obs_spec: ObsSpec,
         device,
         epsilon: float = 0.01,
         num_iters: int = 100,
@@ -204,7 +201,7 @@ class OTRewarder(ClosestDemoRewarder):
         precision: str = "mixed",
         **matching,
     ) -> None:
-        super().__init__(demo_obs, feature_processor, obs_type, frame_stack, device, **matching)
+        super().__init__(demo_obs, feature_processor, obs_spec, device, **matching)
         if precision not in PRECISIONS:
             raise ConfigError(f"OT precision {precision!r} unknown; known: {sorted(PRECISIONS)}")
         self.epsilon, self.num_iters, self.tol = epsilon, num_iters, tol

@@ -7,9 +7,9 @@ import copy
 import torch
 from torch import nn
 
-from rot.envs.base import stack_frames
 from rot.episode import Episode
 from rot.errors import ConfigError
+from rot.obs_spec import ObsSpec
 from rot.rewarders.base import Rewarder, RewarderContext
 
 
@@ -22,8 +22,7 @@ class TargetFeatureRewarder(Rewarder):
 
     Args:
         feature_processor: the agent's online feature processor.
-        obs_type: ``features`` or ``pixels`` (which observations of an episode to read).
-        frame_stack: frames stacked for pixels.
+        obs_spec: the run's observations (which records of an episode to read, how to stack).
         device: where the features are computed.
         target_update_frames: refresh after this many frames; None: never (the features of the
             starting policy for the whole run, what the 2022 code's Meta-World runs had).
@@ -32,15 +31,14 @@ class TargetFeatureRewarder(Rewarder):
 
     @classmethod
     def build(cls, context: RewarderContext, **settings) -> TargetFeatureRewarder:
-        """``cls(demo_obs, feature_processor, obs_type, frame_stack, device, **settings)``."""
+        """``cls(demo_obs, feature_processor, obs_spec, device, **settings)``."""
         c = context
-        return cls(c.demo_obs, c.feature_processor, c.obs_type, c.frame_stack, c.device, **settings)
+        return cls(c.demo_obs, c.feature_processor, c.obs_spec, c.device, **settings)
 
     def __init__(
         self,
         feature_processor: nn.Module,
-        obs_type: str,
-        frame_stack: int,
+        obs_spec: ObsSpec,
         device,
         target_update_frames: int | None,
         encode_batch_size: int,
@@ -50,8 +48,7 @@ class TargetFeatureRewarder(Rewarder):
                 f"rewarder.target_update_frames must be >= 1 or null (never), got "
                 f"{target_update_frames}"
             )
-        self.obs_type = obs_type
-        self.frame_stack = frame_stack
+        self.obs_spec = obs_spec
         self.device = torch.device(device)
         self.target_update_frames = target_update_frames
         self.encode_batch_size = encode_batch_size
@@ -75,11 +72,9 @@ class TargetFeatureRewarder(Rewarder):
             self.refresh(feature_processor)
 
     def episode_observations(self, episode: Episode) -> torch.Tensor:
-        """``(T+1, *obs_shape)`` observations of an episode as the agent sees them (pixels
-        frame-stacked), on the device."""
-        obs = episode.observations(self.obs_type)
-        if self.obs_type == "pixels":
-            obs = stack_frames(obs, self.frame_stack)
+        """``(T+1, *obs_spec.shape)`` observations of an episode as the agent sees them, on the
+        device."""
+        obs = self.obs_spec.stack(episode.observations(self.obs_spec.kind))
         return torch.as_tensor(obs, device=self.device)
 
     @torch.no_grad()
