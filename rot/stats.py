@@ -54,12 +54,19 @@ def _rng(seed: int):
 
 
 @contextlib.contextmanager
-def _quiet():
-    """arch (rliable's bootstrap) warns that ``random_state`` will change; the tables pass one
-    so that they are reproducible."""
-    with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", category=FutureWarning, module="arch")
-        yield
+def _seeded_bootstrap(seed: int):
+    """rliable 1.2's stratified bootstrap draws its resamples from numpy's *global* RNG
+    (``np.random.choice`` in ``StratifiedBootstrap.update_indices``), whatever ``random_state``
+    it is given: seed the global RNG for the call (and restore it after), so that the tables are
+    reproducible. arch's warning that ``random_state`` will change is silenced."""
+    state = np.random.get_state()
+    np.random.seed(seed)
+    try:
+        with warnings.catch_warnings():
+            warnings.filterwarnings("ignore", category=FutureWarning, module="arch")
+            yield
+    finally:
+        np.random.set_state(state)
 
 
 def mean_ci(values: np.ndarray, reps: int = 2000, seed: int = 0) -> tuple[np.ndarray, ...]:
@@ -95,7 +102,7 @@ def iqm_with_ci(
         return np.array([metrics.aggregate_iqm(x)])
 
     scores = {k: np.asarray(v, dtype=np.float64) for k, v in score_dict.items()}
-    with _quiet():
+    with _seeded_bootstrap(seed):
         points, cis = rly.get_interval_estimates(
             scores,
             aggregate,
@@ -121,7 +128,7 @@ def probability_of_improvement(
     x, y = np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64)
     if x.shape[1] != y.shape[1]:
         raise ValueError(f"x has {x.shape[1]} tasks, y {y.shape[1]}: compare on the same tasks")
-    with _quiet():
+    with _seeded_bootstrap(seed):
         points, cis = rly.get_interval_estimates(
             {"pair": (x, y)},
             metrics.probability_of_improvement,
@@ -163,7 +170,7 @@ def iqm_curve(
     def per_frame(x):
         return np.array([metrics.aggregate_iqm(x[..., f]) for f in range(x.shape[-1])])
 
-    with _quiet():
+    with _seeded_bootstrap(seed):
         points, cis = rly.get_interval_estimates(
             {"m": stacked},
             per_frame,

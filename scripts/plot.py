@@ -1,6 +1,7 @@
 """Learning curves (seed mean with 95% bootstrap CI bands, one panel per task, plus the IQM over
 tasks), the frames-to-90%-of-expert table and the ranking table (IQM with stratified-bootstrap
-CIs, strict success, handoff drop, probability of improvement), from run directories.
+CIs, strict success, handoff drop, probability of improvement), from run directories or the tidy
+CSVs of committed results (``rot/tidy.py``, ``benchmarks/tidy_results.py``).
 
     python scripts/plot.py runs/multirun/<time> [more runs ...] --out curves.png
     python scripts/plot.py <sweep> --group-by rewarder.scale_rule --reference first_episode
@@ -13,10 +14,12 @@ import collections
 
 
 def main() -> None:
-    from rot import plotting, ranking
+    from rot import plotting, ranking, tidy
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("paths", nargs="+", help="run directories or folders holding runs")
+    parser.add_argument(
+        "paths", nargs="+", help="run directories, folders holding runs, or tidy CSVs (rot/tidy.py)"
+    )
     parser.add_argument("--metric", default="success_rate", help="an eval.csv column")
     parser.add_argument("--fraction", type=float, default=0.9, help="of expert performance")
     parser.add_argument("--out", default="curves.png", help="the PNG to write")
@@ -34,8 +37,7 @@ def main() -> None:
     args = parser.parse_args()
     group_by = [k for k in args.group_by.split(",") if k] or None
 
-    dirs = plotting.find_runs(args.paths)
-    runs = [plotting.load_run(p, args.metric, group_by) for p in dirs]
+    runs = tidy.load_runs(args.paths, args.metric, group_by)
     curves = plotting.aggregate(runs)
     expert = {}
     for r in runs:
@@ -54,7 +56,7 @@ def main() -> None:
         strict = None
         if args.metric == "success_rate":  # the 2022 code's criterion beside it, if logged
             try:
-                strict = [plotting.load_run(p, "success_rate_strict", group_by) for p in dirs]
+                strict = tidy.load_runs(args.paths, "success_rate_strict", group_by)
             except ValueError as e:
                 print(f"(no strict-success column: {e})")
         print()

@@ -117,3 +117,21 @@ def test_runs_saved_with_agent_bc_answer_to_the_regularizer_keys():
     assert plotting.config_value(new, "regularizer.margin") == 0.1
     with pytest.raises(KeyError, match="no key 'regularizer.spread'"):
         plotting.config_value(old, "regularizer.spread")
+
+
+def test_bootstrap_tables_are_reproducible_and_leave_numpys_rng_alone():
+    # rliable's stratified bootstrap reads numpy's global RNG: without seeding it the CIs moved
+    # by 0.01 between two runs of the same plot.py command
+    scores = {
+        "a": np.random.default_rng(1).random((5, 4)),
+        "b": np.random.default_rng(2).random((5, 4)),
+    }
+    np.random.seed(123)
+    before = np.random.get_state()[1].copy()
+    first = stats.iqm_with_ci(scores, reps=300)
+    assert np.array_equal(np.random.get_state()[1], before)  # the caller's stream is untouched
+    np.random.random(10)  # whatever the global RNG did in between
+    assert stats.iqm_with_ci(scores, reps=300) == first
+    p1 = stats.probability_of_improvement(scores["a"], scores["b"], reps=300)
+    np.random.random(10)
+    assert stats.probability_of_improvement(scores["a"], scores["b"], reps=300) == p1

@@ -1,0 +1,37 @@
+"""Write a study's runs as one tidy CSV (``rot/tidy.py``): what benchmarks/results commits.
+
+    python benchmarks/tidy_results.py runs/bench/handoff_matrix/sweep --only '*_rot_s?' \\
+        '*_rot_paper_s?' --out benchmarks/results/handoff_matrix/evals.csv
+    python benchmarks/tidy_results.py <sweep> --group-by method,regularizer.margin --out ...
+    python scripts/plot.py benchmarks/results/handoff_matrix/evals.csv --reference rot_paper
+
+``--only`` keeps run directories whose name matches one of the globs; ``--bc`` adds the BC runs
+of another folder (method ``bc``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import fnmatch
+from pathlib import Path
+
+
+def main() -> None:
+    from rot import plotting, tidy
+
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("paths", nargs="+", help="run directories or folders of runs")
+    parser.add_argument("--out", required=True, type=Path)
+    parser.add_argument("--only", nargs="+", default=None, help="run-directory name globs")
+    parser.add_argument("--group-by", default="", help="as scripts/plot.py --group-by")
+    args = parser.parse_args()
+    dirs = plotting.find_runs(args.paths)
+    if args.only:
+        dirs = [d for d in dirs if any(fnmatch.fnmatch(d.name, g) for g in args.only)]
+    group_by = [k for k in args.group_by.split(",") if k] or None
+    n = tidy.write_tidy(dirs, args.out, group_by)
+    print(f"{n} runs -> {args.out}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,114 @@
+"""Committed results as one tidy CSV per study: a row per (group, task, seed, eval frame).
+
+Run directories hold logs, configs and checkpoints of one machine; a study's claim needs only
+its eval curves. :func:`write_tidy` keeps those, in long format (DrQ-v2 publishes its curves the
+same way), and :func:`load_tidy` reads them back as :class:`~rot.plotting.Run` objects, so
+``scripts/plot.py`` draws the curves and prints the tables from the CSV exactly as from the runs.
+
+Columns: ``group`` (the method, or the ``--group-by`` label), ``method`` (the preset), ``suite``,
+``task``, ``seed``, ``first_update_frame`` (the handoff metric's clock), ``frame``, then every
+metric of :data:`METRICS` the runs logged. A BC run is group ``bc`` with one row at frame 0.
+"""
+
+from __future__ import annotations
+
+import csv
+from collections import defaultdict
+from pathlib import Path
+
+import numpy as np
+
+from rot.plotting import Run, find_runs, load_run
+
+METRICS = ("success_rate", "success_rate_strict", "episode_reward")
+KEYS = ("group", "method", "suite", "task", "seed", "first_update_frame", "frame")
+
+
+def write_tidy(paths: list[str | Path], out: str | Path, group_by: list[str] | None = None) -> int:
+    """Every run under ``paths`` into ``out`` (groups as ``plot.py --group-by`` names them).
+
+    Returns the number of runs written."""
+    dirs = find_runs(paths)
+    rows: list[dict] = []
+    metrics: list[str] = []
+    for d in dirs:
+        per_metric = {}
+        for m in METRICS:
+            try:
+                per_metric[m] = load_run(d, m, group_by)
+            except ValueError:  # not logged by this run
+                continue
+        first = next(iter(per_metric.values()))
+        plain = load_run(d, next(iter(per_metric)))  # the method preset, not the group label
+        metrics += [m for m in per_metric if m not in metrics]
+        for k, frame in enumerate(first.frames):
+            row = {
+                "group": first.method,
+                "method": plain.method,
+                "suite": first.config["suite"]["name"],
+                "task": first.task,
+                "seed": first.seed,
+                "first_update_frame": first.first_update_frame,
+                "frame": int(frame),
+            }
+            row.update({m: repr(float(r.values[k])) for m, r in per_metric.items()})
+            rows.append(row)
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    columns = [*KEYS, *[m for m in METRICS if m in metrics]]
+    with out.open("w", newline="") as f:
+        writer = csv.DictWriter(f, columns, restval="")
+        writer.writeheader()
+        writer.writerows(rows)
+    return len(dirs)
+
+
+def load_tidy(path: str | Path, metric: str = "success_rate") -> list[Run]:
+    """The runs of a tidy CSV, one :class:`~rot.plotting.Run` per (group, task, seed)."""
+    path = Path(path)
+    with path.open() as f:
+        rows = list(csv.DictReader(f))
+    if not rows or metric not in rows[0]:
+        raise ValueError(f"{path}: no {metric!r} column")
+    by_run: dict[tuple, list[dict]] = defaultdict(list)
+    for row in rows:
+        by_run[(row["group"], row["suite"], row["task"], int(row["seed"]))].append(row)
+    runs = []
+    for (group, suite, task, seed), rs in by_run.items():
+        rs.sort(key=lambda r: int(r["frame"]))
+        config = {
+            "suite": {"name": suite, "success_at_end": _success_at_end(suite)},
+            "task": {"name": task},
+            "seed": seed,
+            "demo_dir": "expert_demos",
+            "num_seed_frames": int(rs[0]["first_update_frame"]),
+            "method": rs[0]["method"],
+        }
+        frames = np.array([int(r["frame"]) for r in rs])
+        values = np.array([float(r[metric]) for r in rs])
+        runs.append(Run(path, group, task, seed, frames, values, config))
+    return runs
+
+
+def _success_at_end(suite: str) -> bool:
+    """The suite's success criterion (``cfgs/suite/<suite>.yaml``), for the expert's level."""
+    import yaml
+
+    from rot.paths import REPO_ROOT
+
+    with open(REPO_ROOT / "cfgs" / "suite" / f"{suite}.yaml") as f:
+        return bool(yaml.safe_load(f).get("success_at_end", False))
+
+
+def load_runs(
+    paths: list[str | Path], metric: str = "success_rate", group_by: list[str] | None = None
+) -> list[Run]:
+    """Runs from run directories (or folders of them) and tidy CSVs alike."""
+    csvs = [Path(p) for p in paths if str(p).endswith(".csv")]
+    dirs = [p for p in paths if not str(p).endswith(".csv")]
+    if csvs and group_by:
+        raise ValueError("--group-by applies to run directories; a tidy CSV has its groups")
+    runs = [r for c in csvs for r in load_tidy(c, metric)]
+    if dirs:
+        runs += [load_run(d, metric, group_by) for d in find_runs(dirs)]
+    return runs
