@@ -1,7 +1,8 @@
-"""Summarize eval.csv files of ROT runs: success per eval frame, frames to 90% success, wall-clock.
+"""Summarize run directories of ROT runs: success per eval frame, frames to 90% success, and
+the wall clock and time per update their train.csv logged.
 
 Usage: python benchmarks/summarize.py runs/bench/drawer_close_features/rot_s*
-       python benchmarks/summarize.py benchmarks/results/drawer_close_features/rot_s*
+(committed studies keep only their eval curves: benchmarks/results/<study>/evals.csv)
 """
 
 from __future__ import annotations

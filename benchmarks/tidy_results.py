@@ -5,8 +5,9 @@
     python benchmarks/tidy_results.py <sweep> --group-by method,regularizer.margin --out ...
     python scripts/plot.py benchmarks/results/handoff_matrix/evals.csv --reference rot_paper
 
-``--only`` keeps run directories whose name matches one of the globs; ``--bc`` adds the BC runs
-of another folder (method ``bc``).
+``--only`` keeps run directories whose name matches one of the globs; ``--group-from-dirname``
+names groups after the run directories (``hammer_rot_margin0.05_s1`` -> ``rot_margin0.05``);
+``--rename rot=rot_paper`` relabels runs made before the default changed.
 """
 
 from __future__ import annotations
@@ -24,12 +25,20 @@ def main() -> None:
     parser.add_argument("--out", required=True, type=Path)
     parser.add_argument("--only", nargs="+", default=None, help="run-directory name globs")
     parser.add_argument("--group-by", default="", help="as scripts/plot.py --group-by")
+    parser.add_argument(
+        "--group-from-dirname",
+        action="store_true",
+        help="group = the run directory's name without the task and _s<seed> (rot/tidy.py)",
+    )
+    parser.add_argument("--rename", nargs="+", default=[], help="old=new group/method names")
     args = parser.parse_args()
     dirs = plotting.find_runs(args.paths)
     if args.only:
         dirs = [d for d in dirs if any(fnmatch.fnmatch(d.name, g) for g in args.only)]
     group_by = [k for k in args.group_by.split(",") if k] or None
-    n = tidy.write_tidy(dirs, args.out, group_by)
+    label = tidy.dirname_group if args.group_from_dirname else None
+    rename = dict(r.split("=", 1) for r in args.rename)
+    n = tidy.write_tidy(dirs, args.out, group_by, label, rename)
     print(f"{n} runs -> {args.out}")
 
 

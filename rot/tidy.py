@@ -13,7 +13,9 @@ metric of :data:`METRICS` the runs logged. A BC run is group ``bc`` with one row
 from __future__ import annotations
 
 import csv
+import re
 from collections import defaultdict
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -24,10 +26,31 @@ METRICS = ("success_rate", "success_rate_strict", "episode_reward")
 KEYS = ("group", "method", "suite", "task", "seed", "first_update_frame", "frame")
 
 
-def write_tidy(paths: list[str | Path], out: str | Path, group_by: list[str] | None = None) -> int:
-    """Every run under ``paths`` into ``out`` (groups as ``plot.py --group-by`` names them).
+def dirname_group(run_dir: Path, run: Run) -> str:
+    """A run's group from its directory name: ``<task>_<group>_s<seed>`` (the sweep scripts'
+    ``hydra.sweep.subdir``) gives ``<group>``; a BC run stays ``bc``."""
+    if run.method == "bc":
+        return "bc"
+    name = re.sub(r"_s\d+$", "", run_dir.name)
+    name = re.sub(r"^\d+_", "", name)  # a Hydra job number
+    if name.startswith(run.task + "_"):
+        name = name[len(run.task) + 1 :]
+    return name.removesuffix("_" + run.task) or run.method
+
+
+def write_tidy(
+    paths: list[str | Path],
+    out: str | Path,
+    group_by: list[str] | None = None,
+    label: Callable[[Path, Run], str] | None = None,
+    rename: dict[str, str] | None = None,
+) -> int:
+    """Every run under ``paths`` into ``out``: groups as ``plot.py --group-by`` names them, or
+    as ``label(run_dir, run)`` says (e.g. :func:`dirname_group`); ``rename`` maps group and
+    method names (``{"rot": "rot_paper"}`` for runs made before the default changed).
 
     Returns the number of runs written."""
+    rename = rename or {}
     dirs = find_runs(paths)
     rows: list[dict] = []
     metrics: list[str] = []
@@ -42,9 +65,10 @@ def write_tidy(paths: list[str | Path], out: str | Path, group_by: list[str] | N
         plain = load_run(d, next(iter(per_metric)))  # the method preset, not the group label
         metrics += [m for m in per_metric if m not in metrics]
         for k, frame in enumerate(first.frames):
+            group = label(d, first) if label else first.method
             row = {
-                "group": first.method,
-                "method": plain.method,
+                "group": rename.get(group, group),
+                "method": rename.get(plain.method, plain.method),
                 "suite": first.config["suite"]["name"],
                 "task": first.task,
                 "seed": first.seed,

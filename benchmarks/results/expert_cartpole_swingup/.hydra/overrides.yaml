@@ -1,7 +1,0 @@
-- suite=dmc
-- task=cartpole_swingup
-- seed=1
-- device=cpu
-- use_tensorboard=false
-- num_train_frames=300000
-- expert_path=weights/experts/dmc_cartpole_swingup/expert.pt

@@ -1,7 +1,0 @@
-- suite=dmc
-- task=walker_stand
-- seed=1
-- device=cpu
-- use_tensorboard=false
-- num_train_frames=300000
-- expert_path=weights/experts/dmc_walker_stand/expert.pt
