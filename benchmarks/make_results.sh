@@ -27,6 +27,7 @@ declare -A OPTS=(
   [particle]="--ours rot_paper"
   [handoff_pilot]="--ours null_reference_reg0 --reference first_episode_reg0 --profile handoff_pilot/profiles.png"
   [handoff_fetch]="--ours null_reference --reference first_episode"
+  [handoff_cartpole]="--metric episode_reward --reference rot_paper"
   [handoff_matrix]="--reference rot_paper --profile handoff_matrix/profiles.png"
   [handoff_levers]="--reference rot --profile handoff_levers/profiles.png"
 )
