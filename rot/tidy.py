@@ -62,7 +62,8 @@ def write_tidy(
             except ValueError:  # not logged by this run
                 continue
         first = next(iter(per_metric.values()))
-        plain = load_run(d, next(iter(per_metric)))  # the method preset, not the group label
+        # the method preset, not the group label (a second read only when they differ)
+        plain = load_run(d, next(iter(per_metric))) if group_by else first
         metrics += [m for m in per_metric if m not in metrics]
         for k, frame in enumerate(first.frames):
             group = label(d, first) if label else first.method
