@@ -30,6 +30,7 @@ declare -A OPTS=(
   [handoff_cartpole]="--metric episode_reward --reference rot_paper"
   [handoff_matrix]="--reference rot_paper --profile handoff_matrix/profiles.png"
   [handoff_levers]="--reference rot --profile handoff_levers/profiles.png"
+  [handoff_hammer_methods]="--reference rot_paper --profile handoff_hammer_methods/profiles.png"
 )
 studies=("$@")
 [ ${#studies[@]} -gt 0 ] || studies=("${!OPTS[@]}")
