@@ -12,7 +12,7 @@ expert: scripted        # scripted | trained (the train_expert default path) | <
 min_return: null        # keep only demos with at least this return (DMC: the expert's quality)
 weights_dir: weights
 expert_path: ${weights_dir}/experts/${suite.name}_${task.name}/expert.pt   # expert=trained
-record_pixels: true
+record_pixels: false    # states are always stored; pixels are rendered from them on use
 demo_dir: expert_demos  # as training reads them (cfgs/common.yaml)
 demo_path: null         # default: <demo_dir>/<suite>/<task>/demos.npz
 debug: false            # true: a user error raises with its traceback (default: one line)

@@ -9,7 +9,7 @@ from omegaconf import DictConfig
 
 from rot import paths
 from rot.config_check import check_config
-from rot.demos import Demos, save_demos
+from rot.demos import DemoError, Demos, save_demos
 from rot.envs import Env, make_env
 from rot.episode import Episode, EpisodeBuilder
 
@@ -45,13 +45,16 @@ def collect_demos(cfg: DictConfig, out: Path) -> Demos:
     """Roll out the expert until ``cfg.num_demos`` episodes pass :func:`keep`.
 
     ``cfg.expert``: ``scripted`` (the suite's controller) or the path of a trained expert
-    (``scripts/train_expert.py``; it acts on features while pixels are recorded).
+    (``scripts/train_expert.py``; it acts on features).
 
     Episode ``i`` uses env seed ``cfg.seed + i`` (so the file is reproducible and each demo's seed
-    is stored). At most ``cfg.max_attempts`` episodes are tried; then it fails clearly.
+    is stored). The simulator state of every step is stored (pixels are rendered from it on
+    use, ``rot/demo_frames.py``); ``cfg.record_pixels`` also stores the frames. At most
+    ``cfg.max_attempts`` episodes are tried; then it fails clearly.
     """
     check_config(cfg)
     kept: list = []
+    kept_states: list[np.ndarray] = []
     seeds: list[int] = []
     trained = None  # the loaded expert, when not scripted
     for attempt in range(cfg.max_attempts):
@@ -70,10 +73,12 @@ def collect_demos(cfg: DictConfig, out: Path) -> Demos:
             builder = EpisodeBuilder()
             ts = env.reset()
             builder.start(ts)
+            states = [env.suite_env.get_state()]  # what the frames are rendered from later
             while not ts.last:
                 action = policy(ts.features)
                 ts = env.step(action)
                 builder.add(action, ts)
+                states.append(env.suite_env.get_state())
             episode = builder.build()
         finally:
             env.close()
@@ -84,6 +89,7 @@ def collect_demos(cfg: DictConfig, out: Path) -> Demos:
         )
         if ok:
             kept.append(episode)
+            kept_states.append(np.stack(states))
             seeds.append(seed)
     if len(kept) < cfg.num_demos:
         raise RuntimeError(
@@ -99,7 +105,35 @@ def collect_demos(cfg: DictConfig, out: Path) -> Demos:
         rewards=np.stack([e.env_rewards for e in kept]),
         successes=np.stack([e.successes for e in kept]),
         seeds=np.asarray(seeds, dtype=np.int64),
+        states=np.stack(kept_states),
         pixels=np.stack([e.pixels for e in kept]) if cfg.record_pixels else None,
     )
     save_demos(out, demos)
     return demos
+
+
+def replay_states(demos: Demos, suite_cfg: DictConfig, task_cfg: DictConfig) -> np.ndarray:
+    """The simulator states ``(N, T+1, S)`` of demos recorded without them (schema version 1):
+    each demo's actions replayed from a reset with its collection seed.
+
+    Raises :class:`~rot.demos.DemoError` unless every replayed step reproduces the recorded
+    features bit for bit (a different simulator build, or demos not made by this collector)."""
+    out = []
+    for i, (seed, actions) in enumerate(zip(demos.seeds, demos.actions, strict=True)):
+        env = make_env(suite_cfg, task_cfg, "features", seed=int(seed))
+        try:
+            features = [env.reset().features]
+            states = [env.suite_env.get_state()]
+            for action in actions:
+                features.append(env.step(action).features)
+                states.append(env.suite_env.get_state())
+        finally:
+            env.close()
+        gap = float(np.abs(np.stack(features) - demos.features[i]).max())
+        if gap != 0.0:
+            raise DemoError(
+                f"{demos.suite}/{demos.task} demo {i} (seed {seed}): replaying its actions does "
+                f"not reproduce its features (max difference {gap:.3g}); recollect instead"
+            )
+        out.append(np.stack(states))
+    return np.stack(out)

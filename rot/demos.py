@@ -1,6 +1,6 @@
 """Expert demonstrations: a versioned, pickle-free file format, its validator and loader.
 
-Format (schema version 1): one ``.npz`` per task (a zip of ``.npy`` arrays, read with
+Format (schema version 2): one ``.npz`` per task (a zip of ``.npy`` arrays, read with
 ``allow_pickle=False``) holding N episodes of T agent steps:
 
 | array | shape | dtype |
@@ -8,13 +8,19 @@ Format (schema version 1): one ``.npz`` per task (a zip of ``.npy`` arrays, read
 | ``schema_version`` | () | int64 |
 | ``suite``, ``task`` | () | unicode |
 | ``features`` | (N, T+1, d) | float32 |
+| ``states`` (optional) | (N, T+1, S) | float64, the simulator state of each step |
 | ``pixels`` (optional) | (N, T+1, 3, H, W) | uint8, unstacked frames |
 | ``actions`` | (N, T, A) | float32 in [-1, 1] |
 | ``rewards`` | (N, T) | float32, environment reward |
 | ``successes`` | (N, T) | bool |
 | ``seeds`` | (N,) | int64, the collection seed of each episode |
 
-Files are written with fixed zip timestamps, so the same demos give the same bytes.
+``states`` (``SuiteEnv.get_state``: MuJoCo's qpos, qvel, act and mocap; dm_control's
+``physics.get_state()``) replace pixels in the shipped files: a run that trains on pixels renders
+them from the states with its own renderer on first use and caches them outside the repository
+(``rot/demo_frames.py``). ``pixels`` remain for demos that have no simulator (imported 2022 files).
+Version 1 files (no ``states``) still load. Files are written with fixed zip timestamps, so the
+same demos give the same bytes.
 """
 
 from __future__ import annotations
@@ -29,7 +35,8 @@ import numpy as np
 from rot.errors import UserError
 from rot.obs_spec import ObsSpec
 
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2
+READABLE_VERSIONS = (1, 2)  # version 1: the same fields without ``states``
 _REQUIRED = (
     "schema_version",
     "suite",
@@ -58,6 +65,7 @@ class Demos:
     successes: np.ndarray
     seeds: np.ndarray
     pixels: np.ndarray | None = None
+    states: np.ndarray | None = None
 
     def __len__(self) -> int:
         return len(self.actions)
@@ -66,7 +74,10 @@ class Demos:
         """What the agent sees, ``(N, T+1, *obs_spec.shape)``: features, or stacked pixels."""
         if obs_spec.is_pixels:
             if self.pixels is None:
-                raise DemoError(f"demos of {self.suite}/{self.task} have no pixels")
+                raise DemoError(
+                    f"demos of {self.suite}/{self.task} have no pixels: render them from their "
+                    f"states first (rot.demo_frames.with_frames)"
+                )
             return np.stack([obs_spec.stack(p) for p in self.pixels])
         return self.features
 
@@ -77,7 +88,7 @@ class Demos:
                 f"asked for {num} demos of {self.suite}/{self.task}, file has {len(self)}"
             )
         kw = {f.name: getattr(self, f.name) for f in fields(self)}
-        for k in ("features", "actions", "rewards", "successes", "seeds", "pixels"):
+        for k in ("features", "actions", "rewards", "successes", "seeds", "pixels", "states"):
             if kw[k] is not None:
                 kw[k] = kw[k][:num]
         return Demos(**kw)
@@ -103,8 +114,8 @@ def validate(arrays: dict[str, np.ndarray], where: str) -> None:
     if arrays["schema_version"].shape != () or arrays["schema_version"].dtype.kind not in "iu":
         fail("schema_version", f"expected a 0-d integer, got {arrays['schema_version'].dtype}")
     version = int(arrays["schema_version"])
-    if version != SCHEMA_VERSION:
-        fail("schema_version", f"is {version}, this code reads version {SCHEMA_VERSION}")
+    if version not in READABLE_VERSIONS:
+        fail("schema_version", f"is {version}, this code reads versions {READABLE_VERSIONS}")
     feats, acts = arrays["features"], arrays["actions"]
     if feats.ndim != 3 or feats.dtype != np.float32:
         fail("features", f"expected (N, T+1, d) float32, got {feats.shape} {feats.dtype}")
@@ -125,6 +136,14 @@ def validate(arrays: dict[str, np.ndarray], where: str) -> None:
             fail(k, "contains NaN or inf")
     if np.abs(acts).max() > 1.0 + 1e-6:
         fail("actions", f"outside [-1, 1] (max |a| = {np.abs(acts).max():.3g})")
+    if "states" in arrays:
+        st = arrays["states"]
+        if version < 2:
+            fail("states", "is not a field of schema version 1")
+        if st.ndim != 3 or st.dtype != np.float64 or st.shape[:2] != (n, t + 1):
+            fail("states", f"expected ({n}, {t + 1}, S) float64, got {st.shape} {st.dtype}")
+        if not np.all(np.isfinite(st)):
+            fail("states", "contains NaN or inf")
     if "pixels" in arrays:
         px = arrays["pixels"]
         if px.ndim != 5 or px.dtype != np.uint8 or px.shape[:3] != (n, t + 1, 3):
@@ -143,6 +162,8 @@ def save_demos(path: str | Path, demos: Demos) -> None:
         "successes": demos.successes.astype(bool),
         "seeds": demos.seeds.astype(np.int64),
     }
+    if demos.states is not None:
+        arrays["states"] = demos.states.astype(np.float64)
     if demos.pixels is not None:
         arrays["pixels"] = demos.pixels.astype(np.uint8)
     validate(arrays, str(path))
@@ -159,6 +180,17 @@ def save_demos(path: str | Path, demos: Demos) -> None:
     tmp.replace(path)
 
 
+def collect_command(suite: str | None, task: str | None) -> str:
+    """The command that makes a task's demo file (DMC: train an expert first)."""
+    suite, task = suite or "<suite>", task or "<task>"
+    if suite == "dmc":
+        return (
+            f"python scripts/train_expert.py suite=dmc task={task} && python "
+            f"scripts/collect_demos.py suite=dmc task={task} expert=trained min_return=<return>"
+        )
+    return f"python scripts/collect_demos.py suite={suite} task={task}"
+
+
 def load_demos(
     path: str | Path,
     num_demos: int | None = None,
@@ -172,14 +204,13 @@ def load_demos(
         path: the ``.npz`` file.
         num_demos: keep the first ``num_demos`` (error if the file has fewer).
         suite, task: if given, must match the file's.
-        require_pixels: error if the file has no pixels (``obs_type=pixels``).
+        require_pixels: error if the file can give no pixels (``obs_type=pixels``): neither
+            ``pixels`` nor ``states`` to render them from (``rot/demo_frames.py``).
     """
     path = Path(path)
     if not path.is_file():
-        raise DemoError(
-            f"demo file {path} not found; create it with: python scripts/collect_demos.py "
-            f"suite={suite or '<suite>'} task={task or '<task>'}"
-        )
+        command = collect_command(suite, task)
+        raise DemoError(f"demo file {path} not found; create it with: {command}")
     try:
         with np.load(path, allow_pickle=False) as data:
             arrays = {k: data[k] for k in data.files}
@@ -195,13 +226,17 @@ def load_demos(
         successes=arrays["successes"],
         seeds=arrays["seeds"],
         pixels=arrays.get("pixels"),
+        states=arrays.get("states"),
     )
     if suite is not None and demos.suite != suite:
         raise DemoError(f"{path}: demos are for suite {demos.suite!r}, not {suite!r}")
     if task is not None and demos.task != task:
         raise DemoError(f"{path}: demos are for task {demos.task!r}, not {task!r}")
-    if require_pixels and demos.pixels is None:
-        raise DemoError(f"{path}: obs_type=pixels but the file has no 'pixels' (features only)")
+    if require_pixels and demos.pixels is None and demos.states is None:
+        raise DemoError(
+            f"{path}: obs_type=pixels but the file has neither 'pixels' nor simulator 'states' "
+            f"to render them from (features only)"
+        )
     if num_demos is not None:
         demos = demos.select(num_demos)
     return demos

@@ -10,6 +10,7 @@ from omegaconf import DictConfig, OmegaConf
 from rot import checkpoint, paths
 from rot.agents import DDPGAgent
 from rot.agents.regularizers import BCRegularizer, NoRegularizer
+from rot.demo_frames import with_frames
 from rot.demos import DemoError, Demos, load_demos
 from rot.envs import Env, make_env
 from rot.errors import CheckpointError, ConfigError, MissingFileError
@@ -56,7 +57,8 @@ def load_task_demos(cfg: DictConfig, env: Env) -> Demos:
         raise DemoError(
             f"{where}: action dim {demos.actions.shape[-1]} != env's {env.action_shape}"
         )
-    if demos.pixels is not None and spec.is_pixels:
+    if spec.is_pixels:
+        demos = with_frames(demos, cfg.suite, cfg.task, cfg.get("cache_dir"))
         size = spec.frame_shape[1:]
         if tuple(demos.pixels.shape[-2:]) != size:
             raise DemoError(

@@ -20,7 +20,7 @@ SHIPPED = [
 ]
 
 
-def _demos(n=3, t=5, pixels=True):
+def _demos(n=3, t=5, pixels=True, states=True):
     rng = np.random.default_rng(0)
     return Demos(
         suite="metaworld",
@@ -31,6 +31,7 @@ def _demos(n=3, t=5, pixels=True):
         successes=np.ones((n, t), bool),
         seeds=np.arange(n),
         pixels=rng.integers(0, 255, (n, t + 1, 3, 8, 8), dtype=np.uint8) if pixels else None,
+        states=rng.standard_normal((n, t + 1, 11)) if states else None,
     )
 
 
@@ -38,9 +39,9 @@ def _write_raw(path, arrays):
     np.savez(path, **arrays)
 
 
-def _arrays(d):
+def _arrays(d, version=2):
     out = {
-        "schema_version": np.asarray(1),
+        "schema_version": np.asarray(version),
         "suite": np.asarray(d.suite),
         "task": np.asarray(d.task),
         "features": d.features,
@@ -51,6 +52,8 @@ def _arrays(d):
     }
     if d.pixels is not None:
         out["pixels"] = d.pixels
+    if d.states is not None and version >= 2:
+        out["states"] = d.states
     return out
 
 
@@ -62,6 +65,7 @@ def test_roundtrip_and_reproducible_bytes(tmp_path):
     back = load_demos(tmp_path / "a.npz", num_demos=2, suite="metaworld", task="drawer_close")
     assert len(back) == 2
     np.testing.assert_array_equal(back.pixels, d.pixels[:2])
+    np.testing.assert_array_equal(back.states, d.states[:2])
     obs = back.observations(ObsSpec.pixels(8, 3))
     assert obs.shape == (2, 6, 9, 8, 8)
     np.testing.assert_array_equal(obs[0, 0, 0:3], obs[0, 0, 6:9])  # first frame repeated
@@ -80,6 +84,10 @@ def test_roundtrip_and_reproducible_bytes(tmp_path):
         (lambda a: a.update(rewards=a["rewards"][:, :2]), "field 'rewards'"),
         (lambda a: a.update(pixels=a["pixels"][..., 0]), "field 'pixels'"),
         (lambda a: a.update(suite=np.asarray(["metaworld"])), "field 'suite'"),
+        (lambda a: a.update(states=a["states"].astype(np.float32)), "field 'states'"),
+        (lambda a: a.update(states=a["states"][:, 1:]), "field 'states'"),
+        (lambda a: a["states"].__setitem__((0, 0, 0), np.nan), "field 'states': contains NaN"),
+        (lambda a: a.update(schema_version=np.asarray(1)), "field 'states': is not a field"),
     ],
 )
 def test_validator_rejects_bad_files(tmp_path, mutate, match):
@@ -90,6 +98,14 @@ def test_validator_rejects_bad_files(tmp_path, mutate, match):
     with pytest.raises(DemoError, match=match) as e:
         load_demos(path)
     assert str(path) in str(e.value)
+
+
+def test_version_1_files_still_load(tmp_path):
+    d = _demos()
+    _write_raw(tmp_path / "v1.npz", _arrays(d, version=1))
+    back = load_demos(tmp_path / "v1.npz")
+    assert back.states is None
+    np.testing.assert_array_equal(back.pixels, d.pixels)
 
 
 def test_missing_truncated_and_pickled_files(tmp_path):
@@ -108,10 +124,10 @@ def test_missing_truncated_and_pickled_files(tmp_path):
 
 
 def test_request_mismatches(tmp_path):
-    save_demos(tmp_path / "f.npz", _demos(pixels=False))
+    save_demos(tmp_path / "f.npz", _demos(pixels=False, states=False))
     with pytest.raises(DemoError, match="asked for 5 demos"):
         load_demos(tmp_path / "f.npz", num_demos=5)
-    with pytest.raises(DemoError, match="no 'pixels'"):
+    with pytest.raises(DemoError, match="neither 'pixels' nor simulator 'states'"):
         load_demos(tmp_path / "f.npz", require_pixels=True)
     with pytest.raises(DemoError, match="task 'drawer_close', not 'hammer'"):
         load_demos(tmp_path / "f.npz", task="hammer")
@@ -153,7 +169,8 @@ def test_shipped_fetch_and_particle_demos_are_valid(suite, task, n, steps, adim,
         assert len(d) == n and (d.rewards.sum(1) >= min_return).all()
     else:
         assert len(d) == n and d.success_rate(at_end=at_end) == 1.0
-    assert d.actions.shape[1:] == (steps, adim) and d.pixels.shape[2:] == (3, 84, 84)
+    assert d.actions.shape[1:] == (steps, adim)
+    assert d.pixels is None and d.states.shape[:2] == (n, steps + 1)  # frames come from states
 
 
 @pytest.mark.parametrize("task", SHIPPED)
@@ -169,7 +186,22 @@ def test_shipped_demos_are_valid(task):
     assert len(d) >= 5 and d.success_rate() == 1.0
     steps = 88 if task == "bin_picking" else 63
     assert d.actions.shape[1:] == (steps, 4)
-    assert d.pixels.shape[2:] == (3, 84, 84)
+    assert d.pixels is None and d.states.shape[:2] == (len(d), steps + 1)
+
+
+def test_shipped_demos_are_small_and_carry_states():
+    """Issue 13's budget: every shipped demo file together in <= 20 MB (pixels are rendered
+    from the states on use, not shipped)."""
+    from rot.demos import SCHEMA_VERSION
+    from rot.paths import REPO_ROOT
+
+    files = sorted((REPO_ROOT / "expert_demos").glob("*/*/demos.npz"))
+    assert len(files) >= len(SHIPPED) + len(OTHER_SHIPPED)
+    assert sum(f.stat().st_size for f in files) <= 20e6
+    for f in files:
+        with np.load(f, allow_pickle=False) as z:
+            assert int(z["schema_version"]) == SCHEMA_VERSION and "states" in z.files, f
+            assert "pixels" not in z.files, f
 
 
 def test_demo_file_is_a_plain_npz_and_byte_reproducible(tmp_path, monkeypatch):

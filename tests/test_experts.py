@@ -47,7 +47,8 @@ def test_collect_demos_from_trained_expert(expert, tmp_path):
     proc = _run("collect_demos.py", *common, f"demo_path={out}")
     assert proc.returncode == 0, proc.stderr[-3000:]
     demos = load_demos(out, suite="dmc", task="cartpole_swingup", require_pixels=True)
-    assert demos.features.shape == (2, 501, 5) and demos.pixels.shape == (2, 501, 3, 84, 84)
+    assert demos.features.shape == (2, 501, 5) and demos.states.shape == (2, 501, 4)
+    assert demos.pixels is None  # rendered from the states when a run needs them
     assert demos.actions.shape == (2, 500, 1)
     # a return threshold the expert cannot reach: bounded attempts, then a clear error
     proc = _run(

@@ -193,5 +193,5 @@ def test_collect_regenerates_the_shipped_demos(demo_file):
 
     fresh = load_demos(demo_file)
     shipped = load_demos(demo_path("expert_demos", "metaworld", "drawer_close"), num_demos=2)
-    for field in ("features", "actions", "rewards", "successes", "seeds", "pixels"):
+    for field in ("features", "actions", "rewards", "successes", "seeds", "states", "pixels"):
         np.testing.assert_array_equal(getattr(fresh, field), getattr(shipped, field), err_msg=field)

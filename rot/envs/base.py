@@ -43,6 +43,18 @@ class SuiteEnv(abc.ABC):
         """A scripted expert's action for the current state (suites that have one)."""
         raise NotImplementedError(f"{type(self).__name__} has no scripted expert")
 
+    def get_state(self) -> np.ndarray:
+        """The simulator state ``(S,)`` float64 that the current frame is drawn from (demo files
+        record it at every step instead of pixels)."""
+        raise NotImplementedError(f"{type(self).__name__} cannot record its simulator state")
+
+    def render_state(self, state: np.ndarray) -> np.ndarray:
+        """The frame ``(3, H, W)`` uint8 of a state from :meth:`get_state`, by the renderer
+        :meth:`render` uses (``render() == render_state(get_state())``). Call it after a
+        :meth:`reset` of the episode's seed: a task variation may change the model (object and
+        goal placements), which the state does not hold. The live episode is not changed."""
+        raise NotImplementedError(f"{type(self).__name__} cannot render a recorded state")
+
     # Optional state for exact resume (suites that can, override both).
     def get_rng_state(self) -> dict:
         return {}

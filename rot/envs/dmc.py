@@ -51,13 +51,30 @@ class DMCEnv(SuiteEnv):
 
     def render(self) -> np.ndarray:
         """``(3, H, W)`` uint8 from one reused camera, shadows/reflections/MSAA off."""
+        return self.render_state(self.get_state())
+
+    def get_state(self) -> np.ndarray:
+        """``physics.get_state()``: qpos, qvel, act (float64)."""
+        return np.asarray(self._env.physics.get_state(), np.float64).copy()
+
+    def render_state(self, state: np.ndarray) -> np.ndarray:
+        """The frame of ``state``, drawn from a private copy of the physics (the live one is
+        not touched) after ``forward`` brings its positions up to date."""
         if self._camera is None:
             from dm_control.mujoco import Camera
 
             physics = self._env.physics
             physics.model.vis.quality.shadowsize = 0  # before the GL context exists
             physics.model.vis.quality.offsamples = 0
-            self._camera = Camera(physics, self.img_size, self.img_size, self.camera)
+            self._physics = physics.copy(share_model=True)
+            self._camera = Camera(self._physics, self.img_size, self.img_size, self.camera)
+        state = np.asarray(state, np.float64)
+        if state.shape != self._physics.get_state().shape:
+            raise ValueError(
+                f"state has shape {state.shape}, this task's is {self._physics.get_state().shape}"
+            )
+        with self._physics.reset_context():  # forward() on exit
+            self._physics.set_state(state)
         img = self._camera.render(render_flag_overrides={"shadow": False, "reflection": False})
         return np.ascontiguousarray(img.transpose(2, 0, 1))
 
@@ -76,4 +93,5 @@ class DMCEnv(SuiteEnv):
         if self._camera is not None:
             self._camera._scene.free()  # noqa: SLF001 - dm_control has no public close
             self._camera = None
+            self._physics.free()
         self._env.close()

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from rot.envs.base import SuiteEnv
-from rot.envs.render import FastRenderer
+from rot.envs.render import FastRenderer, mujoco_state
 from rot.errors import ConfigError
 
 TASKS = ("FetchReach-v4", "FetchPush-v4", "FetchPickAndPlace-v4")
@@ -80,6 +80,12 @@ class FetchEnv(SuiteEnv):
 
     def render(self) -> np.ndarray:
         return self._renderer.render(self._u.data)
+
+    def get_state(self) -> np.ndarray:
+        return mujoco_state(self._u.data)
+
+    def render_state(self, state: np.ndarray) -> np.ndarray:
+        return self._renderer.render_state(state)
 
     def expert_action(self) -> np.ndarray:
         """Scripted controllers: reach; push from behind the block along the block-to-goal line;

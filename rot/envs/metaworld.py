@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from rot.envs.base import SuiteEnv
-from rot.envs.render import FastRenderer
+from rot.envs.render import FastRenderer, mujoco_state
 from rot.errors import ConfigError
 
 
@@ -73,6 +73,12 @@ class MetaWorldEnv(SuiteEnv):
 
     def render(self) -> np.ndarray:
         return self._renderer.render(self._env.data)
+
+    def get_state(self) -> np.ndarray:
+        return mujoco_state(self._env.data)
+
+    def render_state(self, state: np.ndarray) -> np.ndarray:
+        return self._renderer.render_state(state)
 
     def get_rng_state(self) -> dict:
         return {"task_rng": self._rng.bit_generator.state}

@@ -84,8 +84,17 @@ class ParticleEnv(SuiteEnv):
         t = np.clip(np.dot(self.centre - a, ab) / max(np.dot(ab, ab), 1e-12), 0.0, 1.0)
         return float(np.linalg.norm(a + t * ab - self.centre)) > self.radius + margin
 
+    def get_state(self) -> np.ndarray:
+        return self.pos.astype(np.float64)
+
     def render(self) -> np.ndarray:
         """``(3, H, W)`` uint8: white square, grey obstacle, green goal, blue point."""
+        return self.render_state(self.pos)
+
+    def render_state(self, state: np.ndarray) -> np.ndarray:
+        pos = np.asarray(state, np.float64)
+        if pos.shape != (2,):
+            raise ValueError(f"particle state is a position (2,), got {pos.shape}")
         n = self.img_size
         ys, xs = np.mgrid[0:n, 0:n]
         x = (xs + 0.5) / n
@@ -98,7 +107,7 @@ class ParticleEnv(SuiteEnv):
         )
         img[(x - self.goal[0]) ** 2 + (y - self.goal[1]) ** 2 < self.goal_radius**2] = (40, 170, 60)
         r = max(1.5 / n, 0.025)
-        img[(x - self.pos[0]) ** 2 + (y - self.pos[1]) ** 2 < r**2] = (30, 80, 220)
+        img[(x - pos[0]) ** 2 + (y - pos[1]) ** 2 < r**2] = (30, 80, 220)
         return np.ascontiguousarray(img.transpose(2, 0, 1))
 
     def get_rng_state(self) -> dict:

@@ -1,8 +1,36 @@
-"""Fast offscreen MuJoCo rendering for software GL (shadows, reflections and MSAA off)."""
+"""Fast offscreen MuJoCo rendering for software GL, and the simulator state a frame is drawn from.
+
+A frame is a function of the simulator state alone: :class:`FastRenderer` copies the state
+(:func:`mujoco_state`) into a private ``MjData``, brings its positions up to date and draws that.
+So a state recorded during a rollout renders the same frame later (demo files ship states, not
+pixels: ``rot/demo_frames.py``), and drawing never touches the live simulation (gymnasium's and
+Meta-World's ``mj_step`` leave positions one physics substep behind ``qpos``, and Fetch's next
+action reads them, so even an ``mj_forward`` on the live data would change the dynamics).
+"""
 
 from __future__ import annotations
 
 import numpy as np
+
+STATE_FIELDS = ("qpos", "qvel", "act", "mocap_pos", "mocap_quat")
+
+
+def mujoco_state(data) -> np.ndarray:
+    """``(S,)`` float64: ``qpos, qvel, act, mocap_pos, mocap_quat`` of an ``MjData``, flat."""
+    return np.concatenate([np.asarray(getattr(data, f), np.float64).ravel() for f in STATE_FIELDS])
+
+
+def set_mujoco_state(model, data, state: np.ndarray) -> None:
+    """Write a :func:`mujoco_state` vector into ``data`` (sizes checked against ``model``)."""
+    state = np.asarray(state, np.float64)
+    sizes = [int(np.prod(getattr(data, f).shape)) for f in STATE_FIELDS]
+    if state.shape != (sum(sizes),):
+        raise ValueError(f"state has shape {state.shape}, this model's is ({sum(sizes)},)")
+    start = 0
+    for field, size in zip(STATE_FIELDS, sizes, strict=True):
+        target = getattr(data, field)
+        target[...] = state[start : start + size].reshape(target.shape)
+        start += size
 
 
 class FastRenderer:
@@ -26,6 +54,7 @@ class FastRenderer:
         self.camera = camera
         self.rotate_180 = rotate_180
         self._renderer = None
+        self._data = None  # the private MjData frames are drawn from
 
     def _make(self):
         mujoco = self._mujoco
@@ -37,10 +66,19 @@ class FastRenderer:
         return r
 
     def render(self, data) -> np.ndarray:
-        """Returns ``(3, H, W)`` uint8, upright."""
+        """The frame of the live ``data``'s state (``data`` is not modified): ``(3, H, W)``
+        uint8, upright."""
+        return self.render_state(mujoco_state(data))
+
+    def render_state(self, state: np.ndarray) -> np.ndarray:
+        """The frame of a :func:`mujoco_state` vector, ``(3, H, W)`` uint8, upright."""
+        mujoco = self._mujoco
         if self._renderer is None:
             self._renderer = self._make()
-        self._renderer.update_scene(data, camera=self.camera)
+            self._data = mujoco.MjData(self._model)
+        set_mujoco_state(self._model, self._data, state)
+        mujoco.mj_fwdPosition(self._model, self._data)  # positions, cameras, lights of qpos
+        self._renderer.update_scene(self._data, camera=self.camera)
         img = self._renderer.render()
         if self.rotate_180:
             img = img[::-1, ::-1]
@@ -50,3 +88,4 @@ class FastRenderer:
         if self._renderer is not None:
             self._renderer.close()
             self._renderer = None
+            self._data = None
