@@ -9,6 +9,15 @@ One row per (task, variation): the physics step of the first success (empty: non
 50 training tasks, in order; the policy is ``metaworld.policies.ENV_POLICY_MAP[task]``.
 ``--montage`` also writes one upright 84x84 frame per task (its first variation at the middle of
 the scripted episode) from each corner camera, to choose the cameras.
+
+``--write-configs cfgs/task`` (with ``--from-csv``) writes the task config of every task that has
+none, with the episode length of :func:`episode_frames`; the paper's seven keep theirs.
+
+    python benchmarks/metaworld_tasks.py --write-configs cfgs/task \
+        --from-csv benchmarks/results/metaworld_tasks/scripted.csv
+
+``--table`` writes the markdown table of every task: its config's episode length and camera, the
+scripted success within that length and within 500 steps, and the shipped demo file's size.
 """
 
 from __future__ import annotations
@@ -47,6 +56,87 @@ def first_successes(env_name: str, variations: int, max_frames: int) -> list[int
         out.append(first)
     env.close()
     return out
+
+
+LENGTHS = (125, 150, 175, 200, 250, 300, 400, 500)  # candidate episode lengths (physics steps)
+
+
+def episode_frames(firsts: list[int | None], share: float = 0.9) -> int:
+    """The shortest of :data:`LENGTHS` (the paper's 125 first) within which the scripted expert
+    succeeds on at least ``share`` of the variations it succeeds on within 500 steps."""
+    ok = [f for f in firsts if f is not None]
+    for length in LENGTHS:
+        if sum(f <= length for f in ok) >= share * len(ok):
+            return length
+    return LENGTHS[-1]
+
+
+CONFIG = """name: {name}
+suite: metaworld
+env_name: {env_name}
+episode_frames: {frames}   # physics steps: {rule}
+camera: corner
+num_train_frames: 1000000   # the paper's Meta-World budget
+stddev_schedule_drq: linear(1.0,0.1,500000)   # method=drqv2 exploration (2022 code: Meta-World)
+"""
+
+
+def write_configs(results: dict[str, list[int | None]], folder: Path) -> None:
+    """A task config per env that has none (``hand-insert-v3`` -> ``hand_insert.yaml``)."""
+    for env_name, firsts in results.items():
+        name = env_name.removesuffix("-v3").replace("-", "_")
+        path = folder / f"{name}.yaml"
+        if path.exists():
+            continue
+        frames = episode_frames(firsts)
+        within = sum(f is not None and f <= frames for f in firsts)
+        rule = (
+            f"the scripted expert succeeds within it on {within}/{len(firsts)} variations "
+            f"(benchmarks/metaworld_tasks.py)"
+        )
+        path.write_text(CONFIG.format(name=name, env_name=env_name, frames=frames, rule=rule))
+        print(f"wrote {path} (episode_frames {frames})")
+
+
+def read_csv(path: Path) -> dict[str, list[int | None]]:
+    out: dict[str, list[int | None]] = {}
+    with open(path) as f:
+        for row in csv.DictReader(f):
+            v = row["first_success_frame"]
+            out.setdefault(row["env_name"], []).append(int(v) if v else None)
+    return out
+
+
+def write_table(results: dict[str, list[int | None]], path: Path) -> None:
+    """Markdown: one row per task (configs from ``cfgs/task``, demo files from ``expert_demos``)."""
+    from omegaconf import OmegaConf
+
+    from rot.paths import REPO_ROOT, demo_path
+
+    lines = [
+        "| task | episode (physics steps) | camera | scripted success within it | "
+        "within 500 | shipped demos |",
+        "|---|---|---|---|---|---|",
+    ]
+    total = 0
+    for env_name, firsts in sorted(results.items()):
+        name = env_name.removesuffix("-v3").replace("-", "_")
+        cfg = OmegaConf.load(REPO_ROOT / "cfgs" / "task" / f"{name}.yaml")
+        n = len(firsts)
+        within = sum(f is not None and f <= cfg.episode_frames for f in firsts)
+        anywhere = sum(f is not None for f in firsts)
+        demos = demo_path("expert_demos", "metaworld", name)
+        size = "-"
+        if demos.is_file():
+            total += demos.stat().st_size
+            size = f"{demos.stat().st_size / 1e3:.0f} kB"
+        lines.append(
+            f"| {name} | {cfg.episode_frames} | {cfg.camera} | {within / n:.2f} ({within}/{n}) "
+            f"| {anywhere / n:.2f} | {size} |"
+        )
+    lines.append(f"\nShipped Meta-World demo files: {total / 1e6:.2f} MB in all.")
+    path.write_text("\n".join(lines) + "\n")
+    print(f"wrote {path}")
 
 
 def montage(env_names: list[str], path: Path, cameras=("corner", "corner2", "corner3")) -> None:
@@ -94,12 +184,22 @@ def main() -> None:
     parser.add_argument("--max-frames", type=int, default=500)
     parser.add_argument("--out", type=Path, default=None, help="CSV (default: print only)")
     parser.add_argument("--montage", type=Path, default=None, help="PNG of every task's cameras")
+    parser.add_argument("--from-csv", type=Path, default=None, help="read results, run nothing")
+    parser.add_argument("--write-configs", type=Path, default=None, help="e.g. cfgs/task")
+    parser.add_argument("--table", type=Path, default=None, help="markdown table of every task")
     args = parser.parse_args()
+    if args.from_csv:
+        results = read_csv(args.from_csv)
+        if args.write_configs:
+            write_configs(results, args.write_configs)
+        if args.table:
+            write_table(results, args.table)
+        return
     names = args.tasks.split(",") if args.tasks else sorted(metaworld.ALL_V3_ENVIRONMENTS)
     if args.montage:
         montage(names, args.montage)
         print(f"wrote {args.montage}")
-    rows = []
+    rows, results = [], {}
     for name in names:
         t0 = time.perf_counter()
         firsts = first_successes(name, args.variations, args.max_frames)
@@ -111,6 +211,11 @@ def main() -> None:
             flush=True,
         )
         rows += [(name, i, "" if f is None else f) for i, f in enumerate(firsts)]
+        results[name] = firsts
+    if args.write_configs:
+        write_configs(results, args.write_configs)
+    if args.table:
+        write_table(results, args.table)
     if args.out:
         args.out.parent.mkdir(parents=True, exist_ok=True)
         with open(args.out, "w", newline="") as f:

@@ -55,6 +55,7 @@ def collect_demos(cfg: DictConfig, out: Path) -> Demos:
     check_config(cfg)
     kept: list = []
     kept_states: list[np.ndarray] = []
+    failed = 0
     seeds: list[int] = []
     trained = None  # the loaded expert, when not scripted
     for attempt in range(cfg.max_attempts):
@@ -87,10 +88,17 @@ def collect_demos(cfg: DictConfig, out: Path) -> Demos:
             f"attempt {attempt} seed {seed}: return {episode.env_rewards.sum():.1f} kept {ok}",
             flush=True,
         )
+        failed += not ok
         if ok:
             kept.append(episode)
             kept_states.append(np.stack(states))
             seeds.append(seed)
+    tried = len(kept) + failed
+    print(
+        f"kept {len(kept)} of {tried} attempts: the expert passed on "
+        f"{len(kept) / max(tried, 1):.0%} of them",
+        flush=True,
+    )
     if len(kept) < cfg.num_demos:
         raise RuntimeError(
             f"only {len(kept)} of {cfg.num_demos} {cfg.task.name} demos passed (success, "

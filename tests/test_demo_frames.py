@@ -155,3 +155,23 @@ def test_no_pixels_and_no_states_is_a_clear_error(tmp_path):
         load_demos(tmp_path / "bare.npz", require_pixels=True)
     with pytest.raises(DemoError, match="recollect them: python scripts/collect_demos.py"):
         with_frames(bare, cfg.suite, cfg.task, tmp_path)
+
+
+def _metaworld_tasks() -> list[str]:
+    from rot.paths import REPO_ROOT
+
+    return sorted(
+        p.stem
+        for p in (REPO_ROOT / "cfgs" / "task").glob("*.yaml")
+        if "suite: metaworld" in p.read_text()
+    )
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("task", _metaworld_tasks())
+def test_every_metaworld_task_renders_its_recorded_frames(tmp_path, task):
+    """All 50 tasks: a task variation's model changes (object and goal placements) are
+    restored by the reset of the demo's seed, so its states render the recorded frames."""
+    cfg, demos = _collect(tmp_path, "metaworld", task, frames=30)
+    frames = render_frames(dataclasses.replace(demos, pixels=None), cfg.suite, cfg.task)
+    np.testing.assert_array_equal(frames, demos.pixels)

@@ -9,7 +9,7 @@ import pytest
 from rot.demos import DemoError, Demos, ExpertSampler, load_demos, save_demos
 from rot.obs_spec import ObsSpec
 
-SHIPPED = [
+SHIPPED = [  # ROT's seven, then the ten more of ADS and TemporalOT (issue 13)
     "hammer",
     "drawer_close",
     "drawer_open",
@@ -17,6 +17,16 @@ SHIPPED = [
     "bin_picking",
     "button_press_topdown",
     "door_unlock",
+    "assembly",
+    "basketball",
+    "button_press",
+    "door_lock",
+    "hand_insert",
+    "lever_pull",
+    "pick_place_wall",
+    "push",
+    "stick_push",
+    "window_open",
 ]
 
 
@@ -175,7 +185,9 @@ def test_shipped_fetch_and_particle_demos_are_valid(suite, task, n, steps, adim,
 
 @pytest.mark.parametrize("task", SHIPPED)
 def test_shipped_demos_are_valid(task):
-    from rot.paths import demo_path
+    from omegaconf import OmegaConf
+
+    from rot.paths import REPO_ROOT, demo_path
 
     d = load_demos(
         demo_path("expert_demos", "metaworld", task),
@@ -183,8 +195,9 @@ def test_shipped_demos_are_valid(task):
         task=task,
         require_pixels=True,
     )
-    assert len(d) >= 5 and d.success_rate() == 1.0
-    steps = 88 if task == "bin_picking" else 63
+    assert len(d) == 10 and d.success_rate() == 1.0
+    frames = OmegaConf.load(REPO_ROOT / "cfgs" / "task" / f"{task}.yaml").episode_frames
+    steps = -(-frames // 2)  # action repeat 2 (bin_picking 175 -> 88)
     assert d.actions.shape[1:] == (steps, 4)
     assert d.pixels is None and d.states.shape[:2] == (len(d), steps + 1)
 

@@ -131,3 +131,31 @@ def test_variation_seed_fixes_the_set_seed_the_draws():
     finally:
         for e in (a, b, c):
             e.close()
+
+
+def _task_configs() -> dict[str, dict]:
+    """Every ``cfgs/task/*.yaml`` of the metaworld suite, by file name."""
+    from rot.paths import REPO_ROOT
+
+    out = {}
+    for path in sorted((REPO_ROOT / "cfgs" / "task").glob("*.yaml")):
+        cfg = OmegaConf.to_container(OmegaConf.load(path))
+        if cfg.get("suite") == "metaworld":
+            out[path.stem] = cfg
+    return out
+
+
+def test_every_registered_metaworld_task_has_a_config():
+    """A metaworld release that adds (or renames) a task fails here instead of silently lacking
+    its config; each config is named after its env (``hand-insert-v3`` -> ``hand_insert``)."""
+    import metaworld
+
+    configs = _task_configs()
+    by_env = {cfg["env_name"]: name for name, cfg in configs.items()}
+    assert sorted(by_env) == sorted(metaworld.ALL_V3_ENVIRONMENTS)
+    assert len(by_env) == len(configs) == 50  # metaworld 3.1.1: one config per env
+    for env_name, name in by_env.items():
+        cfg = configs[name]
+        assert name == cfg["name"] == env_name.removesuffix("-v3").replace("-", "_")
+        assert cfg["camera"] in ("corner", "corner2", "corner3") and cfg["episode_frames"] > 0
+        assert cfg["episode_frames"] <= 500  # Meta-World's own limit (max_path_length)
