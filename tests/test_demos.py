@@ -119,8 +119,10 @@ def test_version_1_files_still_load(tmp_path):
 
 
 def test_missing_truncated_and_pickled_files(tmp_path):
-    with pytest.raises(DemoError, match="collect_demos.py"):
+    with pytest.raises(DemoError, match="collect_demos.py suite=metaworld task=hammer$"):
         load_demos(tmp_path / "nope.npz", suite="metaworld", task="hammer")
+    with pytest.raises(DemoError, match="train_expert.py suite=dmc task=hopper_hop && .*expert="):
+        load_demos(tmp_path / "nope.npz", suite="dmc", task="hopper_hop")  # no scripted expert
     save_demos(tmp_path / "ok.npz", _demos())
     data = (tmp_path / "ok.npz").read_bytes()
     (tmp_path / "trunc.npz").write_bytes(data[: len(data) // 2])
