@@ -31,6 +31,7 @@ declare -A OPTS=(
   [handoff_matrix]="--reference rot_paper --profile handoff_matrix/profiles.png"
   [handoff_levers]="--reference rot --profile handoff_levers/profiles.png"
   [handoff_hammer_methods]="--reference rot_paper --profile handoff_hammer_methods/profiles.png"
+  [handoff_refresh]="--reference rot --profile handoff_refresh/profiles.png"
 )
 studies=("$@")
 [ ${#studies[@]} -gt 0 ] || studies=("${!OPTS[@]}")
