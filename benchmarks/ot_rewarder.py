@@ -88,12 +88,16 @@ def _float64(target, episode, demos) -> torch.Tensor:
 def _shipped(suite: str, task: str, obs_type: str, n: int, t: int):
     """Episode and demos from a shipped demo file: the episode is demo 0 three steps late (and,
     for features, with noise); the demos are the first ``n``."""
+    from rot.demo_frames import task_config, with_frames
     from rot.demos import load_demos
     from rot.obs_spec import ObsSpec
     from rot.paths import REPO_ROOT
 
     path = REPO_ROOT / "expert_demos" / suite / task / "demos.npz"
-    demos = load_demos(path, require_pixels=obs_type == "pixels")
+    demos = load_demos(path, require_pixels=obs_type == "pixels").select(n)
+    if obs_type == "pixels":  # rendered from the demos' states (once; then cached)
+        cfg = task_config(suite, task)
+        demos = with_frames(demos, cfg.suite, cfg.task)
     spec = ObsSpec.pixels(84, 3) if obs_type == "pixels" else ObsSpec.features(39)
     obs = demos.observations(spec)[:n, : t + 1]
     late = np.concatenate([obs[0, :1].repeat(3, 0), obs[0, :-3]])
@@ -174,6 +178,9 @@ def _case(obs_type, t, n, kind, rng, device, repeats) -> str:
 
 
 def main() -> None:
+    from rot.utils import setup_rendering
+
+    setup_rendering()  # pixel cases render the shipped demos' frames from their states
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=7)
     parser.add_argument("--device", default="cpu")

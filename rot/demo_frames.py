@@ -97,6 +97,17 @@ def render_frames(demos: Demos, suite_cfg: DictConfig, task_cfg: DictConfig) -> 
     return np.stack(episodes)
 
 
+def task_config(suite: str, task: str, overrides: tuple[str, ...] = ()) -> DictConfig:
+    """The repository's collection config for ``suite``/``task`` (what its demo files were made
+    with): ``cfg.suite`` and ``cfg.task`` are what :func:`render_frames` needs."""
+    from hydra import compose, initialize_config_dir
+
+    from rot.paths import REPO_ROOT
+
+    with initialize_config_dir(str(REPO_ROOT / "cfgs"), version_base="1.3"):
+        return compose("collect_demos", [f"suite={suite}", f"task={task}", *overrides])
+
+
 def with_frames(
     demos: Demos,
     suite_cfg: DictConfig,

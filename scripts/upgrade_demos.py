@@ -15,11 +15,9 @@ import dataclasses
 
 
 def main() -> None:
-    from hydra import compose, initialize_config_dir
-
     from rot import paths
     from rot.collect import replay_states
-    from rot.demo_frames import render_frames
+    from rot.demo_frames import render_frames, task_config
     from rot.demos import load_demos, save_demos
     from rot.utils import setup_rendering
 
@@ -43,10 +41,7 @@ def main() -> None:
     for name in args.files:
         path = paths.resolve(name)
         demos = load_demos(path)
-        with initialize_config_dir(str(paths.REPO_ROOT / "cfgs"), version_base="1.3"):
-            cfg = compose(
-                "collect_demos", [f"suite={demos.suite}", f"task={demos.task}", *args.set]
-            )
+        cfg = task_config(demos.suite, demos.task, tuple(args.set))
         before = path.stat().st_size
         states = demos.states
         if states is None:
