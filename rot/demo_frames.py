@@ -8,7 +8,8 @@ machine (``tests/test_demo_frames.py``). The frames are cached as
 ``<cache>/demo_frames/<suite>/<task>/<key>.npy``, where ``key`` hashes the states, the seeds, the
 task and suite settings and the simulator packages' versions, so any change re-renders.
 
-Cache directory: ``$ROT_CACHE_DIR``, else ``$XDG_CACHE_HOME/rot``, else ``~/.cache/rot``.
+Cache directory: the run's ``cache_dir=``, else ``$ROT_CACHE_DIR``, else ``$XDG_CACHE_HOME/rot``,
+else ``~/.cache/rot``.
 """
 
 from __future__ import annotations
@@ -53,7 +54,7 @@ def _versions() -> dict[str, str]:
 def frames_key(demos: Demos, suite_cfg: DictConfig, task_cfg: DictConfig) -> str:
     """A hex digest of everything the frames depend on: states, seeds, task and suite settings,
     the simulator packages' versions and :data:`RENDER_VERSION`."""
-    task = {k: v for k, v in OmegaConf.to_container(task_cfg, resolve=True).items()}
+    task = OmegaConf.to_container(task_cfg, resolve=True)
     for k in _NOT_VISUAL:
         task.pop(k, None)
     settings = {
@@ -141,8 +142,11 @@ def with_frames(
             f"(once; cached in {path.parent})"
         )
         pixels = render_frames(demos, suite_cfg, task_cfg)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        with tempfile.NamedTemporaryFile(dir=path.parent, suffix=".tmp", delete=False) as f:
-            np.save(f, pixels, allow_pickle=False)
-        os.replace(f.name, path)
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            with tempfile.NamedTemporaryFile(dir=path.parent, suffix=".tmp", delete=False) as f:
+                np.save(f, pixels, allow_pickle=False)
+            os.replace(f.name, path)
+        except OSError as e:  # a read-only cache costs a rendering per run, not the run
+            log(f"could not cache the demo frames in {path.parent} ({e}); set cache_dir=")
     return dataclasses.replace(demos, pixels=pixels)

@@ -139,6 +139,18 @@ def test_frames_cached_reused_and_rerendered_on_change(tmp_path, monkeypatch):
     np.testing.assert_array_equal(fixed.pixels, first.pixels)
 
 
+def test_a_cache_that_cannot_be_written_costs_a_rendering_not_the_run(tmp_path):
+    cfg, demos = _collect(tmp_path, "particle", "particle_around")
+    blocker = tmp_path / "file"
+    blocker.write_text("a file where the cache folder would go")
+    logs: list[str] = []
+    out = with_frames(
+        dataclasses.replace(demos, pixels=None), cfg.suite, cfg.task, blocker, logs.append
+    )
+    np.testing.assert_array_equal(out.pixels, demos.pixels)
+    assert "could not cache the demo frames" in logs[-1]
+
+
 def test_default_cache_dir_follows_the_environment(monkeypatch, tmp_path):
     monkeypatch.setenv("ROT_CACHE_DIR", str(tmp_path / "a"))
     assert demo_frames.cache_dir() == tmp_path / "a"
