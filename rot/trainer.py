@@ -194,7 +194,12 @@ class Trainer:
         critic_steps = seed_steps - cfg.critic_warmup_frames // self.action_repeat
         self._stats = _EpisodeStats()
         if self.step > 0 and self.frame >= cfg.num_train_frames:  # resumed a finished run
-            self.close()
+            try:
+                if not self._final_eval_done():  # killed before it, or a smaller budget now
+                    self._last_eval = self.eval(self._final_eval_episodes())
+                    self.save()
+            finally:
+                self.close()
             return self._last_eval
         builder = EpisodeBuilder()
         ts = self.train_env.reset()
@@ -226,13 +231,20 @@ class Trainer:
                     ts = self.train_env.step(action)
                 builder.add(action, ts)
                 self.step += 1
-            final = cfg.final_eval_episodes or cfg.num_eval_episodes
-            if self._last_eval_frame != self.frame or final > cfg.num_eval_episodes:
-                eval_metrics = self.eval(final)  # always end on an eval, of final_eval_episodes
+            if not self._final_eval_done():  # always end on an eval of final_eval_episodes
+                eval_metrics = self.eval(self._final_eval_episodes())
             self.save()
         finally:
             self.close()
         return eval_metrics
+
+    def _final_eval_episodes(self) -> int:
+        return int(self.cfg.final_eval_episodes or self.cfg.num_eval_episodes)
+
+    def _final_eval_done(self) -> bool:
+        """Whether the last eval is the final one: at this frame, of final_eval_episodes."""
+        episodes = self._last_eval.get("eval/num_episodes")
+        return self._last_eval_frame == self.frame and episodes == self._final_eval_episodes()
 
     def _update(self, update_actor: bool = True) -> None:
         """One agent update on a replay batch (and an expert batch when the actor regularizes)."""

@@ -92,6 +92,21 @@ def test_resuming_a_finished_run_does_nothing(tmp_path):
     assert again == first and _rows(run_dir / "eval.csv", drop_time=False) == rows
 
 
+def test_a_run_resumed_past_its_budget_still_ends_on_a_final_eval(tmp_path):
+    """Killed after its last checkpoint but before the final eval, or resumed with a smaller
+    num_train_frames: the final eval is run at the checkpoint's frame and logged, once."""
+    run_dir, ckpt = tmp_path / "run", tmp_path / "run" / "checkpoints" / "last"
+    Trainer(_cfg(*RUN[:1], "num_train_frames=630", *RUN[2:]), run_dir).train()
+    rows = _rows(run_dir / "eval.csv")
+    smaller = [*RUN[:1], "num_train_frames=504", *RUN[2:], "final_eval_episodes=2"]
+    metrics = Trainer(_cfg(*smaller), run_dir, resume_from=ckpt).train()
+    after = _rows(run_dir / "eval.csv")
+    assert after[:-1] == rows and after[-1]["frame"] == rows[-1]["frame"]
+    assert float(after[-1]["num_episodes"]) == 2 == metrics["eval/num_episodes"]
+    Trainer(_cfg(*smaller), run_dir, resume_from=ckpt).train()  # it has its final eval now
+    assert _rows(run_dir / "eval.csv") == after
+
+
 def test_sigkill_then_rerun_the_same_command(tmp_path):
     run_dir = tmp_path / "run"
     cmd = [
