@@ -32,6 +32,7 @@ declare -A OPTS=(
   [handoff_levers]="--reference rot --profile handoff_levers/profiles.png"
   [handoff_hammer_methods]="--reference rot_paper --profile handoff_hammer_methods/profiles.png"
   [handoff_refresh]="--reference rot --profile handoff_refresh/profiles.png"
+  [handoff_drawer_1024]="--reference rot_paper"
 )
 studies=("$@")
 [ ${#studies[@]} -gt 0 ] || studies=("${!OPTS[@]}")
