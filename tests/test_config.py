@@ -21,6 +21,15 @@ def _suite_of(task):
     return yaml.safe_load(Path(CFGS, "task", f"{task}.yaml").read_text())["suite"]
 
 
+PAPER_METAWORLD = (  # the paper's seven Meta-World tasks: its episode lengths (Appendix D)
+    "bin_picking",
+    "button_press_topdown",
+    "door_open",
+    "door_unlock",
+    "drawer_close",
+    "drawer_open",
+    "hammer",
+)
 # suite: (physics steps per episode, the paper's frame budget, action repeat)
 SUITE_FACTS = {
     "metaworld": (125, 1_000_000, 2),
@@ -45,12 +54,17 @@ def test_train_config_per_task(task):
     assert cfg.num_seed_frames == 12000 and cfg.agent_update_every_steps == 2
     assert cfg.replay_buffer_size == 150000
     assert cfg.rewarder.epsilon == 0.01 and cfg.rewarder.num_iters == 100
-    assert cfg.rewarder.scale_factor == 10 and cfg.rewarder.target_update_frames == 20000
+    # the null-reference scale's c: 10, on DMC's 500-step episodes 25 (RESULTS 7.11)
+    assert cfg.rewarder.scale_factor == (25 if suite == "dmc" else 10)
+    assert cfg.rewarder.target_update_frames == 20000
     assert cfg.regularizer.alpha == 0.03 and cfg.regularizer._target_.endswith("QFilter")
     linear = _compose("train_rot", [f"suite={suite}", f"task={task}", "method=fixed_schedule"])
     assert linear.regularizer.schedule == "linear(1.0,0.1,20000)"
     frames, budget, repeat = SUITE_FACTS[suite]
-    assert cfg.task.episode_frames == (175 if task == "bin_picking" else frames)
+    if suite == "metaworld" and task not in PAPER_METAWORLD:  # from the scripted expert
+        assert cfg.task.episode_frames in (125, 150, 175, 200, 250, 300, 400, 500)
+    else:
+        assert cfg.task.episode_frames == (175 if task == "bin_picking" else frames)
     assert cfg.num_train_frames == budget and cfg.suite.action_repeat == repeat
     assert cfg.suite.frame_stack == 3 and cfg.suite.img_size == 84
     if suite == "dmc":

@@ -76,6 +76,8 @@ def test_preset_sets_only_its_keys(method):
 def test_rot_paper_keeps_every_choice_of_the_paper():
     cfg = _compose("train_rot", ["method=rot_paper"])
     assert cfg.rewarder.scale_rule == "first_episode" and cfg.rewarder.scale_factor == 10
+    dmc = _compose("train_rot", ["method=rot_paper", "suite=dmc", "task=cartpole_swingup"])
+    assert dmc.rewarder.scale_factor == 10  # the paper's c on every suite (the default: 25)
     assert cfg.rewarder.scale_cap is None and cfg.rewarder.target_update_frames == 20000
     assert cfg.rewarder.cost == "cosine" and cfg.rewarder.epsilon == 0.01
     assert cfg.regularizer.policy_reg == 0.0 and cfg.agent.normalize_q is False

@@ -11,7 +11,7 @@ precision: mixed          # float64 costs, float32 kernel iterations: rewards ~1
 # rule. The replay keeps raw rewards; batches get the current scale.
 scale_rule: null_reference
 scale: 1.0                # the fixed rule's scale; the other rules' fallback
-scale_factor: 10
+scale_factor: ${suite.ot_scale_factor}   # c: 10, DMC 25 (cfgs/suite/*.yaml; benchmarks/RESULTS.md 7.11)
 scale_cap: null
 target_update_frames: 20000   # refresh the target features every this-many frames; null: never
 encode_batch_size: 512

@@ -6,3 +6,4 @@ img_size: 84
 strict_success_steps: 10
 success_at_end: true       # info['is_success'] at the last step counts (paper)
 has_success: true
+ot_scale_factor: 10       # c of the OT reward scale rules (rewarder.scale_factor): "nothing happened" scores -c

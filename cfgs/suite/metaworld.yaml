@@ -6,3 +6,4 @@ img_size: 84
 strict_success_steps: 10   # the 2022 ROT code's criterion: success on more than 10 agent steps
 success_at_end: false     # an episode succeeds if any step does (Meta-World's convention)
 has_success: true
+ot_scale_factor: 10       # c of the OT reward scale rules (rewarder.scale_factor): "nothing happened" scores -c
