@@ -242,9 +242,10 @@ class Trainer:
         return int(self.cfg.final_eval_episodes or self.cfg.num_eval_episodes)
 
     def _final_eval_done(self) -> bool:
-        """Whether the last eval is the final one: at this frame, of final_eval_episodes."""
-        episodes = self._last_eval.get("eval/num_episodes")
-        return self._last_eval_frame == self.frame and episodes == self._final_eval_episodes()
+        """Whether the last eval can stand as the final one: at this frame, of at least
+        final_eval_episodes episodes."""
+        episodes = self._last_eval.get("eval/num_episodes", 0)
+        return self._last_eval_frame == self.frame and episodes >= self._final_eval_episodes()
 
     def _update(self, update_actor: bool = True) -> None:
         """One agent update on a replay batch (and an expert batch when the actor regularizes)."""
