@@ -33,6 +33,7 @@ declare -A OPTS=(
   [handoff_hammer_methods]="--reference rot_paper --profile handoff_hammer_methods/profiles.png"
   [handoff_refresh]="--reference rot --profile handoff_refresh/profiles.png"
   [handoff_drawer_1024]="--reference rot_paper"
+  [new_tasks_bc_vs_rot]=""
 )
 studies=("$@")
 [ ${#studies[@]} -gt 0 ] || studies=("${!OPTS[@]}")
