@@ -71,16 +71,7 @@ def collect_demos(cfg: DictConfig, out: Path) -> Demos:
                     where = cfg.expert_path if cfg.expert == "trained" else cfg.expert
                     trained = trained_expert(paths.resolve(where), cfg, env)
                 policy = trained
-            builder = EpisodeBuilder()
-            ts = env.reset()
-            builder.start(ts)
-            states = [env.suite_env.get_state()]  # what the frames are rendered from later
-            while not ts.last:
-                action = policy(ts.features)
-                ts = env.step(action)
-                builder.add(action, ts)
-                states.append(env.suite_env.get_state())
-            episode = builder.build()
+            episode, states = _rollout(env, policy)
         finally:
             env.close()
         ok = keep(episode, cfg)
@@ -91,7 +82,7 @@ def collect_demos(cfg: DictConfig, out: Path) -> Demos:
         failed += not ok
         if ok:
             kept.append(episode)
-            kept_states.append(np.stack(states))
+            kept_states.append(states)
             seeds.append(seed)
     tried = len(kept) + failed
     print(
@@ -128,20 +119,50 @@ def replay_states(demos: Demos, suite_cfg: DictConfig, task_cfg: DictConfig) -> 
     features bit for bit (a different simulator build, or demos not made by this collector)."""
     out = []
     for i, (seed, actions) in enumerate(zip(demos.seeds, demos.actions, strict=True)):
+        where = f"{demos.suite}/{demos.task} demo {i} (seed {seed})"
         env = make_env(suite_cfg, task_cfg, "features", seed=int(seed))
         try:
-            features = [env.reset().features]
-            states = [env.suite_env.get_state()]
-            for action in actions:
-                features.append(env.step(action).features)
-                states.append(env.suite_env.get_state())
+            episode, states = _rollout(env, _replayed(actions, where))
         finally:
             env.close()
-        gap = float(np.abs(np.stack(features) - demos.features[i]).max())
+        if episode.features.shape != demos.features[i].shape:
+            raise DemoError(
+                f"{where}: the env's episode has {len(episode.features)} observations, the "
+                f"demo {len(demos.features[i])}; recollect instead"
+            )
+        gap = float(np.abs(episode.features - demos.features[i]).max())
         if gap != 0.0:
             raise DemoError(
-                f"{demos.suite}/{demos.task} demo {i} (seed {seed}): replaying its actions does "
-                f"not reproduce its features (max difference {gap:.3g}); recollect instead"
+                f"{where}: replaying its actions does not reproduce its features (max "
+                f"difference {gap:.3g}); recollect instead"
             )
-        out.append(np.stack(states))
+        out.append(states)
     return np.stack(out)
+
+
+def _replayed(actions: np.ndarray, where: str):
+    """A policy that plays ``actions`` ``(T, A)`` in turn, whatever it sees."""
+    steps = iter(actions)
+
+    def policy(_features: np.ndarray) -> np.ndarray:
+        action = next(steps, None)
+        if action is None:
+            raise DemoError(f"{where}: the env's episode is longer than the demo; recollect it")
+        return action
+
+    return policy
+
+
+def _rollout(env: Env, policy) -> tuple[Episode, np.ndarray]:
+    """One episode of ``policy(features) -> action``, and the simulator state ``(T+1, S)`` of
+    every step (what its frames are rendered from later)."""
+    builder = EpisodeBuilder()
+    ts = env.reset()
+    builder.start(ts)
+    states = [env.suite_env.get_state()]
+    while not ts.last:
+        action = policy(ts.features)
+        ts = env.step(action)
+        builder.add(action, ts)
+        states.append(env.suite_env.get_state())
+    return builder.build(), np.stack(states)

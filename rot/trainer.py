@@ -196,7 +196,7 @@ class Trainer:
         if self.step > 0 and self.frame >= cfg.num_train_frames:  # resumed a finished run
             try:
                 if not self._final_eval_done():  # killed before it, or a smaller budget now
-                    self._last_eval = self.eval(self._final_eval_episodes())
+                    self.eval(self._final_eval_episodes())  # sets _last_eval
                     self.save()
             finally:
                 self.close()

@@ -68,11 +68,10 @@ class DMCEnv(SuiteEnv):
             physics.model.vis.quality.offsamples = 0
             self._physics = physics.copy(share_model=True)
             self._camera = Camera(self._physics, self.img_size, self.img_size, self.camera)
+            self._state_shape = self._physics.get_state().shape
         state = np.asarray(state, np.float64)
-        if state.shape != self._physics.get_state().shape:
-            raise ValueError(
-                f"state has shape {state.shape}, this task's is {self._physics.get_state().shape}"
-            )
+        if state.shape != self._state_shape:
+            raise ValueError(f"state has shape {state.shape}, this task's is {self._state_shape}")
         with self._physics.reset_context():  # forward() on exit
             self._physics.set_state(state)
         img = self._camera.render(render_flag_overrides={"shadow": False, "reflection": False})
