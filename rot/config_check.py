@@ -22,6 +22,7 @@ from rot.envs.base import OBS_TYPES
 from rot.errors import ConfigError
 from rot.rewarders.ot import PRECISIONS
 from rot.rewarders.scale import SCALE_RULES
+from rot.rewarders.squash import SQUASHES
 from rot.schedules import parse_schedule, schedule_range
 
 _ABSENT = object()
@@ -171,6 +172,14 @@ RULES: dict[str, Number | OneOf | Pattern | Schedule] = {
     "rewarder.target_update_frames": _int(1, nullable=True),
     "rewarder.encode_batch_size": _int(1),
     "rewarder.grad_penalty": _NON_NEGATIVE,
+    "rewarder.top_k": _int(1),
+    "rewarder.squash": OneOf(SQUASHES),
+    "rewarder.squash_alpha": _positive(),
+    "rewarder.squash_beta": _positive(),
+    "rewarder.mask_k": Number(low=0.0, nullable=True),
+    "rewarder.context_window": _int(1),
+    "rewarder.alpha": _positive(),
+    "rewarder.beta": _positive(),
     # expert demos (cfgs/collect_demos.yaml)
     "max_attempts": _int(1),
     "min_return": Number(nullable=True),

@@ -179,6 +179,9 @@ def test_precision_choices_agree_and_unknown_is_refused():
     [
         ("sinkhorn_cosine", "OTRewarder", True, False),
         ("sinkhorn_euclidean", "OTRewarder", True, False),
+        ("temporal_ot", "OTRewarder", True, False),
+        ("otr", "OTRewarder", True, False),
+        ("pwil", "PWILRewarder", True, False),
         ("cosine", "StepwiseRewarder", True, False),
         ("euclidean", "StepwiseRewarder", True, False),
         ("dac", "DACRewarder", True, True),

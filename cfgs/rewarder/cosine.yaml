@@ -12,3 +12,9 @@ scale_factor: ${suite.ot_scale_factor}   # c: 10, DMC 25 (cfgs/suite/*.yaml; ben
 scale_cap: null
 target_update_frames: 20000   # refresh the target features every this-many frames; null: never
 encode_batch_size: 512
+# Later works' settings (benchmarks/RESULTS.md 9); the defaults are ROT's.
+top_k: 1                  # OTR: mean reward over the k closest demos; 1: the closest (ROT)
+squash: null              # OTR: exp -> squash_alpha * exp(squash_beta * n/d * r), replaces the scale
+squash_alpha: 5.0
+squash_beta: 5.0
+squash_per_dim: true      # OTR's normalize_by_atom: the slope is divided by the feature dimension

@@ -4,6 +4,7 @@ the contract every one follows is in ``rot/rewarders/base.py``."""
 from rot.rewarders.base import EnvRewarder, LearnedRewarder, Rewarder, RewarderContext
 from rot.rewarders.dac import DACRewarder
 from rot.rewarders.ot import ClosestDemoRewarder, OTRewarder, StepwiseRewarder
+from rot.rewarders.pwil import PWILRewarder
 
 __all__ = [
     "ClosestDemoRewarder",
@@ -11,6 +12,7 @@ __all__ = [
     "EnvRewarder",
     "LearnedRewarder",
     "OTRewarder",
+    "PWILRewarder",
     "Rewarder",
     "RewarderContext",
     "StepwiseRewarder",

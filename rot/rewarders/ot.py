@@ -3,6 +3,9 @@
 Sits between episode and replay (paper Algorithm 1): it reads the episode's observations through a
 *target* copy of the agent's feature processor, computes one batched Sinkhorn over all demos, and
 returns the per-step rewards of the demo whose total reward is highest.
+
+The later works' changes are settings of the same rewarder (``benchmarks/RESULTS.md`` 9):
+``mask_k`` and ``context_window`` (TemporalOT), ``top_k`` and ``squash`` (OTR).
 """
 
 from __future__ import annotations
@@ -16,6 +19,7 @@ from rot.episode import Episode
 from rot.errors import ConfigError
 from rot.obs_spec import ObsSpec
 from rot.rewarders.scale import RewardScale
+from rot.rewarders.squash import RewardSquash
 from rot.rewarders.target import TargetFeatureRewarder
 
 COSTS = {"cosine": ot.cosine_cost, "euclidean": ot.euclidean_cost}
@@ -51,6 +55,12 @@ class ClosestDemoRewarder(TargetFeatureRewarder):
         target_update_frames: refresh the target feature processor after this many frames
             (None: never, the BC features for the whole run).
         encode_batch_size: chunk size when encoding observations.
+        top_k: the episode's rewards are the mean of the per-step rewards against the ``top_k``
+            demos with the highest totals (OTR's top-k aggregation); 1: the closest demo (ROT).
+        squash: None, or ``exp``: each demo's per-step rewards become ``squash_alpha *
+            exp(squash_beta * n / d * r)`` (OTR, ``rot/rewarders/squash.py``), before the demos
+            are ranked; the squashed reward replaces the scale (the replay's scale is 1).
+        squash_alpha, squash_beta, squash_per_dim: the squash's constants (OTR: 5, 5, true).
     """
 
     def __init__(
@@ -66,9 +76,20 @@ class ClosestDemoRewarder(TargetFeatureRewarder):
         scale_cap: float | None = None,
         target_update_frames: int | None = 20000,
         encode_batch_size: int = 512,
+        top_k: int = 1,
+        squash: str | None = None,
+        squash_alpha: float = 5.0,
+        squash_beta: float = 5.0,
+        squash_per_dim: bool = True,
     ) -> None:
         if cost not in COSTS:
             raise ConfigError(f"unknown OT cost {cost!r}; known: {sorted(COSTS)}")
+        num_demos = len(demo_obs)
+        if not 1 <= top_k <= num_demos:
+            raise ConfigError(
+                f"rewarder.top_k must be between 1 and the number of demos ({num_demos}), "
+                f"got {top_k}"
+            )
         super().__init__(
             feature_processor,
             obs_spec,
@@ -78,6 +99,10 @@ class ClosestDemoRewarder(TargetFeatureRewarder):
         )
         self.demo_obs = torch.as_tensor(np.asarray(demo_obs), device=self.device)
         self.cost_fn = COSTS[cost]
+        self.top_k = top_k
+        self.squash = RewardSquash(squash, squash_alpha, squash_beta, squash_per_dim)
+        if self.squash.enabled:  # the squash sets the reward's size: no scale on top of it
+            scale_rule, scale = "fixed", 1.0
         self.reward_scale = RewardScale(scale_rule, scale_factor, scale, scale_cap)
         self._demo_features: torch.Tensor | None = None  # cache, valid until the next refresh
 
@@ -145,13 +170,16 @@ class ClosestDemoRewarder(TargetFeatureRewarder):
         """
         self.count_frames(frames, feature_processor)
         per_demo = self.rewards(self.episode_observations(episode))  # (N, T+1)
+        per_demo = self.squash(per_demo, self.demo_features().shape[-1])
         totals = per_demo[:, 1:].sum(-1)
-        best = int(torch.argmax(totals))
-        raw = per_demo[best, 1:].cpu().numpy().astype(np.float32)
+        chosen = torch.argsort(totals, descending=True, stable=True)[: self.top_k]  # closest 1st
+        best = int(chosen[0])
+        aggregated = per_demo[chosen, 1:].mean(0)
+        raw = aggregated.cpu().numpy().astype(np.float32)
         if not np.all(np.isfinite(raw)):
             bad = int((~np.isfinite(raw)).sum())
             raise FloatingPointError(f"OT rewards are not finite ({bad} of {len(raw)})")
-        self._set_scale(per_demo[best, 1:])
+        self._set_scale(aggregated)
         scaled = raw * np.float32(self.scale)  # what the replay's batches see
         episode.rewards = raw
         return {
@@ -187,6 +215,12 @@ class OTRewarder(ClosestDemoRewarder):
         precision: ``mixed`` (costs and potentials in float64, iterations on a float32 kernel:
             rewards within ~1e-7 of all-float64), ``float64``, or ``float32`` (costs rounded
             before the exponential: ~1e-4 off on unconverged plans).
+        mask_k: TemporalOT's temporal mask (Fu et al. 2024): the plan is restricted, exactly, to
+            ``|i T_e/T - j| <= mask_k`` (:func:`rot.ot.band_mask`); None: no mask (ROT). Their
+            value: 10.
+        context_window: TemporalOT's context cost: the cost of a pair of steps averaged over the
+            ``context_window`` pairs that follow (:func:`rot.ot.context_cost`), for the plan and
+            the reward; 1: the plain cost (ROT). Their value: 3.
     """
 
     def __init__(
@@ -199,13 +233,21 @@ class OTRewarder(ClosestDemoRewarder):
         num_iters: int = 100,
         tol: float = 0.0,
         precision: str = "mixed",
+        mask_k: float | None = None,
+        context_window: int = 1,
         **matching,
     ) -> None:
         super().__init__(demo_obs, feature_processor, obs_spec, device, **matching)
         if precision not in PRECISIONS:
             raise ConfigError(f"OT precision {precision!r} unknown; known: {sorted(PRECISIONS)}")
+        if mask_k is not None and mask_k < 0:
+            raise ConfigError(f"rewarder.mask_k must be >= 0 or null, got {mask_k}")
+        if context_window < 1:
+            raise ConfigError(f"rewarder.context_window must be >= 1, got {context_window}")
         self.epsilon, self.num_iters, self.tol = epsilon, num_iters, tol
         self.cost_dtype, self.kernel_dtype = PRECISIONS[precision]
+        self.mask_k, self.context_window = mask_k, context_window
+        self._masks: dict[tuple[int, int], torch.Tensor] = {}
 
     @torch.no_grad()
     def rewards(self, obs: torch.Tensor) -> torch.Tensor:
@@ -224,11 +266,29 @@ class OTRewarder(ClosestDemoRewarder):
         return self._sinkhorn_rewards(cost.transpose(0, 1))
 
     def _sinkhorn_rewards(self, cost: torch.Tensor) -> torch.Tensor:
-        """``(N, T+1, T_e+1)`` costs -> ``(N, T+1)`` float32 rewards ``-sum_j C_tj P_tj``."""
+        """``(N, T+1, T_e+1)`` costs -> ``(N, T+1)`` float32 rewards ``-sum_j C_tj P_tj``, with
+        the context cost and the temporal mask where configured."""
+        cost = ot.context_cost(cost, self.context_window)
         rewards = ot.sinkhorn_rewards(
-            cost, self.epsilon, self.num_iters, tol=self.tol, kernel_dtype=self.kernel_dtype
+            cost,
+            self.epsilon,
+            self.num_iters,
+            tol=self.tol,
+            kernel_dtype=self.kernel_dtype,
+            mask=self._mask(cost.shape[-2], cost.shape[-1]),
         )
         return rewards.float()
+
+    def _mask(self, n: int, m: int) -> torch.Tensor | None:
+        """The ``(n, m)`` temporal mask (cached per shape), or None without one."""
+        if self.mask_k is None:
+            return None
+        if (n, m) not in self._masks:
+            try:
+                self._masks[n, m] = ot.band_mask(n, m, self.mask_k, device=self.device)
+            except ValueError as e:
+                raise ConfigError(f"rewarder.mask_k: {e}") from None
+        return self._masks[n, m]
 
     @torch.no_grad()
     def paired_rewards(self, x: torch.Tensor, y: torch.Tensor) -> torch.Tensor:

@@ -1,0 +1,131 @@
+"""PWIL's reward (Dadashi et al., ICLR 2021) on the same target features as the OT rewarder.
+
+Primal Wasserstein imitation learning couples the agent's steps to the expert's greedily, one
+step at a time (:func:`rot.ot.greedy_coupling_costs`, their Algorithm 1), and rewards step ``t``
+with ``alpha * exp(-sigma * c_t)``, ``sigma = beta * T / sqrt(d)`` (their Eq. 6; ``T`` the
+episode's steps, ``d`` the atoms' dimension). Their constants: ``alpha = beta = 5``. The atoms are
+standardised by the expert atoms' mean and standard deviation (their ``StandardScaler``: a
+dimension with no spread keeps scale 1), and every step of every demo is an atom (one pool, each
+of weight ``1/M``): PWIL pools its demos rather than picking the closest.
+
+Here the atoms are the target features of ``o_1 .. o_T`` (transition ``t`` earns the reward of
+``o_{t+1}``, as for OT) and of demo steps ``1 .. T_e``; PWIL used raw states and actions, which
+pixels do not have. The reward is bounded by ``alpha`` and needs no scale rule.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import torch
+from torch import nn
+
+from rot import ot
+from rot.episode import Episode
+from rot.errors import ConfigError
+from rot.obs_spec import ObsSpec
+from rot.rewarders.target import TargetFeatureRewarder
+
+
+def pwil_rewards(
+    agent: torch.Tensor, expert: torch.Tensor, alpha: float, beta: float
+) -> torch.Tensor:
+    """PWIL's rewards of a trajectory (already standardised atoms).
+
+    Args:
+        agent: ``(T, d)`` agent atoms in time order.
+        expert: ``(M, d)`` expert atoms.
+        alpha, beta: PWIL's constants.
+    Returns:
+        ``(T,)`` rewards ``alpha * exp(-beta * T / sqrt(d) * c_t)``.
+    """
+    sigma = beta * len(agent) / math.sqrt(agent.shape[-1])
+    return alpha * torch.exp(-sigma * ot.greedy_coupling_costs(agent, expert))
+
+
+def standardizer(atoms: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    """``(M, d)`` atoms -> mean ``(d,)`` and standard deviation ``(d,)`` (population, as
+    sklearn's ``StandardScaler``; 1 where a dimension has no spread)."""
+    mean = atoms.mean(0)
+    std = atoms.std(0, correction=0)
+    return mean, torch.where(std > 0, std, torch.ones_like(std))
+
+
+class PWILRewarder(TargetFeatureRewarder):
+    """PWIL rewards of each finished episode against all demos (module docstring).
+
+    Args:
+        demo_obs: ``(N, T_e+1, *obs_shape)`` expert observations as the agent sees them.
+        feature_processor, obs_spec, device, target_update_frames, encode_batch_size: as
+            :class:`~rot.rewarders.target.TargetFeatureRewarder`.
+        alpha: the reward's maximum (PWIL: 5).
+        beta: the kernel's width, ``sigma = beta * T / sqrt(d)`` (PWIL: 5).
+        standardize: standardise the atoms by the expert atoms' statistics (PWIL: yes).
+    """
+
+    def __init__(
+        self,
+        demo_obs: np.ndarray,
+        feature_processor: nn.Module,
+        obs_spec: ObsSpec,
+        device,
+        alpha: float = 5.0,
+        beta: float = 5.0,
+        standardize: bool = True,
+        target_update_frames: int | None = 20000,
+        encode_batch_size: int = 512,
+    ) -> None:
+        if not alpha > 0 or not beta > 0:
+            raise ConfigError(f"rewarder.alpha and rewarder.beta must be > 0, got {alpha}, {beta}")
+        super().__init__(
+            feature_processor, obs_spec, device, target_update_frames, encode_batch_size
+        )
+        self.demo_obs = torch.as_tensor(np.asarray(demo_obs), device=self.device)
+        self.alpha, self.beta, self.standardize = float(alpha), float(beta), standardize
+        self._atoms: tuple[torch.Tensor, torch.Tensor, torch.Tensor] | None = None
+
+    def expert_atoms(self) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        """Standardised expert atoms ``(N*T_e, d)`` and the ``(d,)`` mean and scale that
+        standardise them; cached until the target changes."""
+        if self._atoms is None:
+            n, t = self.demo_obs.shape[:2]
+            flat = self.demo_obs[:, 1:].reshape(n * (t - 1), *self.demo_obs.shape[2:])
+            atoms = self.encode(flat).double()
+            if self.standardize:
+                mean, scale = standardizer(atoms)
+            else:
+                mean, scale = torch.zeros_like(atoms[0]), torch.ones_like(atoms[0])
+            self._atoms = ((atoms - mean) / scale, mean, scale)
+        return self._atoms
+
+    @torch.no_grad()
+    def rewards(self, obs: torch.Tensor) -> torch.Tensor:
+        """``(T+1, *obs_shape)`` observations -> ``(T,)`` rewards of ``o_1 .. o_T``."""
+        expert, mean, scale = self.expert_atoms()
+        agent = (self.encode(obs[1:]).double() - mean) / scale
+        return pwil_rewards(agent, expert, self.alpha, self.beta).float()
+
+    def refresh(self, feature_processor: nn.Module) -> None:
+        super().refresh(feature_processor)
+        self._atoms = None
+
+    def relabel(
+        self, episode: Episode, feature_processor: nn.Module, frames: int
+    ) -> dict[str, float]:
+        """Set ``episode.rewards`` ``(T,)`` (refreshing the target first when it is due, as
+        :class:`~rot.rewarders.ot.ClosestDemoRewarder`). Returns ``pwil/`` metrics."""
+        self.count_frames(frames, feature_processor)
+        rewards = self.rewards(self.episode_observations(episode)).cpu().numpy()
+        if not np.all(np.isfinite(rewards)):
+            raise FloatingPointError("PWIL rewards are not finite")
+        episode.rewards = rewards.astype(np.float32)
+        return {
+            "pwil/mean_reward": float(rewards.mean()),
+            "pwil/return": float(rewards.sum()),
+            "pwil/refreshes": float(self.num_refreshes),
+        }
+
+    def load_state_dict(self, state: dict) -> None:
+        super().load_state_dict(state)
+        self._atoms = None
