@@ -34,6 +34,7 @@ declare -A OPTS=(
   [handoff_refresh]="--reference rot --profile handoff_refresh/profiles.png"
   [handoff_drawer_1024]="--reference rot_paper"
   [new_tasks_bc_vs_rot]=""
+  [successor_rewards]="--reference rot --profile successor_rewards/profiles.png"
 )
 studies=("$@")
 [ ${#studies[@]} -gt 0 ] || studies=("${!OPTS[@]}")

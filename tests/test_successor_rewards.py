@@ -290,6 +290,11 @@ def _compose(name, overrides):
 def test_presets_set_the_papers_constants():
     t = _compose("train_rot", ["rewarder=temporal_ot"]).rewarder
     assert (t.mask_k, t.context_window, t.epsilon, t.cost) == (10, 3, 0.01, "cosine")
+    for preset, key in (("temporal_mask", "mask_k"), ("context_cost", "context_window")):
+        alone = _compose("train_rot", ["method=rot", f"rewarder={preset}"]).rewarder
+        assert (alone.mask_k, alone.context_window) == {
+            "mask_k": (10, 1), "context_window": (None, 3)
+        }[key]
     o = _compose("train_rot", ["rewarder=otr"]).rewarder
     assert (o.squash, o.squash_alpha, o.squash_beta, o.squash_per_dim) == ("exp", 5.0, 5.0, True)
     p = _compose("train_rot", ["rewarder=pwil"]).rewarder

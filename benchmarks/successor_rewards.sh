@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Issue 14's comparison: ROT's reward vs the later works' rewards on the same agent (method=rot:
+# BC init, soft Q-filter), features, 1 demo, hidden 256, 5 seeds, 50k frames, 50-episode evals
+# every 5000 frames (the handoff issue's protocol). Resumable: rerun to continue.
+#
+#   bash benchmarks/successor_rewards.sh
+#   python benchmarks/tidy_results.py runs/bench/successor_rewards/sweep --group-from-dirname \
+#       --rename sinkhorn_cosine=rot --out benchmarks/results/successor_rewards/evals.csv
+#   bash benchmarks/make_results.sh successor_rewards
+#
+# Tasks: those in both the TemporalOT and the ADS lists (../shared/SUCCESSORS.md) but basketball,
+# where BC never succeeds from one demo (RESULTS 8.3), so there is no handoff to measure.
+# The rewarders: sinkhorn_cosine (ROT), temporal_mask (k=10), context_cost (3 frames),
+# temporal_ot (both: the combination fixed before the sweep ran), pwil.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+export OUT=${OUT:-runs/bench/successor_rewards}
+export TASKS=${TASKS:-door_lock,door_open,lever_pull,stick_push}
+export METHODS=rot
+export REWARDERS=${REWARDERS:-sinkhorn_cosine,temporal_mask,context_cost,temporal_ot,pwil}
+export EXTRA="rewarder=$REWARDERS ${EXTRA:-}"
+export SUBDIR='${task.name}_${hydra:runtime.choices.rewarder}_s${seed}'
+exec bash benchmarks/handoff_sweep.sh
