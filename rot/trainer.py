@@ -311,8 +311,8 @@ class Trainer:
         with self._stats.timed("log"):
             self.logger.log("train", self.frame, self.step, row)
         if self.frame >= self._next_log:
-            keys = ["train/episode", "ot/return", "dac/return", "train/success", "bc/lambda"]
-            keys.append("time/fps")
+            rewards = ["ot/return", "dac/return", "pwil/return"]
+            keys = ["train/episode", *rewards, "train/success", "bc/lambda", "time/fps"]
             print(summary_line("train", self.frame, row, keys), flush=True)
             self._next_log += self.cfg.log_every_frames
 
