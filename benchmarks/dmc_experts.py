@@ -31,6 +31,11 @@ def expert_curve(task: str) -> list[tuple[int, float]] | None:
     return sorted(points)
 
 
+# Experts trained before curves were committed: their last eval, as benchmarks/RESULTS.md section 5
+# quotes it from the run's log (the run directories were not kept).
+QUOTED = {"walker_walk": (300_000, 929.9), "finger_spin": (1_000_000, 801.6)}
+
+
 def rows() -> list[str]:
     from omegaconf import OmegaConf
 
@@ -44,13 +49,15 @@ def rows() -> list[str]:
             continue
         task = cfg.name
         curve = expert_curve(task)
-        if curve:
-            frames, final = curve[-1]
-            best = max(r for _, r in curve)
+        if curve or task in QUOTED:
+            frames, final = curve[-1] if curve else QUOTED[task]
             ref = list(returns_at(task, frames).values())
             mean = statistics.mean(ref)
             verdict = "at or above" if final >= mean else f"**below** by {mean - final:.0f}"
-            expert = f"{final:.1f} (best {best:.1f})"
+            if curve:
+                expert = f"{final:.1f} (best {max(r for _, r in curve):.1f})"
+            else:
+                expert = f"{final:.1f} (RESULTS 5; curve not kept)"
             reference = f"{mean:.0f} ({min(ref):.0f}-{max(ref):.0f}, {len(ref)} seeds): {verdict}"
             at = f"{frames:,}"
         else:
