@@ -22,13 +22,14 @@ from drqv2_reference import returns_at  # noqa: E402
 
 
 def expert_curve(task: str) -> list[tuple[int, float]] | None:
-    """``(frame, eval return)`` of the committed expert curve, or None."""
+    """``(frame, eval return)`` of the committed expert curve in file order (the run's final
+    eval, on more episodes, after the periodic one at the same frame), or None."""
     path = HERE / "results" / f"expert_{task}" / "evals.csv"
     if not path.is_file():
         return None
     with path.open() as f:
         points = [(int(float(r["frame"])), float(r["episode_reward"])) for r in csv.DictReader(f)]
-    return sorted(points)
+    return sorted(points, key=lambda p: p[0])  # stable: the final eval stays last at its frame
 
 
 # Experts trained before curves were committed: their last eval, as benchmarks/RESULTS.md section 5
