@@ -37,6 +37,15 @@ def expert_curve(task: str) -> list[tuple[int, float]] | None:
 QUOTED = {"walker_walk": (300_000, 929.9), "finger_spin": (1_000_000, 801.6)}
 
 
+def frames_to_reach(task: str, value: float, step: int = 10_000, last: int = 3_000_000) -> str:
+    """The first multiple of ``step`` frames at which the reference's seed mean reaches
+    ``value`` (how far behind the pixel reference an expert below it is), up to ``last``."""
+    for frame in range(step, last + 1, step):
+        if statistics.mean(returns_at(task, frame).values()) >= value:
+            return f"~{frame:,}"
+    return f"> {last:,}"
+
+
 def rows() -> list[str]:
     from omegaconf import OmegaConf
 
@@ -54,7 +63,14 @@ def rows() -> list[str]:
             frames, final = curve[-1] if curve else QUOTED[task]
             ref = list(returns_at(task, frames).values())
             mean = statistics.mean(ref)
-            verdict = "at or above" if final >= mean else f"**below** by {mean - final:.0f}"
+            verdict = (
+                "at or above"
+                if final >= mean
+                else (
+                    f"**below** by {mean - final:.0f}; the mean reaches {final:.0f} at "
+                    f"{frames_to_reach(task, final)} frames"
+                )
+            )
             if curve:
                 expert = f"{final:.1f} (best {max(r for _, r in curve):.1f})"
             else:

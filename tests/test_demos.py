@@ -168,7 +168,25 @@ OTHER_SHIPPED = [
     ("dmc", "walker_walk", 10, 500, 6, False),
     ("dmc", "finger_spin", 10, 500, 2, False),
     ("dmc", "cheetah_run", 10, 500, 6, False),
+    ("dmc", "acrobot_swingup", 10, 500, 1, False),
+    ("dmc", "hopper_stand", 10, 500, 4, False),
+    ("dmc", "hopper_hop", 10, 500, 4, False),
+    ("dmc", "quadruped_run", 10, 500, 12, False),
+    ("dmc", "walker_run", 10, 500, 6, False),
 ]
+# each DMC file's collect_demos min_return (benchmarks/RESULTS.md 5 and 8.4)
+DMC_MIN_RETURN = {
+    "cartpole_swingup": 700,
+    "walker_stand": 900,
+    "walker_walk": 850,
+    "finger_spin": 700,
+    "cheetah_run": 600,
+    "acrobot_swingup": 80,
+    "hopper_stand": 700,
+    "hopper_hop": 60,
+    "quadruped_run": 250,
+    "walker_run": 250,
+}
 
 
 @pytest.mark.parametrize("suite,task,n,steps,adim,at_end", OTHER_SHIPPED)
@@ -177,8 +195,7 @@ def test_shipped_fetch_and_particle_demos_are_valid(suite, task, n, steps, adim,
 
     d = load_demos(demo_path("expert_demos", suite, task), suite=suite, task=task)
     if suite == "dmc":  # kept by return (collect_demos min_return, see benchmarks/RESULTS.md)
-        min_return = {"cheetah_run": 450}.get(task, 700)
-        assert len(d) == n and (d.rewards.sum(1) >= min_return).all()
+        assert len(d) == n and (d.rewards.sum(1) >= DMC_MIN_RETURN[task]).all()
     else:
         assert len(d) == n and d.success_rate(at_end=at_end) == 1.0
     assert d.actions.shape[1:] == (steps, adim)

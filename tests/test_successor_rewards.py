@@ -293,7 +293,8 @@ def test_presets_set_the_papers_constants():
     for preset, key in (("temporal_mask", "mask_k"), ("context_cost", "context_window")):
         alone = _compose("train_rot", ["method=rot", f"rewarder={preset}"]).rewarder
         assert (alone.mask_k, alone.context_window) == {
-            "mask_k": (10, 1), "context_window": (None, 3)
+            "mask_k": (10, 1),
+            "context_window": (None, 3),
         }[key]
     o = _compose("train_rot", ["rewarder=otr"]).rewarder
     assert (o.squash, o.squash_alpha, o.squash_beta, o.squash_per_dim) == ("exp", 5.0, 5.0, True)
