@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 import torch
+from tiny import feature_episode
 from torch import nn
 
-from rot.episode import Episode
 from rot.obs_spec import ObsSpec
 from rot.rewarders import EnvRewarder, OTRewarder
 
@@ -26,17 +26,6 @@ def _traj(t, phase):
     return np.stack([np.cos(3 * s + phase), np.sin(3 * s + phase), s + 1], -1)
 
 
-def _episode(obs):
-    t = len(obs) - 1
-    return Episode(
-        features=obs,
-        pixels=None,
-        actions=np.zeros((t, 1), np.float32),
-        env_rewards=np.arange(t, dtype=np.float32),
-        successes=np.zeros(t, bool),
-    )
-
-
 def _rewarder(demos, fp, **kw):
     return OTRewarder(demos, fp, ObsSpec.features(3), "cpu", **kw)
 
@@ -45,7 +34,7 @@ def test_picks_closest_demo_and_auto_scales():
     demos = np.stack([_traj(20, 1.5), _traj(20, 0.0), _traj(20, -1.0)])
     fp = CountingIdentity()
     rw = _rewarder(demos, fp, scale_rule="first_episode", scale_factor=10.0)
-    ep = _episode(_traj(20, 0.05))
+    ep = feature_episode(_traj(20, 0.05))
     m = rw.relabel(ep, fp, frames=40)
     assert m["ot/demo"] == 1.0
     assert ep.rewards.shape == (20,)
@@ -53,7 +42,7 @@ def test_picks_closest_demo_and_auto_scales():
     assert (ep.rewards * rw.scale).sum() == pytest.approx(-10.0, rel=1e-5)
     assert m["ot/return"] == pytest.approx(-10.0, rel=1e-5)
     scale = rw.scale
-    ep2 = _episode(_traj(20, 1.4))
+    ep2 = feature_episode(_traj(20, 1.4))
     m2 = rw.relabel(ep2, fp, frames=40)
     assert m2["ot/demo"] == 0.0 and rw.scale == scale  # scale fixed after the first episode
 
@@ -65,7 +54,7 @@ def test_rewards_match_direct_computation():
     fp = CountingIdentity()
     rw = _rewarder(demos, fp, scale_rule="fixed", scale=2.0)
     obs = _traj(15, 0.0)
-    ep = _episode(obs)
+    ep = feature_episode(obs)
     rw.relabel(ep, fp, frames=30)
     c = cosine_cost(torch.from_numpy(obs), torch.from_numpy(demos[0]))
     r = 2.0 * ot_rewards(c, sinkhorn(c, 0.01, 100))
@@ -81,7 +70,7 @@ def test_target_refresh_cadence_and_cache():
         with torch.no_grad():
             online.w.fill_(1.0 + ep_i)  # the online network keeps changing
         before = rw.num_refreshes
-        rw.relabel(_episode(_traj(62, 0.1)), online, frames=126)  # Meta-World: 126 frames
+        rw.relabel(feature_episode(_traj(62, 0.1)), online, frames=126)  # Meta-World: 126 frames
         if rw.num_refreshes != before:
             target_calls.append(ep_i)
     # 20000 / 126 = 158.7: refreshed on the 159th and 318th episodes, not at 'frame % N == 0'
@@ -96,10 +85,12 @@ def test_demo_features_cached_until_refresh():
     target = rw.target
     calls0 = target.calls
     for _ in range(4):  # 4 x 20 frames < 100: no refresh
-        rw.relabel(_episode(_traj(10, 0.2)), online, frames=20)
+        rw.relabel(feature_episode(_traj(10, 0.2)), online, frames=20)
     # one call for the demos (cached) + one per episode (encoded once, not once per demo)
     assert target.calls - calls0 == 1 + 4
-    rw.relabel(_episode(_traj(10, 0.2)), online, frames=20)  # reaches 100: refresh, re-encode
+    rw.relabel(
+        feature_episode(_traj(10, 0.2)), online, frames=20
+    )  # reaches 100: refresh, re-encode
     assert target.calls - calls0 == 1 + 4 + 2
     assert rw.frames_since_refresh == 0
 
@@ -109,14 +100,14 @@ def test_target_is_frozen_and_state_roundtrip():
     online = CountingIdentity()
     rw = _rewarder(demos, online)
     assert all(not p.requires_grad for p in rw.target.parameters())
-    rw.relabel(_episode(_traj(10, 0.5)), online, frames=20)
+    rw.relabel(feature_episode(_traj(10, 0.5)), online, frames=20)
     other = _rewarder(demos, online)
     other.load_state_dict(rw.state_dict())
     assert other.scale == rw.scale and other.frames_since_refresh == 20
 
 
 def test_env_rewarder_and_bad_cost():
-    ep = _episode(_traj(5, 0.0))
+    ep = feature_episode(_traj(5, 0.0))
     EnvRewarder().relabel(ep, None, frames=10)
     np.testing.assert_array_equal(ep.rewards, np.arange(5))
     with pytest.raises(ValueError, match="cost"):
@@ -133,7 +124,7 @@ def test_stepwise_reward_by_hand(cost):
     rw = StepwiseRewarder(
         demos, nn.Identity(), ObsSpec.features(3), "cpu", cost=cost, scale_rule="fixed"
     )
-    ep = _episode(obs)
+    ep = feature_episode(obs)
     m = rw.relabel(ep, nn.Identity(), frames=14)
 
     def c(a, b):
@@ -211,7 +202,7 @@ def test_every_rewarder_config_builds_through_the_contract(rewarder, cls, uses_d
     assert type(rw).__name__ == cls and isinstance(rw, Rewarder)
     assert rw.uses_demos is uses_demos and factory.needs_demos(cfg) is uses_demos
     assert isinstance(rw, LearnedRewarder) is learned is rw.recomputes_rewards
-    ep = _episode(_traj(20, 0.1))
+    ep = feature_episode(_traj(20, 0.1))
     metrics = rw.relabel(ep, agent.feature_processor(), frames=21)
     assert ep.rewards.shape == (20,) and np.isfinite(ep.rewards).all()
     assert isinstance(metrics, dict)

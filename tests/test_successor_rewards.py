@@ -10,10 +10,9 @@ import ot as pot
 import pytest
 import torch
 from hydra import compose, initialize_config_dir
-from tiny import TINY
+from tiny import TINY, feature_episode
 
 from rot import ot
-from rot.episode import Episode
 from rot.errors import ConfigError
 from rot.obs_spec import ObsSpec
 from rot.rewarders import OTRewarder, PWILRewarder
@@ -28,17 +27,6 @@ def _traj(t, phase, dim=3):
     cols = [np.cos(3 * s + phase), np.sin(3 * s + phase), s + 1]
     cols += [np.cos((k + 2) * s + phase) for k in range(dim - 3)]
     return np.stack(cols, -1)
-
-
-def _episode(obs):
-    t = len(obs) - 1
-    return Episode(
-        features=obs,
-        pixels=None,
-        actions=np.zeros((t, 1), np.float32),
-        env_rewards=np.zeros(t, np.float32),
-        successes=np.zeros(t, bool),
-    )
 
 
 def _identity():
@@ -108,7 +96,7 @@ def test_rewarder_with_mask_and_context_equals_the_pieces():
         precision="float64",
     )
     obs = _traj(20, 0.1)
-    ep = _episode(obs)
+    ep = feature_episode(obs)
     metrics = rw.relabel(ep, fp, frames=21)
     best = int(metrics["ot/demo"])
     cost = ot.context_cost(
@@ -136,7 +124,7 @@ def test_a_mask_that_leaves_a_row_empty_is_a_config_error():
     demos = np.stack([_traj(40, 0.0)])
     rw = OTRewarder(demos, _identity(), ObsSpec.features(3), "cpu", mask_k=0.5)
     with pytest.raises(ConfigError, match="mask_k"):
-        rw.relabel(_episode(_traj(10, 0.1)), _identity(), frames=11)
+        rw.relabel(feature_episode(_traj(10, 0.1)), _identity(), frames=11)
 
 
 # ---- PWIL -------------------------------------------------------------------------------------
@@ -201,7 +189,7 @@ def test_pwil_rewarder_scores_standardised_features_of_all_demos():
     fp = _identity()
     rw = PWILRewarder(demos, fp, ObsSpec.features(3), "cpu")
     obs = _traj(20, 0.1)
-    ep = _episode(obs)
+    ep = feature_episode(obs)
     metrics = rw.relabel(ep, fp, frames=21)
     pooled = torch.tensor(demos[:, 1:].reshape(-1, 3)).double()
     mean, scale = standardizer(pooled)
@@ -215,7 +203,7 @@ def test_pwil_rewarder_scores_standardised_features_of_all_demos():
     one = PWILRewarder(demos[:1], fp, ObsSpec.features(3), "cpu")
     returns = []
     for phase in (0.0, 0.1, 2.5):
-        episode = _episode(_traj(20, phase))
+        episode = feature_episode(_traj(20, phase))
         one.relabel(episode, fp, frames=21)
         returns.append(float(episode.rewards.sum()))
     assert returns[0] == pytest.approx(5.0 * 20, rel=1e-6) and returns[0] > returns[1] > returns[2]
@@ -235,7 +223,7 @@ def test_exp_squash_by_hand_and_replaces_the_scale():
     raw = plain.rewards(obs)  # (N, 21)
     # 2 * exp(3 * n / d * r), n = 21 atoms, d = 3
     torch.testing.assert_close(squashed.squash(raw, 3), 2.0 * torch.exp(3.0 * 21 / 3 * raw))
-    ep = _episode(_traj(20, 0.2))
+    ep = feature_episode(_traj(20, 0.2))
     metrics = squashed.relabel(ep, fp, frames=21)
     best = int(metrics["ot/demo"])
     expected = (2.0 * torch.exp(3.0 * 21 / 3 * raw[best, 1:])).numpy()
@@ -251,7 +239,7 @@ def test_top_k_is_the_mean_over_the_k_closest_demos():
     rw = OTRewarder(demos, fp, ObsSpec.features(3), "cpu", scale_rule="fixed", top_k=2)
     obs = _traj(20, 0.1)
     per_demo = rw.rewards(torch.tensor(obs))
-    ep = _episode(obs)
+    ep = feature_episode(obs)
     metrics = rw.relabel(ep, fp, frames=21)
     assert metrics["ot/demo"] == 1.0  # the closest
     np.testing.assert_allclose(ep.rewards, per_demo[[1, 2], 1:].mean(0).numpy(), rtol=1e-6)
@@ -273,7 +261,7 @@ def test_defaults_are_rots_rewards_bit_for_bit():
         top_k=1,
         squash=None,
     )
-    a, b = _episode(_traj(20, 0.1)), _episode(_traj(20, 0.1))
+    a, b = feature_episode(_traj(20, 0.1)), feature_episode(_traj(20, 0.1))
     base.relabel(a, fp, frames=21)
     same.relabel(b, fp, frames=21)
     assert np.array_equal(a.rewards, b.rewards) and base.scale == same.scale
