@@ -231,6 +231,15 @@ def test_exp_squash_by_hand_and_replaces_the_scale():
     assert squashed.replay_scale == 1.0 and metrics["ot/scale"] == 1.0
     with pytest.raises(ConfigError, match="squash"):
         OTRewarder(demos, fp, ObsSpec.features(3), "cpu", squash="tanh")
+    # the step-aligned reward is a whole step's cost already: no n in the slope
+    from rot.rewarders import StepwiseRewarder
+
+    step = StepwiseRewarder(demos, fp, ObsSpec.features(3), "cpu", squash="exp")
+    raw_step = StepwiseRewarder(demos, fp, ObsSpec.features(3), "cpu").rewards(obs)
+    ep = feature_episode(_traj(20, 0.2))
+    metrics = step.relabel(ep, fp, frames=21)
+    expected = 5.0 * torch.exp(5.0 / 3 * raw_step[int(metrics["ot/demo"]), 1:])
+    np.testing.assert_allclose(ep.rewards, expected.numpy(), rtol=1e-6)
 
 
 def test_top_k_is_the_mean_over_the_k_closest_demos():

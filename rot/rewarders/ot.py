@@ -106,6 +106,9 @@ class ClosestDemoRewarder(TargetFeatureRewarder):
         self.reward_scale = RewardScale(scale_rule, scale_factor, scale, scale_cap)
         self._demo_features: torch.Tensor | None = None  # cache, valid until the next refresh
 
+    # each step's reward carries its mass 1/(T+1) of the plan (OT), or is a whole step's cost
+    mass_weighted = True
+
     def rewards(self, obs: torch.Tensor) -> torch.Tensor:
         """``(T+1, *obs_shape)`` observations -> ``(N, T+1)`` unscaled rewards per demo."""
         raise NotImplementedError
@@ -170,7 +173,7 @@ class ClosestDemoRewarder(TargetFeatureRewarder):
         """
         self.count_frames(frames, feature_processor)
         per_demo = self.rewards(self.episode_observations(episode))  # (N, T+1)
-        per_demo = self.squash(per_demo, self.demo_features().shape[-1])
+        per_demo = self.squash(per_demo, self.demo_features().shape[-1], self.mass_weighted)
         totals = per_demo[:, 1:].sum(-1)
         chosen = torch.argsort(totals, descending=True, stable=True)[: self.top_k]  # closest 1st
         best = int(chosen[0])
@@ -306,6 +309,8 @@ class StepwiseRewarder(ClosestDemoRewarder):
     """Step-aligned trajectory matching without OT (the paper's ``cosine``/``euclidean`` reward
     ablation): ``r_t = -scale * C(o_t, e_min(t, T_e))`` against each demo, the closest demo chosen
     as for OT. Same target features, scale and refresh as :class:`OTRewarder`; no Sinkhorn."""
+
+    mass_weighted = False  # r_t is a whole step's cost: the squash takes n = 1
 
     @torch.no_grad()
     def rewards(self, obs: torch.Tensor) -> torch.Tensor:

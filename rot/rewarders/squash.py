@@ -42,12 +42,15 @@ class RewardSquash:
     def enabled(self) -> bool:
         return self.kind is not None
 
-    def __call__(self, rewards: torch.Tensor, feature_dim: int) -> torch.Tensor:
+    def __call__(
+        self, rewards: torch.Tensor, feature_dim: int, mass_weighted: bool = True
+    ) -> torch.Tensor:
         """``(..., n)`` OT rewards of ``n`` atoms (weights ``1/n``) -> ``alpha *
-        exp(beta * n / d * r)`` (``d = 1`` unless ``per_dim``); the rewards unchanged when
-        disabled."""
+        exp(beta * n / d * r)`` (``d = 1`` unless ``per_dim``); ``mass_weighted=False``: rewards
+        that are already a step's whole cost (the step-aligned reward), ``n`` taken as 1. The
+        rewards unchanged when disabled."""
         if not self.enabled:
             return rewards
-        n = rewards.shape[-1]
+        n = rewards.shape[-1] if mass_weighted else 1
         slope = self.beta * n / (feature_dim if self.per_dim else 1)
         return self.alpha * torch.exp(slope * rewards)
