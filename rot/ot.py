@@ -53,8 +53,9 @@ def euclidean_cost(x: torch.Tensor, y: torch.Tensor) -> torch.Tensor:
 
 
 def context_cost(cost: torch.Tensor, window: int) -> torch.Tensor:
-    """TemporalOT's context cost (Fu et al., NeurIPS 2024, Sec. 4.1): the cost of step ``i``
-    against demo step ``j`` averaged over the ``window`` steps that follow both,
+    """TemporalOT's context cost (Fu et al., NeurIPS 2024; their code's ``context_num``): the
+    cost of step ``i`` against demo step ``j`` averaged over the ``window`` steps that follow
+    both,
 
         C^ctx_ij = (1/w) sum_{l=0}^{w-1} C_{min(i+l, n-1), min(j+l, m-1)}
 
@@ -81,9 +82,10 @@ def context_cost(cost: torch.Tensor, window: int) -> torch.Tensor:
 
 
 def band_mask(n: int, m: int, k: float, device=None) -> torch.Tensor:
-    """TemporalOT's temporal mask (Fu et al., NeurIPS 2024, Sec. 4.2): the entries of an
-    ``(n, m)`` plan within ``k`` steps of the diagonal, ``|i (m-1)/(n-1) - j| <= k`` (``i``
-    scaled to the demo's time; the plain band ``|i - j| <= k`` when ``n == m``).
+    """TemporalOT's temporal mask (Fu et al., NeurIPS 2024; their code's ``mask_k``): the
+    entries of an ``(n, m)`` plan within ``k`` steps of the diagonal,
+    ``|i (m-1)/(n-1) - j| <= k`` (``i`` scaled to the demo's time; the plain band
+    ``|i - j| <= k`` when ``n == m``).
 
     Raises ``ValueError`` when a row or a column has no entry in the band (no plan with uniform
     marginals exists then).

@@ -2,7 +2,7 @@
 
 Primal Wasserstein imitation learning couples the agent's steps to the expert's greedily, one
 step at a time (:func:`rot.ot.greedy_coupling_costs`, their Algorithm 1), and rewards step ``t``
-with ``alpha * exp(-sigma * c_t)``, ``sigma = beta * T / sqrt(d)`` (their Eq. 6; ``T`` the
+with ``alpha * exp(-sigma * c_t)``, ``sigma = beta * T / sqrt(d)`` (``T`` the
 episode's steps, ``d`` the atoms' dimension). Their constants: ``alpha = beta = 5``. The atoms are
 standardised by the expert atoms' mean and standard deviation (their ``StandardScaler``: a
 dimension with no spread keeps scale 1), and every step of every demo is an atom (one pool, each

@@ -1,6 +1,6 @@
 """Reward squashing: a fixed map of the per-step OT reward, applied before the replay.
 
-OTR (Luo et al., ICLR 2023, Sec. 4; their ``squashing_exponential``) squashes the OT reward
+OTR (Luo et al., ICLR 2023; their ``squashing_exponential``) squashes the OT reward
 ``r_t = -sum_j C_tj P_tj`` as ``alpha * exp(beta' * r_t)`` with ``beta' = beta * T / d``: ``T``
 atoms of weight ``1/T`` make ``T r_t`` the step's mean cost, and ``d`` (the atoms' dimension,
 their ``normalize_by_atom``) keeps the exponent's range comparable across tasks. Their
