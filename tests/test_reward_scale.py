@@ -4,7 +4,8 @@ sample time to the raw rewards it stores."""
 import numpy as np
 import pytest
 import torch
-from test_rewarder import _episode, _traj
+from test_rewarder import _traj
+from tiny import feature_episode
 from torch import nn
 
 from rot.obs_spec import ObsSpec
@@ -33,10 +34,10 @@ def test_first_episode_rule_is_the_papers():
         scale_factor=10.0,
     )
     first = _traj(20, 0.3)
-    rw.relabel(_episode(first), nn.Identity(), frames=40)
+    rw.relabel(feature_episode(first), nn.Identity(), frames=40)
     assert rw.scale == pytest.approx(10.0 / abs(_ot_return(first, demos[0])), rel=1e-4)
     before = rw.scale
-    rw.relabel(_episode(_traj(20, 1.0)), nn.Identity(), frames=40)
+    rw.relabel(feature_episode(_traj(20, 1.0)), nn.Identity(), frames=40)
     assert rw.scale == before  # set once
 
 
@@ -53,7 +54,7 @@ def test_null_reference_rule_by_hand():
         other = OTRewarder(
             demos, nn.Identity(), ObsSpec.features(3), "cpu", scale_rule="null_reference"
         )
-        other.relabel(_episode(_traj(20, phase)), nn.Identity(), frames=40)
+        other.relabel(feature_episode(_traj(20, phase)), nn.Identity(), frames=40)
         assert other.scale == pytest.approx(expect, rel=1e-4)
     # the null trajectory scores -c and the demo itself about 0 (the entropic floor)
     assert expect * np.mean(nulls) == pytest.approx(-10.0, rel=1e-4)
@@ -79,11 +80,11 @@ def test_null_reference_recomputed_at_a_target_refresh():
         scale_rule="null_reference",
         target_update_frames=50,
     )
-    rw.relabel(_episode(_traj(20, 0.1)), online, frames=40)
+    rw.relabel(feature_episode(_traj(20, 0.1)), online, frames=40)
     s0 = rw.scale
     with torch.no_grad():
         online.w.copy_(torch.tensor([1.0, 0.2, 3.0]))  # other features: another null cost
-    rw.relabel(_episode(_traj(20, 0.1)), online, frames=40)  # 80 >= 50 frames: refresh
+    rw.relabel(feature_episode(_traj(20, 0.1)), online, frames=40)  # 80 >= 50 frames: refresh
     assert rw.num_refreshes == 1
     feats = demos[0] * np.array([1.0, 0.2, 3.0], np.float32)
     expect = 10.0 / abs(_ot_return(np.repeat(feats[:1], 21, 0), feats))
@@ -93,12 +94,12 @@ def test_null_reference_recomputed_at_a_target_refresh():
 def test_fixed_rule_cap_and_state_roundtrip():
     demos = np.stack([_traj(20, 0.0)])
     rw = OTRewarder(demos, nn.Identity(), ObsSpec.features(3), "cpu", scale_rule="fixed", scale=7.0)
-    rw.relabel(_episode(_traj(20, 0.2)), nn.Identity(), frames=40)
+    rw.relabel(feature_episode(_traj(20, 0.2)), nn.Identity(), frames=40)
     assert rw.scale == 7.0
     capped = OTRewarder(
         demos, nn.Identity(), ObsSpec.features(3), "cpu", scale_rule="first_episode", scale_cap=3.0
     )
-    capped.relabel(_episode(_traj(20, 0.01)), nn.Identity(), frames=40)  # close match: huge
+    capped.relabel(feature_episode(_traj(20, 0.01)), nn.Identity(), frames=40)  # close match: huge
     first = 10.0 / abs(_ot_return(_traj(20, 0.01), demos[0]))
     assert first > 3.0 and capped.scale == 3.0
     other = OTRewarder(
@@ -120,7 +121,7 @@ def test_degenerate_first_return_warns_and_falls_back():
         scale=2.5,
     )
     with pytest.warns(RuntimeWarning, match="fallback scale 2.5"):
-        m = rw.relabel(_episode(demos[0].copy()), nn.Identity(), frames=20)  # cost exactly 0
+        m = rw.relabel(feature_episode(demos[0].copy()), nn.Identity(), frames=20)  # cost exactly 0
     assert rw.scale == 2.5 and m["ot/scale_fallback"] == 1.0
 
 
@@ -140,7 +141,7 @@ def test_bad_scale_settings_name_the_key(kw, match):
 
 def test_replay_stores_raw_rewards_and_scales_batches():
     rb = ReplayBuffer(100, ObsSpec.features(3), 1, nstep=3, discount=0.9, seed=0)
-    ep = _episode(_traj(10, 0.0))
+    ep = feature_episode(_traj(10, 0.0))
     raw = np.linspace(-1.0, -0.1, 10).astype(np.float32)
     ep.rewards = raw.copy()
     rb.add_episode(ep)
@@ -167,7 +168,7 @@ def test_sampled_returns_equal_the_old_prescaled_store_bit_for_bit():
     raw_t = torch.from_numpy(rng.normal(size=40).astype(np.float32) * 1e-3)
     scale = 10.0 / float(raw_t.sum().abs())
     old_store = (scale * raw_t).numpy().astype(np.float32)  # what relabel stored before
-    ep = _episode(rng.normal(size=(41, 3)).astype(np.float32))
+    ep = feature_episode(rng.normal(size=(41, 3)).astype(np.float32))
     new = ReplayBuffer(100, ObsSpec.features(3), 1, nstep=3, discount=0.99, seed=0)
     old = ReplayBuffer(100, ObsSpec.features(3), 1, nstep=3, discount=0.99, seed=0)
     ep.rewards = raw_t.numpy()
@@ -183,7 +184,7 @@ def test_target_update_frames_null_never_refreshes_and_bad_value_is_refused():
     demos = np.stack([_traj(10, 0.0)])
     rw = OTRewarder(demos, nn.Identity(), ObsSpec.features(3), "cpu", target_update_frames=None)
     for _ in range(50):
-        rw.relabel(_episode(_traj(10, 0.3)), nn.Identity(), frames=1000)
+        rw.relabel(feature_episode(_traj(10, 0.3)), nn.Identity(), frames=1000)
     assert rw.num_refreshes == 0
     with pytest.raises(ValueError, match="target_update_frames must be >= 1 or null"):
         OTRewarder(demos, nn.Identity(), ObsSpec.features(3), "cpu", target_update_frames=0)
