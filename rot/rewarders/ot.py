@@ -20,7 +20,7 @@ from rot.errors import ConfigError
 from rot.obs_spec import ObsSpec
 from rot.rewarders.scale import RewardScale
 from rot.rewarders.squash import RewardSquash
-from rot.rewarders.target import TargetFeatureRewarder
+from rot.rewarders.target import DemoFeatureRewarder
 
 COSTS = {"cosine": ot.cosine_cost, "euclidean": ot.euclidean_cost}
 # precision: (dtype of the costs and potentials, dtype of the Sinkhorn kernel iterations)
@@ -31,7 +31,7 @@ PRECISIONS = {
 }
 
 
-class ClosestDemoRewarder(TargetFeatureRewarder):
+class ClosestDemoRewarder(DemoFeatureRewarder):
     """Base of the trajectory-matching rewards: each episode is scored against every demo in the
     target features, and the demo with the highest total gives its per-step rewards, scaled by
     a scale rule (``rot/rewarders/scale.py``). Subclasses say how an episode is scored against
@@ -91,20 +91,14 @@ class ClosestDemoRewarder(TargetFeatureRewarder):
                 f"got {top_k}"
             )
         super().__init__(
-            feature_processor,
-            obs_spec,
-            device,
-            target_update_frames,
-            encode_batch_size,
+            demo_obs, feature_processor, obs_spec, device, target_update_frames, encode_batch_size
         )
-        self.demo_obs = torch.as_tensor(np.asarray(demo_obs), device=self.device)
         self.cost_fn = COSTS[cost]
         self.top_k = top_k
         self.squash = RewardSquash(squash, squash_alpha, squash_beta, squash_per_dim)
         if self.squash.enabled:  # the squash sets the reward's size: no scale on top of it
             scale_rule, scale = "fixed", 1.0
         self.reward_scale = RewardScale(scale_rule, scale_factor, scale, scale_cap)
-        self._demo_features: torch.Tensor | None = None  # cache, valid until the next refresh
 
     # each step's reward carries its mass 1/(T+1) of the plan (OT), or is a whole step's cost
     mass_weighted = True
@@ -119,9 +113,9 @@ class ClosestDemoRewarder(TargetFeatureRewarder):
         raise NotImplementedError
 
     def refresh(self, feature_processor: nn.Module) -> None:
-        """Copy the online weights into the target and drop the cached demo features."""
+        """Copy the online weights into the target, drop the cached demo features, and have
+        the ``null_reference`` scale scored anew."""
         super().refresh(feature_processor)
-        self._demo_features = None
         if self.reward_scale.needs_reference:  # the reference is scored anew in the new features
             self.reward_scale.set = False
 
@@ -133,14 +127,6 @@ class ClosestDemoRewarder(TargetFeatureRewarder):
     @property
     def replay_scale(self) -> float:
         return self.reward_scale.value
-
-    def demo_features(self) -> torch.Tensor:
-        """``(N, T_e+1, feature_dim)``, cached until the target changes."""
-        if self._demo_features is None:
-            n, t = self.demo_obs.shape[:2]
-            flat = self.demo_obs.reshape(n * t, *self.demo_obs.shape[2:])
-            self._demo_features = self.encode(flat).reshape(n, t, -1)
-        return self._demo_features
 
     @torch.no_grad()
     def null_returns(self) -> torch.Tensor:
@@ -201,7 +187,6 @@ class ClosestDemoRewarder(TargetFeatureRewarder):
     def load_state_dict(self, state: dict) -> None:
         super().load_state_dict(state)
         self.reward_scale.load_state_dict(state)
-        self._demo_features = None
 
 
 class OTRewarder(ClosestDemoRewarder):

@@ -25,7 +25,7 @@ from rot import ot
 from rot.episode import Episode
 from rot.errors import ConfigError
 from rot.obs_spec import ObsSpec
-from rot.rewarders.target import TargetFeatureRewarder
+from rot.rewarders.target import DemoFeatureRewarder
 
 
 def pwil_rewards(
@@ -52,13 +52,13 @@ def standardizer(atoms: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
     return mean, torch.where(std > 0, std, torch.ones_like(std))
 
 
-class PWILRewarder(TargetFeatureRewarder):
+class PWILRewarder(DemoFeatureRewarder):
     """PWIL rewards of each finished episode against all demos (module docstring).
 
     Args:
         demo_obs: ``(N, T_e+1, *obs_shape)`` expert observations as the agent sees them.
         feature_processor, obs_spec, device, target_update_frames, encode_batch_size: as
-            :class:`~rot.rewarders.target.TargetFeatureRewarder`.
+            :class:`~rot.rewarders.target.DemoFeatureRewarder`.
         alpha: the reward's maximum (PWIL: 5).
         beta: the kernel's width, ``sigma = beta * T / sqrt(d)`` (PWIL: 5).
         standardize: standardise the atoms by the expert atoms' statistics (PWIL: yes).
@@ -79,25 +79,20 @@ class PWILRewarder(TargetFeatureRewarder):
         if not alpha > 0 or not beta > 0:
             raise ConfigError(f"rewarder.alpha and rewarder.beta must be > 0, got {alpha}, {beta}")
         super().__init__(
-            feature_processor, obs_spec, device, target_update_frames, encode_batch_size
+            demo_obs, feature_processor, obs_spec, device, target_update_frames, encode_batch_size
         )
-        self.demo_obs = torch.as_tensor(np.asarray(demo_obs), device=self.device)
         self.alpha, self.beta, self.standardize = float(alpha), float(beta), standardize
-        self._atoms: tuple[torch.Tensor, torch.Tensor, torch.Tensor] | None = None
 
     def expert_atoms(self) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
-        """Standardised expert atoms ``(N*T_e, d)`` and the ``(d,)`` mean and scale that
-        standardise them; cached until the target changes."""
-        if self._atoms is None:
-            n, t = self.demo_obs.shape[:2]
-            flat = self.demo_obs[:, 1:].reshape(n * (t - 1), *self.demo_obs.shape[2:])
-            atoms = self.encode(flat).double()
-            if self.standardize:
-                mean, scale = standardizer(atoms)
-            else:
-                mean, scale = torch.zeros_like(atoms[0]), torch.ones_like(atoms[0])
-            self._atoms = ((atoms - mean) / scale, mean, scale)
-        return self._atoms
+        """Standardised expert atoms ``(N*T_e, d)`` (demo steps ``1 .. T_e`` of the cached
+        demo features) and the ``(d,)`` mean and scale that standardise them."""
+        y = self.demo_features()[:, 1:]
+        atoms = y.reshape(-1, y.shape[-1]).double()
+        if self.standardize:
+            mean, scale = standardizer(atoms)
+        else:
+            mean, scale = torch.zeros_like(atoms[0]), torch.ones_like(atoms[0])
+        return (atoms - mean) / scale, mean, scale
 
     @torch.no_grad()
     def rewards(self, obs: torch.Tensor) -> torch.Tensor:
@@ -105,10 +100,6 @@ class PWILRewarder(TargetFeatureRewarder):
         expert, mean, scale = self.expert_atoms()
         agent = (self.encode(obs[1:]).double() - mean) / scale
         return pwil_rewards(agent, expert, self.alpha, self.beta).float()
-
-    def refresh(self, feature_processor: nn.Module) -> None:
-        super().refresh(feature_processor)
-        self._atoms = None
 
     def relabel(
         self, episode: Episode, feature_processor: nn.Module, frames: int
@@ -125,7 +116,3 @@ class PWILRewarder(TargetFeatureRewarder):
             "pwil/return": float(rewards.sum()),
             "pwil/refreshes": float(self.num_refreshes),
         }
-
-    def load_state_dict(self, state: dict) -> None:
-        super().load_state_dict(state)
-        self._atoms = None

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import copy
 
+import numpy as np
 import torch
 from torch import nn
 
@@ -97,3 +98,47 @@ class TargetFeatureRewarder(Rewarder):
         self.target.load_state_dict(state["target"])
         self.frames_since_refresh = int(state["frames_since_refresh"])
         self.num_refreshes = int(state["num_refreshes"])
+
+
+class DemoFeatureRewarder(TargetFeatureRewarder):
+    """A target-feature rewarder that scores against the demos' target features: holds the demo
+    observations on the device and their features, encoded once per target (dropped at every
+    refresh and load).
+
+    Args:
+        demo_obs: ``(N, T_e+1, *obs_shape)`` expert observations as the agent sees them.
+        feature_processor, obs_spec, device, target_update_frames, encode_batch_size: as
+            :class:`TargetFeatureRewarder`.
+    """
+
+    def __init__(
+        self,
+        demo_obs: np.ndarray,
+        feature_processor: nn.Module,
+        obs_spec: ObsSpec,
+        device,
+        target_update_frames: int | None,
+        encode_batch_size: int,
+    ) -> None:
+        super().__init__(
+            feature_processor, obs_spec, device, target_update_frames, encode_batch_size
+        )
+        self.demo_obs = torch.as_tensor(np.asarray(demo_obs), device=self.device)
+        self._demo_features: torch.Tensor | None = None  # cache, valid until the next refresh
+
+    def demo_features(self) -> torch.Tensor:
+        """``(N, T_e+1, feature_dim)``, cached until the target changes."""
+        if self._demo_features is None:
+            n, t = self.demo_obs.shape[:2]
+            flat = self.demo_obs.reshape(n * t, *self.demo_obs.shape[2:])
+            self._demo_features = self.encode(flat).reshape(n, t, -1)
+        return self._demo_features
+
+    def refresh(self, feature_processor: nn.Module) -> None:
+        """Copy the online weights into the target and drop the cached demo features."""
+        super().refresh(feature_processor)
+        self._demo_features = None
+
+    def load_state_dict(self, state: dict) -> None:
+        super().load_state_dict(state)
+        self._demo_features = None
