@@ -6,6 +6,7 @@ defaults:
   - agent: ddpg
   - rewarder: sinkhorn_cosine
   - regularizer: qfilter      # the actor loss's BC term: none | qfilter | linear | fixed
+  - discount_schedule: constant   # the n-step discount: constant | ads (progress-based)
   - _self_
   - method: rot               # a preset of the keys below (cfgs/method/): rot, ot, bc_ot, ...
 
@@ -26,7 +27,7 @@ replay_buffer_size: 150000
 resume: auto
 keep_episodes: true           # replay episodes on disk (<run_dir>/episodes), so resume is exact
 nstep: ${oc.select:task.nstep,3}             # Walker tasks: 1 (paper)
-discount: 0.99
+discount: 0.99                # discount_schedule=ads sets its own from the agent's progress
 
 # Multirun: before any job starts, the BC checkpoints the jobs need are checked for (rot/sweep.py);
 # true pretrains the missing ones first (BC-only keys from the sweep: +bc_steps=500).

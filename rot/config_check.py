@@ -18,6 +18,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from rot.agents.losses import BC_LOSSES
 from rot.agents.regularizers import POLICY_REG_TARGETS, POLICY_REG_WEIGHTINGS, SCHEDULE_CLOCKS
+from rot.discount_schedules import DISCOUNT_SCHEDULES
 from rot.envs.base import OBS_TYPES
 from rot.errors import ConfigError
 from rot.rewarders.ot import PRECISIONS
@@ -180,6 +181,16 @@ RULES: dict[str, Number | OneOf | Pattern | Schedule] = {
     "rewarder.context_window": _int(1),
     "rewarder.alpha": _positive(),
     "rewarder.beta": _positive(),
+    # the discount schedule (cfgs/discount_schedule/*.yaml)
+    "discount_schedule.name": OneOf(DISCOUNT_SCHEDULES),
+    "discount_schedule.alpha": Number(low=0.0, high=1.0, open_low=True),
+    "discount_schedule.threshold": Number(low=0.0, high=1.0),
+    "discount_schedule.progress_start": Number(low=0.0, high=1.0),
+    "discount_schedule.max_progress_delta": _int(1),
+    "discount_schedule.agent_score_percentile": Number(low=0.0, high=100.0),
+    "discount_schedule.ref_score_percentile": Number(low=0.0, high=100.0),
+    "discount_schedule.window_episodes": _int(1),
+    "discount_schedule.update_every_episodes": _int(1),
     # expert demos (cfgs/collect_demos.yaml)
     "max_attempts": _int(1),
     "min_return": Number(nullable=True),

@@ -1,4 +1,5 @@
-"""Builders that turn a resolved config into the run's pieces (env, demos, agent, rewarder)."""
+"""Builders that turn a resolved config into the run's pieces (env, demos, agent, rewarder,
+discount schedule)."""
 
 from __future__ import annotations
 
@@ -12,10 +13,12 @@ from rot.agents import DDPGAgent
 from rot.agents.regularizers import BCRegularizer, NoRegularizer
 from rot.demo_frames import with_frames
 from rot.demos import DemoError, Demos, load_demos
+from rot.discount_schedules import DISCOUNT_SCHEDULES, ConstantDiscount, ProgressDiscount
 from rot.envs import Env, make_env
 from rot.errors import CheckpointError, ConfigError, MissingFileError
 from rot.obs_spec import ObsSpec
 from rot.rewarders.base import Rewarder, RewarderContext
+from rot.rewarders.ot import ClosestDemoRewarder
 
 
 def make_train_eval_envs(cfg: DictConfig, record_eval_pixels: bool = False) -> tuple[Env, Env]:
@@ -160,3 +163,26 @@ def make_rewarder(
     settings = OmegaConf.to_container(cfg.rewarder, resolve=True)
     settings.pop("_target_")
     return cls.build(context, **settings)
+
+
+def make_discount_schedule(
+    cfg: DictConfig, rewarder: Rewarder
+) -> ConstantDiscount | ProgressDiscount:
+    """``cfg.discount_schedule``: ``constant`` (``cfg.discount``, also when the config has no
+    schedule) or ``ads`` (``rot/discount_schedules.py``), which measures progress against the
+    demos with the rewarder's cost and target features."""
+    spec = cfg.get("discount_schedule")
+    name = "constant" if spec is None else spec.name
+    if name == "constant":
+        return ConstantDiscount(cfg.discount)
+    if name != "ads":
+        raise ConfigError(f"unknown discount_schedule {name!r}; known: {list(DISCOUNT_SCHEDULES)}")
+    if not isinstance(rewarder, ClosestDemoRewarder):
+        raise ConfigError(
+            f"discount_schedule=ads measures progress in the rewarder's cost against the demos: "
+            f"it needs a trajectory-matching rewarder (sinkhorn_*, temporal_*, context_cost, "
+            f"cosine, euclidean, otr), not {type(rewarder).__name__}"
+        )
+    settings = OmegaConf.to_container(spec, resolve=True)
+    settings.pop("name")
+    return ProgressDiscount(horizon=rewarder.demo_obs.shape[1], **settings)

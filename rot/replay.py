@@ -87,6 +87,12 @@ class ReplayBuffer:
     def __len__(self) -> int:
         return len(self._valid_idx)
 
+    def set_discount(self, discount: float) -> None:
+        """Use ``discount`` from the next batch on, for every stored transition (the n-step
+        returns are summed when a batch is drawn; a discount schedule changes it mid-run)."""
+        self.gamma = discount
+        self._gammas = discount ** np.arange(self.nstep, dtype=np.float64)
+
     def add_episode(self, episode: Episode, terminal: bool = False) -> None:
         """Store an episode whose ``rewards`` are set (raises otherwise)."""
         if episode.rewards is None:

@@ -57,12 +57,13 @@ class Trainer:
         self.rewarder = factory.make_rewarder(
             cfg, self.demos, self.agent, self.train_env.obs_spec, self.device
         )
+        self.discount = factory.make_discount_schedule(cfg, self.rewarder)
         self.replay = ReplayBuffer(
             capacity=cfg.replay_buffer_size,
             obs_spec=self.train_env.obs_spec,
             action_dim=self.train_env.action_shape[0],
             nstep=cfg.nstep,
-            discount=cfg.discount,
+            discount=self.discount.value,
             device=self.device,
             seed=cfg.seed,
         )
@@ -135,12 +136,14 @@ class Trainer:
     def save(self) -> Path:
         """Everything a killed run needs to continue exactly (taken between episodes): agent,
         optimizers and targets, rewarder (scale, target, refresh counter), counters, RNGs (global,
-        replay, expert sampler, train env), the replay's episode files and the log position."""
+        replay, expert sampler, train env), the discount schedule, the replay's episode files
+        and the log position."""
         state = checkpoint.agent_checkpoint(
             self.cfg,
             self.agent,
             "run",
             rewarder=self.rewarder.state_dict(),
+            discount_schedule=self.discount.state_dict(),
             counters={
                 "step": self.step,
                 "episode": self.episode,
@@ -171,6 +174,8 @@ class Trainer:
             )
         self.agent.load_state_dict(state["agent"])
         self.rewarder.load_state_dict(state["rewarder"])
+        if "discount_schedule" in state:  # checkpoints before the schedules had none: constant
+            self.discount.load_state_dict(state["discount_schedule"])
         c = state["counters"]
         self.step, self.episode = int(c["step"]), int(c["episode"])
         self.next_eval, self.next_save = int(c["next_eval"]), int(c["next_save"])
@@ -181,6 +186,7 @@ class Trainer:
         self.store.drop_after(self.episode - 1)  # written after the checkpoint: replayed anew
         self.replay.rebuild_from(self.store)
         self.replay.load_state_dict(state["replay"])
+        self.replay.set_discount(self.discount.value)
         if self.expert is not None and state["expert_rng"] is not None:
             self.expert.generator.set_state(state["expert_rng"])
         self.train_env.suite_env.set_rng_state(state["train_env_rng"])
@@ -292,6 +298,8 @@ class Trainer:
                     f"{e} (episode {self.episode + 1}, step {self.step}, frame {self.frame}); "
                     f"the last good checkpoint is {self.run_dir / 'checkpoints' / 'last'}"
                 ) from e
+            discount_metrics = self.discount.observe(episode, self.rewarder)
+            self.replay.set_discount(self.discount.value)  # the next batches' n-step returns
         with self._stats.timed("store"):  # the replay and the episode file on disk
             head = self.replay.head
             self.replay.add_episode(episode)
@@ -305,6 +313,7 @@ class Trainer:
             "train/success": float(episode.succeeded(self.cfg.suite.success_at_end)),
             "train/buffer_size": float(len(self.replay)),
             **ot_metrics,
+            **discount_metrics,
             **self._stats.flush(self.frame),
             "time/render": self.train_env.render_seconds,
         }
@@ -312,7 +321,14 @@ class Trainer:
             self.logger.log("train", self.frame, self.step, row)
         if self.frame >= self._next_log:
             rewards = ["ot/return", "dac/return", "pwil/return"]
-            keys = ["train/episode", *rewards, "train/success", "bc/lambda", "time/fps"]
+            keys = [
+                "train/episode",
+                *rewards,
+                "train/success",
+                "bc/lambda",
+                "ads/discount",
+                "time/fps",
+            ]
             print(summary_line("train", self.frame, row, keys), flush=True)
             self._next_log += self.cfg.log_every_frames
 

@@ -331,6 +331,9 @@ def bc_weights(tmp_path_factory):
         ("features", ["rewarder=otr", "rewarder.mask_k=10"]),
         ("pixels", ["rewarder=temporal_ot", "rewarder.squash=exp"]),
         ("pixels", ["rewarder=pwil"]),
+        ("features", ["discount_schedule=ads"]),
+        ("features", ["discount_schedule=ads", "regularizer=none"]),
+        ("pixels", ["rewarder=temporal_ot", "discount_schedule=ads"]),
     ],
 )
 def test_successor_rewards_train_end_to_end(obs_type, overrides, bc_weights, tmp_path):
@@ -357,6 +360,10 @@ def test_successor_rewards_train_end_to_end(obs_type, overrides, bc_weights, tmp
     pwil = cfg.rewarder._target_.endswith("PWILRewarder")
     assert ("pwil/return" in header) is pwil and ("ot/return" in header) is not pwil
     assert ("bc/lambda" in header) is (cfg.regularizer._target_.endswith("QFilter"))
+    ads = cfg.discount_schedule.name == "ads"
+    assert ("ads/discount" in header) is ads
+    if ads:  # the replay's n-step returns use the schedule's discount
+        assert trainer.replay.gamma == trainer.discount.value < cfg.discount
     # the replay holds the rewarder's rewards: finite, and PWIL's within (0, alpha]
     replay = trainer.replay
     rewards = replay.reward[: replay.size][replay.valid[: replay.size]]

@@ -129,6 +129,25 @@ class ClosestDemoRewarder(DemoFeatureRewarder):
         return self.reward_scale.value
 
     @torch.no_grad()
+    def episode_costs(self, episode: Episode) -> torch.Tensor:
+        """``(N, T+1, T_e+1)`` cost of each of the episode's observations against each demo's,
+        in the target features (ADS's progress measure reads it: ``rot/discount_schedules.py``).
+        """
+        x = self.encode(self.episode_observations(episode))
+        y = self.demo_features()
+        return self.cost_fn(x.unsqueeze(0).expand(len(y), -1, -1), y)
+
+    @torch.no_grad()
+    def demo_pair_costs(self) -> torch.Tensor:
+        """``(N, N, T_e+1, T_e+1)``: at ``[a, b]``, the cost of demo ``a``'s observations against
+        demo ``b``'s in the target features."""
+        y = self.demo_features()
+        n, t, f = y.shape
+        a = y.unsqueeze(1).expand(n, n, t, f).reshape(n * n, t, f)
+        b = y.unsqueeze(0).expand(n, n, t, f).reshape(n * n, t, f)
+        return self.cost_fn(a, b).view(n, n, t, t)
+
+    @torch.no_grad()
     def null_returns(self) -> torch.Tensor:
         """``(N,)`` unscaled return (transitions 1..T_e) of each demo's null trajectory, its
         first observation held for all ``T_e+1`` steps, against that demo (the
