@@ -80,6 +80,12 @@ CASES: dict[str, tuple[list[str], list[str] | None]] = {
     "critic_warmup": (["critic_warmup_frames=126"], None),
     "pixels": (["obs_type=pixels"], None),
     "pixels_dac": (["obs_type=pixels", "method=dac"], None),
+    # the later works' rewards (RESULTS 9); each needs a checkout that has them (df778bc on)
+    "temporal_mask": (["rewarder=temporal_mask"], None),
+    "context_cost": (["rewarder=context_cost"], None),
+    "temporal_ot": (["rewarder=temporal_ot"], None),
+    "pwil": (["rewarder=pwil"], None),
+    "otr": (["rewarder=otr"], None),
 }
 TIMING = ("time", "fps", "wall", "hour")
 
