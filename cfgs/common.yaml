@@ -17,3 +17,9 @@ use_tensorboard: true
 batch_size: ${oc.select:task.batch_size,256}   # Walker tasks: 512 (paper)
 debug: false                 # true: a user error raises with its traceback (default: one line)
 tune_malloc: true            # keep freed memory for reuse (glibc; benchmarks/update_step.py)
+# Per-job resources of hydra/launcher=slurm (cfgs/hydra/launcher/slurm.yaml), by obs_type
+slurm:
+  features: {cpus_per_task: 1, gpus_per_node: 0, mem_gb: 4}   # small MLPs: one core each
+  pixels: {cpus_per_task: 4, gpus_per_node: 1, mem_gb: 32}    # CNN updates and rendering
+  timeout_min: 1440           # a job is killed after this; rerun the sweep to resume it
+  array_parallelism: 256      # at most this many of a sweep's jobs run at once (the array's %)

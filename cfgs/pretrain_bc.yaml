@@ -11,6 +11,9 @@ eval_every_steps: 1000
 log_every_steps: 100
 
 hydra:
+  callbacks:
+    slurm_job_states:         # hydra/launcher=slurm without accounting: states from scontrol
+      _target_: rot.slurm.SlurmJobStates
   run:
     dir: runs/pretrain_bc/${suite.name}_${task.name}_${obs_type}/${now:%Y%m%d_%H%M%S}_s${seed}
   job:

@@ -3,8 +3,9 @@
 A ROT / RDAC / BC+OT sweep needs one BC checkpoint per (suite, task, obs_type, seed, ...). Without
 this check, parallel or SLURM jobs would each fail (or worse, race to pretrain the same weights).
 ``train_rot.yaml`` registers :class:`BCCheckpoints` as a Hydra callback;
-``pretrain_missing_bc=true`` pretrains the missing checkpoints first, one after another, into
-``<sweep dir>/bc/``.
+``pretrain_missing_bc=true`` pretrains the missing checkpoints first into ``<sweep dir>/bc/``:
+one after another on this machine, or, when the sweep goes to SLURM (``hydra/launcher=slurm``),
+as one SLURM job array with the sweep's resources, waited for before the sweep's jobs are sent.
 """
 
 from __future__ import annotations
@@ -80,22 +81,52 @@ class BCCheckpoints(Callback):
                 f"error: {len(missing)} BC checkpoint(s) this sweep needs do not exist:\n{lines}\n"
                 f"Run those commands, or add pretrain_missing_bc=true to pretrain them first."
             )
-        self._pretrain(commands, Path(config.hydra.sweep.dir) / "bc")
-
-    @staticmethod
-    def _pretrain(commands: dict[Path, list[str]], root: Path) -> None:
-        from hydra import compose
-
-        from rot.bc import pretrain_bc
-        from rot.utils import setup_rendering
-
-        setup_rendering()
-        for i, (path, overrides) in enumerate(commands.items()):
-            cfg = compose("pretrain_bc", overrides=overrides)
-            run_dir = root / f"{i}_bc_{cfg.task.name}_{cfg.obs_type}_s{cfg.seed}"
+        root = Path(config.hydra.sweep.dir) / "bc"
+        runs = [
+            (overrides, str(root / f"{i}_bc_{_run_name(overrides)}"), str(path))
+            for i, (path, overrides) in enumerate(commands.items())
+        ]
+        for _, run_dir, path in runs:
             print(f"[sweep] pretraining the missing BC checkpoint {path} ({run_dir})", flush=True)
-            run_dir.mkdir(parents=True, exist_ok=True)
-            OmegaConf.save(cfg, run_dir / "config.yaml", resolve=True)  # plot.py reads it
-            written, _ = pretrain_bc(cfg, run_dir)
-            if Path(written).resolve() != path.resolve():
-                raise RuntimeError(f"BC pretraining wrote {written}, the sweep expects {path}")
+        from rot.slurm import is_slurm, run_jobs
+
+        if is_slurm(config.hydra.launcher):  # as SLURM jobs, with the sweep's resources
+            columns = [list(col) for col in zip(*runs, strict=True)]
+            run_jobs(config.hydra.launcher, root / ".submitit" / "%j", pretrain_job, *columns)
+        else:
+            for run in runs:
+                pretrain_job(*run)
+
+
+def _run_name(overrides: list[str]) -> str:
+    """``<task>_<obs_type>_s<seed>`` of the ``pretrain_bc`` run with ``overrides``."""
+    from hydra import compose
+
+    cfg = compose("pretrain_bc", overrides=overrides)
+    return f"{cfg.task.name}_{cfg.obs_type}_s{cfg.seed}"
+
+
+def pretrain_job(overrides: list[str], run_dir: str, expected: str) -> str:
+    """Pretrain one BC checkpoint (``pretrain_bc`` with ``overrides``) in ``run_dir``, here or
+    as a SLURM job (a fresh process: it composes the config itself); checks it was written to
+    ``expected`` and returns that path."""
+    from hydra import compose, initialize_config_dir
+    from hydra.core.global_hydra import GlobalHydra
+
+    from rot.bc import pretrain_bc
+    from rot.paths import REPO_ROOT
+    from rot.utils import setup_rendering
+
+    setup_rendering()
+    if GlobalHydra.instance().is_initialized():  # inside the sweep's own process
+        cfg = compose("pretrain_bc", overrides=overrides)
+    else:
+        with initialize_config_dir(config_dir=str(REPO_ROOT / "cfgs"), version_base="1.3"):
+            cfg = compose("pretrain_bc", overrides=overrides)
+    path = Path(run_dir)
+    path.mkdir(parents=True, exist_ok=True)
+    OmegaConf.save(cfg, path / "config.yaml", resolve=True)  # plot.py reads it
+    written, _ = pretrain_bc(cfg, path)
+    if Path(written).resolve() != Path(expected).resolve():
+        raise RuntimeError(f"BC pretraining wrote {written}, the sweep expects {expected}")
+    return str(written)

@@ -144,16 +144,23 @@ def test_method_runs_end_to_end(method, bc_weights, tmp_path):
     assert factory.needs_bc_checkpoint(cfg) is (init or reg == "qfilter")
 
 
-def test_slurm_launcher_composes():
-    with initialize_config_dir(config_dir=CFGS, version_base="1.3"):
-        cfg = compose(
-            "train_rot",
-            ["hydra/launcher=slurm", "hydra.launcher.partition=learnfair"],
-            return_hydra_config=True,
-        )
-    launcher = cfg.hydra.launcher
-    assert launcher._target_.endswith("submitit_launcher.SlurmLauncher")
-    assert launcher.partition == "learnfair" and launcher.gpus_per_node == 1
+@pytest.mark.parametrize("script", ["train_rot", "pretrain_bc"])
+def test_slurm_launcher_resources_follow_the_obs_type(script):
+    """No GPU asked for by a features job; a GPU and more cores for pixels (cfgs/common.yaml)."""
+
+    def launcher(*overrides):
+        with initialize_config_dir(config_dir=CFGS, version_base="1.3"):
+            cfg = compose(script, ["hydra/launcher=slurm", *overrides], return_hydra_config=True)
+        return cfg.hydra.launcher
+
+    features = launcher()
+    assert features._target_.endswith("submitit_launcher.SlurmLauncher")
+    assert features.partition is None  # the cluster's default
+    assert (features.cpus_per_task, features.gpus_per_node, features.mem_gb) == (1, 0, 4)
+    assert features.setup == ["export OMP_NUM_THREADS=1 MKL_NUM_THREADS=1"]
+    pixels = launcher("obs_type=pixels", "hydra.launcher.partition=gpu")
+    assert (pixels.cpus_per_task, pixels.gpus_per_node, pixels.partition) == (4, 1, "gpu")
+    assert launcher("slurm.array_parallelism=8").array_parallelism == 8
 
 
 def test_local_sweep_over_methods_then_plot(tmp_path):
