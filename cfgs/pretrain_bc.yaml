@@ -12,8 +12,8 @@ log_every_steps: 100
 
 hydra:
   callbacks:
-    slurm_job_states:         # hydra/launcher=slurm without accounting: states from scontrol
-      _target_: rot.slurm.SlurmJobStates
+    slurm_sweep:              # hydra/launcher=slurm: one obs_type per sweep; without
+      _target_: rot.slurm.SlurmSweep   # accounting, job states from scontrol
   run:
     dir: runs/pretrain_bc/${suite.name}_${task.name}_${obs_type}/${now:%Y%m%d_%H%M%S}_s${seed}
   job:

@@ -4,7 +4,7 @@ submitit learns whether a job has ended from ``sacct``, which needs SLURM's acco
 On a cluster without one (``AccountingStorageType=accounting_storage/none``, as on a one-node
 test cluster, ``scripts/local_slurm.sh``) every ``sacct`` call fails: submitit warns on each poll
 and, worse, never learns that a job was cancelled or killed, so the sweep waits forever.
-:class:`SlurmJobStates` (a Hydra callback) checks the cluster once and, without accounting, has
+:class:`SlurmSweep` (a Hydra callback) checks the cluster once and, without accounting, has
 submitit read the states from ``scontrol show job`` instead (it keeps ended jobs for
 ``MinJobAge``, 300 s by default, longer than submitit's polls are apart). With accounting
 nothing changes.
@@ -104,13 +104,31 @@ def is_slurm(launcher: DictConfig) -> bool:
     return launcher.get("_target_") == SLURM_LAUNCHER
 
 
-class SlurmJobStates(Callback):
-    """Hydra callback (``cfgs/train_rot.yaml``, ``pretrain_bc.yaml``): before a SLURM sweep sends
-    its jobs, read their states from ``scontrol`` where the cluster has no accounting."""
+class SlurmSweep(Callback):
+    """Hydra callback (``cfgs/train_rot.yaml``, ``pretrain_bc.yaml``), before a SLURM sweep sends
+    its jobs: refuses a sweep over ``obs_type`` (one job array has one set of resources, and
+    they follow ``obs_type``), and reads job states from ``scontrol`` where the cluster has no
+    accounting."""
 
     def on_multirun_start(self, config: DictConfig, **kwargs: Any) -> None:
-        if is_slurm(config.hydra.launcher):
-            use_scontrol_states_without_accounting()
+        if not is_slurm(config.hydra.launcher):
+            return
+        from rot.sweep import job_overrides
+
+        obs_types = {
+            o.split("=", 1)[1]
+            for job in job_overrides(config)
+            for o in job
+            if o.startswith("obs_type=")
+        }
+        if len(obs_types) > 1:
+            # Hydra turns a callback's exceptions into warnings; SystemExit stops the sweep.
+            raise SystemExit(
+                f"error: this SLURM sweep mixes obs_type={','.join(sorted(obs_types))}, but its "
+                f"jobs share one set of resources (slurm.<obs_type> in cfgs/common.yaml): send "
+                f"one sweep per obs_type"
+            )
+        use_scontrol_states_without_accounting()
 
 
 def executor(launcher: DictConfig, folder: str | Path):

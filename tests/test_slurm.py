@@ -248,3 +248,25 @@ def test_the_watcher_is_used_only_without_accounting(monkeypatch):
     watcher.register_job("2_1")
     assert watcher._make_command() == ["scontrol", "show", "job", "--oneliner"]
     assert watcher.read_info(SCONTROL.encode())["2_1"]["State"] == "CANCELLED"
+
+
+def test_a_slurm_sweep_over_obs_type_is_refused(tmp_path):
+    """Its jobs would share one set of resources: pixels jobs without their GPU, or the reverse."""
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "scripts/train_rot.py",
+            "-m",
+            "hydra/launcher=slurm",
+            "method=ot",
+            "obs_type=features,pixels",
+            f"hydra.sweep.dir={tmp_path}",
+        ],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert proc.returncode != 0
+    assert "mixes obs_type=features,pixels" in proc.stdout + proc.stderr
+    assert not list(tmp_path.glob(".submitit"))  # nothing was sent

@@ -1,11 +1,11 @@
 # SLURM through submitit (README "On a cluster"):
 #   python scripts/train_rot.py -m hydra/launcher=slurm method=rot,ot seed=1,2,3
 # One job per run, as one job array. Each job's resources follow the sweep's obs_type from
-# `slurm` in cfgs/common.yaml (features: one core, no GPU; pixels: a GPU), so a sweep that
-# mixes obs types is best sent as one command per type. Cluster settings go on the command line
+# `slurm` in cfgs/common.yaml (features: one core, no GPU; pixels: a GPU), so a sweep over
+# obs_type is refused: send one command per obs type. Cluster settings go on the command line
 # or here: hydra.launcher.partition=<p>, hydra.launcher.account=<a>, hydra.launcher.qos=<q>.
 # Without SLURM accounting, job states come from scontrol instead of sacct (rot/slurm.py:
-# the SlurmJobStates callback of train_rot.yaml and pretrain_bc.yaml).
+# the SlurmSweep callback of train_rot.yaml and pretrain_bc.yaml).
 defaults:
   - submitit_slurm
 
