@@ -22,7 +22,6 @@ from pathlib import Path
 from typing import Any
 
 from hydra.experimental.callback import Callback
-from hydra_plugins.hydra_submitit_launcher.config import BaseQueueConf
 from omegaconf import DictConfig, OmegaConf
 
 log = logging.getLogger(__name__)
@@ -135,6 +134,7 @@ def executor(launcher: DictConfig, folder: str | Path):
     """A submitit SLURM executor with the resources of ``launcher`` (a resolved
     ``hydra.launcher`` of ``hydra/launcher=slurm``), writing its job files under ``folder``."""
     import submitit
+    from hydra_plugins.hydra_submitit_launcher.config import BaseQueueConf
 
     params = OmegaConf.to_container(launcher, resolve=True)
     params.pop("_target_", None)
