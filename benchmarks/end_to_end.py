@@ -5,7 +5,7 @@ trainer times every stage (``time/*``: env = physics + render, render, act, samp
 rewarder = OT on the finished episode, store = replay insert + episode file, eval, save, log).
 
     python benchmarks/end_to_end.py [--cases drawer_features,drawer_pixels,cartpole_features]
-        [--device cpu] [--out runs/bench/end_to_end]
+        [--device cpu] [--out runs/bench/end_to_end] [--scale 1.0] [override ...]
 
 Each case is short (a few thousand frames, updates from the 2000th frame); frames/s is over the
 whole run, updates included. The GPU script (benchmarks/gpu.sh) runs it with ``--device cuda``.
@@ -30,14 +30,18 @@ CASES = {
 STAGES = ["env", "render", "act", "sample", "update", "rewarder", "store", "eval", "save", "log"]
 
 
-def run_case(name: str, device: str, out: Path) -> str:
+def run_case(name: str, device: str, out: Path, scale: float = 1.0, extra=()) -> str:
+    """One table row. ``scale`` shrinks the case's frames (a dry run: 0.1); ``extra``: overrides
+    for both scripts (a dry run's tiny networks)."""
     suite, task, obs, demos, frames, seed_frames, episodes = CASES[name]
+    frames, seed_frames = int(frames * scale), int(seed_frames * scale)
     py = sys.executable
     common = [f"suite={suite}", f"task={task}", f"obs_type={obs}", f"num_demos={demos}"]
-    common += [f"device={device}", "seed=1", f"weights_dir={out / 'weights'}"]
+    common += [f"device={device}", "seed=1", f"weights_dir={out / 'weights'}", *extra]
     bc_dir, rot_dir = out / f"{name}_bc", out / f"{name}_rot"
     subprocess.run(
-        [py, "scripts/pretrain_bc.py", *common, "bc_steps=100", "num_eval_episodes=1",
+        [py, "scripts/pretrain_bc.py", *common, f"bc_steps={max(10, int(100 * scale))}",
+         "num_eval_episodes=1",
          f"hydra.run.dir={bc_dir}"],
         cwd=ROOT, check=True, stdout=subprocess.DEVNULL,
     )  # fmt: skip
@@ -68,6 +72,8 @@ def main() -> None:
     parser.add_argument("--cases", default=",".join(CASES))
     parser.add_argument("--device", default="cpu")
     parser.add_argument("--out", default=str(ROOT / "runs" / "bench" / "end_to_end"))
+    parser.add_argument("--scale", type=float, default=1.0, help="frames x scale (a dry run)")
+    parser.add_argument("overrides", nargs="*", help="more overrides for both scripts")
     args = parser.parse_args()
     out = Path(args.out).resolve()
     stages = " | ".join(STAGES)
@@ -77,7 +83,9 @@ def main() -> None:
     for name in args.cases.split(","):
         if name not in CASES:
             raise SystemExit(f"unknown case {name!r}; known: {sorted(CASES)}")
-        print(run_case(name, args.device, out / args.device), flush=True)
+        print(
+            run_case(name, args.device, out / args.device, args.scale, args.overrides), flush=True
+        )
 
 
 if __name__ == "__main__":
