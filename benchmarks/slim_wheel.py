@@ -98,6 +98,7 @@ def render(out: Path, tasks: list[str]) -> None:
     import numpy as np
 
     from rot.envs.metaworld import MetaWorldEnv
+
     print(f"metaworld from {Path(metaworld.__file__).parent}", flush=True)
     frames = {}
     for env_name in sorted(metaworld.ALL_V3_ENVIRONMENTS):
