@@ -18,7 +18,7 @@ ROOT=$(pwd)
 DRY=${GPU_DRY_RUN:-0}
 PY=${PY:-python3}
 OUT=${OUT:-$ROOT/runs/gpu}
-BUDGET=${GPU_BUDGET_S:-510}  # seconds for the whole script; ROT gets what the steps before left
+BUDGET=${GPU_BUDGET_S:-480}  # seconds up to ROT's end; ROT gets what the steps before it left
 RUNS=${GPU_RUNS:-/tmp/rot_gpu_runs}
 mkdir -p "$OUT" "$RUNS"
 T0=$(date +%s)
@@ -75,6 +75,8 @@ fi
 if [ "$DRY" != 1 ] && [ -d .gl ]; then
   for f in .gl/*.deb; do dpkg -x "$f" /; done
   ldconfig
+  vendor=/usr/local/nvidia/share/glvnd/egl_vendor.d/10_nvidia.json  # the device README's fix
+  [ -f "$vendor" ] && export __EGL_VENDOR_LIBRARY_FILENAMES=$vendor
 fi
 export MUJOCO_GL=egl PYOPENGL_PLATFORM=egl PYTHONUNBUFFERED=1
 
@@ -128,7 +130,7 @@ else
 fi
 cp "$RUNS/rot_pixels/eval.csv" "$OUT/rot_drawer_pixels_eval.csv" 2> /dev/null ||
   echo "gpu.sh: the ROT run left no eval.csv"
-step curve 60 "$PY" - "$OUT/rot_drawer_pixels_eval.csv" "$OUT/rot_drawer_pixels.png" << 'PY'
+step curve 30 "$PY" - "$OUT/rot_drawer_pixels_eval.csv" "$OUT/rot_drawer_pixels.png" << 'PY'
 import csv, sys
 import matplotlib
 matplotlib.use("Agg")
