@@ -35,11 +35,11 @@ pretrain_missing_bc: false
 
 hydra:
   callbacks:
+    slurm_sweep:              # hydra/launcher=slurm: one obs_type per sweep; without
+      _target_: rot.slurm.SlurmSweep   # accounting, job states from scontrol (runs first)
     bc_checkpoints:           # multirun: check (or make) the BC checkpoints the jobs need first
       _target_: rot.sweep.BCCheckpoints
       pretrain_missing: ${pretrain_missing_bc}
-    slurm_sweep:              # hydra/launcher=slurm: one obs_type per sweep; without
-      _target_: rot.slurm.SlurmSweep   # accounting, job states from scontrol
   run:
     dir: runs/train_rot/${suite.name}_${task.name}_${obs_type}/${now:%Y%m%d_%H%M%S}_${hydra:runtime.choices.method}_s${seed}
   sweep:

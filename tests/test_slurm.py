@@ -258,8 +258,10 @@ def test_a_slurm_sweep_over_obs_type_is_refused(tmp_path):
             "scripts/train_rot.py",
             "-m",
             "hydra/launcher=slurm",
-            "method=ot",
+            "method=rot",
             "obs_type=features,pixels",
+            "pretrain_missing_bc=true",  # the refusal comes before any BC pretraining
+            f"weights_dir={tmp_path / 'weights'}",
             f"hydra.sweep.dir={tmp_path}",
         ],
         cwd=ROOT,
@@ -269,7 +271,7 @@ def test_a_slurm_sweep_over_obs_type_is_refused(tmp_path):
     )
     assert proc.returncode != 0
     assert "mixes obs_type=features,pixels" in proc.stdout + proc.stderr
-    assert not list(tmp_path.glob(".submitit"))  # nothing was sent
+    assert not (tmp_path / ".submitit").exists() and not (tmp_path / "bc").exists()  # nothing ran
 
 
 def test_every_run_loads_the_callback_without_submitit():
