@@ -86,6 +86,10 @@ CASES: dict[str, tuple[list[str], list[str] | None]] = {
     "temporal_ot": (["rewarder=temporal_ot"], None),
     "pwil": (["rewarder=pwil"], None),
     "otr": (["rewarder=otr"], None),
+    # a target refresh every 2 episodes: the demo-feature cache is dropped and rebuilt
+    "rot_refresh": (["rewarder.target_update_frames=252"], None),
+    "temporal_ot_refresh": (["rewarder=temporal_ot", "rewarder.target_update_frames=252"], None),
+    "pwil_refresh": (["rewarder=pwil", "rewarder.target_update_frames=252"], None),
 }
 TIMING = ("time", "fps", "wall", "hour")
 
