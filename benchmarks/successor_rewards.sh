@@ -11,13 +11,20 @@
 # Tasks: those in both the TemporalOT and the ADS lists (../shared/SUCCESSORS.md) but basketball,
 # where BC never succeeds from one demo (RESULTS 8.3), so there is no handoff to measure.
 # The rewarders: sinkhorn_cosine (ROT), temporal_mask (k=10), context_cost (3 frames),
-# temporal_ot (both: the combination fixed before the sweep ran), pwil.
+# temporal_ot (both: the combination fixed before the sweep ran), pwil; then ROT's reward with
+# ADS's discount schedule (discount_schedule=ads, runs <task>_ads_s<seed>), from CODE_ADS (a
+# checkout that has it; default CODE). ADS=0 skips that arm.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export OUT=${OUT:-runs/bench/successor_rewards}
 export TASKS=${TASKS:-door_lock,door_open,lever_pull,stick_push}
 export METHODS=rot
-export REWARDERS=${REWARDERS:-sinkhorn_cosine,temporal_mask,context_cost,temporal_ot,pwil}
-export EXTRA="rewarder=$REWARDERS ${EXTRA:-}"
-export SUBDIR='${task.name}_${hydra:runtime.choices.rewarder}_s${seed}'
-exec bash benchmarks/handoff_sweep.sh
+REWARDERS=${REWARDERS:-sinkhorn_cosine,temporal_mask,context_cost,temporal_ot,pwil}
+BASE_EXTRA=${EXTRA:-}
+EXTRA="rewarder=$REWARDERS $BASE_EXTRA" \
+  SUBDIR='${task.name}_${hydra:runtime.choices.rewarder}_s${seed}' \
+  bash benchmarks/handoff_sweep.sh
+if [ "${ADS:-1}" = 1 ]; then
+  CODE=${CODE_ADS:-${CODE:-$(pwd)}} EXTRA="discount_schedule=ads $BASE_EXTRA" \
+    SUBDIR='${task.name}_ads_s${seed}' bash benchmarks/handoff_sweep.sh
+fi
