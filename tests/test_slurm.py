@@ -15,19 +15,11 @@ from pathlib import Path
 
 import pytest
 from omegaconf import OmegaConf
+from tiny import TINY
 
 ROOT = Path(__file__).resolve().parents[1]
 SCRIPT = ROOT / "scripts" / "local_slurm.sh"
-TINY = [
-    "device=cpu",
-    "agent.hidden_dim=32",
-    "agent.feature_dim=16",
-    "batch_size=16",
-    "num_eval_episodes=1",
-    "use_tensorboard=false",
-]
 ROT = [
-    "final_eval_episodes=1",
     "num_seed_frames=252",
     "num_train_frames=2520",
     "eval_every_frames=504",
@@ -185,7 +177,6 @@ def test_missing_bc_checkpoints_are_pretrained_as_slurm_jobs(cluster, tmp_path):
                 "seed=3",
                 *TINY,
                 f"weights_dir={weights}",
-                "final_eval_episodes=1",
                 "num_seed_frames=252",
                 "num_train_frames=504",
                 "eval_every_frames=504",
