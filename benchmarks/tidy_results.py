@@ -7,7 +7,8 @@
 
 ``--only`` keeps run directories whose name matches one of the globs; ``--group-from-dirname``
 names groups after the run directories (``hammer_rot_margin0.05_s1`` -> ``rot_margin0.05``);
-``--rename rot=rot_paper`` relabels runs made before the default changed.
+``--rename rot=rot_paper`` relabels runs made before the default changed; ``--finished N`` keeps
+only runs whose last eval is at frame >= N (a sweep still running).
 """
 
 from __future__ import annotations
@@ -31,15 +32,27 @@ def main() -> None:
         help="group = the run directory's name without the task and _s<seed> (rot/tidy.py)",
     )
     parser.add_argument("--rename", nargs="+", default=[], help="old=new group/method names")
+    parser.add_argument("--finished", type=int, default=None, help="last eval frame >= this")
     args = parser.parse_args()
     dirs = plotting.find_runs(args.paths)
     if args.only:
         dirs = [d for d in dirs if any(fnmatch.fnmatch(d.name, g) for g in args.only)]
+    if args.finished is not None:
+        dirs = [d for d in dirs if _last_frame(d) >= args.finished]
     group_by = [k for k in args.group_by.split(",") if k] or None
     label = tidy.dirname_group if args.group_from_dirname else None
     rename = dict(r.split("=", 1) for r in args.rename)
     n = tidy.write_tidy(dirs, args.out, group_by, label, rename)
     print(f"{n} runs -> {args.out}")
+
+
+def _last_frame(run_dir: Path) -> int:
+    """The frame of a run's last eval (0 without one)."""
+    import csv
+
+    with open(run_dir / "eval.csv") as f:
+        rows = list(csv.DictReader(f))
+    return int(float(rows[-1]["frame"])) if rows else 0
 
 
 if __name__ == "__main__":
