@@ -23,6 +23,7 @@ LIMIT=$((64 * 1024 * 1024))
 WHEELS=(
   mujoco==3.3.0 metaworld==3.1.1 gymnasium==1.4.0 hydra-core==1.3.8  # pyproject.toml
   omegaconf==2.3.0 farama-notifications==0.0.6 pyopengl==4.0.0       # theirs (MuJoCo's EGL)
+  glfw==2.11.1  # gymnasium.envs.mujoco imports it (never initialised: rendering is EGL)
 )
 SDISTS=(antlr4-python3-runtime==4.9.3)  # omegaconf's parser: on PyPI as a source archive only
 PLATFORMS=(manylinux_2_28_x86_64 manylinux_2_27_x86_64 manylinux_2_17_x86_64 manylinux2014_x86_64

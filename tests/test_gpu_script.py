@@ -93,3 +93,50 @@ def test_slim_wheel_drops_only_files_nothing_names(tmp_path):
     assert n == 2 and size == sum(len(files[d]) for d in dropped)
     assert kept == (set(files) - dropped) | {"pkg-1.0.dist-info/RECORD"}
     assert all(d not in new_record for d in dropped) and "pkg/assets/wood.png" in new_record
+
+
+# what the GPU run imports: the trainer, BC, the sweep callbacks, a Meta-World env rendering,
+# a composed config, TensorBoard, the benchmarks and pytest
+_IMPORTS = r"""
+import importlib.metadata as md, sys
+import rot.trainer, rot.bc, rot.slurm, rot.sweep
+from rot.envs.metaworld import MetaWorldEnv
+env = MetaWorldEnv("drawer-close-v3", seed=0); env.reset(); env.render(); env.close()
+from hydra import compose, initialize_config_dir
+with initialize_config_dir(config_dir=sys.argv[1] + "/cfgs", version_base="1.3"):
+    compose("train_rot", ["obs_type=pixels"])
+from torch.utils.tensorboard import SummaryWriter
+sys.path.insert(0, sys.argv[1] + "/benchmarks")
+import update_step, end_to_end, ot_rewarder, pytest
+names = md.packages_distributions()
+tops = {m.split(".")[0] for m in list(sys.modules)}
+print(" ".join(sorted({d for t in tops for d in names.get(t, [])})))
+"""
+
+
+def _norm(name: str) -> str:
+    return re.sub(r"[-_.]+", "-", name).lower()
+
+
+def test_the_gpu_run_imports_only_what_the_machine_has_or_is_carried():
+    """glfw, say: gymnasium imports it, the GPU image lacks it, so it must travel as a wheel."""
+    image = {
+        _norm(line)
+        for line in (ROOT / "benchmarks" / "reference" / "gpu_image_packages.txt")
+        .read_text()
+        .splitlines()
+        if line and not line.startswith("#")
+    }
+    wheels = (ROOT / "benchmarks" / "gpu_wheels.sh").read_text()
+    carried = {_norm(n) for n in re.findall(r"([A-Za-z0-9_.\-]+)==[\w.]+", wheels)}
+    env = {**os.environ, "MUJOCO_GL": "egl", "PYOPENGL_PLATFORM": "egl", "OMP_NUM_THREADS": "1"}
+    out = subprocess.run(
+        [sys.executable, "-c", _IMPORTS, str(ROOT)],
+        capture_output=True, text=True, env=env, check=True, timeout=300,
+    )  # fmt: skip
+    used = {_norm(d) for d in out.stdout.split()}
+    # hydra's plugin discovery imports the launchers installed here; the GPU run uses neither
+    optional = {"rot", "hydra-joblib-launcher", "hydra-submitit-launcher"}
+    assert "glfw" in used and "mujoco" in used  # the check sees what it should
+    missing = used - image - carried - optional
+    assert not missing, f"the GPU run imports {sorted(missing)}: add them to gpu_wheels.sh"
