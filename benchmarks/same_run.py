@@ -90,6 +90,9 @@ CASES: dict[str, tuple[list[str], list[str] | None]] = {
     "rot_refresh": (["rewarder.target_update_frames=252"], None),
     "temporal_ot_refresh": (["rewarder=temporal_ot", "rewarder.target_update_frames=252"], None),
     "pwil_refresh": (["rewarder=pwil", "rewarder.target_update_frames=252"], None),
+    "ads": (["discount_schedule=ads"], None),
+    "ads_pixels": (["obs_type=pixels", "discount_schedule=ads"], None),
+    "ads_refresh": (["discount_schedule=ads", "rewarder.target_update_frames=252"], None),
 }
 TIMING = ("time", "fps", "wall", "hour")
 

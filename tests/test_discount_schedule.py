@@ -179,6 +179,40 @@ def test_constant_discount_is_the_config_value():
     assert c.value == 0.99 and c.observe(None, None) == {} and c.state_dict() == {}
 
 
+def test_progress_reads_the_features_relabel_encoded():
+    """ADS scores the episode in the features the rewarder just computed: one encoder pass per
+    episode, a new pass for a new episode or after a target refresh, and the same costs as a
+    fresh computation."""
+    from rot.obs_spec import ObsSpec
+    from rot.rewarders import OTRewarder
+
+    rng = np.random.default_rng(0)
+    demos = rng.normal(size=(2, 11, 4)).astype(np.float32)
+    fp = torch.nn.Linear(4, 3)
+    rw = OTRewarder(demos, fp, ObsSpec.features(4), "cpu", target_update_frames=30)
+    calls = []
+    rw.target.register_forward_hook(lambda m, i, o: calls.append(len(i[0])))
+    ep = feature_episode(rng.normal(size=(11, 4)).astype(np.float32))
+    rw.relabel(ep, fp, frames=11)
+    encoded = len(calls)  # the demos (once, cached) and the episode
+    costs = rw.episode_costs(ep)
+    assert len(calls) == encoded  # no second pass over the episode
+    x = rw.encode(rw.episode_observations(ep))
+    torch.testing.assert_close(costs, rw.cost_fn(x.expand(2, -1, -1), rw.demo_features()))
+    other = feature_episode(rng.normal(size=(11, 4)).astype(np.float32))
+    calls.clear()
+    rw.episode_costs(other)
+    assert calls == [11]  # another episode: encoded
+    with torch.no_grad():
+        fp.weight.mul_(2.0)
+    rw.relabel(other, fp, frames=22)  # 33 frames: the target is refreshed, then `other` scored
+    assert rw.num_refreshes == 1
+    calls.clear()
+    x_new = rw.encode(rw.episode_observations(other))
+    torch.testing.assert_close(rw.episode_features(other), x_new)  # the refreshed target's
+    assert calls == [11]  # (the direct encode above), none from the cache
+
+
 def test_replay_returns_follow_a_changed_discount():
     from rot.obs_spec import ObsSpec
     from rot.replay import ReplayBuffer

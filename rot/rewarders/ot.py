@@ -35,7 +35,7 @@ class ClosestDemoRewarder(DemoFeatureRewarder):
     """Base of the trajectory-matching rewards: each episode is scored against every demo in the
     target features, and the demo with the highest total gives its per-step rewards, scaled by
     a scale rule (``rot/rewarders/scale.py``). Subclasses say how an episode is scored against
-    the demos (:meth:`rewards`, :meth:`paired_rewards`).
+    the demos (:meth:`feature_rewards`, :meth:`paired_rewards`).
 
     Args:
         demo_obs: ``(N, T_e+1, *obs_shape)`` expert observations as the agent sees them
@@ -99,13 +99,28 @@ class ClosestDemoRewarder(DemoFeatureRewarder):
         if self.squash.enabled:  # the squash sets the reward's size: no scale on top of it
             scale_rule, scale = "fixed", 1.0
         self.reward_scale = RewardScale(scale_rule, scale_factor, scale, scale_cap)
+        self._encoded: tuple[Episode, int, torch.Tensor] | None = None  # episode_features' cache
 
     # each step's reward carries its mass 1/(T+1) of the plan (OT), or is a whole step's cost
     mass_weighted = True
 
     def rewards(self, obs: torch.Tensor) -> torch.Tensor:
         """``(T+1, *obs_shape)`` observations -> ``(N, T+1)`` unscaled rewards per demo."""
+        return self.feature_rewards(self.encode(obs))
+
+    def feature_rewards(self, x: torch.Tensor) -> torch.Tensor:
+        """``(T+1, f)`` target features of an episode -> ``(N, T+1)`` unscaled rewards per
+        demo."""
         raise NotImplementedError
+
+    def episode_features(self, episode: Episode) -> torch.Tensor:
+        """``(T+1, f)`` target features of the episode's observations, encoded once per episode
+        and target: :meth:`relabel` and ADS's progress (:meth:`episode_costs`) read the same."""
+        cached = self._encoded
+        if cached is None or cached[0] is not episode or cached[1] != self.num_refreshes:
+            features = self.encode(self.episode_observations(episode))
+            self._encoded = cached = (episode, self.num_refreshes, features)
+        return cached[2]
 
     def paired_rewards(self, x: torch.Tensor, y: torch.Tensor) -> torch.Tensor:
         """Unscaled rewards ``(N, T+1)`` of feature sequence ``x[n]`` ``(N, T+1, f)`` against
@@ -133,7 +148,7 @@ class ClosestDemoRewarder(DemoFeatureRewarder):
         """``(N, T+1, T_e+1)`` cost of each of the episode's observations against each demo's,
         in the target features (ADS's progress measure reads it: ``rot/discount_schedules.py``).
         """
-        x = self.encode(self.episode_observations(episode))
+        x = self.episode_features(episode)
         y = self.demo_features()
         return self.cost_fn(x.unsqueeze(0).expand(len(y), -1, -1), y)
 
@@ -177,7 +192,7 @@ class ClosestDemoRewarder(DemoFeatureRewarder):
         before this episode is scored. Returns ``ot/`` metrics.
         """
         self.count_frames(frames, feature_processor)
-        per_demo = self.rewards(self.episode_observations(episode))  # (N, T+1)
+        per_demo = self.feature_rewards(self.episode_features(episode))  # (N, T+1)
         per_demo = self.squash(per_demo, self.demo_features().shape[-1], self.mass_weighted)
         totals = per_demo[:, 1:].sum(-1)
         chosen = torch.argsort(totals, descending=True, stable=True)[: self.top_k]  # closest 1st
@@ -257,15 +272,15 @@ class OTRewarder(ClosestDemoRewarder):
         self._masks: dict[tuple[int, int], torch.Tensor] = {}
 
     @torch.no_grad()
-    def rewards(self, obs: torch.Tensor) -> torch.Tensor:
+    def feature_rewards(self, x: torch.Tensor) -> torch.Tensor:
         """Unscaled OT rewards of each observation against each demo.
 
         Args:
-            obs: ``(T+1, *obs_shape)`` agent observations.
+            x: ``(T+1, f)`` target features of the agent's observations.
         Returns:
             ``(N, T+1)`` rewards ``-sum_j C_tj P_tj`` per demo.
         """
-        x = self.encode(obs).to(self.cost_dtype)  # (T+1, f), encoded once, not once per demo
+        x = x.to(self.cost_dtype)  # encoded once, not once per demo
         y = self.demo_features().to(self.cost_dtype)  # (N, T_e+1, f)
         n_demos, t_e = y.shape[:2]
         # one matrix product against every demo step, viewed as (N, T+1, T_e+1)
@@ -317,9 +332,8 @@ class StepwiseRewarder(ClosestDemoRewarder):
     mass_weighted = False  # r_t is a whole step's cost: the squash takes n = 1
 
     @torch.no_grad()
-    def rewards(self, obs: torch.Tensor) -> torch.Tensor:
-        """``(T+1, *obs_shape)`` observations -> ``(N, T+1)`` unscaled rewards per demo."""
-        x = self.encode(obs)
+    def feature_rewards(self, x: torch.Tensor) -> torch.Tensor:
+        """``(T+1, f)`` target features -> ``(N, T+1)`` unscaled rewards per demo."""
         y = self.demo_features()
         return self.paired_rewards(x.unsqueeze(0).expand(len(y), -1, -1), y)
 
