@@ -23,7 +23,7 @@ train: venv
 		num_train_frames=20000 eval_every_frames=5000
 
 test: venv
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q --durations=15  # the slowest tests, for keeping the suite under ~15 min
 
 test-slow: venv
 	$(PY) -m pytest -q -m slow
