@@ -8,7 +8,8 @@
 ``--only`` keeps run directories whose name matches one of the globs; ``--group-from-dirname``
 names groups after the run directories (``hammer_rot_margin0.05_s1`` -> ``rot_margin0.05``);
 ``--rename rot=rot_paper`` relabels runs made before the default changed; ``--finished N`` keeps
-only runs whose last eval is at frame >= N (a sweep still running).
+only runs whose last eval is at frame >= N (a sweep still running); ``--keep <earlier evals.csv>``
+keeps that file's runs that the run directories no longer hold (``runs/`` lost between sessions).
 """
 
 from __future__ import annotations
@@ -33,6 +34,9 @@ def main() -> None:
     )
     parser.add_argument("--rename", nargs="+", default=[], help="old=new group/method names")
     parser.add_argument("--finished", type=int, default=None, help="last eval frame >= this")
+    parser.add_argument(
+        "--keep", type=Path, default=None, help="an earlier tidy CSV: its runs not found here"
+    )
     args = parser.parse_args()
     dirs = plotting.find_runs(args.paths)
     if args.only:
@@ -42,7 +46,7 @@ def main() -> None:
     group_by = [k for k in args.group_by.split(",") if k] or None
     label = tidy.dirname_group if args.group_from_dirname else None
     rename = dict(r.split("=", 1) for r in args.rename)
-    n = tidy.write_tidy(dirs, args.out, group_by, label, rename)
+    n = tidy.write_tidy(dirs, args.out, group_by, label, rename, args.keep)
     print(f"{n} runs -> {args.out}")
 
 

@@ -44,10 +44,14 @@ def write_tidy(
     group_by: list[str] | None = None,
     label: Callable[[Path, Run], str] | None = None,
     rename: dict[str, str] | None = None,
+    keep: str | Path | None = None,
 ) -> int:
     """Every run under ``paths`` into ``out``: groups as ``plot.py --group-by`` names them, or
     as ``label(run_dir, run)`` says (e.g. :func:`dirname_group`); ``rename`` maps group and
     method names (``{"rot": "rot_paper"}`` for runs made before the default changed).
+    ``keep``: an earlier tidy CSV of the study whose runs (group, suite, task, seed) are kept
+    where ``paths`` no longer hold them (run directories lost between sessions); a run in both
+    is taken from its directory.
 
     Returns the number of runs written."""
     rename = rename or {}
@@ -81,11 +85,28 @@ def write_tidy(
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
     columns = [*KEYS, *[m for m in METRICS if m in metrics]]
+    kept: set[tuple[str, ...]] = set()
+    if keep is not None:
+        with Path(keep).open() as f:
+            reader = csv.DictReader(f)
+            earlier = list(reader)
+        if dirs and reader.fieldnames != columns:
+            raise ValueError(f"{keep}: columns {reader.fieldnames}, the runs' are {columns}")
+        columns = list(reader.fieldnames or columns)
+        new = {_run_key(r) for r in rows}
+        earlier = [r for r in earlier if _run_key(r) not in new]
+        kept = {_run_key(r) for r in earlier}
+        rows = earlier + rows
     with out.open("w", newline="") as f:
         writer = csv.DictWriter(f, columns, restval="")
         writer.writeheader()
         writer.writerows(rows)
-    return len(dirs)
+    return len(dirs) + len(kept)
+
+
+def _run_key(row: dict) -> tuple[str, ...]:
+    """A tidy row's run: (group, suite, task, seed)."""
+    return (str(row["group"]), str(row["suite"]), str(row["task"]), str(row["seed"]))
 
 
 def load_tidy(path: str | Path, metric: str = "success_rate") -> list[Run]:

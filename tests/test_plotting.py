@@ -110,3 +110,32 @@ def _empty(root):
     d = root / "nothing_here"
     d.mkdir()
     return d
+
+
+def test_tidy_keeps_the_runs_an_earlier_file_holds(tmp_path):
+    """``write_tidy(keep=...)``: runs whose directories are gone come from the earlier tidy CSV,
+    a run in both from its directory; the result reads back run for run."""
+    import csv
+
+    from rot import tidy
+
+    first, second = tmp_path / "first", tmp_path / "second"
+    _run(first, "rot", 1, [0.4, 0.5, 0.8, 1.0, 1.0])
+    _run(first, "ot", 1, [0.0, 0.1, 0.3, 0.8, 0.9])
+    earlier = tmp_path / "earlier.csv"
+    assert tidy.write_tidy([first], earlier) == 2
+    _run(second, "rot", 1, [0.4, 0.6, 0.6, 0.6, 0.6])  # rerun: this one wins
+    _run(second, "rot", 2, [0.6, 0.7, 1.0, 1.0, 1.0])
+    out = tmp_path / "evals.csv"
+    assert tidy.write_tidy([second], out, keep=earlier) == 3
+    runs = {(r.method, r.seed): r for r in tidy.load_tidy(out)}
+    assert sorted(runs) == [("ot", 1), ("rot", 1), ("rot", 2)]
+    np.testing.assert_allclose(runs["rot", 1].values, [0.4, 0.6, 0.6, 0.6, 0.6])
+    np.testing.assert_allclose(runs["ot", 1].values, [0.0, 0.1, 0.3, 0.8, 0.9])
+    with open(out) as f:
+        assert len(list(csv.DictReader(f))) == 3 * len(FRAMES)
+    assert tidy.write_tidy([second], out, keep=out) == 3  # in place: the file is its own keep
+    bad = tmp_path / "bad.csv"
+    bad.write_text("group,method,suite,task,seed,first_update_frame,frame,episode_reward\n")
+    with pytest.raises(ValueError, match="columns"):
+        tidy.write_tidy([second], out, keep=bad)
