@@ -13,18 +13,45 @@
 # The rewarders: sinkhorn_cosine (ROT), temporal_mask (k=10), context_cost (3 frames),
 # temporal_ot (both: the combination fixed before the sweep ran), pwil; then ROT's reward with
 # ADS's discount schedule (discount_schedule=ads, runs <task>_ads_s<seed>), from CODE_ADS (a
-# checkout that has it; default CODE). ADS=0 skips that arm.
+# checkout that has it; default CODE). ADS=0 skips that arm. After runs/ was lost:
+#   KEEP=benchmarks/results/successor_rewards/partial_evals.csv CODE=... bash $0
+# runs only the runs that file does not hold finished.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export OUT=${OUT:-runs/bench/successor_rewards}
 export TASKS=${TASKS:-door_lock,door_open,lever_pull,stick_push}
+export SEEDS=${SEEDS:-1,2,3,4,5}
 export METHODS=rot
 REWARDERS=${REWARDERS:-sinkhorn_cosine,temporal_mask,context_cost,temporal_ot,pwil}
 BASE_EXTRA=${EXTRA:-}
-EXTRA="rewarder=$REWARDERS $BASE_EXTRA" \
-  SUBDIR='${task.name}_${hydra:runtime.choices.rewarder}_s${seed}' \
-  bash benchmarks/handoff_sweep.sh
+PY=${PY:-.venv/bin/python}
+
+# KEEP=<tidy csv>: run only what it does not hold finished (runs/ lost between sessions), in
+# batches of seeds x tasks x rewarders that are all missing (benchmarks/missing_runs.py)
+missing() {  # missing VALUES [RENAME...]: "seeds tasks values" lines; the whole matrix without KEEP
+  local values=$1
+  shift
+  if [ -z "${KEEP:-}" ]; then
+    echo "$SEEDS $TASKS $values"
+  else
+    $PY benchmarks/missing_runs.py "$KEEP" --seeds "$SEEDS" --tasks "$TASKS" --values "$values" \
+      --frames "${FRAMES:-50000}" --rename "$@"
+  fi
+}
+
+todo=$(missing "$REWARDERS" sinkhorn_cosine=rot)
+while read -r seeds tasks rewarders; do
+  [ -n "$seeds" ] || continue
+  SEEDS=$seeds TASKS=$tasks EXTRA="rewarder=$rewarders $BASE_EXTRA" \
+    SUBDIR='${task.name}_${hydra:runtime.choices.rewarder}_s${seed}' \
+    bash benchmarks/handoff_sweep.sh < /dev/null
+done <<< "$todo"
 if [ "${ADS:-1}" = 1 ]; then
-  CODE=${CODE_ADS:-${CODE:-$(pwd)}} EXTRA="discount_schedule=ads $BASE_EXTRA" \
-    SUBDIR='${task.name}_ads_s${seed}' bash benchmarks/handoff_sweep.sh
+  todo=$(missing ads)
+  while read -r seeds tasks _; do
+    [ -n "$seeds" ] || continue
+    SEEDS=$seeds TASKS=$tasks CODE=${CODE_ADS:-${CODE:-$(pwd)}} \
+      EXTRA="discount_schedule=ads $BASE_EXTRA" SUBDIR='${task.name}_ads_s${seed}' \
+      bash benchmarks/handoff_sweep.sh < /dev/null
+  done <<< "$todo"
 fi
