@@ -65,7 +65,11 @@ def test_demo_file_of_the_wrong_shape_for_the_task(tmp_path):
 def test_non_finite_reward_stops_the_run(tmp_path, monkeypatch):
     cfg = _compose([*TINY, "num_seed_frames=252", "num_train_frames=504"])
     trainer = Trainer(cfg, tmp_path / "run")
-    monkeypatch.setattr(trainer.rewarder, "rewards", lambda obs: torch.full((1, len(obs)), np.nan))
+
+    def nan_rewards(x):  # (T+1, f) features -> (N=1, T+1) rewards, all NaN
+        return torch.full((1, len(x)), np.nan)
+
+    monkeypatch.setattr(trainer.rewarder, "feature_rewards", nan_rewards)
     with pytest.raises(FloatingPointError, match="OT rewards are not finite.*step 63.*last good"):
         trainer.train()
 
