@@ -16,20 +16,20 @@ Nothing printed: the CSV holds every run.
 from __future__ import annotations
 
 import argparse
-import csv
 from pathlib import Path
+
+from rot.tidy import load_tidy
 
 
 def finished_runs(path: Path, frames: int) -> set[tuple[str, str, str]]:
     """(group, task, seed) of the runs in a tidy CSV whose last eval is at frame >= ``frames``."""
     if not path.exists():
         return set()
-    last: dict[tuple[str, str, str], int] = {}
-    with path.open() as f:
-        for row in csv.DictReader(f):
-            key = (row["group"], row["task"], row["seed"])
-            last[key] = max(last.get(key, 0), int(float(row["frame"])))
-    return {k for k, frame in last.items() if frame >= frames}
+    return {
+        (run.method, run.task, str(run.seed))
+        for run in load_tidy(path, metric=None)
+        if run.frames.max() >= frames
+    }
 
 
 def batches(

@@ -39,19 +39,18 @@ missing() {  # missing VALUES [RENAME...]: "seeds tasks values" lines; the whole
   fi
 }
 
-todo=$(missing "$REWARDERS" sinkhorn_cosine=rot)
-while read -r seeds tasks rewarders; do
-  [ -n "$seeds" ] || continue
-  SEEDS=$seeds TASKS=$tasks EXTRA="rewarder=$rewarders $BASE_EXTRA" \
-    SUBDIR='${task.name}_${hydra:runtime.choices.rewarder}_s${seed}' \
-    bash benchmarks/handoff_sweep.sh < /dev/null
-done <<< "$todo"
-if [ "${ADS:-1}" = 1 ]; then
-  todo=$(missing ads)
-  while read -r seeds tasks _; do
+sweep() {  # sweep CODE EXTRA SUBDIR: one handoff_sweep.sh multirun per missing batch (on stdin)
+  local code=$1 extra=$2 subdir=$3 seeds tasks values
+  while read -r seeds tasks values; do
     [ -n "$seeds" ] || continue
-    SEEDS=$seeds TASKS=$tasks CODE=${CODE_ADS:-${CODE:-$(pwd)}} \
-      EXTRA="discount_schedule=ads $BASE_EXTRA" SUBDIR='${task.name}_ads_s${seed}' \
-      bash benchmarks/handoff_sweep.sh < /dev/null
-  done <<< "$todo"
+    SEEDS=$seeds TASKS=$tasks CODE=$code EXTRA="${extra//@VALUES@/$values} $BASE_EXTRA" \
+      SUBDIR=$subdir bash benchmarks/handoff_sweep.sh < /dev/null
+  done
+}
+
+sweep "${CODE:-$(pwd)}" 'rewarder=@VALUES@' '${task.name}_${hydra:runtime.choices.rewarder}_s${seed}' \
+  <<< "$(missing "$REWARDERS" sinkhorn_cosine=rot)"
+if [ "${ADS:-1}" = 1 ]; then
+  sweep "${CODE_ADS:-${CODE:-$(pwd)}}" discount_schedule=ads '${task.name}_ads_s${seed}' \
+    <<< "$(missing ads)"
 fi

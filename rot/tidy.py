@@ -109,18 +109,24 @@ def _run_key(row: dict) -> tuple[str, ...]:
     return (str(row["group"]), str(row["suite"]), str(row["task"]), str(row["seed"]))
 
 
-def load_tidy(path: str | Path, metric: str = "success_rate") -> list[Run]:
-    """The runs of a tidy CSV, one :class:`~rot.plotting.Run` per (group, task, seed)."""
+def load_tidy(path: str | Path, metric: str | None = "success_rate") -> list[Run]:
+    """The runs of a tidy CSV, one :class:`~rot.plotting.Run` per (group, suite, task, seed).
+
+    ``metric=None``: the first of :data:`METRICS` the file holds (for the runs, not a curve).
+    """
     path = Path(path)
     with path.open() as f:
         rows = list(csv.DictReader(f))
+    if metric is None:
+        metric = next((m for m in METRICS if rows and m in rows[0]), METRICS[0])
     if not rows or metric not in rows[0]:
         raise ValueError(f"{path}: no {metric!r} column")
-    by_run: dict[tuple, list[dict]] = defaultdict(list)
+    by_run: dict[tuple[str, ...], list[dict]] = defaultdict(list)
     for row in rows:
-        by_run[(row["group"], row["suite"], row["task"], int(row["seed"]))].append(row)
+        by_run[_run_key(row)].append(row)
     runs = []
-    for (group, suite, task, seed), rs in by_run.items():
+    for (group, suite, task, seed_str), rs in by_run.items():
+        seed = int(seed_str)
         rs.sort(key=lambda r: int(r["frame"]))
         config = {
             "suite": {"name": suite, "success_at_end": _success_at_end(suite)},
