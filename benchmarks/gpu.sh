@@ -57,10 +57,11 @@ else
   BC_STEPS=2000
   BC_EVAL=10
   # the modules torch's version reaches (networks, losses, agent, replay, OT, rewarders, resume);
-  # test_ot and test_successor_rewards need POT, which is not carried
-  TESTS=(tests/test_losses.py tests/test_agent.py tests/test_replay.py tests/test_rewarder.py
-         tests/test_reward_scale.py tests/test_discount_schedule.py tests/test_obs_spec.py
-         tests/test_checkpoint_logging.py)
+  # test_ot and test_successor_rewards need POT, which is not carried; test_devices compares
+  # every rewarder (and ADS's progress) on cuda with the CPU's
+  TESTS=(tests/test_devices.py tests/test_losses.py tests/test_agent.py tests/test_replay.py
+         tests/test_rewarder.py tests/test_reward_scale.py tests/test_discount_schedule.py
+         tests/test_obs_spec.py tests/test_checkpoint_logging.py)
   ROT_FRAMES=(num_train_frames=1000000 eval_every_frames=2500)  # stopped by the time left
 fi
 

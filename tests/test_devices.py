@@ -1,0 +1,80 @@
+"""Every reward, and ADS's progress, the same on a GPU as on the CPU.
+
+The CPU solves each Sinkhorn problem with the tuned kernel of :mod:`rot.sinkhorn_cpu`; a GPU runs
+the batched log-domain reference of :mod:`rot.ot` (with the band mask as an infinite cost), so the
+two devices take different code paths to the same rewards. Skipped without CUDA; the GPU check
+(``benchmarks/gpu.sh``) runs this module on the lent machine. Needs no POT.
+"""
+
+import numpy as np
+import pytest
+import torch
+from tiny import feature_episode
+
+from rot.discount_schedules import ProgressDiscount
+from rot.obs_spec import ObsSpec
+from rot.rewarders import OTRewarder, PWILRewarder, StepwiseRewarder
+
+pytestmark = pytest.mark.skipif(not torch.cuda.is_available(), reason="needs a CUDA device")
+
+REWARDERS = {  # name: (class, settings): ROT's reward and each successor's setting of it
+    "rot": (OTRewarder, {}),
+    "rot_paper_scale": (OTRewarder, {"scale_rule": "first_episode"}),
+    "temporal_mask": (OTRewarder, {"mask_k": 4}),
+    "context_cost": (OTRewarder, {"context_window": 3}),
+    "temporal_ot": (OTRewarder, {"mask_k": 4, "context_window": 3}),
+    "otr": (OTRewarder, {"squash": "exp"}),
+    "top_k": (OTRewarder, {"top_k": 2}),
+    "pwil": (PWILRewarder, {}),
+    "stepwise": (StepwiseRewarder, {}),
+}
+
+
+def _problem(seed: int = 0):
+    """3 demos of 21 observations, 6-d features, a fixed random linear target, 3 episodes."""
+    rng = np.random.default_rng(seed)
+    walk = np.cumsum(rng.normal(size=(6, 21, 6)), axis=1).astype(np.float32) * 0.3
+    target = torch.nn.Linear(6, 5)
+    torch.nn.init.normal_(target.weight, generator=torch.Generator().manual_seed(seed))
+    return walk[:3], walk[3:], target
+
+
+@pytest.mark.parametrize("name", list(REWARDERS))
+def test_rewards_on_cuda_equal_the_cpus(name):
+    cls, settings = REWARDERS[name]
+    demos, episodes, target = _problem()
+    per_device = {}
+    for device in ("cpu", "cuda"):
+        fp = torch.nn.Sequential(torch.nn.Linear(6, 5)).to(device)
+        fp[0].load_state_dict(target.state_dict())
+        rw = cls(demos, fp, ObsSpec.features(6), device, **settings)
+        rows = []
+        for obs in episodes:  # the first episode sets the paper's scale; the rest reuse it
+            ep = feature_episode(obs)
+            metrics = rw.relabel(ep, fp, frames=21)
+            rows.append((ep.rewards.copy(), metrics))
+        per_device[device] = rows
+    for (cpu, m_cpu), (gpu, m_gpu) in zip(per_device["cpu"], per_device["cuda"], strict=True):
+        assert gpu.dtype == cpu.dtype and gpu.shape == cpu.shape == (20,)
+        np.testing.assert_allclose(gpu, cpu, rtol=1e-4, atol=1e-5 * np.abs(cpu).max())
+        assert m_gpu.keys() == m_cpu.keys()
+        if "ot/demo" in m_cpu:  # the same closest demo
+            assert m_gpu["ot/demo"] == m_cpu["ot/demo"]
+
+
+def test_ads_progress_on_cuda_equals_the_cpus():
+    demos, episodes, target = _problem(1)
+    trace = {}
+    for device in ("cpu", "cuda"):
+        fp = torch.nn.Sequential(torch.nn.Linear(6, 5)).to(device)
+        fp[0].load_state_dict(target.state_dict())
+        rw = OTRewarder(demos, fp, ObsSpec.features(6), device)
+        ads = ProgressDiscount(21, 0.2, 0.9, 0.2, 5, 90.0, 50.0, 2, 1)
+        rows = []
+        for obs in [*demos, *episodes]:  # the demos themselves advance the progress
+            ep = feature_episode(obs)
+            rw.relabel(ep, fp, frames=21)
+            rows.append(ads.observe(ep, rw))
+        trace[device] = rows
+    assert trace["cuda"] == trace["cpu"]
+    assert trace["cpu"][2]["ads/progress"] > trace["cpu"][0]["ads/progress"]  # demos advance it
