@@ -39,14 +39,21 @@ def _problem(seed: int = 0):
     return walk[:3], walk[3:], target
 
 
+def _target_on(device: str, target: torch.nn.Linear) -> torch.nn.Sequential:
+    """The target feature processor on ``device``, with ``target``'s weights (every device's
+    rewarder reads the same features)."""
+    fp = torch.nn.Sequential(torch.nn.Linear(6, 5)).to(device)
+    fp[0].load_state_dict(target.state_dict())
+    return fp
+
+
 @pytest.mark.parametrize("name", list(REWARDERS))
 def test_rewards_on_cuda_equal_the_cpus(name):
     cls, settings = REWARDERS[name]
     demos, episodes, target = _problem()
     per_device = {}
     for device in ("cpu", "cuda"):
-        fp = torch.nn.Sequential(torch.nn.Linear(6, 5)).to(device)
-        fp[0].load_state_dict(target.state_dict())
+        fp = _target_on(device, target)
         rw = cls(demos, fp, ObsSpec.features(6), device, **settings)
         rows = []
         for obs in episodes:  # the first episode sets the paper's scale; the rest reuse it
@@ -66,8 +73,7 @@ def test_ads_progress_on_cuda_equals_the_cpus():
     demos, episodes, target = _problem(1)
     trace = {}
     for device in ("cpu", "cuda"):
-        fp = torch.nn.Sequential(torch.nn.Linear(6, 5)).to(device)
-        fp[0].load_state_dict(target.state_dict())
+        fp = _target_on(device, target)
         rw = OTRewarder(demos, fp, ObsSpec.features(6), device)
         ads = ProgressDiscount(21, 0.2, 0.9, 0.2, 5, 90.0, 50.0, 2, 1)
         rows = []
