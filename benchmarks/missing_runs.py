@@ -1,7 +1,7 @@
 """The runs of a sweep matrix that a study's tidy CSV does not hold finished yet, as batches for
 ``handoff_sweep.sh`` (one multirun each): what to run when ``runs/`` was lost between sessions.
 
-    python benchmarks/missing_runs.py benchmarks/results/successor_rewards/partial_evals.csv \\
+    python benchmarks/missing_runs.py benchmarks/results/successor_rewards/evals.csv \\
         --seeds 1,2,3,4,5 --tasks door_lock,door_open --values sinkhorn_cosine,pwil \\
         --rename sinkhorn_cosine=rot --frames 50000
 

@@ -4,8 +4,8 @@
 # every 5000 frames (the handoff issue's protocol). Resumable: rerun to continue.
 #
 #   bash benchmarks/successor_rewards.sh
-#   python benchmarks/tidy_results.py runs/bench/successor_rewards/sweep --group-from-dirname \
-#       --rename sinkhorn_cosine=rot --out benchmarks/results/successor_rewards/evals.csv
+#   python benchmarks/tidy_results.py runs/bench/successor_rewards/sweep --finished 50000 \
+#       --group-from-dirname --rename sinkhorn_cosine=rot --out benchmarks/results/successor_rewards/evals.csv
 #   bash benchmarks/make_results.sh successor_rewards
 #
 # Tasks: those in both the TemporalOT and the ADS lists (../shared/SUCCESSORS.md) but basketball,
@@ -14,8 +14,8 @@
 # temporal_ot (both: the combination fixed before the sweep ran), pwil; then ROT's reward with
 # ADS's discount schedule (discount_schedule=ads, runs <task>_ads_s<seed>), from CODE_ADS (a
 # checkout that has it; default CODE). ADS=0 skips that arm. After runs/ was lost:
-#   KEEP=benchmarks/results/successor_rewards/partial_evals.csv CODE=... bash $0
-# runs only the runs that file does not hold finished.
+#   KEEP=benchmarks/results/successor_rewards/evals.csv CODE=... bash $0
+# runs only the runs that file does not hold finished (tidy with --keep <it> to add them).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export OUT=${OUT:-runs/bench/successor_rewards}
