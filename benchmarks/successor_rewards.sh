@@ -5,7 +5,8 @@
 #
 #   bash benchmarks/successor_rewards.sh
 #   python benchmarks/tidy_results.py runs/bench/successor_rewards/sweep --finished 50000 \
-#       --group-from-dirname --rename sinkhorn_cosine=rot --out benchmarks/results/successor_rewards/evals.csv
+#       --group-from-dirname --rename sinkhorn_cosine=rot \
+#       --keep benchmarks/results/successor_rewards/evals.csv --out benchmarks/results/successor_rewards/evals.csv
 #   bash benchmarks/make_results.sh successor_rewards
 #
 # Tasks: those in both the TemporalOT and the ADS lists (../shared/SUCCESSORS.md) but basketball,
@@ -15,7 +16,7 @@
 # ADS's discount schedule (discount_schedule=ads, runs <task>_ads_s<seed>), from CODE_ADS (a
 # checkout that has it; default CODE). ADS=0 skips that arm. After runs/ was lost:
 #   KEEP=benchmarks/results/successor_rewards/evals.csv CODE=... bash $0
-# runs only the runs that file does not hold finished (tidy with --keep <it> to add them).
+# runs only the runs that file does not hold finished (the tidy above, --keep, adds them to it).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export OUT=${OUT:-runs/bench/successor_rewards}
