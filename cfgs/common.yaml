@@ -11,7 +11,7 @@ bc_checkpoint: null          # default: <weights_dir>/<suite>_<obs_type>/<task>/
 eval_seed_offset: 1000       # eval env seed = seed + offset (its episodes are fixed per run)
 eval_variation_seed: null    # null: evaluate on the run's task variations (MT1); an int: held-out set
 num_eval_episodes: 10
-final_eval_episodes: 50      # train_rot's first (frame 0: the BC start) and last eval; null: num_eval_episodes
+final_eval_episodes: null    # train_rot's last eval; null: num_eval_episodes, as every other eval
 save_video: false
 use_tensorboard: true
 batch_size: ${oc.select:task.batch_size,256}   # Walker tasks: 512 (paper)

@@ -17,6 +17,16 @@ critic_warmup_frames: 0       # critic-only updates over the last this-many seed
 agent_update_every_steps: 2
 expert_batch_size: ${batch_size}   # expert (obs, action) pairs per BC term (2022 code: batch_size // 2)
 eval_every_frames: 5000
+num_eval_episodes: 50         # every eval plays the same 50 fixed episodes: flat until the first update
+# Dense evals around the handoff (rot/eval_schedule.py): every dense_eval_every_frames frames for the
+# first dense_eval_frames frames after num_seed_frames (an update is every 4 frames); 0: off
+dense_eval_every_frames: 0
+dense_eval_frames: 8000
+# Early stop: the run ends once early_stop_evals consecutive regular evals have
+# early_stop_metric >= early_stop_threshold (null: never); the first of them is its frames to target
+early_stop_threshold: null
+early_stop_metric: eval/success_rate
+early_stop_evals: 3
 save_every_frames: 10000
 log_every_frames: 2000
 trace_updates: 0              # > 0: every metric of the first this-many updates in trace.csv

@@ -18,6 +18,7 @@ from rot.episode import EpisodeBuilder
 from rot.episode_store import EpisodeStore
 from rot.errors import CheckpointError
 from rot.eval_episodes import evaluate
+from rot.eval_schedule import EarlyStop, EvalSchedule
 from rot.logger import Logger, summary_line
 from rot.replay import ReplayBuffer
 from rot.utils import resolve_device, rng_state, set_rng_state, set_seed
@@ -76,6 +77,15 @@ class Trainer:
         self.step = 0
         self.episode = 0
         self.next_eval = self.next_save = 0
+        self.schedule = EvalSchedule(
+            every_frames=cfg.eval_every_frames,
+            dense_start=cfg.num_seed_frames,
+            dense_every=cfg.dense_eval_every_frames,
+            dense_frames=cfg.dense_eval_frames,
+        )
+        self.early_stop = EarlyStop(
+            cfg.early_stop_metric, cfg.early_stop_threshold, cfg.early_stop_evals
+        )
         self._last_eval_frame = -1
         self._last_eval: dict[str, float] = {}
         self._start_eval: dict[str, float] = {}  # the frame-0 eval: the BC start
@@ -101,9 +111,10 @@ class Trainer:
     def frame(self) -> int:
         return self.step * self.action_repeat
 
-    def eval(self, num_episodes: int | None = None) -> dict[str, float]:
+    def eval(self, num_episodes: int | None = None, dense: bool = False) -> dict[str, float]:
         """Evaluate on the run's fixed eval episodes (``num_eval_episodes`` unless given); the
-        first eval (frame 0, before any update) is kept as the run's start."""
+        first eval (frame 0, before any update) is kept as the run's start. ``dense``: a dense
+        handoff eval (``rot/eval_schedule.py``), flagged ``eval/dense``."""
         metrics = evaluate(
             self.agent,
             self.eval_env,
@@ -117,6 +128,7 @@ class Trainer:
         )
         metrics["eval/episode"] = float(self.episode)
         metrics["eval/num_episodes"] = float(num_episodes or self.cfg.num_eval_episodes)
+        metrics["eval/dense"] = float(dense)
         self._last_eval_frame = self.frame
         self._last_eval = metrics
         if self.frame == 0 and not self._start_eval:
@@ -154,6 +166,7 @@ class Trainer:
                 "last_eval_frame": self._last_eval_frame,
                 "log_rows": self.logger.rows(),
             },
+            early_stop=self.early_stop.state_dict(),
             last_eval=dict(self._last_eval),
             start_eval=dict(self._start_eval),
             rng=rng_state(),
@@ -182,6 +195,8 @@ class Trainer:
         self._next_log, self._last_eval_frame = int(c["next_log"]), int(c["last_eval_frame"])
         self._last_eval = dict(state["last_eval"])
         self._start_eval = dict(state.get("start_eval", {}))
+        if "early_stop" in state:  # checkpoints before the early stop had none: no streak
+            self.early_stop.load_state_dict(state["early_stop"])
         self.store.load_state_dict(state["store"])
         self.store.drop_after(self.episode - 1)  # written after the checkpoint: replayed anew
         self.replay.rebuild_from(self.store)
@@ -199,7 +214,7 @@ class Trainer:
         seed_steps = cfg.num_seed_frames // self.action_repeat
         critic_steps = seed_steps - cfg.critic_warmup_frames // self.action_repeat
         self._stats = _EpisodeStats()
-        if self.step > 0 and self.frame >= cfg.num_train_frames:  # resumed a finished run
+        if self.step > 0 and self._finished():  # resumed a finished run
             try:
                 if not self._final_eval_done():  # killed before it, or a smaller budget now
                     self.eval(self._final_eval_episodes())  # sets _last_eval
@@ -214,17 +229,22 @@ class Trainer:
         try:
             while True:
                 if self.frame >= self.next_eval:
-                    with self._stats.timed("eval"):  # the start is measured as the end is
-                        start = self.frame == 0 and cfg.final_eval_episodes
-                        eval_metrics = self.eval(cfg.final_eval_episodes if start else None)
-                    self.next_eval += cfg.eval_every_frames
+                    dense = self.schedule.is_dense(self.next_eval)
+                    with self._stats.timed("eval"):
+                        eval_metrics = self.eval(dense=dense)
+                    before = self.frame <= cfg.num_seed_frames  # the BC policy, unchanged
+                    was_stopped = self.early_stop.stopped
+                    if self.early_stop.observe(self.frame, eval_metrics, dense, before):
+                        if not was_stopped:
+                            self._report_early_stop()
+                    self.next_eval = self.schedule.next_after(self.next_eval)
                 if ts.last:
                     self._end_episode(builder.build())
                     if self.frame >= self.next_save and cfg.save_every_frames > 0:
                         self.next_save = self.frame + cfg.save_every_frames
                         with self._stats.timed("save"):
                             self.save()
-                    if self.frame >= cfg.num_train_frames:
+                    if self._finished():
                         break
                     ts = self.train_env.reset()
                     builder.start(ts)
@@ -243,6 +263,22 @@ class Trainer:
         finally:
             self.close()
         return eval_metrics
+
+    def _finished(self) -> bool:
+        return self.frame >= self.cfg.num_train_frames or self.early_stop.stopped
+
+    def _report_early_stop(self) -> None:
+        stop = self.early_stop
+        print(
+            f"early stop: {stop.metric} >= {stop.threshold:g} on {stop.count} consecutive "
+            f"evals from frame {stop.target_frame}; the run ends with this episode",
+            flush=True,
+        )
+
+    @property
+    def frames_to_target(self) -> int | None:
+        """The first frame of the early stop's streak, once it stopped the run; else None."""
+        return self.early_stop.target_frame
 
     def _final_eval_episodes(self) -> int:
         return int(self.cfg.final_eval_episodes or self.cfg.num_eval_episodes)

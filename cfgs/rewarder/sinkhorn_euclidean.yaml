@@ -13,6 +13,7 @@ scale_rule: null_reference
 scale: 1.0                # the fixed rule's scale; the other rules' fallback
 scale_factor: ${suite.ot_scale_factor}   # c: 10, DMC 25 (cfgs/suite/*.yaml; benchmarks/RESULTS.md 7.11)
 scale_cap: null
+scale_counts_first_obs: false   # first_episode: count o_0's reward too (the 2022 code; method=rot_paper)
 target_update_frames: 20000   # refresh the target features every this-many frames; null: never
 encode_batch_size: 512
 # Later works' settings (benchmarks/RESULTS.md 9); the defaults are ROT's.

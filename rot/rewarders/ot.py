@@ -52,6 +52,9 @@ class ClosestDemoRewarder(DemoFeatureRewarder):
         scale: the ``fixed`` rule's value and the other rules' fallback.
         scale_factor: ``c``, the magnitude the rule's reference return is mapped to.
         scale_cap: upper bound on the scale of any rule (None: none).
+        scale_counts_first_obs: the ``first_episode`` rule's reference return also counts the
+            reward of ``o_0`` (no transition earns it): the 2022 code's sum over all ``T+1``
+            steps (``method=rot_paper``); False: the transitions' ``T`` rewards.
         target_update_frames: refresh the target feature processor after this many frames
             (None: never, the BC features for the whole run).
         encode_batch_size: chunk size when encoding observations.
@@ -74,6 +77,7 @@ class ClosestDemoRewarder(DemoFeatureRewarder):
         scale: float = 1.0,
         scale_factor: float = 10.0,
         scale_cap: float | None = None,
+        scale_counts_first_obs: bool = False,
         target_update_frames: int | None = 20000,
         encode_batch_size: int = 512,
         top_k: int = 1,
@@ -99,6 +103,7 @@ class ClosestDemoRewarder(DemoFeatureRewarder):
         if self.squash.enabled:  # the squash sets the reward's size: no scale on top of it
             scale_rule, scale = "fixed", 1.0
         self.reward_scale = RewardScale(scale_rule, scale_factor, scale, scale_cap)
+        self.scale_counts_first_obs = bool(scale_counts_first_obs)
         self._encoded: tuple[Episode, int, torch.Tensor] | None = None  # episode_features' cache
 
     # each step's reward carries its mass 1/(T+1) of the plan (OT), or is a whole step's cost
@@ -172,7 +177,8 @@ class ClosestDemoRewarder(DemoFeatureRewarder):
         return self.paired_rewards(null, y)[:, 1:].sum(-1)
 
     def _set_scale(self, raw: torch.Tensor) -> None:
-        """Apply the scale rule once its reference is known (``raw``: this episode's rewards)."""
+        """Apply the scale rule once its reference is known (``raw``: this episode's rewards,
+        ``(T,)``, or ``(T+1,)`` with ``o_0``'s first with ``scale_counts_first_obs``)."""
         rule = self.reward_scale
         if rule.set:
             return
@@ -202,7 +208,7 @@ class ClosestDemoRewarder(DemoFeatureRewarder):
         if not np.all(np.isfinite(raw)):
             bad = int((~np.isfinite(raw)).sum())
             raise FloatingPointError(f"OT rewards are not finite ({bad} of {len(raw)})")
-        self._set_scale(aggregated)
+        self._set_scale(per_demo[chosen].mean(0) if self.scale_counts_first_obs else aggregated)
         scaled = raw * np.float32(self.scale)  # what the replay's batches see
         episode.rewards = raw
         return {
@@ -229,7 +235,8 @@ class OTRewarder(ClosestDemoRewarder):
 
     Args:
         demo_obs, feature_processor, obs_spec, device, cost, scale_rule, scale,
-            scale_factor, scale_cap, target_update_frames, encode_batch_size: as
+            scale_factor, scale_cap, scale_counts_first_obs, target_update_frames,
+            encode_batch_size: as
             :class:`ClosestDemoRewarder`.
         epsilon, num_iters: Sinkhorn settings.
         tol: stop the Sinkhorn iterations early once the column marginals are within ``tol``
