@@ -15,6 +15,7 @@ num_train_frames: ${task.num_train_frames}   # the paper's budget per task (cfgs
 num_seed_frames: 12000        # no updates before this (the BC policy acts, with exploration noise)
 critic_warmup_frames: 0       # critic-only updates over the last this-many seed frames
 agent_update_every_steps: 2
+update_repeat: 1              # agent updates each time one is due: update-to-data ratio update_repeat / agent_update_every_steps
 expert_batch_size: ${batch_size}   # expert (obs, action) pairs per BC term (2022 code: batch_size // 2)
 eval_every_frames: 5000
 num_eval_episodes: 50         # every eval plays the same 50 fixed episodes: flat until the first update

@@ -16,7 +16,9 @@ from dataclasses import dataclass
 
 from omegaconf import DictConfig, OmegaConf
 
-from rot.agents.losses import BC_LOSSES
+from rot.agents.bc_proposals import SELECTIONS
+from rot.agents.ddpg import CONSERVATIVE_FLOORS, EVAL_ACTORS
+from rot.agents.losses import BC_LOSSES, Q_REDUCTIONS
 from rot.agents.regularizers import POLICY_REG_TARGETS, POLICY_REG_WEIGHTINGS, SCHEDULE_CLOCKS
 from rot.discount_schedules import DISCOUNT_SCHEDULES
 from rot.envs.base import OBS_TYPES
@@ -131,6 +133,7 @@ RULES: dict[str, Number | OneOf | Pattern | Schedule] = {
     "num_seed_frames": _int(0),
     "critic_warmup_frames": _int(0),
     "agent_update_every_steps": _int(1),
+    "update_repeat": _int(1),
     "expert_batch_size": _int(1),
     "eval_every_frames": _int(1),
     "dense_eval_every_frames": _int(0),
@@ -155,6 +158,17 @@ RULES: dict[str, Number | OneOf | Pattern | Schedule] = {
     "agent.stddev_clip": _NON_NEGATIVE,
     "agent.augmentation_pad": _int(0),
     "agent.conservative_weight": _NON_NEGATIVE,
+    "agent.conservative_floor": OneOf(CONSERVATIVE_FLOORS),
+    "agent.num_critics": _int(2),
+    "agent.target_min_of": _int(2),
+    "agent.actor_q": OneOf(Q_REDUCTIONS),
+    "agent.critic_layer_norm": OneOf((True, False)),
+    "agent.ibrl_act": OneOf(SELECTIONS),
+    "agent.ibrl_bootstrap": OneOf(SELECTIONS),
+    "agent.ibrl_beta": _positive(),
+    "agent.residual_scale": Number(low=0.0, high=2.0),
+    "agent.eval_actor": OneOf(EVAL_ACTORS),
+    "agent.eval_actor_tau": Number(low=0.0, high=1.0, open_low=True),
     # the BC term (cfgs/regularizer/*.yaml)
     "regularizer.alpha": _NON_NEGATIVE,
     "regularizer.loss": OneOf(BC_LOSSES),
@@ -217,6 +231,12 @@ def check_config(cfg: DictConfig, nullable: tuple[str, ...] = ()) -> None:
             raise ConfigError(f"{key} must be {problem}, got {value!r}")
     warmup = OmegaConf.select(cfg, "critic_warmup_frames", default=None)
     seed_frames = OmegaConf.select(cfg, "num_seed_frames", default=None)
+    target_min = OmegaConf.select(cfg, "agent.target_min_of", default=None)
+    critics = OmegaConf.select(cfg, "agent.num_critics", default=None)
+    if target_min is not None and critics is not None and target_min > critics:
+        raise ConfigError(
+            f"agent.target_min_of must be <= agent.num_critics={critics}, got {target_min}"
+        )
     if warmup is not None and seed_frames is not None and warmup > seed_frames:
         raise ConfigError(
             f"critic_warmup_frames must be <= num_seed_frames={seed_frames}, got {warmup}"

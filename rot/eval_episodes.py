@@ -18,6 +18,7 @@ def evaluate(
     video_name: str = "eval",
     env_rng_state: dict | None = None,
     success_at_end: bool = False,
+    policy: str = "agent",
 ) -> dict[str, float]:
     """Run ``num_episodes`` deterministic episodes (policy mean).
 
@@ -26,8 +27,10 @@ def evaluate(
     ``success_rate_strict``: success held on more than ``strict_success_steps`` agent steps (the
     2022 ROT code's criterion). The first episode is recorded to ``video`` if given.
     ``env_rng_state`` (from ``env.suite_env.get_rng_state()``) is restored first, so repeated
-    evaluations replay the same episodes.
+    evaluations replay the same episodes. ``policy``: which of the agent's eval policies acts
+    (``agent.eval_policies``; ``"agent"``, the default, is the only one of most agents).
     """
+    kwargs = {} if policy == "agent" else {"policy": policy}
     if env_rng_state is not None:
         env.suite_env.set_rng_state(env_rng_state)
     returns, success, strict, lengths = [], [], [], []
@@ -40,7 +43,7 @@ def evaluate(
                 video.record(env.render())
             total, n_success, length, last_success = 0.0, 0, 0, False
             while not ts.last:
-                ts = env.step(agent.act(ts.observation, step, eval_mode=True))
+                ts = env.step(agent.act(ts.observation, step, eval_mode=True, **kwargs))
                 total += ts.reward
                 n_success += ts.success
                 last_success = ts.success

@@ -10,6 +10,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from rot import checkpoint, paths
 from rot.agents import DDPGAgent
+from rot.agents.ddpg import acts_through_bc
 from rot.agents.regularizers import BCRegularizer, NoRegularizer
 from rot.demo_frames import with_frames
 from rot.demos import DemoError, Demos, load_demos
@@ -107,9 +108,15 @@ def bc_checkpoint_file(cfg: DictConfig) -> Path:
 
 
 def needs_bc_checkpoint(cfg: DictConfig) -> bool:
-    """BC initialization (``load_bc``) or the regularizer's reference policy (the soft Q-filter,
-    a pull toward the BC policy) needs one."""
-    return bool(cfg.load_bc or make_regularizer(cfg).needs_reference_policy)
+    """BC initialization (``load_bc``), the regularizer's reference policy (the soft Q-filter,
+    a pull toward the BC policy) or an agent acting through it (IBRL, the residual) needs one."""
+    agent = cfg.get("agent") or {}
+    through_bc = acts_through_bc(
+        agent.get("residual_scale", 0.0),
+        agent.get("ibrl_act", "none"),
+        agent.get("ibrl_bootstrap", "none"),
+    )
+    return bool(cfg.load_bc or make_regularizer(cfg).needs_reference_policy or through_bc)
 
 
 def load_bc_into(agent: DDPGAgent, cfg: DictConfig) -> Path:
@@ -118,7 +125,9 @@ def load_bc_into(agent: DDPGAgent, cfg: DictConfig) -> Path:
     path = bc_checkpoint_file(cfg)
     if not path.is_file():
         why = "load_bc=true"
-        if not cfg.load_bc:
+        if not cfg.load_bc and agent.needs_bc_policy:
+            why = "IBRL selection or the residual (agent.ibrl_*, agent.residual_scale)"
+        elif not cfg.load_bc:
             why = f"the {type(make_regularizer(cfg)).__name__} regularizer (regularizer=)"
         raise MissingFileError(
             f"{why} needs the BC policy but there is no BC checkpoint at {path}. "

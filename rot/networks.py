@@ -70,14 +70,15 @@ def trunk(repr_dim: int, feature_dim: int) -> nn.Sequential:
     return nn.Sequential(nn.Linear(repr_dim, feature_dim), nn.LayerNorm(feature_dim), nn.Tanh())
 
 
-def mlp(in_dim: int, hidden_dim: int, out_dim: int) -> nn.Sequential:
-    return nn.Sequential(
-        nn.Linear(in_dim, hidden_dim),
-        nn.ReLU(inplace=True),
-        nn.Linear(hidden_dim, hidden_dim),
-        nn.ReLU(inplace=True),
-        nn.Linear(hidden_dim, out_dim),
-    )
+def mlp(in_dim: int, hidden_dim: int, out_dim: int, layer_norm: bool = False) -> nn.Sequential:
+    """Two hidden ReLU layers; ``layer_norm``: Linear -> LayerNorm -> ReLU (RLPD's critic,
+    Ball et al. 2023), which bounds the features a Q head extrapolates from."""
+
+    def hidden(i: int) -> list[nn.Module]:
+        norm = [nn.LayerNorm(hidden_dim)] if layer_norm else []
+        return [nn.Linear(i, hidden_dim), *norm, nn.ReLU(inplace=True)]
+
+    return nn.Sequential(*hidden(in_dim), *hidden(hidden_dim), nn.Linear(hidden_dim, out_dim))
 
 
 class TruncatedNormal(torch.distributions.Normal):
@@ -124,18 +125,33 @@ class Actor(nn.Module):
 
 
 class Critic(nn.Module):
-    """Twin Q heads on a shared trunk: ``(B, repr_dim), (B, A) -> (B, 1), (B, 1)``."""
+    """``num_q`` Q heads on a shared trunk: ``(B, repr_dim), (B, A) -> num_q x (B, 1)``.
 
-    def __init__(self, repr_dim: int, action_dim: int, feature_dim: int, hidden_dim: int) -> None:
+    Two heads is DrQ-v2's twin critic; more is an ensemble (REDQ, Chen et al. 2021; RLPD). The
+    heads are ``q1 .. q<num_q>``, so a twin critic's weights keep their names.
+    """
+
+    def __init__(
+        self,
+        repr_dim: int,
+        action_dim: int,
+        feature_dim: int,
+        hidden_dim: int,
+        num_q: int = 2,
+        layer_norm: bool = False,
+    ) -> None:
         super().__init__()
+        if num_q < 2:
+            raise ValueError(f"a critic needs at least 2 Q heads, got {num_q}")
         self.trunk = trunk(repr_dim, feature_dim)
-        self.q1 = mlp(feature_dim + action_dim, hidden_dim, 1)
-        self.q2 = mlp(feature_dim + action_dim, hidden_dim, 1)
+        for i in range(num_q):
+            setattr(self, f"q{i + 1}", mlp(feature_dim + action_dim, hidden_dim, 1, layer_norm))
+        self.num_q = num_q
         self.apply(weight_init)
 
-    def forward(self, h: torch.Tensor, action: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    def forward(self, h: torch.Tensor, action: torch.Tensor) -> tuple[torch.Tensor, ...]:
         ha = torch.cat([self.trunk(h), action], dim=-1)
-        return self.q1(ha), self.q2(ha)
+        return tuple(getattr(self, f"q{i + 1}")(ha) for i in range(self.num_q))
 
 
 class RandomShiftsAug(nn.Module):

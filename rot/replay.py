@@ -24,7 +24,9 @@ class Batch(NamedTuple):
     """A replay batch on the agent's device.
 
     obs, next_obs: ``(B, k*3, H, W)`` uint8 or ``(B, d)`` float32; action: ``(B, A)``;
-    reward: ``(B, 1)`` n-step discounted return; discount: ``(B, 1)`` bootstrap factor gamma^m.
+    reward: ``(B, 1)`` n-step discounted return; discount: ``(B, 1)`` bootstrap factor gamma^m;
+    mc_return: ``(B, 1)`` the discounted return from ``o_t`` to its episode's end (Cal-QL's
+    Monte-Carlo return), when asked for.
     """
 
     obs: torch.Tensor
@@ -32,10 +34,21 @@ class Batch(NamedTuple):
     reward: torch.Tensor
     discount: torch.Tensor
     next_obs: torch.Tensor
+    mc_return: torch.Tensor | None = None
 
 
 # (o_t (K, *obs), a_t (K, A), o_{t+1} (K, *obs)) -> r_t (K,)
 RewardFn = Callable[[torch.Tensor, torch.Tensor, torch.Tensor], torch.Tensor]
+
+
+def discounted_return_to_go(rewards: np.ndarray, gamma: float) -> np.ndarray:
+    """``(T,)`` rewards -> ``(T,)`` float32 ``G_t = sum_{k=t}^{T-1} gamma^(k-t) r_k``."""
+    out = np.zeros(len(rewards), dtype=np.float64)
+    running = 0.0
+    for t in range(len(rewards) - 1, -1, -1):
+        running = float(rewards[t]) + gamma * running
+        out[t] = running
+    return out.astype(np.float32)
 
 
 class ReplayBuffer:
@@ -73,6 +86,8 @@ class ReplayBuffer:
         self.obs = np.empty((self.capacity, *self.obs_shape), dtype=obs_spec.dtype)
         self.action = np.zeros((self.capacity, action_dim), dtype=np.float32)
         self.reward = np.zeros(self.capacity, dtype=np.float32)
+        # sum_{k >= t} gamma^(k-t) r_k to the episode's end, unscaled, with the discount at add time
+        self.return_to_go = np.zeros(self.capacity, dtype=np.float32)
         self.not_done = np.ones(self.capacity, dtype=np.float32)  # 0 where o_{t+1} is terminal
         self.pos = np.zeros(self.capacity, dtype=np.int64)  # t within its episode
         self.remaining = np.zeros(self.capacity, dtype=np.int64)  # T - t (0: last observation)
@@ -107,6 +122,7 @@ class ReplayBuffer:
         self.obs[slots] = obs
         self.action[slots[:-1]] = episode.actions
         self.reward[slots[:-1]] = episode.rewards
+        self.return_to_go[slots[:-1]] = discounted_return_to_go(episode.rewards, self.gamma)
         self.not_done[slots] = 1.0
         if terminal:
             self.not_done[slots[-2]] = 0.0
@@ -173,12 +189,14 @@ class ReplayBuffer:
         batch_size: int,
         transition_reward: RewardFn | None = None,
         reward_scale: float = 1.0,
+        mc_return: bool = False,
     ) -> Batch:
         """A batch of n-step transitions. The stored rewards are unscaled; ``reward_scale`` (the
         rewarder's current scale) multiplies each before the n-step sum. With
         ``transition_reward`` (a learned reward such as DAC's), every transition of each n-step
         window is rescored now, from its stacked observation ``(B*n, *obs)``, action
-        ``(B*n, A)`` and next observation ``(B*n, *obs)``, instead of using the stored reward."""
+        ``(B*n, A)`` and next observation ``(B*n, *obs)``, instead of using the stored reward.
+        ``mc_return``: also the stored rewards' return to the episode's end, times the scale."""
         idx = self.sample_indices(batch_size)
         slots, weights, bootstrap, next_idx = self.nstep_window(idx)
         dev = self.device
@@ -194,12 +212,19 @@ class ReplayBuffer:
             ).reshape(slots.shape)
             w = torch.from_numpy(weights.astype(np.float32)).to(dev, non_blocking=True)
             ret = (r.float() * w).sum(1)
+        mc = None
+        if mc_return:
+            if transition_reward is not None:
+                raise ValueError("Monte-Carlo returns need stored rewards, not a learned reward")
+            rtg = self.return_to_go[idx] * np.float32(reward_scale)
+            mc = torch.from_numpy(rtg.astype(np.float32)).unsqueeze(1).to(dev)
         return Batch(
             obs=torch.from_numpy(self._stack(idx)).to(dev, non_blocking=True),
             action=torch.from_numpy(self.action[idx]).to(dev, non_blocking=True),
             reward=ret.unsqueeze(1),
             discount=torch.from_numpy(bootstrap.astype(np.float32)).unsqueeze(1).to(dev),
             next_obs=torch.from_numpy(self._stack(next_idx)).to(dev, non_blocking=True),
+            mc_return=mc,
         )
 
     def rebuild_from(self, store: EpisodeStore) -> None:

@@ -115,17 +115,23 @@ class Trainer:
         """Evaluate on the run's fixed eval episodes (``num_eval_episodes`` unless given); the
         first eval (frame 0, before any update) is kept as the run's start. ``dense``: a dense
         handoff eval (``rot/eval_schedule.py``), flagged ``eval/dense``."""
-        metrics = evaluate(
-            self.agent,
-            self.eval_env,
-            num_episodes or self.cfg.num_eval_episodes,
-            self.step,
-            self.cfg.suite.strict_success_steps,
-            self.video,
-            f"eval_{self.frame}",
-            env_rng_state=self._eval_rng,  # same eval episodes every time
-            success_at_end=self.cfg.suite.success_at_end,
-        )
+        metrics: dict[str, float] = {}
+        for policy in self.agent.eval_policies:  # IBRL: the hybrid, then the actor alone
+            played = evaluate(
+                self.agent,
+                self.eval_env,
+                num_episodes or self.cfg.num_eval_episodes,
+                self.step,
+                self.cfg.suite.strict_success_steps,
+                self.video if policy == "agent" else None,
+                f"eval_{self.frame}",
+                env_rng_state=self._eval_rng,  # same eval episodes every time
+                success_at_end=self.cfg.suite.success_at_end,
+                policy=policy,
+            )
+            if policy != "agent":
+                played = {k.replace("eval/", f"eval/{policy}_"): v for k, v in played.items()}
+            metrics.update(played)
         metrics["eval/episode"] = float(self.episode)
         metrics["eval/num_episodes"] = float(num_episodes or self.cfg.num_eval_episodes)
         metrics["eval/dense"] = float(dense)
@@ -252,7 +258,8 @@ class Trainer:
                     action = self.agent.act(ts.observation, self.step, eval_mode=False)
                 update_due = self.step % cfg.agent_update_every_steps == 0
                 if self.step >= critic_steps and update_due and len(self.replay):
-                    self._update(update_actor=self.step >= seed_steps)
+                    for _ in range(cfg.update_repeat):  # the update-to-data ratio
+                        self._update(update_actor=self.step >= seed_steps)
                 with self._stats.timed("env"):
                     ts = self.train_env.step(action)
                 builder.add(action, ts)
@@ -296,7 +303,9 @@ class Trainer:
         bc_term = self.agent.needs_expert_batch and update_actor
         with self._stats.timed("sample"):
             reward_fn = rewarder.transition_rewards if learned_reward else None
-            batch = self.replay.sample(self.cfg.batch_size, reward_fn, rewarder.replay_scale)
+            batch = self.replay.sample(
+                self.cfg.batch_size, reward_fn, rewarder.replay_scale, self.agent.needs_mc_return
+            )
             expert = None
             if bc_term or learned_reward:
                 expert = self.expert.sample(self.cfg.expert_batch_size)
@@ -350,6 +359,7 @@ class Trainer:
             "train/buffer_size": float(len(self.replay)),
             **ot_metrics,
             **discount_metrics,
+            **self.agent.pop_act_metrics(),
             **self._stats.flush(self.frame),
             "time/render": self.train_env.render_seconds,
         }

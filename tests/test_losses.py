@@ -12,8 +12,20 @@ from rot.agents.regularizers import FixedWeight, LinearSchedule, QFilter
 def test_td_target_by_hand():
     r = torch.tensor([[1.0], [2.0]])
     d = torch.tensor([[0.9], [0.0]])
-    y = losses.td_target(r, d, torch.tensor([[3.0], [5.0]]), torch.tensor([[4.0], [1.0]]))
+    y = losses.td_target(r, d, [torch.tensor([[3.0], [5.0]]), torch.tensor([[4.0], [1.0]])])
     torch.testing.assert_close(y, torch.tensor([[1 + 0.9 * 3], [2.0]]))
+    # an ensemble's subset of three heads: the minimum of the three
+    heads = [torch.tensor([[3.0], [5.0]]), torch.tensor([[4.0], [1.0]]), torch.tensor([[2.5], [9.0]])]
+    y = losses.td_target(r, d, heads)
+    torch.testing.assert_close(y, torch.tensor([[1 + 0.9 * 2.5], [2.0]]))
+
+
+def test_reduce_q_min_and_mean():
+    heads = [torch.tensor([[1.0], [4.0]]), torch.tensor([[3.0], [0.0]]), torch.tensor([[2.0], [2.0]])]
+    torch.testing.assert_close(losses.reduce_q(heads, "min"), torch.tensor([[1.0], [0.0]]))
+    torch.testing.assert_close(losses.reduce_q(heads, "mean"), torch.tensor([[2.0], [2.0]]))
+    with pytest.raises(ValueError, match="unknown Q reduction"):
+        losses.reduce_q(heads, "max")
 
 
 def test_critic_loss_is_sum_of_mses():
@@ -22,8 +34,10 @@ def test_critic_loss_is_sum_of_mses():
         torch.tensor([[0.0], [4.0]]),
         torch.tensor([[1.0], [1.0]]),
     )
-    loss, m = losses.critic_loss(q1, q2, y)
+    loss, m = losses.critic_loss([q1, q2], y)
     assert loss.item() == pytest.approx((0 + 1) / 2 + (1 + 9) / 2)
+    loss3, _ = losses.critic_loss([q1, q2, y], y)  # a third head on the target adds nothing
+    assert loss3.item() == pytest.approx(loss.item())
     assert "train/critic_loss" in m
 
 
@@ -48,7 +62,21 @@ def test_conservative_penalty_by_hand():
     q1_pi, q2_pi = torch.tensor([[1.0], [3.0]]), torch.tensor([[2.0], [0.0]])
     q1_d, q2_d = torch.tensor([[0.5], [1.0]]), torch.tensor([[1.0], [1.0]])
     # rows: (1 - 0.5) + (2 - 1) = 1.5 and (3 - 1) + (0 - 1) = 1.0; mean 1.25
-    assert losses.conservative_penalty(q1_pi, q2_pi, q1_d, q2_d).item() == pytest.approx(1.25)
+    gap = losses.conservative_penalty([q1_pi, q2_pi], [q1_d, q2_d])
+    assert gap.item() == pytest.approx(1.25)
+
+
+def test_calibrated_conservative_penalty_floor_by_hand():
+    """Cal-QL: the pushed-down values are max(Q(s, a_pi), V(s)) with V the Monte-Carlo return."""
+    q1_pi, q2_pi = torch.tensor([[1.0], [3.0]], requires_grad=True), torch.tensor([[2.0], [0.0]])
+    q1_d, q2_d = torch.tensor([[0.5], [1.0]]), torch.tensor([[1.0], [1.0]])
+    floor = torch.tensor([[1.5], [-1.0]])
+    # row 0: max(1, 1.5) - 0.5 + max(2, 1.5) - 1 = 1 + 1 = 2; row 1: (3 - 1) + (0 - 1) = 1; mean 1.5
+    gap = losses.conservative_penalty([q1_pi, q2_pi], [q1_d, q2_d], floor)
+    assert gap.item() == pytest.approx(1.5)
+    # below the floor the push-down stops: no gradient reaches Q1(s_0, a_pi) = 1 < 1.5
+    (grad,) = torch.autograd.grad(gap, q1_pi)
+    torch.testing.assert_close(grad, torch.tensor([[0.0], [0.5]]))
 
 
 def test_qfilter_weight():

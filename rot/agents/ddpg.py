@@ -14,12 +14,15 @@ import numpy as np
 import torch
 from torch import nn
 
-from rot.agents import losses
+from rot.agents import bc_proposals, losses
 from rot.agents.regularizers import BCRegularizer, NoRegularizer
 from rot.errors import ConfigError
 from rot.networks import Actor, Critic, RandomShiftsAug, make_encoder
 from rot.replay import Batch
 from rot.schedules import parse_schedule
+
+EVAL_ACTORS = ("live", "ema")
+CONSERVATIVE_FLOORS = ("none", "mc_return")
 
 
 @dataclass
@@ -28,6 +31,16 @@ class ExpertBatch:
 
     obs: torch.Tensor
     action: torch.Tensor
+
+
+def acts_through_bc(residual_scale: float, ibrl_act: str, ibrl_bootstrap: str) -> bool:
+    """Whether an agent with these settings acts or bootstraps through the frozen BC policy."""
+    return residual_scale > 0 or "none" not in (ibrl_act, ibrl_bootstrap)
+
+
+def _check_choice(key: str, value: str, known: tuple[str, ...]) -> None:
+    if value not in known:
+        raise ConfigError(f"agent.{key} must be one of {list(known)}, got {value!r}")
 
 
 def _set_requires_grad(module: nn.Module, flag: bool) -> None:
@@ -61,6 +74,29 @@ class DDPGAgent:
             the BC/RL balance does not depend on the reward's size.
         conservative_weight: > 0 adds this times ``losses.conservative_penalty`` (the critics'
             values at the actor's actions minus those at the replay's) to the critic loss.
+        conservative_floor: ``none`` (CQL-like) or ``mc_return`` (Cal-QL): the penalty's
+            push-down stops at the Monte-Carlo return of the episode the replay state came from
+            (the BC policy's seed episodes first), under the current reward scale.
+        num_critics: Q heads (2: DrQ-v2's twin critic; more: a REDQ/RLPD ensemble).
+        target_min_of: the TD target is the minimum over this many heads, a random subset drawn
+            each update when fewer than ``num_critics`` (REDQ: 2).
+        actor_q: how the actor (and the Q-filter) read the heads: ``min`` or ``mean`` (REDQ).
+        critic_layer_norm: LayerNorm after each hidden layer of the Q heads (RLPD).
+        ibrl_act, ibrl_bootstrap: IBRL's selection between the actor's and the frozen BC
+            policy's action (``rot/agents/bc_proposals.py``) for the executed action and the TD
+            target's next action: ``none``, ``hard`` (argmax of the target critics' minimum) or
+            ``soft`` (softmax with ``ibrl_beta``). With ``ibrl_act`` the greedy eval policy is
+            the hard choice between the two means.
+        ibrl_beta: the soft selection's inverse temperature (IBRL: 10).
+        residual_scale: > 0: FISH's residual, the executed action is
+            ``clip(a_BC(s) + residual_scale * offset(s), -1, 1)`` with the actor's output as the
+            offset and the frozen BC policy as the base; the actor's last layer starts at zero
+            (offset 0: the BC policy), the rest from BC with ``load_bc``.
+        eval_actor: ``live`` or ``ema``: evaluate a Polyak average of the encoder + actor
+            weights, ``w_ema <- (1 - eval_actor_tau) w_ema + eval_actor_tau w`` after every
+            update, instead of the live actor (training always acts with the live one).
+        eval_actor_tau: the average's rate (0.01: the critic target's; a window of ~100
+            updates, 400 frames with action repeat 2, against evals 1000-5000 frames apart).
         bf16_encoder: run the pixel encoder's convolutions under bf16 autocast (weights, their
             gradients and everything after the encoder stay float32). On the 2-vCPU AVX512-BF16
             box: conv kernels ~2x faster, a pixel update 1.21 -> 0.90 s; BC learned the same
@@ -85,6 +121,17 @@ class DDPGAgent:
         normalize_q: bool = False,
         bf16_encoder: bool = False,
         conservative_weight: float = 0.0,
+        conservative_floor: str = "none",
+        num_critics: int = 2,
+        target_min_of: int = 2,
+        actor_q: str = "min",
+        critic_layer_norm: bool = False,
+        ibrl_act: str = "none",
+        ibrl_bootstrap: str = "none",
+        ibrl_beta: float = 10.0,
+        residual_scale: float = 0.0,
+        eval_actor: str = "live",
+        eval_actor_tau: float = 0.01,
     ) -> None:
         self.obs_shape = tuple(obs_shape)
         self.action_shape = tuple(action_shape)
@@ -100,6 +147,29 @@ class DDPGAgent:
         if conservative_weight < 0:
             raise ConfigError(f"agent.conservative_weight must be >= 0, got {conservative_weight}")
         self.conservative_weight = float(conservative_weight)
+        _check_choice("conservative_floor", conservative_floor, CONSERVATIVE_FLOORS)
+        self.conservative_floor = conservative_floor
+        if not 2 <= target_min_of <= num_critics:
+            raise ConfigError(
+                f"agent.target_min_of must be between 2 and agent.num_critics={num_critics}, "
+                f"got {target_min_of}"
+            )
+        self.num_critics, self.target_min_of = int(num_critics), int(target_min_of)
+        _check_choice("actor_q", actor_q, losses.Q_REDUCTIONS)
+        self.actor_q = actor_q
+        _check_choice("ibrl_act", ibrl_act, bc_proposals.SELECTIONS)
+        _check_choice("ibrl_bootstrap", ibrl_bootstrap, bc_proposals.SELECTIONS)
+        if not ibrl_beta > 0:
+            raise ConfigError(f"agent.ibrl_beta must be > 0, got {ibrl_beta}")
+        self.ibrl_act, self.ibrl_bootstrap, self.ibrl_beta = ibrl_act, ibrl_bootstrap, ibrl_beta
+        if not 0 <= residual_scale <= 2:
+            raise ConfigError(f"agent.residual_scale must be in [0, 2], got {residual_scale}")
+        self.residual_scale = float(residual_scale)
+        _check_choice("eval_actor", eval_actor, EVAL_ACTORS)
+        if not 0 < eval_actor_tau <= 1:
+            raise ConfigError(f"agent.eval_actor_tau must be in (0, 1], got {eval_actor_tau}")
+        self.eval_actor, self.eval_actor_tau = eval_actor, float(eval_actor_tau)
+        self._act_counts = [0, 0]  # IBRL acting: BC's action chosen, steps
         self.first_actor_step: int | None = None  # the regularizer's schedule clock starts here
         self.track_step_size = False  # True: report the actor's parameter step (traces)
         action_dim = self.action_shape[0]
@@ -107,7 +177,9 @@ class DDPGAgent:
         self.encoder = make_encoder(obs_type, self.obs_shape).to(self.device)
         repr_dim = self.encoder.repr_dim
         self.actor = Actor(repr_dim, action_dim, feature_dim, hidden_dim).to(self.device)
-        self.critic = Critic(repr_dim, action_dim, feature_dim, hidden_dim).to(self.device)
+        self.critic = Critic(
+            repr_dim, action_dim, feature_dim, hidden_dim, num_critics, critic_layer_norm
+        ).to(self.device)
         self.critic_target = copy.deepcopy(self.critic)
         _set_requires_grad(self.critic_target, False)
         self.aug = RandomShiftsAug(augmentation_pad if obs_type == "pixels" else 0)
@@ -119,6 +191,13 @@ class DDPGAgent:
         # Frozen copy of the BC policy (soft Q-filter); set by load_bc.
         self.bc_encoder: nn.Module | None = None
         self.bc_actor: nn.Module | None = None
+        if self.residual_scale > 0:
+            self._zero_offset()
+        # The evaluated average of encoder + actor (eval_actor=ema); synced by load_bc.
+        self.encoder_ema: nn.Module | None = None
+        self.actor_ema: nn.Module | None = None
+        if self.eval_actor == "ema":
+            self._sync_ema()
         self.train(True)
 
     # ------------------------------------------------------------------ acting
@@ -133,22 +212,108 @@ class DDPGAgent:
         return obs.float()
 
     @torch.no_grad()
-    def act(self, obs: np.ndarray, step: int, eval_mode: bool) -> np.ndarray:
+    def act(self, obs: np.ndarray, step: int, eval_mode: bool, policy: str = "agent") -> np.ndarray:
         """One action ``(A,)`` in [-1, 1] for one observation ``obs_shape``.
 
-        ``eval_mode``: the mean; otherwise a clipped-normal sample with the scheduled std, or a
-        uniform action during the first ``num_expl_steps`` steps.
+        ``eval_mode``: the mean (of the EMA actor with ``eval_actor=ema``); otherwise a
+        clipped-normal sample with the scheduled std, or a uniform action during the first
+        ``num_expl_steps`` steps. With a residual the action is added to the BC policy's; with
+        IBRL acting (``policy="agent"``) it is chosen between the actor's and BC's (greedy in
+        eval). ``policy="actor"``: the actor's action without IBRL's choice (its second eval).
         """
-        h = self._encode(self.encoder, self._obs_tensor(obs).unsqueeze(0))
+        if policy not in self.eval_policies:
+            raise ValueError(f"policy {policy!r} unknown; this agent has {self.eval_policies}")
+        obs_t = self._obs_tensor(obs).unsqueeze(0)
+        ema = eval_mode and self.actor_ema is not None
+        encoder, actor = (self.encoder_ema, self.actor_ema) if ema else (self.encoder, self.actor)
+        h = self._encode(encoder, obs_t)
         std = self._stddev(step)
-        dist = self.actor(h, std)
+        dist = actor(h, std)
         if eval_mode:
             action = dist.mean
         else:
             action = dist.sample(clip=None)
             if step < self.num_expl_steps:
                 action.uniform_(-1.0, 1.0)
+        if self.residual_scale > 0:
+            action = self._compose(action, obs_t)
+        if self.ibrl_act != "none" and policy == "agent":
+            mode = "hard" if eval_mode else self.ibrl_act
+            h_critic = h if not ema else self._encode(self.encoder, obs_t)
+            action, chose_bc = self._ibrl_choice(h_critic, obs_t, action, mode, None)
+            if not eval_mode:
+                self._act_counts[0] += int(chose_bc.sum())
+                self._act_counts[1] += len(chose_bc)
         return action[0].cpu().numpy()
+
+    @property
+    def eval_policies(self) -> tuple[str, ...]:
+        """The policies an eval plays: the agent's, and with IBRL acting the actor alone too."""
+        return ("agent", "actor") if self.ibrl_act != "none" else ("agent",)
+
+    def pop_act_metrics(self) -> dict[str, float]:
+        """Acting metrics since the last call (IBRL: the share of steps that took BC's action)."""
+        chosen, steps = self._act_counts
+        self._act_counts = [0, 0]
+        if self.ibrl_act == "none" or steps == 0:
+            return {}
+        return {"ibrl/bc_chosen_act": chosen / steps}
+
+    @property
+    def needs_bc_policy(self) -> bool:
+        """Whether acting or the TD target reads the frozen BC policy (IBRL, the residual)."""
+        return acts_through_bc(self.residual_scale, self.ibrl_act, self.ibrl_bootstrap)
+
+    @property
+    def needs_mc_return(self) -> bool:
+        """Whether :meth:`update` reads the batch's Monte-Carlo returns (Cal-QL's floor)."""
+        return self.conservative_weight > 0 and self.conservative_floor == "mc_return"
+
+    def _bc_action(self, obs: torch.Tensor) -> torch.Tensor:
+        """The frozen BC policy's mean action ``(B, A)`` on (augmented) observations."""
+        if self.bc_actor is None:
+            raise ValueError(
+                "IBRL selection and the residual act through the BC policy: call "
+                "load_bc(<BC checkpoint>) first"
+            )
+        return self.bc_actor.mean(self._encode(self.bc_encoder, obs))
+
+    def _compose(self, offset: torch.Tensor, obs: torch.Tensor) -> torch.Tensor:
+        """The executed action of actor output ``offset`` ``(B, A)``: itself, or with a
+        residual FISH's ``clip(a_BC(obs) + s * offset)``."""
+        if self.residual_scale <= 0:
+            return offset
+        with torch.no_grad():
+            base = self._bc_action(obs)
+        return bc_proposals.residual_action(base, offset, self.residual_scale)
+
+    def _target_heads(self, h, action, subset: list[int] | None) -> list[torch.Tensor]:
+        heads = self.critic_target(h, action)
+        return list(heads) if subset is None else [heads[i] for i in subset]
+
+    def _target_subset(self) -> list[int] | None:
+        """REDQ's random subset of the target heads for this update (None: all of them)."""
+        if self.target_min_of >= self.num_critics:
+            return None
+        return torch.randperm(self.num_critics)[: self.target_min_of].tolist()
+
+    def _ibrl_choice(
+        self, h, obs, rl_action, mode: str, subset: list[int] | None
+    ) -> tuple[torch.Tensor, torch.Tensor]:
+        """IBRL: per row, the actor's ``rl_action`` or the BC policy's at ``obs``, whichever
+        the target critics' minimum values higher (``mode``: hard or soft). Returns the
+        actions ``(B, A)`` and whether BC's was chosen ``(B,)`` bool."""
+        bc_action = self._bc_action(obs)
+        q = torch.cat(
+            [
+                losses.min_q(self._target_heads(h, rl_action, subset)),
+                losses.min_q(self._target_heads(h, bc_action, subset)),
+            ],
+            dim=-1,
+        )  # (B, 2)
+        index = bc_proposals.select(q, mode, self.ibrl_beta)
+        chosen = bc_proposals.take(torch.stack([rl_action, bc_action]), index)
+        return chosen, index == 1
 
     def _encode(self, encoder: nn.Module, obs: torch.Tensor) -> torch.Tensor:
         """``(B, *obs_shape) -> (B, repr_dim)`` float32 (bf16 convolutions if configured)."""
@@ -201,6 +366,31 @@ class DDPGAgent:
         if init:
             self.encoder.load_state_dict(state["encoder"])
             self.actor.load_state_dict(state["actor"])
+            if self.residual_scale > 0:  # BC's features, offset 0: the executed action is BC's
+                self._zero_offset()
+            if self.actor_ema is not None:
+                self._sync_ema()
+
+    def _zero_offset(self) -> None:
+        """Zero the actor's last layer (the residual's offset starts at tanh(0) = 0)."""
+        last = self.actor.policy[-1]
+        nn.init.zeros_(last.weight)
+        nn.init.zeros_(last.bias)
+
+    def _sync_ema(self) -> None:
+        """Start the evaluated average at the current encoder + actor."""
+        self.encoder_ema = copy.deepcopy(self.encoder)
+        self.actor_ema = copy.deepcopy(self.actor)
+        for module in (self.encoder_ema, self.actor_ema):
+            module.eval()
+            _set_requires_grad(module, False)
+
+    @torch.no_grad()
+    def _update_ema(self) -> None:
+        for ema, live in ((self.encoder_ema, self.encoder), (self.actor_ema, self.actor)):
+            dst = list(ema.parameters())
+            if dst:
+                torch._foreach_lerp_(dst, list(live.parameters()), self.eval_actor_tau)
 
     # ------------------------------------------------------------------ RL (phase 2)
     def update(
@@ -216,10 +406,18 @@ class DDPGAgent:
         h = self._encode(self.encoder, obs)
         with torch.no_grad():
             h_next = self._encode(self.encoder, next_obs)
-        metrics = self.update_critic(h, batch.action, batch.reward, batch.discount, h_next, step)
+        mc_return = batch.mc_return if self.needs_mc_return else None
+        if self.needs_mc_return and mc_return is None:
+            raise ValueError("conservative_floor=mc_return needs the batch's Monte-Carlo returns")
+        metrics = self.update_critic(
+            h, batch.action, batch.reward, batch.discount, h_next, step,
+            obs=obs, next_obs=next_obs, mc_return=mc_return,
+        )  # fmt: skip
         if update_actor:
             metrics.update(self.update_actor(h.detach(), obs, expert, step, batch.action))
         self.soft_update_target()
+        if self.actor_ema is not None:
+            self._update_ema()
         return self._floats(metrics)
 
     @staticmethod
@@ -229,17 +427,44 @@ class DDPGAgent:
         values = torch.stack([metrics[k].float() for k in keys]).tolist()
         return dict(zip(keys, values, strict=True))
 
-    def update_critic(self, h, action, reward, discount, h_next, step) -> dict[str, torch.Tensor]:
+    def update_critic(
+        self,
+        h,
+        action,
+        reward,
+        discount,
+        h_next,
+        step,
+        obs: torch.Tensor | None = None,
+        next_obs: torch.Tensor | None = None,
+        mc_return: torch.Tensor | None = None,
+    ) -> dict[str, torch.Tensor]:
+        """One critic step on features ``h``/``h_next`` ``(B, repr_dim)``; ``obs``/``next_obs``
+        are the (augmented) observations the BC policy reads (the residual, IBRL), defaulting
+        to ``h``/``h_next`` (features); ``mc_return`` ``(B, 1)``: Cal-QL's floor."""
+        obs = h if obs is None else obs
+        next_obs = h_next if next_obs is None else next_obs
+        metrics: dict[str, torch.Tensor] = {}
         with torch.no_grad():
-            next_action = self.actor(h_next, self._stddev(step)).sample(clip=self.stddev_clip)
-            target_q1, target_q2 = self.critic_target(h_next, next_action)
-            target = losses.td_target(reward, discount, target_q1, target_q2)
-        q1, q2 = self.critic(h, action)
-        loss, metrics = losses.critic_loss(q1, q2, target)
+            std = self._stddev(step)
+            next_action = self.actor(h_next, std).sample(clip=self.stddev_clip)
+            next_action = self._compose(next_action, next_obs)
+            subset = self._target_subset()
+            if self.ibrl_bootstrap != "none":
+                next_action, chose_bc = self._ibrl_choice(
+                    h_next, next_obs, next_action, self.ibrl_bootstrap, subset
+                )
+                metrics["ibrl/bc_chosen_target"] = chose_bc.float().mean()
+            target_qs = self._target_heads(h_next, next_action, subset)
+            target = losses.td_target(reward, discount, target_qs)
+        qs = self.critic(h, action)
+        loss, critic_metrics = losses.critic_loss(qs, target)
+        metrics.update(critic_metrics)
         if self.conservative_weight > 0:
             with torch.no_grad():
                 pi_action = self.actor(h.detach(), self._stddev(step)).sample(clip=self.stddev_clip)
-            gap = losses.conservative_penalty(*self.critic(h, pi_action), q1, q2)
+                pi_action = self._compose(pi_action, obs)
+            gap = losses.conservative_penalty(self.critic(h, pi_action), qs, mc_return)
             loss = loss + self.conservative_weight * gap
             metrics["train/conservative_gap"] = gap.detach()
         if self.encoder_opt is not None:
@@ -266,16 +491,16 @@ class DDPGAgent:
             self.first_actor_step = int(step)
         std = self._stddev(step)
         dist = self.actor(h, std)
-        action = dist.sample(clip=self.stddev_clip)
+        action = self._compose(dist.sample(clip=self.stddev_clip), obs_aug)
         before = self._actor_params() if self.track_step_size else None
         # The critic is only differentiated w.r.t. the action: no wasted weight gradients.
         _set_requires_grad(self.critic, False)
         try:
-            q1, q2 = self.critic(h, action)
-            q = torch.min(q1, q2)
+            qs = self.critic(h, action)
+            q = losses.reduce_q(qs, self.actor_q)
             if self.regularizer.active:
                 loss, metrics = self._regularized_loss(h, obs_aug, expert, step, replay_action,
-                                                       dist, q1, q2, q)  # fmt: skip
+                                                       dist, qs, q)  # fmt: skip
             else:
                 loss, metrics = losses.actor_loss(q, None, normalize_q=self.normalize_q)
             self.actor_opt.zero_grad(set_to_none=True)
@@ -289,22 +514,24 @@ class DDPGAgent:
             metrics["train/actor_step"] = torch.linalg.vector_norm(after - before)
         return metrics
 
-    def _regularized_loss(self, h, obs_aug, expert, step, replay_action, dist, q1, q2, q):
-        """The actor loss with the regularizer's BC term (and replay-state pull), its metrics."""
+    def _regularized_loss(self, h, obs_aug, expert, step, replay_action, dist, qs, q):
+        """The actor loss with the regularizer's BC term (and replay-state pull), its metrics.
+        With a residual the BC term and the pull read the executed (composed) actions."""
         reg = self.regularizer
         if expert is None:
             raise ValueError("a BC regularizer needs an expert batch")
         extra: dict[str, torch.Tensor] = {}
         with torch.no_grad():
-            h_expert = self._encode(self.encoder, self.aug(expert.obs.float()))
-        bc = reg.bc_loss(self.actor.mean(h_expert), expert.action)
+            expert_obs = self.aug(expert.obs.float())
+            h_expert = self._encode(self.encoder, expert_obs)
+        bc = reg.bc_loss(self._compose(self.actor.mean(h_expert), expert_obs), expert.action)
         bc_action = self._bc_policy_action(obs_aug)  # None without a reference policy
         t = self._clock(step)
         beta = reg.pull_weight(t)
         pull = None  # the replay-state pull, when weighted outside lambda
         if beta > 0:
             target = self._pull_target(bc_action, replay_action)
-            pull = reg.bc_loss(dist.mean, target)
+            pull = reg.bc_loss(self._compose(dist.mean, obs_aug), target)
             extra["bc/policy_reg_loss"] = pull.detach()
             extra["bc/expert_loss"] = bc.detach()
             extra["bc/policy_reg"] = torch.tensor(beta, device=self.device)
@@ -315,11 +542,11 @@ class DDPGAgent:
         q_bc = None
         if reg.needs_q_bc:
             with torch.no_grad():
-                q_bc = torch.min(*self.critic(h, bc_action))
+                q_bc = losses.reduce_q(self.critic(h, bc_action), self.actor_q)
             extra["bc/q_gap"] = (q.detach() - q_bc).mean()
         spread = None
         if reg.uses_q_spread:
-            spread = (q1 - q2).abs().detach()
+            spread = (qs[0] - qs[1]).abs().detach()
             extra["bc/q_spread"] = spread.mean()
         weight = reg.weight(q.detach(), q_bc, t, spread)
         q_coef, bc_coef = reg.coefficients(weight)
@@ -386,6 +613,9 @@ class DDPGAgent:
         if self.bc_actor is not None:
             state["bc_encoder"] = self.bc_encoder.state_dict()
             state["bc_actor"] = self.bc_actor.state_dict()
+        if self.actor_ema is not None:
+            state["encoder_ema"] = self.encoder_ema.state_dict()
+            state["actor_ema"] = self.actor_ema.state_dict()
         return state
 
     def load_state_dict(self, state: dict) -> None:
@@ -400,3 +630,8 @@ class DDPGAgent:
         self.first_actor_step = state.get("first_actor_step")
         if "bc_actor" in state:
             self.load_bc({"encoder": state["bc_encoder"], "actor": state["bc_actor"]}, init=False)
+        if self.actor_ema is not None:
+            self._sync_ema()  # a checkpoint without the average: start it here
+            if "actor_ema" in state:
+                self.encoder_ema.load_state_dict(state["encoder_ema"])
+                self.actor_ema.load_state_dict(state["actor_ema"])

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import torch
 import torch.nn.functional as F
@@ -11,51 +12,79 @@ BC_LOSSES = ("gaussian_nll", "mse")
 Q_NORM_FLOOR = 1e-6  # normalize_q: the smallest mean |Q| divided by (a division guard, not a knob)
 
 
+def min_q(qs: Sequence[torch.Tensor]) -> torch.Tensor:
+    """Elementwise minimum of Q heads, each ``(B, 1)`` -> ``(B, 1)``."""
+    if len(qs) == 2:
+        return torch.min(qs[0], qs[1])
+    return torch.stack(tuple(qs)).min(0).values
+
+
+def reduce_q(qs: Sequence[torch.Tensor], how: str) -> torch.Tensor:
+    """The actor's value of an action from the heads ``(B, 1)`` each: ``min`` (DrQ-v2's clipped
+    double Q) or ``mean`` (REDQ's ensemble average, for more than two heads)."""
+    if how == "min":
+        return min_q(qs)
+    if how == "mean":
+        return torch.stack(tuple(qs)).mean(0)
+    raise ValueError(f"unknown Q reduction {how!r}; known: {list(Q_REDUCTIONS)}")
+
+
+Q_REDUCTIONS = ("min", "mean")
+
+
 def td_target(
-    reward: torch.Tensor, discount: torch.Tensor, next_q1: torch.Tensor, next_q2: torch.Tensor
+    reward: torch.Tensor, discount: torch.Tensor, next_qs: Sequence[torch.Tensor]
 ) -> torch.Tensor:
-    """Clipped double-Q n-step target ``y = R + gamma^n * min(Q1', Q2')``.
+    """Clipped n-step target ``y = R + gamma^n * min_i Q_i'``: two heads is DrQ-v2's clipped
+    double Q; REDQ/RLPD pass a random subset of an ensemble's heads.
 
     Args:
         reward: ``(B, 1)`` discounted n-step return ``sum_i gamma^i r_{t+i}``.
         discount: ``(B, 1)`` bootstrap factor ``gamma^n`` (0 at terminal states).
-        next_q1, next_q2: ``(B, 1)`` target-critic values at ``(s_{t+n}, a_{t+n})``.
+        next_qs: ``(B, 1)`` each, target-critic values at ``(s_{t+n}, a_{t+n})``.
     Returns:
         ``(B, 1)``.
     """
-    return reward + discount * torch.min(next_q1, next_q2)
+    return reward + discount * min_q(next_qs)
 
 
 def critic_loss(
-    q1: torch.Tensor, q2: torch.Tensor, target: torch.Tensor
+    qs: Sequence[torch.Tensor], target: torch.Tensor
 ) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
-    """``MSE(Q1, y) + MSE(Q2, y)``; all ``(B, 1)``, target detached by the caller."""
-    loss = F.mse_loss(q1, target) + F.mse_loss(q2, target)
+    """``sum_i MSE(Q_i, y)`` over the heads; all ``(B, 1)``, target detached by the caller."""
+    loss = sum(F.mse_loss(q, target) for q in qs)
     return loss, {
         "train/critic_loss": loss.detach(),
-        "train/critic_q1": q1.detach().mean(),
+        "train/critic_q1": qs[0].detach().mean(),
         "train/critic_target_q": target.detach().mean(),
     }
 
 
 def conservative_penalty(
-    q1_policy: torch.Tensor,
-    q2_policy: torch.Tensor,
-    q1_data: torch.Tensor,
-    q2_data: torch.Tensor,
+    q_policy: Sequence[torch.Tensor],
+    q_data: Sequence[torch.Tensor],
+    floor: torch.Tensor | None = None,
 ) -> torch.Tensor:
     """``mean_batch sum_i [Q_i(s, a_pi) - Q_i(s, a_data)]``: a CQL-style gap (Kumar et al. 2020,
     with one policy action in place of the log-sum-exp), added to the critic loss times a weight.
     It lowers the critics' values of the actor's own actions relative to the replay's, so the
     actor cannot climb values the critic has no data for.
 
+    ``floor`` calibrates it as Cal-QL does (Nakamoto et al. 2023, Eq. 4.1): the pushed-down term
+    is ``max(Q_i(s, a_pi), V(s))`` with ``V(s)`` a Monte-Carlo return of a reference policy, so
+    the penalty stops pushing once ``Q`` is at the reference's return and ``Q`` stays on the
+    return's scale instead of sinking below it.
+
     Args:
-        q1_policy, q2_policy: ``(B, 1)`` at the actor's (noisy, detached) actions.
-        q1_data, q2_data: ``(B, 1)`` at the replay batch's actions.
+        q_policy: ``(B, 1)`` per head, at the actor's (noisy, detached) actions.
+        q_data: ``(B, 1)`` per head, at the replay batch's actions.
+        floor: ``(B, 1)`` or None.
     Returns:
         scalar.
     """
-    return ((q1_policy - q1_data) + (q2_policy - q2_data)).mean()
+    if floor is not None:
+        q_policy = [torch.maximum(q, floor) for q in q_policy]
+    return sum(p - d for p, d in zip(q_policy, q_data, strict=True)).mean()
 
 
 def bc_loss(

@@ -1,0 +1,413 @@
+"""The handoff levers of issue 27 against hand computations: IBRL's choice and its soft
+probabilities, FISH's residual action and what the critic reads, the ensemble's random-2 minimum,
+Cal-QL's Monte-Carlo floor, the EMA eval actor; then each trains end to end and resumes exactly."""
+
+import copy
+import math
+
+import numpy as np
+import pytest
+import torch
+
+from rot.agents import DDPGAgent, ExpertBatch
+from rot.agents import bc_proposals as bp
+from rot.agents.regularizers import QFilter
+from rot.errors import ConfigError
+from rot.replay import Batch, discounted_return_to_go
+
+
+def _agent(obs_type="features", **kw):
+    shape = (9, 84, 84) if obs_type == "pixels" else (6,)
+    kw.setdefault("regularizer", QFilter())
+    return DDPGAgent(shape, (2,), obs_type, "cpu", hidden_dim=32, feature_dim=8, **kw)
+
+
+def _with_bc(agent, init=True):
+    """The agent's own random weights as its BC policy (a fresh actor as the reference)."""
+    ref = DDPGAgent(agent.obs_shape, (2,), agent.obs_type, "cpu", hidden_dim=32, feature_dim=8)
+    agent.load_bc({"encoder": ref.encoder.state_dict(), "actor": ref.actor.state_dict()}, init)
+    return agent
+
+
+def _batch(agent, b=16):
+    if agent.obs_type == "pixels":
+        obs = torch.randint(0, 255, (b, *agent.obs_shape), dtype=torch.uint8)
+        nxt = torch.randint(0, 255, (b, *agent.obs_shape), dtype=torch.uint8)
+    else:
+        obs, nxt = torch.randn(b, *agent.obs_shape), torch.randn(b, *agent.obs_shape)
+    act = torch.rand(b, 2) * 2 - 1
+    return Batch(obs, act, torch.randn(b, 1), torch.full((b, 1), 0.97), nxt, torch.randn(b, 1))
+
+
+def _expert(agent, b=16):
+    return ExpertBatch(_batch(agent, b).obs, torch.rand(b, 2) * 2 - 1)
+
+
+class _ConstantHeads(torch.nn.Module):
+    """A critic whose head ``i`` values every (s, a) at ``values[i]``, plus ``bonus`` where
+    the action's first coordinate equals ``marked`` (to tell two proposals apart)."""
+
+    def __init__(self, values, marked=None, bonus=0.0):
+        super().__init__()
+        self.values, self.marked, self.bonus = values, marked, bonus
+        self.seen: list[torch.Tensor] = []
+        self.w = torch.nn.Parameter(torch.zeros(()))  # 0: only so that losses have a gradient
+
+    def forward(self, h, action):
+        self.seen.append(action.detach().clone())
+        extra = torch.zeros(len(action), 1)
+        if self.marked is not None:
+            extra = self.bonus * torch.isclose(action[:, :1], self.marked[:, :1]).float()
+        grad = self.w + 0.0 * action.sum(-1, keepdim=True)
+        return tuple(torch.full((len(action), 1), float(v)) + extra + grad for v in self.values)
+
+
+# ------------------------------------------------------------------ IBRL
+def test_ibrl_hard_choice_and_soft_probabilities_by_hand():
+    q = torch.tensor([[1.0, 2.0], [3.0, 0.0], [0.5, 0.5]])
+    assert bp.select(q, "hard").tolist() == [1, 0, 0]  # a tie goes to the actor
+    p = bp.selection_probs(q, beta=10.0)
+    by_hand = [
+        [1 / (1 + math.exp(10)), math.exp(10) / (1 + math.exp(10))],
+        [1 / (1 + math.exp(-30)), math.exp(-30) / (1 + math.exp(-30))],
+        [0.5, 0.5],
+    ]
+    torch.testing.assert_close(p, torch.tensor(by_hand))
+    torch.manual_seed(0)
+    draws = torch.stack([bp.select(q, "soft", beta=1.0) for _ in range(4000)]).float().mean(0)
+    expect = bp.selection_probs(q, 1.0)[:, 1]  # e / (1 + e), 1 / (1 + e^3), 0.5
+    torch.testing.assert_close(draws, expect, atol=0.03, rtol=0)
+    proposals = torch.tensor([[[1.0, 1.0], [2.0, 2.0]], [[-1.0, -1.0], [-2.0, -2.0]]])  # (K, B, A)
+    torch.testing.assert_close(
+        bp.take(proposals, torch.tensor([1, 0])), torch.tensor([[-1.0, -1.0], [2.0, 2.0]])
+    )
+    with pytest.raises(ValueError, match="unknown IBRL selection"):
+        bp.select(q, "max")
+
+
+def test_ibrl_acts_with_the_proposal_the_target_critics_value_higher():
+    agent = _with_bc(_agent(ibrl_act="hard"), init=False)
+    obs = np.random.default_rng(0).standard_normal(6).astype(np.float32)
+    obs_t = torch.as_tensor(obs).unsqueeze(0)
+    with torch.no_grad():
+        bc = agent.bc_actor.mean(obs_t)
+        actor = agent.actor.mean(obs_t)
+    assert not torch.allclose(bc, actor)
+    agent.critic_target = _ConstantHeads([0.0, 1.0], marked=bc, bonus=5.0)  # BC's is better
+    np.testing.assert_allclose(agent.act(obs, 0, eval_mode=True), bc[0].numpy())
+    np.testing.assert_allclose(agent.act(obs, 0, eval_mode=True, policy="actor"), actor[0])
+    for _ in range(3):
+        np.testing.assert_allclose(agent.act(obs, 0, eval_mode=False), bc[0].numpy())
+    assert agent.pop_act_metrics() == {"ibrl/bc_chosen_act": 1.0}
+    assert agent.pop_act_metrics() == {}  # counted per episode
+    agent.critic_target = _ConstantHeads([0.0, 1.0], marked=bc, bonus=-5.0)  # now the actor's
+    np.testing.assert_allclose(agent.act(obs, 0, eval_mode=True), actor[0].numpy())
+    assert agent.eval_policies == ("agent", "actor")
+    assert _agent().eval_policies == ("agent",)
+
+
+def test_ibrl_bootstrap_takes_the_better_next_action_in_the_target():
+    agent = _with_bc(_agent(ibrl_bootstrap="hard"), init=False)
+    b = _batch(agent)
+    with torch.no_grad():
+        bc_next = agent.bc_actor.mean(b.next_obs)
+    # heads 2 and 3: min 2 everywhere; 7 more (min 9) at BC's next action
+    agent.critic_target = _ConstantHeads([2.0, 3.0], marked=bc_next, bonus=7.0)
+    m = agent.update_critic(b.obs, b.action, b.reward, b.discount, b.next_obs, 0)
+    assert m["ibrl/bc_chosen_target"].item() == 1.0
+    expect = (b.reward + b.discount * 9.0).mean()
+    assert m["train/critic_target_q"].item() == pytest.approx(expect.item(), rel=1e-6)
+
+
+# ------------------------------------------------------------------ FISH residual
+def test_residual_action_by_hand():
+    base = torch.tensor([[0.5, -0.95], [0.0, 0.2]])
+    offset = torch.tensor([[1.0, -1.0], [-0.5, 0.25]])
+    out = bp.residual_action(base, offset, 0.1)
+    torch.testing.assert_close(out, torch.tensor([[0.6, -1.0], [-0.05, 0.225]]))
+
+
+@pytest.mark.parametrize("obs_type", ["features", "pixels"])
+def test_residual_starts_at_bc_and_the_critic_scores_the_executed_action(obs_type):
+    agent = _with_bc(_agent(obs_type, residual_scale=0.2, stddev_schedule=0.0))
+    b = _batch(agent)
+    obs = b.obs[0].numpy()
+    with torch.no_grad():
+        bc = agent.bc_actor.mean(agent.bc_encoder(b.obs[:1].float()))
+    # offset 0 at the start: the agent acts exactly as the BC policy, in eval and in training
+    np.testing.assert_allclose(agent.act(obs, 0, eval_mode=True), bc[0].numpy(), atol=1e-6)
+    np.testing.assert_allclose(agent.act(obs, 0, eval_mode=False), bc[0].numpy(), atol=1e-6)
+    # the BC features are kept (the OT reward's target features): trunk and hidden layers
+    for k, v in agent.bc_actor.state_dict().items():
+        if not k.startswith("policy.4"):
+            assert torch.equal(agent.actor.state_dict()[k], v), k
+    for _ in range(3):  # move the offset away from 0
+        agent.update(b, _expert(agent), 0)
+    spy = _ConstantHeads([0.0, 0.0])
+    agent.critic = spy
+    obs_aug = b.obs.float()
+    h = agent._encode(agent.encoder, obs_aug).detach()
+    with torch.no_grad():  # std 0: the actor's sample is its mean
+        expect = bp.residual_action(agent._bc_action(obs_aug), agent.actor.mean(h), 0.2)
+    agent.update_actor(h, obs_aug, _expert(agent), 0)
+    torch.testing.assert_close(spy.seen[0], expect)  # the critic reads the executed action
+    assert not torch.allclose(expect, agent._bc_action(obs_aug))  # the offset moved
+
+
+def test_residual_critic_input_is_bc_plus_scaled_offset_by_hand():
+    agent = _with_bc(_agent(residual_scale=0.1, stddev_schedule=0.0, regularizer=None))
+    with torch.no_grad():  # a known offset: the last layer's bias, weights 0
+        agent.actor.policy[-1].bias.copy_(torch.tensor([0.5, -2.0]))
+    spy = _ConstantHeads([0.0, 0.0])
+    agent.critic = spy
+    obs = torch.randn(4, 6)
+    agent.update_actor(obs, obs, None, 0)
+    with torch.no_grad():
+        base = agent.bc_actor.mean(obs)
+    offset = torch.tanh(torch.tensor([0.5, -2.0])).expand(4, 2)
+    torch.testing.assert_close(spy.seen[0], torch.clamp(base + 0.1 * offset, -1, 1))
+
+
+# ------------------------------------------------------------------ ensemble
+def test_ensemble_target_is_the_min_over_the_drawn_heads():
+    agent = _agent(num_critics=5, target_min_of=2, critic_layer_norm=True)
+    assert agent.critic.num_q == 5 and isinstance(agent.critic.q1[1], torch.nn.LayerNorm)
+    draws = [tuple(agent._target_subset()) for _ in range(300)]
+    assert all(len(set(d)) == 2 and all(0 <= i < 5 for i in d) for d in draws)
+    assert {i for d in draws for i in d} == set(range(5)) and len(set(draws)) > 5
+    agent.critic_target = _ConstantHeads([5.0, 1.0, 3.0, 4.0, 2.0])
+    agent._target_subset = lambda: [3, 2]  # heads valued 4 and 3: the target bootstraps 3
+    b = _batch(agent)
+    m = agent.update_critic(b.obs, b.action, b.reward, b.discount, b.next_obs, 0)
+    expect = (b.reward + b.discount * 3.0).mean()
+    assert m["train/critic_target_q"].item() == pytest.approx(expect.item(), rel=1e-6)
+    assert _agent()._target_subset() is None  # twin critic: both heads, no draw
+    with pytest.raises(ConfigError, match="target_min_of"):
+        _agent(num_critics=2, target_min_of=3)
+
+
+def test_actor_reads_the_mean_of_the_ensemble_with_actor_q_mean():
+    agent = _agent(num_critics=3, actor_q="mean", regularizer=None)
+    agent.critic = _ConstantHeads([1.0, 2.0, 6.0])
+    obs = torch.randn(4, 6)
+    m = agent.update_actor(obs, obs, None, 0)
+    assert m["train/actor_q"].item() == pytest.approx(3.0)
+
+
+# ------------------------------------------------------------------ Cal-QL floor
+def test_return_to_go_by_hand_and_in_batches():
+    torch.testing.assert_close(
+        torch.from_numpy(discounted_return_to_go(np.array([1.0, 2.0, 3.0]), 0.5)),
+        torch.tensor([1 + 0.5 * 2 + 0.25 * 3, 2 + 0.5 * 3, 3.0]),
+    )
+    from tiny import feature_episode
+
+    from rot.obs_spec import ObsSpec
+    from rot.replay import ReplayBuffer
+
+    spec = ObsSpec("features", (3,), 1)
+    replay = ReplayBuffer(64, spec, 1, nstep=3, discount=0.5)
+    ep = feature_episode(np.zeros((5, 3), np.float32))
+    ep.rewards = np.array([1.0, 2.0, 3.0, 4.0], np.float32)
+    replay.add_episode(ep)
+    torch.manual_seed(0)
+    idx_rng = copy.deepcopy(replay.rng)
+    batch = replay.sample(64, reward_scale=2.0, mc_return=True)
+    idx = replay._valid_idx[idx_rng.integers(len(replay._valid_idx), size=64)]  # the same draw
+    rtg = discounted_return_to_go(ep.rewards, 0.5)  # slot t holds o_t: G_t
+    torch.testing.assert_close(batch.mc_return[:, 0], torch.from_numpy(2 * rtg[replay.pos[idx]]))
+    assert replay.sample(4).mc_return is None
+
+
+def test_calibrated_penalty_reads_the_batch_returns():
+    agent = _agent(conservative_weight=1.0, conservative_floor="mc_return", regularizer=None)
+    assert agent.needs_mc_return
+    b = _batch(agent)
+    agent.critic = _ConstantHeads([0.0, 0.0])
+    agent.critic_opt = torch.optim.SGD([torch.nn.Parameter(torch.zeros(1))], lr=0.0)
+    m = agent.update_critic(
+        b.obs, b.action, b.reward, b.discount, b.next_obs, 0, mc_return=b.mc_return
+    )
+    # Q = 0 everywhere: the gap is sum_i max(0, G) - 0 = 2 * mean(max(G, 0))
+    expect = 2 * torch.clamp(b.mc_return, min=0).mean()
+    assert m["train/conservative_gap"].item() == pytest.approx(expect.item(), rel=1e-6)
+    with pytest.raises(ValueError, match="Monte-Carlo returns"):
+        _agent(conservative_weight=1.0, conservative_floor="mc_return").update(
+            b._replace(mc_return=None), None, 0, update_actor=False
+        )
+
+
+# ------------------------------------------------------------------ EMA eval actor
+def test_ema_actor_weights_after_k_updates_by_hand():
+    tau = 0.1
+    agent = _with_bc(_agent(eval_actor="ema", eval_actor_tau=tau))
+    ema = {k: v.clone() for k, v in agent.actor.state_dict().items()}
+    for step in range(3):
+        agent.update(_batch(agent), _expert(agent), step)
+        live = agent.actor.state_dict()
+        ema = {k: (1 - tau) * ema[k] + tau * live[k] if ema[k].is_floating_point() else live[k]
+               for k in ema}  # fmt: skip
+    for k, v in agent.actor_ema.state_dict().items():
+        torch.testing.assert_close(v, ema[k], rtol=1e-5, atol=1e-6)
+    obs = np.random.default_rng(1).standard_normal(6).astype(np.float32)
+    with torch.no_grad():
+        by_hand = agent.actor_ema.mean(torch.as_tensor(obs)[None])[0].numpy()
+        live_action = agent.actor.mean(torch.as_tensor(obs)[None])[0].numpy()
+    np.testing.assert_allclose(agent.act(obs, 0, eval_mode=True), by_hand, rtol=1e-6)
+    assert not np.allclose(by_hand, live_action)
+    # saved and loaded with the agent
+    other = _agent(eval_actor="ema", eval_actor_tau=tau)
+    other.load_state_dict(copy.deepcopy(agent.state_dict()))
+    np.testing.assert_allclose(other.act(obs, 0, eval_mode=True), by_hand, rtol=1e-6)
+
+
+def test_lever_settings_are_checked():
+    for kw, match in [
+        ({"ibrl_act": "greedy"}, "agent.ibrl_act must be one of"),
+        ({"ibrl_beta": 0.0}, "agent.ibrl_beta must be > 0"),
+        ({"residual_scale": -0.1}, "agent.residual_scale"),
+        ({"eval_actor": "polyak"}, "agent.eval_actor must be one of"),
+        ({"eval_actor_tau": 0.0}, "agent.eval_actor_tau"),
+        ({"conservative_floor": "v"}, "agent.conservative_floor must be one of"),
+        ({"actor_q": "max"}, "agent.actor_q must be one of"),
+    ]:
+        with pytest.raises(ConfigError, match=match):
+            _agent(**kw)
+    agent = _agent(ibrl_act="soft")
+    with pytest.raises(ValueError, match="load_bc"):
+        agent.act(np.zeros(6, np.float32), 0, eval_mode=False)
+
+
+# ------------------------------------------------------------------ end to end, exact resume
+LEVERS = {
+    "ibrl": ["agent.ibrl_act=soft", "agent.ibrl_bootstrap=hard"],
+    "residual": ["agent.residual_scale=0.2"],
+    "ensemble": ["agent.num_critics=4", "agent.critic_layer_norm=true", "agent.actor_q=mean"],
+    "cal_ql": ["agent.conservative_weight=0.5", "agent.conservative_floor=mc_return"],
+    "ema": ["agent.eval_actor=ema"],
+    "utd": ["update_repeat=2"],
+    "critic_warmup": ["critic_warmup_frames=126"],
+    "dense_evals_early_stop": [
+        "dense_eval_every_frames=126",
+        "dense_eval_frames=252",
+        "early_stop_threshold=0.0",  # always reached: stops after 3 counted evals
+    ],
+}
+ALL_LEVERS = [o for name, o in LEVERS.items() if name != "dense_evals_early_stop" for o in o]
+# every lever alone is a slow test; in the default suite: all of them at once (below) and these
+SLOW = {"ibrl", "residual", "ensemble", "cal_ql", "ema", "utd", "critic_warmup"}
+RUN = ["num_seed_frames=252", "num_train_frames=756", "eval_every_frames=378"]
+
+
+def _compose(name, overrides):
+    from hydra import compose, initialize_config_dir
+
+    from rot import paths
+
+    with initialize_config_dir(config_dir=str(paths.REPO_ROOT / "cfgs"), version_base="1.3"):
+        return compose(name, overrides)
+
+
+@pytest.fixture(scope="module")
+def bc_weights(tmp_path_factory):
+    from tiny import TINY
+
+    from rot.bc import pretrain_bc
+
+    root = tmp_path_factory.mktemp("bc")
+    for obs_type in ("features", "pixels"):
+        overrides = [*TINY, f"obs_type={obs_type}", "bc_steps=5", "eval_every_steps=5"]
+        pretrain_bc(_compose("pretrain_bc", [*overrides, f"weights_dir={root}"]), root / obs_type)
+    return root
+
+
+def _rows(path):
+    import csv
+
+    with open(path) as f:  # wall-clock columns differ between any two runs
+        return [
+            {k: v for k, v in r.items() if not k.startswith("time/")} for r in csv.DictReader(f)
+        ]
+
+
+def _killed_and_resumed_equals_uninterrupted(cfg, tmp_path, monkeypatch, kill_after_saves=2):
+    from rot.trainer import Trainer
+
+    ref = Trainer(cfg, tmp_path / "ref")
+    ref.train()
+    trainer = Trainer(cfg, tmp_path / "run")
+    saves, real_save, real_end = [], trainer.save, trainer._end_episode
+
+    def save():
+        saves.append(trainer.frame)
+        return real_save()
+
+    def end_episode(episode):
+        real_end(episode)  # a row and an episode file after the checkpoint, then the run dies
+        if len(saves) >= kill_after_saves:
+            raise KeyboardInterrupt
+
+    monkeypatch.setattr(trainer, "save", save)
+    monkeypatch.setattr(trainer, "_end_episode", end_episode)
+    with pytest.raises(KeyboardInterrupt):
+        trainer.train()
+    resumed = Trainer(cfg, tmp_path / "run", resume_from=tmp_path / "run" / "checkpoints" / "last")
+    assert resumed.frame == saves[-1] > 0
+    resumed.train()
+    for name in ("eval.csv", "train.csv"):
+        assert _rows(tmp_path / "run" / name) == _rows(tmp_path / "ref" / name), name
+    return ref, resumed
+
+
+def _lever_cfg(obs_type, overrides, weights):
+    from tiny import TINY
+
+    return _compose(
+        "train_rot",
+        [*TINY, "method=rot", f"obs_type={obs_type}", *RUN, "save_every_frames=252",
+         f"weights_dir={weights}", *overrides],
+    )  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    "lever",
+    [pytest.param(k, marks=pytest.mark.slow) if k in SLOW else k for k in LEVERS],
+)
+def test_each_lever_trains_and_resumes_exactly_on_features(
+    lever, bc_weights, tmp_path, monkeypatch
+):
+    cfg = _lever_cfg("features", LEVERS[lever], bc_weights)
+    ref, _ = _killed_and_resumed_equals_uninterrupted(cfg, tmp_path, monkeypatch)
+    evals, train = _rows(tmp_path / "ref" / "eval.csv"), _rows(tmp_path / "ref" / "train.csv")
+    assert all(math.isfinite(float(r["episode_reward"])) for r in evals)
+    header = set(train[0]) | {k for r in train for k, v in r.items() if v}
+    if lever == "ibrl":
+        assert {"ibrl/bc_chosen_act", "ibrl/bc_chosen_target"} <= header
+        assert "actor_success_rate" in evals[0]  # the actor alone, the second column
+    if lever == "cal_ql":
+        assert "conservative_gap" in header
+    if lever == "utd":  # updates due at steps 126, 128, .., 376 (frames 252-752): 126, twice
+        param = next(iter(ref.agent.critic.parameters()))
+        assert int(ref.agent.critic_opt.state[param]["step"]) == 2 * 126
+    if lever == "dense_evals_early_stop":
+        frames = [int(r["frame"]) for r in evals]
+        dense = [int(r["frame"]) for r in evals if float(r["dense"]) == 1.0]
+        assert dense == [504]  # 252 + 126 k for k = 1, 2; 378 is a regular eval
+        # counted: frame 0 (the BC policy), 378 and 756; the streak starts at 0
+        assert frames == [0, 378, 504, 756] and ref.frames_to_target == 0
+
+
+@pytest.mark.parametrize("obs_type", ["features", "pixels"])
+def test_all_levers_together_train_and_resume_exactly(obs_type, bc_weights, tmp_path, monkeypatch):
+    cfg = _lever_cfg(obs_type, ALL_LEVERS, bc_weights)
+    _killed_and_resumed_equals_uninterrupted(cfg, tmp_path, monkeypatch)
+    train = _rows(tmp_path / "ref" / "train.csv")
+    header = {k for r in train for k, v in r.items() if v}
+    assert {"ibrl/bc_chosen_act", "ibrl/bc_chosen_target", "conservative_gap"} <= header
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("lever", [k for k in LEVERS if k != "dense_evals_early_stop"])
+def test_each_lever_trains_and_resumes_exactly_on_pixels(lever, bc_weights, tmp_path, monkeypatch):
+    cfg = _lever_cfg("pixels", LEVERS[lever], bc_weights)
+    _killed_and_resumed_equals_uninterrupted(cfg, tmp_path, monkeypatch)
