@@ -8,8 +8,10 @@
 ``--only`` keeps run directories whose name matches one of the globs; ``--group-from-dirname``
 names groups after the run directories (``hammer_rot_margin0.05_s1`` -> ``rot_margin0.05``);
 ``--rename rot=rot_paper`` relabels runs made before the default changed; ``--finished N`` keeps
-only runs whose last eval is at frame >= N (a sweep still running); ``--keep <earlier evals.csv>``
-keeps that file's runs that the run directories no longer hold (``runs/`` lost between sessions).
+only runs whose last eval is at frame >= N (a sweep still running), ``--done`` those that
+reached their own ``num_train_frames`` or stopped early (``rot/eval_schedule.py``);
+``--keep <earlier evals.csv>`` keeps that file's runs that the run directories no longer hold
+(``runs/`` lost between sessions).
 """
 
 from __future__ import annotations
@@ -35,6 +37,9 @@ def main() -> None:
     parser.add_argument("--rename", nargs="+", default=[], help="old=new group/method names")
     parser.add_argument("--finished", type=int, default=None, help="last eval frame >= this")
     parser.add_argument(
+        "--done", action="store_true", help="runs at their own budget or stopped early"
+    )
+    parser.add_argument(
         "--keep", type=Path, default=None, help="an earlier tidy CSV: its runs not found here"
     )
     args = parser.parse_args()
@@ -43,6 +48,8 @@ def main() -> None:
         dirs = [d for d in dirs if any(fnmatch.fnmatch(d.name, g) for g in args.only)]
     if args.finished is not None:
         dirs = [d for d in dirs if _last_frame(d) >= args.finished]
+    if args.done:
+        dirs = [d for d in dirs if _done(d)]
     group_by = [k for k in args.group_by.split(",") if k] or None
     label = tidy.dirname_group if args.group_from_dirname else None
     rename = dict(r.split("=", 1) for r in args.rename)
@@ -57,6 +64,26 @@ def _last_frame(run_dir: Path) -> int:
     with open(run_dir / "eval.csv") as f:
         rows = list(csv.DictReader(f))
     return int(float(rows[-1]["frame"])) if rows else 0
+
+
+def _done(run_dir: Path) -> bool:
+    """Whether a run reached its ``num_train_frames`` or its curve meets its early stop's rule
+    (the trainer stops as soon as it does)."""
+    from rot.eval_schedule import first_sustained
+    from rot.plotting import load_run
+
+    run = load_run(run_dir)
+    cfg = run.config
+    if int(run.frames[-1]) >= int(cfg["num_train_frames"]):
+        return True
+    threshold = cfg.get("early_stop_threshold")
+    if threshold is None or cfg.get("early_stop_metric") != "eval/success_rate":
+        return False
+    count = int(cfg["early_stop_evals"])
+    hit = first_sustained(
+        run.frames, run.values, threshold, count, run.dense, cfg["num_seed_frames"]
+    )
+    return hit is not None
 
 
 if __name__ == "__main__":

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import csv
 from collections import defaultdict
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -48,7 +48,8 @@ LABELS = {
 
 @dataclass
 class Run:
-    """One run: its method, task, seed and eval curve (``frames`` ``(K,)``, ``values`` ``(K,)``)."""
+    """One run: its method, task, seed and eval curve (``frames`` ``(K,)``, ``values`` ``(K,)``;
+    ``dense`` ``(K,)`` bool: which evals are dense handoff evals, ``rot/eval_schedule.py``)."""
 
     path: Path
     method: str
@@ -57,6 +58,16 @@ class Run:
     frames: np.ndarray
     values: np.ndarray
     config: dict
+    dense: np.ndarray = field(default=None)  # type: ignore[assignment]
+
+    def __post_init__(self) -> None:
+        if self.dense is None:  # runs made before the dense evals: every eval is regular
+            self.dense = np.zeros(len(self.frames), dtype=bool)
+
+    def regular(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(frames, values)`` of the regular evals (the dense ones left out)."""
+        keep = ~self.dense
+        return self.frames[keep], self.values[keep]
 
     @property
     def first_update_frame(self) -> int:
@@ -160,7 +171,8 @@ def load_run(
         method, rows = "bc", rows[-1:]
     frames = np.array([int(r["frame"]) for r in rows])
     values = np.array([float(r[metric]) for r in rows])
-    return Run(run_dir, method, cfg["task"]["name"], int(cfg["seed"]), frames, values, cfg)
+    dense = np.array([float(r.get("dense") or 0.0) == 1.0 for r in rows], dtype=bool)
+    return Run(run_dir, method, cfg["task"]["name"], int(cfg["seed"]), frames, values, cfg, dense)
 
 
 def is_offline(frames: np.ndarray) -> bool:

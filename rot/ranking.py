@@ -1,9 +1,15 @@
 """Method rankings from run directories: the tables of ``scripts/plot.py``.
 
-Per method (or ``--group-by`` label): the IQM of the final eval over every task and seed with its
-95% stratified-bootstrap CI, the same for the strict success criterion, the BC start, the handoff
-drop (median and worst run), and the probability of improvement over a reference method. Per task:
-mean final score, BC start and handoff drops. Statistics: :mod:`rot.stats`.
+A run's headline score is its **last-3 score**: the mean of its last 3 regular evals, each at
+least 2500 frames before the next one taken (:func:`rot.eval_schedule.last_k_score`); one eval
+moves by up to 0.5 within a few updates, so a ranking on the final eval alone is partly noise.
+The final eval stays as the second column.
+
+Per method (or ``--group-by`` label): the IQM of the last-3 score and of the final eval over every
+task and seed with 95% stratified-bootstrap CIs, the strict success criterion, the BC start, the
+handoff drop (median and worst run, dense evals included) and the probability of improvement
+(on the last-3 score) over a reference method. Per task: the same as means. The paper's Table 3:
+:func:`frames_to_target_markdown`. Statistics: :mod:`rot.stats`.
 """
 
 from __future__ import annotations
@@ -13,7 +19,11 @@ from collections import defaultdict
 import numpy as np
 
 from rot import stats
+from rot.eval_schedule import first_sustained, last_k_score
 from rot.plotting import Run, is_offline
+
+SCORES = ("last3", "final")
+LAST_K, LAST_K_GAP = 3, 2500
 
 
 def online_runs(runs: list[Run]) -> list[Run]:
@@ -31,17 +41,37 @@ def final_value(run: Run, at_frame: int | None = None) -> float:
     return float(run.values[keep][-1])
 
 
+def last3_value(run: Run, at_frame: int | None = None) -> float:
+    """The run's last-3 score (module docstring) over its regular evals up to ``at_frame``."""
+    frames, values = run.regular()
+    if at_frame is not None:
+        keep = frames <= at_frame
+        if not keep.any():
+            raise ValueError(f"{run.path}: no eval at or before frame {at_frame}")
+        frames, values = frames[keep], values[keep]
+    return last_k_score(frames, values, LAST_K, LAST_K_GAP)
+
+
+def run_score(run: Run, score: str = "last3", at_frame: int | None = None) -> float:
+    """``last3`` (the headline) or ``final`` (the last eval)."""
+    if score == "last3":
+        return last3_value(run, at_frame)
+    if score == "final":
+        return final_value(run, at_frame)
+    raise ValueError(f"unknown score {score!r}; known: {list(SCORES)}")
+
+
 def score_matrices(
-    runs: list[Run], at_frame: int | None = None
+    runs: list[Run], at_frame: int | None = None, score: str = "last3"
 ) -> tuple[list[str], dict[str, np.ndarray]]:
-    """``(tasks, {method: (num_seeds, num_tasks)})`` of final scores on the tasks every method
-    has. Where a task has fewer seeds than another, each task keeps its first ``min`` seeds (the
-    stratified bootstrap needs a full matrix)."""
+    """``(tasks, {method: (num_seeds, num_tasks)})`` of scores (:func:`run_score`) on the tasks
+    every method has. Where a task has fewer seeds than another, each task keeps its first
+    ``min`` seeds (the stratified bootstrap needs a full matrix)."""
     by_method: dict[str, dict[str, list[tuple[int, float]]]] = defaultdict(
         lambda: defaultdict(list)
     )
     for r in online_runs(runs):
-        by_method[r.method][r.task].append((r.seed, final_value(r, at_frame)))
+        by_method[r.method][r.task].append((r.seed, run_score(r, score, at_frame)))
     if not by_method:
         raise ValueError("no online runs to rank")
     tasks = sorted(set.intersection(*(set(t) for t in by_method.values())))
@@ -90,7 +120,8 @@ def summary_markdown(
 ) -> str:
     """The ranking table (one row per method) and the per-task table, as markdown."""
     tasks, scores = score_matrices(runs, at_frame)
-    iqms = stats.iqm_with_ci(scores, reps)
+    _, finals = score_matrices(runs, at_frame, "final")
+    iqms, final_iqms = stats.iqm_with_ci(scores, reps), stats.iqm_with_ci(finals, reps)
     strict = None
     if strict_runs:
         _, strict_scores = score_matrices(strict_runs, at_frame)
@@ -98,9 +129,12 @@ def summary_markdown(
     drops, starts = handoff_drops(runs), bc_starts(runs)
     if reference is not None and reference not in scores:
         raise ValueError(f"reference {reference!r} is not among the methods {sorted(scores)}")
-    when = "last eval" if at_frame is None else f"last eval <= frame {at_frame}"
-    head = f"| method | runs (seeds x tasks) | BC start (IQM) | final IQM [95% CI], {when} |"
-    sep = "|---|---|---|---|"
+    when = "" if at_frame is None else f", evals <= frame {at_frame}"
+    head = (
+        f"| method | runs (seeds x tasks) | BC start (IQM) | last-3 IQM [95% CI]{when} | "
+        "final IQM [95% CI] |"
+    )
+    sep = "|---|---|---|---|---|"
     if strict is not None:
         head += " strict IQM [95% CI] |"
         sep += "---|"
@@ -110,9 +144,10 @@ def summary_markdown(
         head += f" P(method > {reference}) [95% CI] |"
         sep += "---|"
     lines = [
-        f"Tasks: {', '.join(tasks)}. IQM over every (seed, task) run; CIs: stratified bootstrap "
-        f"({reps} resamples); handoff drop: max over evals after the first update of (BC start "
-        "- eval).",
+        f"Tasks: {', '.join(tasks)}. IQM over every (seed, task) run of its last-3 score (the "
+        f"mean of its last {LAST_K} evals >= {LAST_K_GAP} frames apart; P and strict on it) "
+        f"and of its final eval; CIs: stratified bootstrap ({reps} resamples); handoff drop: "
+        "max over evals after the first update of (BC start - eval).",
         "",
         head,
         sep,
@@ -124,7 +159,7 @@ def summary_markdown(
         row = (
             f"| {method} | {s.shape[0]} x {s.shape[1]} | "
             f"{stats.iqm(start[:, None]) if len(start) else float('nan'):.2f} | "
-            f"{_fmt_ci(*iqms[method])} |"
+            f"{_fmt_ci(*iqms[method])} | {_fmt_ci(*final_iqms[method])} |"
         )
         if strict is not None:
             row += f" {_fmt_ci(*strict[method])} |" if method in strict else " - |"
@@ -139,20 +174,20 @@ def summary_markdown(
         lines.append(row)
     lines += [
         "",
-        "| task | method | seeds | BC start (mean) | final (mean ± std) | handoff drop: median / "
-        "worst |",
-        "|---|---|---|---|---|---|",
+        "| task | method | seeds | BC start (mean) | last-3 (mean ± std) | final (mean ± std) | "
+        "handoff drop: median / worst |",
+        "|---|---|---|---|---|---|---|",
     ]
     for j, task in enumerate(tasks):
         for method in sorted(scores):
-            col = scores[method][:, j]
+            col, fin = scores[method][:, j], finals[method][:, j]
             st = np.array(starts[method][task])
             d = np.array([v for v in drops[method][task] if np.isfinite(v)])
             drop = f"{np.median(d):.2f} / {d.max():.2f}" if len(d) else "-"
             bc = f"{st.mean():.2f}" if len(st) else "-"
             lines.append(
                 f"| {task} | {method} | {len(col)} | {bc} | {col.mean():.2f} ± {col.std():.2f} | "
-                f"{drop} |"
+                f"{fin.mean():.2f} ± {fin.std():.2f} | {drop} |"
             )
     return "\n".join(lines)
 
@@ -204,3 +239,71 @@ def plot_profiles(runs: list[Run], out_png: str, metric: str, reps: int = 2000) 
     fig.tight_layout()
     fig.savefig(out_png, dpi=120)
     plt.close(fig)
+
+
+def frames_to_target(run: Run, threshold: float = 0.9, count: int = 3) -> float | None:
+    """The run's frames to ``threshold`` by the early stop's rule (``count`` counted evals at or
+    above it; :func:`rot.eval_schedule.first_sustained`), or None if it never got there."""
+    return first_sustained(
+        run.frames, run.values, threshold, count, run.dense, run.first_update_frame
+    )
+
+
+def best_last3(run: Run) -> float:
+    """The best last-3 score over the run's regular evals, each eval after the first update as
+    the last of three (the BC policy's evals alone are not a score of the training)."""
+    frames, values = run.regular()
+    ends = [i for i in range(len(values)) if frames[i] > run.first_update_frame]
+    if not ends:
+        return float("nan")
+    return max(last_k_score(frames[: i + 1], values[: i + 1], LAST_K, LAST_K_GAP) for i in ends)
+
+
+def frames_to_target_markdown(
+    runs: list[Run],
+    paper: dict[str, int] | None = None,
+    threshold: float = 0.9,
+    count: int = 3,
+) -> str:
+    """The paper's Table 3 from per-run curves: per (task, method), frames to ``threshold``
+    (median and range over seeds; a run that never got there counts as ``> its last frame``),
+    how many runs got there, the best last-3 score of those that did not, the handoff drop, and
+    the paper's figure where ``paper`` gives it."""
+    paper = paper or {}
+    pct = int(round(100 * threshold))
+    lines = [
+        f"Frames to {pct}% per run: the first of {count} counted evals >= {threshold:g} "
+        "(rot/eval_schedule.py; the evals before the first update count once, a dense eval below "
+        "it breaks the streak). A run that never got there: '> budget' (its last eval frame).",
+        "",
+        f"| task | method | runs | reached | frames to {pct}%: median [min, max] | paper (Table 3) "
+        "| best last-3 of the rest | handoff drop: median / worst |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    groups: dict[tuple[str, str], list[Run]] = defaultdict(list)
+    for r in online_runs(runs):
+        groups[(r.task, r.method)].append(r)
+    for (task, method), group in sorted(groups.items()):
+        hits = [frames_to_target(r, threshold, count) for r in group]
+        budget = max(int(r.frames[-1]) for r in group)
+        keyed = sorted(h if h is not None else np.inf for h in hits)
+        median = keyed[(len(keyed) - 1) // 2] if len(keyed) % 2 else None
+        if median is None:  # an even count: the mean of the middle two, if both got there
+            a, b = keyed[len(keyed) // 2 - 1], keyed[len(keyed) // 2]
+            median = (a + b) / 2
+        med = f"> {budget}" if not np.isfinite(median) else f"{int(median)}"
+        got = [h for h in hits if h is not None]
+        span = ""
+        if got:
+            high = f"> {budget}" if len(got) < len(hits) else str(int(max(got)))
+            span = f" [{int(min(got))}, {high}]"
+        rest = [best_last3(r) for r, h in zip(group, hits, strict=True) if h is None]
+        rest_txt = f"{np.mean(rest):.2f} (max {max(rest):.2f})" if rest else "-"
+        drops = [stats.handoff_drop(r.frames, r.values, r.first_update_frame) for r in group]
+        d = np.array([v for v in drops if np.isfinite(v)])
+        drop = f"{np.median(d):.2f} / {d.max():.2f}" if len(d) else "-"
+        lines.append(
+            f"| {task} | {method} | {len(group)} | {len(got)} / {len(hits)} | "
+            f"{med}{span} | {paper.get(task, '-')} | {rest_txt} | {drop} |"
+        )
+    return "\n".join(lines)

@@ -6,8 +6,9 @@ same way), and :func:`load_tidy` reads them back as :class:`~rot.plotting.Run` o
 ``scripts/plot.py`` draws the curves and prints the tables from the CSV exactly as from the runs.
 
 Columns: ``group`` (the method, or the ``--group-by`` label), ``method`` (the preset), ``suite``,
-``task``, ``seed``, ``first_update_frame`` (the handoff metric's clock), ``frame``, then every
-metric of :data:`METRICS` the runs logged. A BC run is group ``bc`` with one row at frame 0.
+``task``, ``seed``, ``first_update_frame`` (the handoff metric's clock), ``frame``, ``dense``
+(1 for a dense handoff eval; only in studies that have them), then every metric of
+:data:`METRICS` the runs logged. A BC run is group ``bc`` with one row at frame 0.
 """
 
 from __future__ import annotations
@@ -79,12 +80,16 @@ def write_tidy(
                 "seed": first.seed,
                 "first_update_frame": first.first_update_frame,
                 "frame": int(frame),
+                "dense": int(first.dense[k]),
             }
             row.update({m: repr(float(r.values[k])) for m, r in per_metric.items()})
             rows.append(row)
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    columns = [*KEYS, *[m for m in METRICS if m in metrics]]
+    with_dense = any(int(r["dense"]) for r in rows)
+    if not with_dense:  # the studies made before the dense evals keep their columns
+        rows = [{k: v for k, v in r.items() if k != "dense"} for r in rows]
+    columns = [*KEYS, *(["dense"] if with_dense else []), *[m for m in METRICS if m in metrics]]
     kept: set[tuple[str, ...]] = set()
     if keep is not None:
         with Path(keep).open() as f:
@@ -138,7 +143,8 @@ def load_tidy(path: str | Path, metric: str | None = "success_rate") -> list[Run
         }
         frames = np.array([int(r["frame"]) for r in rs])
         values = np.array([float(r[metric]) for r in rs])
-        runs.append(Run(path, group, task, seed, frames, values, config))
+        dense = np.array([r.get("dense") == "1" for r in rs], dtype=bool)
+        runs.append(Run(path, group, task, seed, frames, values, config, dense))
     return runs
 
 

@@ -82,11 +82,13 @@ def test_ranking_table_on_synthetic_runs(tmp_path):
     assert drops["bad"]["t2"] == pytest.approx([0.4] * 3)
     strict = [plotting.load_run(p, "success_rate_strict") for p in dirs]
     table = ranking.summary_markdown(runs, strict, reference="bad", reps=200)
-    assert "| good | 3 x 2 | 0.50 | 1.00 [1.00, 1.00] | 0.50 [0.50, 0.50] | -0.10 / -0.10 |" in (
-        table
-    )
+    # last-3: the evals at 10000, 15000, 20000 (0.5, 0.6, 1.0); final 1.0; strict: half
+    assert (
+        "| good | 3 x 2 | 0.50 | 0.70 [0.70, 0.70] | 1.00 [1.00, 1.00] | 0.35 [0.35, 0.35] | "
+        "-0.10 / -0.10 |"
+    ) in table
     assert "1.00 [1.00, 1.00] |" in table.split("| good |")[1].split("\n")[0]  # P(good > bad)
-    assert "| bad | 3 x 2 | 0.50 | 0.40 [0.40, 0.40] |" in table
+    assert "| bad | 3 x 2 | 0.50 | 0.33 [0.33, 0.33] | 0.40 [0.40, 0.40] |" in table
     curves = ranking.iqm_curves(runs, reps=100)
     frames, iqm, _, _ = curves["bad"]
     np.testing.assert_allclose(iqm, [0.5, 0.5, 0.1, 0.4])
