@@ -122,6 +122,22 @@ def test_full_disk_keeps_the_last_good_checkpoint(tmp_path, monkeypatch):
             "regularizer.policy_reg_target=demo",
             "regularizer.policy_reg_target must be one of .*'demo'",
         ),
+        # issue 27's keys: evals, early stop, the levers
+        ("dense_eval_every_frames=-1", "dense_eval_every_frames must be an integer >= 0"),
+        ("early_stop_evals=0", "early_stop_evals must be an integer >= 1, got 0"),
+        ("early_stop_metric=success", "early_stop_metric must be an eval metric, eval/<name>"),
+        ("early_stop_threshold=high", "early_stop_threshold must be a number or null"),
+        ("update_repeat=0", "update_repeat must be an integer >= 1, got 0"),
+        ("agent.ibrl_act=greedy", "agent.ibrl_act must be one of .*, got 'greedy'"),
+        ("agent.ibrl_bootstrap=max", "agent.ibrl_bootstrap must be one of .*, got 'max'"),
+        ("agent.ibrl_beta=0", "agent.ibrl_beta must be a number > 0, got 0"),
+        ("agent.residual_scale=3", "agent.residual_scale must be a number >= 0 and <= 2"),
+        ("agent.num_critics=1", "agent.num_critics must be an integer >= 2, got 1"),
+        ("agent.target_min_of=3", "agent.target_min_of must be <= agent.num_critics=2, got 3"),
+        ("agent.actor_q=max", "agent.actor_q must be one of .*, got 'max'"),
+        ("agent.conservative_floor=v", "agent.conservative_floor must be one of .*, got 'v'"),
+        ("agent.eval_actor=polyak", "agent.eval_actor must be one of .*, got 'polyak'"),
+        ("agent.eval_actor_tau=0", "agent.eval_actor_tau must be a number > 0 and <= 1, got 0"),
     ],
 )
 def test_bad_values_fail_at_start_naming_the_key(tmp_path, override, match):
