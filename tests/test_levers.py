@@ -255,6 +255,8 @@ def test_ema_actor_weights_after_k_updates_by_hand():
         live_action = agent.actor.mean(torch.as_tensor(obs)[None])[0].numpy()
     np.testing.assert_allclose(agent.act(obs, 0, eval_mode=True), by_hand, rtol=1e-6)
     assert not np.allclose(by_hand, live_action)
+    assert agent.eval_policies == ("agent", "live")
+    np.testing.assert_allclose(agent.act(obs, 0, True, policy="live"), live_action, rtol=1e-6)
     # saved and loaded with the agent
     other = _agent(eval_actor="ema", eval_actor_tau=tau)
     other.load_state_dict(copy.deepcopy(agent.state_dict()))
@@ -381,6 +383,17 @@ def test_each_lever_trains_and_resumes_exactly_on_features(
     evals, train = _rows(tmp_path / "ref" / "eval.csv"), _rows(tmp_path / "ref" / "train.csv")
     assert all(math.isfinite(float(r["episode_reward"])) for r in evals)
     header = set(train[0]) | {k for r in train for k, v in r.items() if v}
+    if lever == "ema":  # the EMA changes no training: the same rows as the live actor's run
+        plain = _lever_cfg("features", [], bc_weights)
+        from rot.trainer import Trainer
+
+        Trainer(plain, tmp_path / "plain").train()
+        plain_train = _rows(tmp_path / "plain" / "train.csv")
+        assert [{k: v for k, v in r.items() if not k.startswith("eval")} for r in train] == [
+            {k: v for k, v in r.items() if not k.startswith("eval")} for r in plain_train
+        ]
+        live = [r["live_success_rate"] for r in evals]
+        assert live == [r["success_rate"] for r in _rows(tmp_path / "plain" / "eval.csv")]
     if lever == "ibrl":
         assert {"ibrl/bc_chosen_act", "ibrl/bc_chosen_target"} <= header
         assert "actor_success_rate" in evals[0]  # the actor alone, the second column

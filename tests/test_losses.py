@@ -15,13 +15,21 @@ def test_td_target_by_hand():
     y = losses.td_target(r, d, [torch.tensor([[3.0], [5.0]]), torch.tensor([[4.0], [1.0]])])
     torch.testing.assert_close(y, torch.tensor([[1 + 0.9 * 3], [2.0]]))
     # an ensemble's subset of three heads: the minimum of the three
-    heads = [torch.tensor([[3.0], [5.0]]), torch.tensor([[4.0], [1.0]]), torch.tensor([[2.5], [9.0]])]
+    heads = [
+        torch.tensor([[3.0], [5.0]]),
+        torch.tensor([[4.0], [1.0]]),
+        torch.tensor([[2.5], [9.0]]),
+    ]
     y = losses.td_target(r, d, heads)
     torch.testing.assert_close(y, torch.tensor([[1 + 0.9 * 2.5], [2.0]]))
 
 
 def test_reduce_q_min_and_mean():
-    heads = [torch.tensor([[1.0], [4.0]]), torch.tensor([[3.0], [0.0]]), torch.tensor([[2.0], [2.0]])]
+    heads = [
+        torch.tensor([[1.0], [4.0]]),
+        torch.tensor([[3.0], [0.0]]),
+        torch.tensor([[2.0], [2.0]]),
+    ]
     torch.testing.assert_close(losses.reduce_q(heads, "min"), torch.tensor([[1.0], [0.0]]))
     torch.testing.assert_close(losses.reduce_q(heads, "mean"), torch.tensor([[2.0], [2.0]]))
     with pytest.raises(ValueError, match="unknown Q reduction"):

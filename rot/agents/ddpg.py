@@ -219,12 +219,13 @@ class DDPGAgent:
         clipped-normal sample with the scheduled std, or a uniform action during the first
         ``num_expl_steps`` steps. With a residual the action is added to the BC policy's; with
         IBRL acting (``policy="agent"``) it is chosen between the actor's and BC's (greedy in
-        eval). ``policy="actor"``: the actor's action without IBRL's choice (its second eval).
+        eval). ``policy="actor"``: the actor's action without IBRL's choice (its second eval);
+        ``policy="live"``: the live actor where the eval actor is the EMA.
         """
         if policy not in self.eval_policies:
             raise ValueError(f"policy {policy!r} unknown; this agent has {self.eval_policies}")
         obs_t = self._obs_tensor(obs).unsqueeze(0)
-        ema = eval_mode and self.actor_ema is not None
+        ema = eval_mode and self.actor_ema is not None and policy != "live"
         encoder, actor = (self.encoder_ema, self.actor_ema) if ema else (self.encoder, self.actor)
         h = self._encode(encoder, obs_t)
         std = self._stddev(step)
@@ -248,8 +249,12 @@ class DDPGAgent:
 
     @property
     def eval_policies(self) -> tuple[str, ...]:
-        """The policies an eval plays: the agent's, and with IBRL acting the actor alone too."""
-        return ("agent", "actor") if self.ibrl_act != "none" else ("agent",)
+        """The policies an eval plays: the agent's first; with IBRL acting the actor alone
+        (``actor``); with the EMA eval actor the live weights (``live``). The others cost an
+        eval each and change nothing in training (evals act without randomness)."""
+        extra = ("actor",) if self.ibrl_act != "none" else ()
+        extra += ("live",) if self.actor_ema is not None else ()
+        return ("agent", *extra)
 
     def pop_act_metrics(self) -> dict[str, float]:
         """Acting metrics since the last call (IBRL: the share of steps that took BC's action)."""
