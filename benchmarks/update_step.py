@@ -14,6 +14,7 @@ Paper-sized agent (Table 1): hidden 1024, feature 50, batch 256, BC term with th
     python benchmarks/update_step.py [--obs features|pixels|both] [--repeats 30]
     python benchmarks/update_step.py --allocators default,tuned   # each in its own process
     python benchmarks/update_step.py --obs pixels --bf16          # + ours with bf16 convolutions
+    python benchmarks/update_step.py --levers --hidden 256         # issue 27's levers vs default
 
 Reports ms per update (median, range), GFLOP per update, the floor and the ratios.
 """
@@ -88,11 +89,11 @@ class Agent2022(DDPGAgent):
         return metrics
 
 
-def _make(obs: str, cls, device, batch_size: int, bf16_encoder: bool = False):
+def _make(obs: str, cls, device, batch_size: int, bf16_encoder: bool = False, **agent_kw):
     obs_shape = (39,) if obs == "features" else (9, 84, 84)
     agent = cls(
         obs_shape, (4,), obs, device, bf16_encoder=bf16_encoder,
-        regularizer=QFilter(**REGULARIZER), **TABLE1,
+        regularizer=QFilter(**REGULARIZER), **{**TABLE1, **agent_kw},
     )  # fmt: skip
     agent.load_bc({"encoder": agent.encoder.state_dict(), "actor": agent.actor.state_dict()})
     g = torch.Generator().manual_seed(0)
@@ -109,6 +110,7 @@ def _make(obs: str, cls, device, batch_size: int, bf16_encoder: bool = False):
         reward=torch.randn(b, 1, generator=g).to(device),
         discount=torch.full((b, 1), 0.99**3).to(device),
         next_obs=x(b).to(device),
+        mc_return=torch.randn(b, 1, generator=g).to(device),
     )
     expert = ExpertBatch(x(b).to(device), (torch.rand(b, 4, generator=g) * 2 - 1).to(device))
     return agent, batch, expert
@@ -225,6 +227,42 @@ def run(obs: str, repeats: int, device: str, batch_size: int, label: str, bf16=F
     )
 
 
+# issue 27's levers (RESULTS 10.2) as the pilot runs them; "update_repeat=2" is two updates
+LEVERS = {
+    "default (rot)": {},
+    "ibrl hard": dict(ibrl_act="hard", ibrl_bootstrap="hard"),
+    "residual 0.2": dict(residual_scale=0.2),
+    "cql": dict(conservative_weight=1.0),
+    "cal_ql": dict(conservative_weight=1.0, conservative_floor="mc_return"),
+    "layernorm": dict(critic_layer_norm=True),
+    "ensemble 10 (LN, mean)": dict(
+        num_critics=10, target_min_of=2, actor_q="mean", critic_layer_norm=True
+    ),
+    "ema eval actor": dict(eval_actor="ema"),
+}
+
+
+def run_levers(obs: str, repeats: int, device: str, batch_size: int, hidden: int) -> None:
+    """ms per update of each lever against the default, interleaved in one process."""
+    torch.manual_seed(0)
+    agents = {
+        name: _make(obs, DDPGAgent, device, batch_size, hidden_dim=hidden, **kw)
+        for name, kw in LEVERS.items()
+    }
+    times: dict[str, list[float]] = {name: [] for name in agents}
+    for _ in range(3):
+        for name, (agent, batch, expert) in agents.items():
+            times[name] += _time_updates(agent, batch, expert, max(1, repeats // 3), device)
+    base = statistics.median(times["default (rot)"])
+    print(f"| obs | lever (hidden {hidden}) | GFLOP/update | ms per update | x default |")
+    print("|---|---|---|---|---|")
+    for name, (agent, batch, expert) in agents.items():
+        m = statistics.median(times[name])
+        gflop = _gflop(agent, batch, expert)
+        print(f"| {obs} | {name} | {gflop:.2f} | {fmt(times[name])} | {m / base:.2f}x |")
+    print(f"| {obs} | update_repeat=2 | | | 2.00x (two updates) |", flush=True)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--obs", default="both", choices=["features", "pixels", "both"])
@@ -238,6 +276,8 @@ def main() -> None:
         help="comma list of default,tuned: rerun this script once per allocator setting",
     )
     parser.add_argument("--bf16", action="store_true", help="also pixels with bf16_encoder=true")
+    parser.add_argument("--levers", action="store_true", help="time issue 27's levers instead")
+    parser.add_argument("--hidden", type=int, default=TABLE1["hidden_dim"], help="with --levers")
     parser.add_argument("--allocator", default="default", help=argparse.SUPPRESS)
     parser.add_argument("--no-header", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
@@ -255,6 +295,11 @@ def main() -> None:
 
         if not tune_malloc():
             raise SystemExit("tune_malloc: glibc mallopt unavailable")
+    if args.levers:
+        for obs in ("features", "pixels") if args.obs == "both" else (args.obs,):
+            reps = args.repeats if obs == "features" else args.pixel_repeats
+            run_levers(obs, reps, args.device, args.batch_size, args.hidden)
+        return
     if not args.no_header:
         _header(args.device)
     for obs in ("features", "pixels") if args.obs == "both" else (args.obs,):

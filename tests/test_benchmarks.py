@@ -27,6 +27,15 @@ def test_update_step_benchmark_runs():
     assert len(row) == 1 and row[0].count("|") == 9  # ours and the 2022-style update both timed
 
 
+def test_update_step_times_every_lever():
+    out = _run(
+        "update_step.py", "--levers", "--obs", "features", "--hidden", "16",
+        "--repeats", "3", "--batch-size", "8",
+    )  # fmt: skip
+    rows = [line for line in out.splitlines() if line.startswith("| features |")]
+    assert len(rows) == 9 and "| default (rot) |" in rows[0] and rows[0].endswith("| 1.00x |")
+
+
 def test_ot_rewarder_benchmark_runs():
     out = _run("ot_rewarder.py", "--repeats", "1", "--only", "features 63x1 shipped")
     row = [line for line in out.splitlines() if line.startswith("| features | 63x1 | shipped |")]
