@@ -42,6 +42,40 @@ def handoff_drop(frames: np.ndarray, values: np.ndarray, first_update_frame: int
     return float(np.max(values[start[0]] - values[after]))
 
 
+def paired_comparison(
+    a: np.ndarray, b: np.ndarray, tie: float = 0.005, reps: int = 2000, seed: int = 0
+) -> dict[str, float]:
+    """Two methods on the same (task, seed) pairs (the same BC start): wins, losses and ties of
+    ``a`` over ``b`` (``|a - b| <= tie`` is a tie), the mean difference ``a - b`` with its 95%
+    bootstrap CI over pairs, and the two-sided Wilcoxon signed-rank p-value (ties dropped).
+
+    Args:
+        a, b: ``(num_pairs,)`` scores, pair ``i`` of ``a`` against pair ``i`` of ``b``.
+    """
+    from scipy.stats import wilcoxon
+
+    a, b = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
+    if a.shape != b.shape or a.ndim != 1 or len(a) == 0:
+        raise ValueError(
+            f"paired scores need the same non-empty (pairs,) shape: {a.shape}, {b.shape}"
+        )
+    d = a - b
+    means = _rng(seed).choice(d, size=(reps, len(d)), replace=True).mean(1)
+    low, high = np.quantile(means, [(1 - CONFIDENCE) / 2, (1 + CONFIDENCE) / 2])
+    untied = d[np.abs(d) > tie]
+    p = float(wilcoxon(untied).pvalue) if len(untied) else 1.0
+    return {
+        "pairs": float(len(d)),
+        "wins": float((d > tie).sum()),
+        "losses": float((d < -tie).sum()),
+        "ties": float((np.abs(d) <= tie).sum()),
+        "mean_diff": float(d.mean()),
+        "low": float(low),
+        "high": float(high),
+        "wilcoxon_p": p,
+    }
+
+
 def iqm(scores: np.ndarray) -> float:
     """Interquartile mean of every entry of ``scores`` ``(num_runs, num_tasks)``."""
     from rliable import metrics

@@ -137,3 +137,18 @@ def test_bootstrap_tables_are_reproducible_and_leave_numpys_rng_alone():
     p1 = stats.probability_of_improvement(scores["a"], scores["b"], reps=300)
     np.random.random(10)
     assert stats.probability_of_improvement(scores["a"], scores["b"], reps=300) == p1
+
+
+def test_paired_comparison_by_hand():
+    a = np.array([0.5, 0.2, 0.3, 0.9, 0.4])
+    b = np.array([0.1, 0.2, 0.6, 0.5, 0.0])
+    c = stats.paired_comparison(a, b, tie=0.005, reps=500)
+    # differences 0.4, 0, -0.3, 0.4, 0.4: 3 wins, 1 loss, 1 tie, mean 0.18
+    assert (c["wins"], c["losses"], c["ties"], c["pairs"]) == (3, 1, 1, 5)
+    assert c["mean_diff"] == pytest.approx(0.18)
+    assert c["low"] <= 0.18 <= c["high"]
+    from scipy.stats import wilcoxon
+
+    assert c["wilcoxon_p"] == pytest.approx(wilcoxon([0.4, -0.3, 0.4, 0.4]).pvalue)
+    with pytest.raises(ValueError, match="same non-empty"):
+        stats.paired_comparison(a, b[:3])
