@@ -7,8 +7,9 @@ and in another commit's, compared row by row (every logged number but the timing
 
 Each case: BC (50 steps) then ROT for 756 frames (252 seed frames, ~126 updates) on the shipped
 drawer_close demo, features, tiny networks, one thread, seed 1. Prints one row per case and exits
-1 unless every eval.csv and train.csv is identical. A case's overrides may differ between the
-checkouts (a renamed key): ``CASES[name] = (new, old)``.
+1 unless every eval.csv and train.csv is identical (on the columns both runs log: a column only
+one commit logs, e.g. ``dense``, is not a change of training). A case's overrides may differ
+between the checkouts (a renamed key): ``CASES[name] = (new, old)``.
 """
 
 from __future__ import annotations
@@ -47,6 +48,12 @@ RUN = [
 CASES: dict[str, tuple[list[str], list[str] | None]] = {
     "rot": (["method=rot"], None),
     "rot_paper": (["method=rot_paper"], None),
+    # issue 27 changed rot_paper (o_0 in the first-episode scale, expert batch batch_size // 2):
+    # with both undone it trains as before (against commits before 164df0f)
+    "rot_paper_before_27": (
+        ["method=rot_paper", "rewarder.scale_counts_first_obs=false", "expert_batch_size=16"],
+        ["method=rot_paper"],
+    ),
     "fixed_schedule": (["method=fixed_schedule"], None),
     "fixed_weight": (["method=fixed_weight"], None),
     "bc_ot": (["method=bc_ot"], None),
@@ -93,7 +100,20 @@ CASES: dict[str, tuple[list[str], list[str] | None]] = {
     "ads": (["discount_schedule=ads"], None),
     "ads_pixels": (["obs_type=pixels", "discount_schedule=ads"], None),
     "ads_refresh": (["discount_schedule=ads", "rewarder.target_update_frames=252"], None),
+    # issue 27's evals and levers; each needs a checkout that has them (164df0f / dc7f30b on)
+    "dense_early_stop": (
+        ["dense_eval_every_frames=126", "dense_eval_frames=252", "early_stop_threshold=0.0"],
+        None,
+    ),
+    "ibrl": (["agent.ibrl_act=soft", "agent.ibrl_bootstrap=hard"], None),
+    "residual": (["agent.residual_scale=0.2"], None),
+    "ensemble": (["agent.num_critics=4", "agent.critic_layer_norm=true"], None),
+    "cal_ql": (["agent.conservative_weight=0.5", "agent.conservative_floor=mc_return"], None),
+    "ema": (["agent.eval_actor=ema"], None),
+    "utd": (["update_repeat=2"], None),
 }
+# the cases a checkout from before issue 27 cannot run
+ISSUE_27 = ("dense_early_stop", "ibrl", "residual", "ensemble", "cal_ql", "ema", "utd")
 TIMING = ("time", "fps", "wall", "hour")
 
 
@@ -145,6 +165,8 @@ def main() -> None:
             same = {}
             for log in ("eval.csv", "train.csv"):
                 a, b = (_rows(r / log) for r in runs)
+                shared = set(a[0]) & set(b[0]) if a and b else set()  # a new column is no change
+                a, b = ([{k: r[k] for k in shared} for r in rows] for rows in (a, b))
                 same[log] = (len(a), a == b)
             ok = all(s for _, s in same.values())
             all_same &= ok
