@@ -36,6 +36,17 @@ def test_update_step_times_every_lever():
     assert len(rows) == 9 and "| default (rot) |" in rows[0] and rows[0].endswith("| 1.00x |")
 
 
+def test_task_draw_is_seeded_and_takes_only_unused_eligible_tasks():
+    out = _run("draw_tasks.py", "--seed", "27", "--n", "5")
+    lines = dict(line.split(": ", 1) for line in out.splitlines())
+    used = set(lines["used by a study"].split(", "))
+    eligible = set(lines[next(k for k in lines if k.startswith("eligible"))].split(", "))
+    drawn = lines["drawn (seed 27)"].split(", ")
+    assert len(set(drawn)) == 5 and set(drawn) <= eligible and not set(drawn) & used
+    assert {"drawer_close", "hammer", "door_lock"} <= used and "basketball" not in eligible
+    assert out == _run("draw_tasks.py", "--seed", "27", "--n", "5")  # the same draw again
+
+
 def test_ot_rewarder_benchmark_runs():
     out = _run("ot_rewarder.py", "--repeats", "1", "--only", "features 63x1 shipped")
     row = [line for line in out.splitlines() if line.startswith("| features | 63x1 | shipped |")]
