@@ -410,7 +410,27 @@ def test_each_lever_trains_and_resumes_exactly_on_features(
         assert frames == [0, 378, 504, 756] and ref.frames_to_target == 0
 
 
-@pytest.mark.parametrize("obs_type", ["features", "pixels"])
+def test_all_levers_update_act_and_reload_on_pixels():
+    kw = dict(
+        ibrl_act="soft", ibrl_bootstrap="hard", residual_scale=0.2, num_critics=4,
+        critic_layer_norm=True, actor_q="mean", conservative_weight=0.5,
+        conservative_floor="mc_return", eval_actor="ema",
+    )  # fmt: skip
+    agent = _with_bc(_agent("pixels", **kw))
+    for step in range(3):
+        metrics = agent.update(_batch(agent), _expert(agent), step)
+    for key in ("ibrl/bc_chosen_target", "train/conservative_gap", "bc/lambda"):
+        assert math.isfinite(metrics[key]), key
+    obs = _batch(agent, 1).obs[0].numpy()
+    other = _agent("pixels", **kw)
+    other.load_state_dict(copy.deepcopy(agent.state_dict()))
+    for policy in agent.eval_policies:  # agent (EMA + IBRL), actor, live
+        a = agent.act(obs, 0, eval_mode=True, policy=policy)
+        np.testing.assert_allclose(other.act(obs, 0, eval_mode=True, policy=policy), a)
+        assert a.shape == (2,) and np.all(np.abs(a) <= 1)
+
+
+@pytest.mark.parametrize("obs_type", ["features", pytest.param("pixels", marks=pytest.mark.slow)])
 def test_all_levers_together_train_and_resume_exactly(obs_type, bc_weights, tmp_path, monkeypatch):
     cfg = _lever_cfg(obs_type, ALL_LEVERS, bc_weights)
     _killed_and_resumed_equals_uninterrupted(cfg, tmp_path, monkeypatch)
