@@ -42,6 +42,13 @@ def main() -> None:
     parser.add_argument(
         "--keep", type=Path, default=None, help="an earlier tidy CSV: its runs not found here"
     )
+    parser.add_argument(
+        "--split",
+        nargs="+",
+        default=[],
+        help="GROUP=PREFIX:OTHER: GROUP's eval/PREFIX* columns become GROUP, its logged headline "
+        "OTHER (rot=live_:rot_ema: the live actor as rot, the EMA actor as rot_ema)",
+    )
     args = parser.parse_args()
     dirs = plotting.find_runs(args.paths)
     if args.only:
@@ -53,7 +60,12 @@ def main() -> None:
     group_by = [k for k in args.group_by.split(",") if k] or None
     label = tidy.dirname_group if args.group_from_dirname else None
     rename = dict(r.split("=", 1) for r in args.rename)
-    n = tidy.write_tidy(dirs, args.out, group_by, label, rename, args.keep)
+    split = {}
+    for item in args.split:
+        group, rest = item.split("=", 1)
+        prefix, other = rest.split(":", 1)
+        split[group] = (prefix, other)
+    n = tidy.write_tidy(dirs, args.out, group_by, label, rename, args.keep, split)
     print(f"{n} runs -> {args.out}")
 
 

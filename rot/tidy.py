@@ -46,13 +46,17 @@ def write_tidy(
     label: Callable[[Path, Run], str] | None = None,
     rename: dict[str, str] | None = None,
     keep: str | Path | None = None,
+    split: dict[str, tuple[str, str]] | None = None,
 ) -> int:
     """Every run under ``paths`` into ``out``: groups as ``plot.py --group-by`` names them, or
     as ``label(run_dir, run)`` says (e.g. :func:`dirname_group`); ``rename`` maps group and
     method names (``{"rot": "rot_paper"}`` for runs made before the default changed).
     ``keep``: an earlier tidy CSV of the study whose runs (group, suite, task, seed) are kept
     where ``paths`` no longer hold them (run directories lost between sessions); a run in both
-    is taken from its directory.
+    is taken from its directory. ``split``: ``{group: (prefix, other group)}``: that group's runs
+    also evaluated a second policy (``eval/<prefix>*``: the live actor beside the EMA one, the
+    actor alone beside IBRL's hybrid); the second policy's columns become ``group`` and the
+    logged headline becomes ``other group`` (two groups from one run: the same training).
 
     Returns the number of runs written."""
     rename = rename or {}
@@ -70,20 +74,15 @@ def write_tidy(
         # the method preset, not the group label (a second read only when they differ)
         plain = load_run(d, next(iter(per_metric))) if group_by else first
         metrics += [m for m in per_metric if m not in metrics]
-        for k, frame in enumerate(first.frames):
-            group = label(d, first) if label else first.method
-            row = {
-                "group": rename.get(group, group),
-                "method": rename.get(plain.method, plain.method),
-                "suite": first.config["suite"]["name"],
-                "task": first.task,
-                "seed": first.seed,
-                "first_update_frame": first.first_update_frame,
-                "frame": int(frame),
-                "dense": int(first.dense[k]),
-            }
-            row.update({m: repr(float(r.values[k])) for m, r in per_metric.items()})
-            rows.append(row)
+        group = label(d, first) if label else first.method
+        group = rename.get(group, group)
+        versions = [(group, per_metric)]
+        if split and group in split:
+            prefix, other = split[group]
+            second = {m: load_run(d, prefix + m, group_by) for m in per_metric}
+            versions = [(group, second), (other, per_metric)]
+        for group, per_metric in versions:
+            rows += _rows(first, plain, group, per_metric, rename)
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
     with_dense = any(int(r["dense"]) for r in rows)
@@ -107,6 +106,25 @@ def write_tidy(
         writer.writeheader()
         writer.writerows(rows)
     return len(dirs) + len(kept)
+
+
+def _rows(first: Run, plain: Run, group: str, per_metric: dict, rename: dict) -> list[dict]:
+    """One run's tidy rows under ``group``, a row per eval frame."""
+    rows = []
+    for k, frame in enumerate(first.frames):
+        row = {
+            "group": group,
+            "method": rename.get(plain.method, plain.method),
+            "suite": first.config["suite"]["name"],
+            "task": first.task,
+            "seed": first.seed,
+            "first_update_frame": first.first_update_frame,
+            "frame": int(frame),
+            "dense": int(first.dense[k]),
+        }
+        row.update({m: repr(float(r.values[k])) for m, r in per_metric.items()})
+        rows.append(row)
+    return rows
 
 
 def _run_key(row: dict) -> tuple[str, ...]:

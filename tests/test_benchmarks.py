@@ -109,3 +109,24 @@ def test_successor_rewards_runs_one_multirun_per_missing_batch(tmp_path):
         f"3|a,b|/c8|rewarder=sinkhorn_cosine,pwil |{per_rewarder}",
         "1,2,3|a,b|/c9|discount_schedule=ads |${task.name}_ads_s${seed}",
     ]
+
+
+def test_candidate_rule_by_hand():
+    """RESULTS 10.3's rule: eligible at worst drop <= 0.1, else filled by drop below the
+    baseline's while the last-3 IQM is within 0.05 of it; the two best last-3 IQMs; ties to the
+    cheaper arm."""
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from pick_candidates import pick
+
+    def t(**arms):
+        return {a: {"worst_drop": d, "last3": s} for a, (d, s) in arms.items()}
+
+    table = t(rot=(0.5, 0.6), a=(0.05, 0.55), b=(0.1, 0.7), c=(0.3, 0.9), d=(0.0, 0.65))
+    assert pick(table, "rot", {}) == ["b", "d"]  # c is better but drops 0.3
+    table = t(rot=(0.5, 0.6), a=(0.05, 0.55), b=(0.2, 0.7), c=(0.3, 0.58), d=(0.4, 0.5))
+    # one eligible (a); filled by worst drop below 0.5: b (0.7 >= 0.55), then c (0.58 >= 0.55)
+    assert pick(table, "rot", {}) == ["b", "a"]
+    table = t(rot=(0.5, 0.6), a=(0.6, 0.9), b=(0.45, 0.5))  # b too weak, a drops more than rot
+    assert pick(table, "rot", {}) == []
+    table = t(rot=(0.5, 0.6), a=(0.0, 0.701), b=(0.0, 0.699), c=(0.0, 0.6))
+    assert pick(table, "rot", {"a": 9.0, "b": 3.0}) == ["b", "a"]  # 0.70 = 0.70: cheaper first

@@ -152,3 +152,22 @@ def test_paired_comparison_by_hand():
     assert c["wilcoxon_p"] == pytest.approx(wilcoxon([0.4, -0.3, 0.4, 0.4]).pvalue)
     with pytest.raises(ValueError, match="same non-empty"):
         stats.paired_comparison(a, b[:3])
+
+
+def test_tidy_split_makes_two_groups_from_one_run(tmp_path):
+    """The EMA arm logs the live actor beside it: --split rot=live_:rot_ema writes the live
+    columns as `rot` and the EMA's as `rot_ema`."""
+    from rot.tidy import load_tidy, write_tidy
+
+    suite = {"suite": {"name": "metaworld"}}
+    d = _write_run(tmp_path, "hammer_rot_s1", "hammer", 1, [0.5] * 4, "rot", suite)
+    with open(d / "eval.csv", "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["frame", "success_rate", "live_success_rate"])
+        for fr, ema, live in [(0, 0.5, 0.5), (10000, 0.5, 0.5), (15000, 0.7, 0.2), (20000, 0.9, 1)]:
+            w.writerow([fr, ema, live])
+    out = tmp_path / "evals.csv"
+    write_tidy([d], out, split={"rot": ("live_", "rot_ema")})
+    runs = {r.method: r for r in load_tidy(out)}
+    assert runs["rot"].values.tolist() == [0.5, 0.5, 0.2, 1.0]
+    assert runs["rot_ema"].values.tolist() == [0.5, 0.5, 0.7, 0.9]
