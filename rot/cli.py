@@ -15,7 +15,7 @@ HINT = "(debug=true or HYDRA_FULL_ERROR=1 shows the traceback)"
 
 
 @contextlib.contextmanager
-def user_errors(cfg: DictConfig) -> Iterator[None]:
+def user_errors(cfg: DictConfig | dict, hint: str = HINT) -> Iterator[None]:
     """Inside, a :class:`~rot.errors.UserError` (a bad config value, a missing or malformed demo
     file or checkpoint, a used run dir) prints ``error: <message>`` on stderr and exits with
     status 1. ``debug=true`` or ``HYDRA_FULL_ERROR=1`` re-raise it with its traceback; so does a
@@ -26,7 +26,7 @@ def user_errors(cfg: DictConfig) -> Iterator[None]:
     except UserError as e:
         if cfg.get("debug", False) or os.environ.get("HYDRA_FULL_ERROR") == "1" or _in_multirun():
             raise
-        print(f"error: {e}\n{HINT}", file=sys.stderr, flush=True)
+        print(f"error: {e}\n{hint}", file=sys.stderr, flush=True)
         raise SystemExit(1) from None
 
 

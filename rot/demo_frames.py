@@ -92,6 +92,13 @@ def render_frames(demos: Demos, suite_cfg: DictConfig, task_cfg: DictConfig) -> 
         env = make_env(suite_cfg, task_cfg, "features", seed=int(seed))
         try:
             env.suite_env.reset()
+            width = env.suite_env.get_state().shape[-1]
+            if states.shape[-1] != width:
+                raise DemoError(
+                    f"demos of {demos.suite}/{demos.task} hold simulator states of width "
+                    f"{states.shape[-1]}, this task's are {width}: the file was recorded for "
+                    f"another task or simulator version (recollect with scripts/collect_demos.py)"
+                )
             episodes.append(np.stack([env.suite_env.render_state(s) for s in states]))
         finally:
             env.close()

@@ -19,7 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
-from rot.demos import Demos
+from rot.demos import DemoError, Demos
+from rot.errors import MissingFileError
 
 # What a pickle of numpy arrays, lists, tuples and numbers needs, and nothing else.
 ALLOWED = {
@@ -52,13 +53,13 @@ def load_pickle(path: str | Path):
     """Unpickle ``path`` with :class:`RestrictedUnpickler` (nothing in it is executed)."""
     path = Path(path)
     if not path.is_file():
-        raise FileNotFoundError(f"demo pickle {path} not found")
+        raise MissingFileError(f"demo pickle {path} not found")
     try:
         return RestrictedUnpickler(io.BytesIO(path.read_bytes())).load()
     except RefusedGlobal as e:
-        raise ValueError(f"{path}: {e}") from e
+        raise DemoError(f"{path}: {e}") from e
     except Exception as e:  # noqa: BLE001 - truncated or not a pickle
-        raise ValueError(f"{path}: not a readable demo pickle ({type(e).__name__}: {e})") from e
+        raise DemoError(f"{path}: not a readable demo pickle ({type(e).__name__}: {e})") from e
 
 
 def _per_demo(x, name: str) -> list[np.ndarray]:
@@ -66,7 +67,7 @@ def _per_demo(x, name: str) -> list[np.ndarray]:
     become 0)."""
     out = [np.asarray([0.0 if v is None else v for v in d] if name == "rewards" else d) for d in x]
     if not out:
-        raise ValueError(f"'{name}' holds no demos")
+        raise DemoError(f"'{name}' holds no demos")
     return out
 
 
@@ -79,29 +80,29 @@ def convert(
     success; the 2022 scripts kept only episodes above a return threshold).
     """
     if not isinstance(payload, (list, tuple)) or len(payload) != 4:
-        raise ValueError("expected a list [observations, states, actions, rewards]")
+        raise DemoError("expected a list [observations, states, actions, rewards]")
     obs, states, actions, rewards = (
         _per_demo(x, n)
         for x, n in zip(payload, ("observations", "states", "actions", "rewards"), strict=True)
     )
     if not len(obs) == len(states) == len(actions) == len(rewards):
-        raise ValueError(
+        raise DemoError(
             f"demo counts differ: {len(obs)} observations, {len(states)} states, "
             f"{len(actions)} actions, {len(rewards)} rewards"
         )
     lengths = {len(a) for a in actions}
     if len(lengths) != 1:
-        raise ValueError(f"demos of different lengths {sorted(lengths)}: not supported")
+        raise DemoError(f"demos of different lengths {sorted(lengths)}: not supported")
     t = lengths.pop()
     frames = []
     for i, (o, s, r) in enumerate(zip(obs, states, rewards, strict=True)):
         if not (len(o) == len(s) == len(r) == t):
-            raise ValueError(f"demo {i}: {len(o)} observations, {len(s)} states, {t} actions")
+            raise DemoError(f"demo {i}: {len(o)} observations, {len(s)} states, {t} actions")
         if o.ndim != 4 or o.shape[1] % frame_stack:
-            raise ValueError(f"demo {i}: observations {o.shape} are not (T, {frame_stack}*C, H, W)")
+            raise DemoError(f"demo {i}: observations {o.shape} are not (T, {frame_stack}*C, H, W)")
         c = o.shape[1] // frame_stack
         if frame_stack > 1 and not np.array_equal(o[1:, :-c], o[:-1, c:]):
-            raise ValueError(f"demo {i}: observations are not stacks of {frame_stack} frames")
+            raise DemoError(f"demo {i}: observations are not stacks of {frame_stack} frames")
         frames.append(o[:, -c:])  # the newest frame of each stack
     return Demos(
         suite=suite,

@@ -22,7 +22,12 @@ def resolve_device(device: str) -> torch.device:
     if device == "auto":
         return torch.device("cuda" if torch.cuda.is_available() else "cpu")
     if device.startswith("cuda") and not torch.cuda.is_available():
-        raise RuntimeError("device=cuda but no CUDA device is available (use device=cpu)")
+        from rot.errors import ConfigError
+
+        raise ConfigError(
+            f"device={device} but this machine has no CUDA device (torch {torch.__version__}, "
+            f"built for CUDA: {torch.version.cuda or 'no'}); use device=cpu or device=auto"
+        )
     return torch.device(device)
 
 

@@ -11,10 +11,6 @@ import argparse
 
 
 def main() -> None:
-    from rot import paths
-    from rot.demos import load_demos, save_demos
-    from rot.legacy_demos import convert, load_pickle
-
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("pickle")
     parser.add_argument("--suite", required=True)
@@ -24,7 +20,20 @@ def main() -> None:
     parser.add_argument(
         "--successful", action="store_true", help="mark every demo successful at its last step"
     )
+    parser.add_argument("--debug", action="store_true", help="a refused file raises with its trace")
     args = parser.parse_args()
+    from rot.cli import user_errors
+
+    hint = "(--debug shows the traceback)"
+    with user_errors({"debug": args.debug}, hint):  # a refused or malformed pickle: one line
+        convert_file(args)
+
+
+def convert_file(args: argparse.Namespace) -> None:
+    from rot import paths
+    from rot.demos import load_demos, save_demos
+    from rot.legacy_demos import convert, load_pickle
+
     out = (
         paths.resolve(args.demo_path)
         if args.demo_path

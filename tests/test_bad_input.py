@@ -12,7 +12,7 @@ from tiny import TINY as TINY_BASE
 
 from rot import checkpoint
 from rot.config_check import check_config
-from rot.demos import Demos, save_demos
+from rot.demos import DemoError, Demos, save_demos
 from rot.errors import ConfigError
 from rot.trainer import Trainer
 
@@ -59,6 +59,26 @@ def test_demo_file_of_the_wrong_shape_for_the_task(tmp_path):
     save_demos(tmp_path / "d.npz", bad)
     cfg = _compose([*TINY, f"demo_path={tmp_path / 'd.npz'}"])
     with pytest.raises(ValueError, match="features dim 10 != env's 39"):
+        Trainer(cfg, tmp_path / "run")
+
+
+def test_pixel_demos_with_states_of_the_wrong_width(tmp_path):
+    rng = np.random.default_rng(0)
+    good = Demos(
+        suite="metaworld",
+        task="drawer_close",
+        features=rng.normal(size=(1, 64, 39)).astype(np.float32),
+        actions=np.zeros((1, 63, 4), np.float32),
+        rewards=np.zeros((1, 63), np.float32),
+        successes=np.ones((1, 63), bool),
+        seeds=np.zeros(1, np.int64),
+        pixels=None,
+        states=rng.normal(size=(1, 64, 5)),  # Meta-World's states are wider
+    )
+    save_demos(tmp_path / "d.npz", good)
+    cfg = _compose([*TINY, "obs_type=pixels", f"demo_path={tmp_path / 'd.npz'}",
+                    f"cache_dir={tmp_path / 'cache'}"])  # fmt: skip
+    with pytest.raises(DemoError, match="simulator states of width 5, this task's are"):
         Trainer(cfg, tmp_path / "run")
 
 

@@ -74,6 +74,21 @@ def test_refuses_code_in_the_pickle(tmp_path):
     assert not marker.exists()  # nothing ran
 
 
+def test_script_refuses_a_tampered_pickle_in_one_line(tmp_path):
+    marker = tmp_path / "pwned"
+    src = tmp_path / "expert_demos.pkl"
+    src.write_bytes(pickle.dumps([np.zeros(3), Exploit(marker)]))
+    out = tmp_path / "d.npz"
+    script = str(ROOT / "scripts" / "convert_demos.py")
+    cmd = [sys.executable, script, str(src), "--suite", "metaworld", "--task", "hammer"]
+    cmd += ["--demo-path", str(out)]
+    proc = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
+    assert proc.returncode == 1 and "Traceback" not in proc.stderr
+    first, hint = proc.stderr.strip().splitlines()
+    assert first.startswith(f"error: {src}: refusing to load posix.system") and "--debug" in hint
+    assert not marker.exists() and not out.exists()
+
+
 def test_bad_files(tmp_path):
     with pytest.raises(FileNotFoundError):
         load_pickle(tmp_path / "missing.pkl")

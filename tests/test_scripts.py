@@ -181,6 +181,15 @@ def test_a_user_error_is_one_line_and_a_non_zero_exit(tmp_path, script, override
     assert "Traceback" in proc.stderr or "HYDRA_FULL_ERROR" in proc.stderr
 
 
+@pytest.mark.skipif(__import__("torch").cuda.is_available(), reason="this machine has CUDA")
+def test_device_cuda_without_cuda_is_one_line(tmp_path):
+    proc = run("train_rot.py", *TINY, "device=cuda", f"hydra.run.dir={tmp_path / 'r'}", ok=False)
+    assert proc.returncode == 1 and "Traceback" not in proc.stderr
+    first = proc.stderr.strip().splitlines()[-2]
+    assert first.startswith("error: device=cuda but this machine has no CUDA device")
+    assert not (tmp_path / "r" / "eval.csv").exists()
+
+
 def test_unknown_task_is_a_clear_error(tmp_path):
     proc = run("train_rot.py", "task=flip_pancake", f"hydra.run.dir={tmp_path}", ok=False)
     assert proc.returncode != 0 and "flip_pancake" in proc.stderr
