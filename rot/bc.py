@@ -11,7 +11,7 @@ from rot import checkpoint, factory
 from rot.config_check import check_config
 from rot.demos import ExpertSampler
 from rot.eval_episodes import evaluate
-from rot.logger import Logger
+from rot.logger import Logger, progress
 from rot.utils import resolve_device, rng_state, set_seed
 
 
@@ -58,7 +58,8 @@ def pretrain_bc(cfg: DictConfig, run_dir: str | Path) -> tuple[Path, dict[str, f
                     f"bc step {step:>6d} | loss {train['bc/pretrain_loss']:.3g} | success_rate "
                     f"{metrics['eval/success_rate']:.2f} | episode_reward "
                     f"{metrics['eval/episode_reward']:.1f} | "
-                    f"{step / (time.perf_counter() - start):.1f} steps/s",
+                    f"{step / (time.perf_counter() - start):.1f} steps/s | step "
+                    f"{progress(step, cfg.bc_steps, 0, time.perf_counter() - start)}",
                     flush=True,
                 )
         path = factory.bc_checkpoint_file(cfg)

@@ -110,3 +110,24 @@ def summary_line(kind: str, frame: int, metrics: dict[str, float], keys: list[st
             v = metrics[k]
             parts.append(f"{k.split('/')[-1]} {v:.3g}" if isinstance(v, float) else f"{k} {v}")
     return " | ".join(parts)
+
+
+def duration(seconds: float) -> str:
+    """``3h05m``, ``4m20s``, ``12s``; ``?`` when unknown (no rate yet)."""
+    if not seconds < float("inf") or seconds < 0:
+        return "?"
+    s = int(round(seconds))
+    if s >= 3600:
+        return f"{s // 3600}h{s % 3600 // 60:02d}m"
+    if s >= 60:
+        return f"{s // 60}m{s % 60:02d}s"
+    return f"{s}s"
+
+
+def progress(done: int, total: int, done_at_start: int, elapsed: float) -> str:
+    """``done/total (p%), ETA ...``: the rate is this process's (a resumed run counts from its
+    checkpoint), the ETA the time to ``total`` at that rate (an early stop ends sooner)."""
+    rate = (done - done_at_start) / elapsed if elapsed > 0 else 0.0
+    eta = (total - done) / rate if rate > 0 else float("inf")
+    pct = 100.0 * done / total if total > 0 else 100.0
+    return f"{done}/{total} ({pct:.0f}%), ETA {duration(max(eta, 0.0))}"

@@ -19,7 +19,7 @@ from rot.episode_store import EpisodeStore
 from rot.errors import CheckpointError
 from rot.eval_episodes import evaluate
 from rot.eval_schedule import EarlyStop, EvalSchedule
-from rot.logger import Logger, summary_line
+from rot.logger import Logger, progress, summary_line
 from rot.replay import ReplayBuffer
 from rot.utils import resolve_device, rng_state, set_rng_state, set_seed
 from rot.video import VideoRecorder
@@ -220,6 +220,7 @@ class Trainer:
         seed_steps = cfg.num_seed_frames // self.action_repeat
         critic_steps = seed_steps - cfg.critic_warmup_frames // self.action_repeat
         self._stats = _EpisodeStats()
+        self._start_frame = self.frame  # the progress line's rate counts this process's frames
         if self.step > 0 and self._finished():  # resumed a finished run
             try:
                 if not self._final_eval_done():  # killed before it, or a smaller budget now
@@ -375,7 +376,10 @@ class Trainer:
                 "ads/discount",
                 "time/fps",
             ]
-            print(summary_line("train", self.frame, row, keys), flush=True)
+            elapsed = time.perf_counter() - self._stats.start
+            total = int(self.cfg.num_train_frames)
+            done = progress(self.frame, total, self._start_frame, elapsed)
+            print(f"{summary_line('train', self.frame, row, keys)} | frame {done}", flush=True)
             self._next_log += self.cfg.log_every_frames
 
     def close(self) -> None:

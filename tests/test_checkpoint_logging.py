@@ -86,3 +86,12 @@ def test_every_checkpoint_kind_shares_one_layout_and_one_meta_check():
         checkpoint.check_meta(state, {"task": "drawer_close"}, "BC checkpoint x")
     with pytest.raises(CheckpointError, match="was trained for seed=None"):
         checkpoint.check_meta({}, {"seed": 1}, "resume: y")
+
+
+def test_progress_and_eta_by_hand():
+    from rot.logger import duration, progress
+
+    # 3000 of 10000 frames, 1000 of them in this process's 10 s: 100 frames/s, 70 s left
+    assert progress(3000, 10000, 2000, 10.0) == "3000/10000 (30%), ETA 1m10s"
+    assert progress(0, 500, 0, 0.0) == "0/500 (0%), ETA ?"
+    assert duration(3 * 3600 + 5 * 60 + 9) == "3h05m" and duration(12.4) == "12s"
