@@ -31,6 +31,7 @@ test-slow: venv
 lint: venv
 	$(VENV)/bin/ruff check rot scripts tests benchmarks
 	$(VENV)/bin/ruff format --check rot scripts tests benchmarks
+	$(VENV)/bin/mypy
 
 format: venv
 	$(VENV)/bin/ruff format rot scripts tests benchmarks

@@ -23,9 +23,10 @@ from importlib import metadata
 from pathlib import Path
 
 import numpy as np
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import DictConfig
 
 from rot.demos import DemoError, Demos
+from rot.utils import plain_dict
 
 RENDER_VERSION = 1  # bump when the renderer changes what a state looks like
 # Task keys that do not change a frame (a new value must not re-render).
@@ -54,7 +55,7 @@ def _versions() -> dict[str, str]:
 def frames_key(demos: Demos, suite_cfg: DictConfig, task_cfg: DictConfig) -> str:
     """A hex digest of everything the frames depend on: states, seeds, task and suite settings,
     the simulator packages' versions and :data:`RENDER_VERSION`."""
-    task = OmegaConf.to_container(task_cfg, resolve=True)
+    task = plain_dict(task_cfg)
     for k in _NOT_VISUAL:
         task.pop(k, None)
     settings = {

@@ -145,7 +145,7 @@ class ProgressDiscount:
         if n == 1:
             return progress.astype(np.float64)
         scores = [
-            [match_score(demo_costs[a, b], p) for p in progress]
+            [match_score(demo_costs[a, b], int(p)) for p in progress]
             for a in range(n)
             for b in range(n)
             if a != b
@@ -172,6 +172,7 @@ class ProgressDiscount:
     def _advance(self) -> dict[str, float]:
         """ADS's update: one step at a time, at most ``max_progress_delta`` steps, each while
         the agent's score at the current progress reaches the bar."""
+        assert self._reference is not None  # set by observe
         for _ in range(self.max_progress_delta):
             score = self.agent_score(self.progress)
             reference = float(self._reference[self.progress - 1])

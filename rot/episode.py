@@ -52,7 +52,8 @@ class EpisodeBuilder:
     successes: list = field(default_factory=list)
 
     def start(self, ts: TimeStep) -> None:
-        self.__init__()
+        for name in ("features", "pixels", "actions", "env_rewards", "successes"):
+            getattr(self, name).clear()
         self._add_obs(ts)
 
     def _add_obs(self, ts: TimeStep) -> None:

@@ -72,7 +72,7 @@ class EpisodeStore:
         return {"kept": [list(k) for k in self.kept]}
 
     def load_state_dict(self, state: dict) -> None:
-        self.kept = collections.deque(tuple(int(v) for v in k) for k in state["kept"])
+        self.kept = collections.deque((int(i), int(h), int(n)) for i, h, n in state["kept"])
         self._slots = sum(n for _, _, n in self.kept)
 
     def drop_after(self, last_index: int) -> None:

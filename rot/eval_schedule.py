@@ -25,6 +25,8 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
+import numpy as np
+
 from rot.errors import ConfigError
 
 
@@ -76,12 +78,15 @@ class EvalSchedule:
         return frames
 
 
+Curve = Sequence[float] | np.ndarray  # an eval curve's frames or values, (K,)
+
+
 def first_sustained(
-    frames: Sequence[float],
-    values: Sequence[float],
+    frames: Curve,
+    values: Curve,
     threshold: float,
     count: int,
-    dense: Sequence[bool] | None = None,
+    dense: Sequence[bool] | np.ndarray | None = None,
     seed_frames: float = 0,
 ) -> float | None:
     """A run's frames to target from its eval curve, by :class:`EarlyStop`'s rule: the first
@@ -91,13 +96,12 @@ def first_sustained(
     for i, (frame, value) in enumerate(zip(frames, values, strict=True)):
         is_dense = bool(dense[i]) if dense is not None else False
         if stop.observe(int(frame), {"value": float(value)}, is_dense, frame <= seed_frames):
+            assert stop.target_frame is not None
             return float(stop.target_frame)
     return None
 
 
-def last_k_score(
-    frames: Sequence[float], values: Sequence[float], k: int = 3, min_gap: float = 2500
-) -> float:
+def last_k_score(frames: Curve, values: Curve, k: int = 3, min_gap: float = 2500) -> float:
     """Mean of the last ``k`` evals, each at least ``min_gap`` frames before the next one taken
     (walking back from the last eval); fewer than ``k`` if the run has fewer such evals."""
     if len(values) == 0:

@@ -20,6 +20,7 @@ from rot.errors import CheckpointError, ConfigError, MissingFileError
 from rot.obs_spec import ObsSpec
 from rot.rewarders.base import Rewarder, RewarderContext
 from rot.rewarders.ot import ClosestDemoRewarder
+from rot.utils import plain_dict
 
 
 def make_train_eval_envs(cfg: DictConfig, record_eval_pixels: bool = False) -> tuple[Env, Env]:
@@ -64,6 +65,7 @@ def load_task_demos(cfg: DictConfig, env: Env) -> Demos:
     if spec.is_pixels:
         demos = with_frames(demos, cfg.suite, cfg.task, cfg.get("cache_dir"))
         size = spec.frame_shape[1:]
+        assert demos.pixels is not None  # with_frames rendered them
         if tuple(demos.pixels.shape[-2:]) != size:
             raise DemoError(
                 f"{where}: demo frames are {demos.pixels.shape[-2:]}, suite needs {size}"
@@ -169,7 +171,7 @@ def make_rewarder(
         device=device,
         action_dim=agent.action_shape[0],
     )
-    settings = OmegaConf.to_container(cfg.rewarder, resolve=True)
+    settings = plain_dict(cfg.rewarder)
     settings.pop("_target_")
     return cls.build(context, **settings)
 
@@ -192,6 +194,6 @@ def make_discount_schedule(
             f"it needs a trajectory-matching rewarder (sinkhorn_*, temporal_*, context_cost, "
             f"cosine, euclidean, otr), not {type(rewarder).__name__}"
         )
-    settings = OmegaConf.to_container(spec, resolve=True)
+    settings = plain_dict(spec)
     settings.pop("name")
     return ProgressDiscount(horizon=rewarder.demo_obs.shape[1], **settings)

@@ -36,7 +36,7 @@ class CSVLog:
         """Replace the file with ``rows`` under the current header, atomically."""
         tmp = self.path.with_suffix(".csv.tmp")
         with tmp.open("w", newline="") as f:
-            writer = csv.DictWriter(f, fieldnames=self._fields)
+            writer = csv.DictWriter(f, fieldnames=self._fields or [])
             writer.writeheader()
             writer.writerows(rows)
         tmp.replace(self.path)
@@ -47,10 +47,9 @@ class CSVLog:
             self._fields = self._fields + [k for k in row if k not in self._fields]
             self._rewrite(old_rows)
         new = self._fields is None
-        if new:
-            self._fields = list(row)
+        fields = self._fields = list(row) if self._fields is None else self._fields
         with self.path.open("a", newline="") as f:
-            writer = csv.DictWriter(f, fieldnames=self._fields)
+            writer = csv.DictWriter(f, fieldnames=fields)
             if new:
                 writer.writeheader()
             writer.writerow(row)
@@ -87,7 +86,7 @@ class Logger:
 
     def log(self, kind: str, frame: int, step: int, metrics: dict[str, float]) -> None:
         """Log ``metrics`` (namespaced keys) to ``<kind>.csv`` and TensorBoard."""
-        row = {"frame": frame, "step": step}
+        row: dict[str, float] = {"frame": frame, "step": step}
         prefix = f"{kind}/"
         row.update(
             {(k[len(prefix) :] if k.startswith(prefix) else k): v for k, v in metrics.items()}

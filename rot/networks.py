@@ -41,7 +41,7 @@ class PixelEncoder(nn.Module):
             nn.ReLU(),
         )
         side_h, side_w = (h - 3) // 2 + 1 - 6, (w - 3) // 2 + 1 - 6
-        self.repr_dim = num_filters * side_h * side_w
+        self.repr_dim: int = num_filters * side_h * side_w
         self.apply(weight_init)
 
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
@@ -55,13 +55,13 @@ class IdentityEncoder(nn.Module):
         super().__init__()
         if len(obs_shape) != 1:
             raise ValueError(f"IdentityEncoder expects (d,) observations, got {obs_shape}")
-        self.repr_dim = obs_shape[0]
+        self.repr_dim: int = obs_shape[0]
 
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
         return obs
 
 
-def make_encoder(obs_type: str, obs_shape: tuple[int, ...]) -> nn.Module:
+def make_encoder(obs_type: str, obs_shape: tuple[int, ...]) -> PixelEncoder | IdentityEncoder:
     return PixelEncoder(obs_shape) if obs_type == "pixels" else IdentityEncoder(obs_shape)
 
 
@@ -92,7 +92,9 @@ class TruncatedNormal(torch.distributions.Normal):
         clamped = torch.clamp(x, self.low + self.eps, self.high - self.eps)
         return x - x.detach() + clamped.detach()
 
-    def sample(self, clip: float | None = None, sample_shape=()) -> torch.Tensor:
+    def sample(  # type: ignore[override]  # DrQ-v2's clipped sample: clip first
+        self, clip: float | None = None, sample_shape=()
+    ) -> torch.Tensor:
         eps = (
             torch.randn(
                 self._extended_shape(torch.Size(sample_shape)),

@@ -58,7 +58,7 @@ class Run:
     frames: np.ndarray
     values: np.ndarray
     config: dict
-    dense: np.ndarray = field(default=None)  # type: ignore[assignment]
+    dense: np.ndarray = field(default=None)  # type: ignore[arg-type]  # None: all regular
 
     def __post_init__(self) -> None:
         if self.dense is None:  # runs made before the dense evals: every eval is regular
@@ -213,7 +213,8 @@ def aggregate_ci(
     out = {}
     for key, group in _group(runs).items():
         frames, stacked = _stacked(group)
-        out[key] = (frames, *mean_ci(stacked, reps))
+        mean, low, high = mean_ci(stacked, reps)
+        out[key] = (frames, mean, low, high)
     return out
 
 
@@ -243,7 +244,7 @@ def speedup_table(
         }
         others = {m: f for m, f in reach.items() if m != ours and m not in offline}
         reached = {m: f for m, f in others.items() if f is not None}
-        second = min(reached, key=reached.get) if reached else None
+        second = min(reached, key=lambda m: reached[m]) if reached else None
         if second is None and others:
             second = max(others, key=lambda m: last[m])
         rows.append(
@@ -330,7 +331,7 @@ def plot_curves(
     alpha = 0.2 if n_methods <= 4 else 0.08  # many overlapping bands: keep the means readable
     for ax, task in zip(axes[0], panels, strict=True):
         items = (
-            sorted(((task, m), v) for m, v in iqm_curves.items())
+            sorted(((task, m), v) for m, v in (iqm_curves or {}).items())
             if task not in tasks
             else sorted(kv for kv in curves.items() if kv[0][0] == task)
         )

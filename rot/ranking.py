@@ -198,7 +198,7 @@ def iqm_curves(runs: list[Run], reps: int = 1000) -> dict[str, tuple[np.ndarray,
     by_method: dict[str, dict[str, list[Run]]] = defaultdict(lambda: defaultdict(list))
     for r in online_runs(runs):
         by_method[r.method][r.task].append(r)
-    out = {}
+    out: dict[str, tuple[np.ndarray, ...]] = {}
     for method, per_task in by_method.items():
         group = [r for rs in per_task.values() for r in rs]
         frames = sorted(set.intersection(*(set(r.frames.tolist()) for r in group)))

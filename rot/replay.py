@@ -83,7 +83,7 @@ class ReplayBuffer:
         self.nstep, self.gamma = nstep, discount
         self.frame_stack = obs_spec.frame_stack
         self.device = torch.device(device)
-        self.obs = np.empty((self.capacity, *self.obs_shape), dtype=obs_spec.dtype)
+        self.obs: np.ndarray = np.empty((self.capacity, *self.obs_shape), dtype=obs_spec.dtype)
         self.action = np.zeros((self.capacity, action_dim), dtype=np.float32)
         self.reward = np.zeros(self.capacity, dtype=np.float32)
         # sum_{k >= t} gamma^(k-t) r_k to the episode's end, unscaled, with the discount at add time
@@ -200,9 +200,10 @@ class ReplayBuffer:
         idx = self.sample_indices(batch_size)
         slots, weights, bootstrap, next_idx = self.nstep_window(idx)
         dev = self.device
+        ret: torch.Tensor
         if transition_reward is None:
-            ret = self._stored_returns(slots, weights, reward_scale)
-            ret = torch.from_numpy(ret).to(dev, non_blocking=True)
+            stored = self._stored_returns(slots, weights, reward_scale)
+            ret = torch.from_numpy(stored).to(dev, non_blocking=True)
         else:
             flat = slots.reshape(-1)
             r = transition_reward(

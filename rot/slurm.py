@@ -24,6 +24,8 @@ from typing import Any
 from hydra.experimental.callback import Callback
 from omegaconf import DictConfig, OmegaConf
 
+from rot.utils import plain_dict
+
 log = logging.getLogger(__name__)
 SLURM_LAUNCHER = "hydra_plugins.hydra_submitit_launcher.submitit_launcher.SlurmLauncher"
 _RANGE = re.compile(r"^(\d+)(?:-(\d+))?$")
@@ -136,7 +138,7 @@ def executor(launcher: DictConfig, folder: str | Path):
     import submitit
     from hydra_plugins.hydra_submitit_launcher.config import BaseQueueConf
 
-    params = OmegaConf.to_container(launcher, resolve=True)
+    params = plain_dict(launcher)
     params.pop("_target_", None)
     params.pop("submitit_folder", None)
     max_num_timeout = params.pop("max_num_timeout", 0)

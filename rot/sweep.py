@@ -86,8 +86,10 @@ class BCCheckpoints(Callback):
             (overrides, str(root / f"{i}_bc_{_run_name(overrides)}"), str(path))
             for i, (path, overrides) in enumerate(commands.items())
         ]
-        for _, run_dir, path in runs:
-            print(f"[sweep] pretraining the missing BC checkpoint {path} ({run_dir})", flush=True)
+        for _, run_dir, bc_path in runs:
+            print(
+                f"[sweep] pretraining the missing BC checkpoint {bc_path} ({run_dir})", flush=True
+            )
         from rot.slurm import is_slurm, run_jobs
 
         if is_slurm(config.hydra.launcher):  # as SLURM jobs, with the sweep's resources

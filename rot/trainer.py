@@ -21,6 +21,7 @@ from rot.eval_episodes import evaluate
 from rot.eval_schedule import EarlyStop, EvalSchedule
 from rot.logger import Logger, progress, summary_line
 from rot.replay import ReplayBuffer
+from rot.rewarders.base import LearnedRewarder
 from rot.utils import resolve_device, rng_state, set_rng_state, set_seed
 from rot.video import VideoRecorder
 
@@ -90,7 +91,7 @@ class Trainer:
         self._last_eval: dict[str, float] = {}
         self._start_eval: dict[str, float] = {}  # the frame-0 eval: the BC start
         self._next_log = 0
-        if resume is not None:
+        if resume is not None and resume_from is not None:
             self._restore(resume, Path(resume_from))
         purge = self.frame + 1 if resume is not None else None  # TensorBoard drops later events
         self.logger = Logger(self.run_dir, use_tensorboard=cfg.use_tensorboard, purge_step=purge)
@@ -303,15 +304,20 @@ class Trainer:
         learned_reward = rewarder.recomputes_rewards
         bc_term = self.agent.needs_expert_batch and update_actor
         with self._stats.timed("sample"):
-            reward_fn = rewarder.transition_rewards if learned_reward else None
+            reward_fn = (
+                rewarder.transition_rewards if isinstance(rewarder, LearnedRewarder) else None
+            )
             batch = self.replay.sample(
                 self.cfg.batch_size, reward_fn, rewarder.replay_scale, self.agent.needs_mc_return
             )
             expert = None
             if bc_term or learned_reward:
+                if self.expert is None:
+                    raise ValueError("the BC term and a learned reward need the demos")
                 expert = self.expert.sample(self.cfg.expert_batch_size)
-        metrics = {}
+        metrics: dict[str, float] = {}
         if learned_reward:  # e.g. DAC's discriminator: one step per agent update
+            assert isinstance(rewarder, LearnedRewarder) and expert is not None
             with self._stats.timed("reward_update"):
                 metrics = rewarder.update(batch.obs, batch.action, expert.obs, expert.action)
         with self._stats.timed("update"):

@@ -6,6 +6,7 @@ import ctypes
 import logging
 import os
 import random
+from typing import Any
 
 import numpy as np
 import torch
@@ -67,7 +68,8 @@ def tune_malloc(enabled: bool = True, trim_threshold: int = 1 << 30) -> bool:
 
 def rng_state() -> dict:
     """Global RNG states as tensors and plain types (loadable with ``weights_only=True``)."""
-    name, keys, pos, has_gauss, cached = np.random.get_state()
+    legacy: Any = np.random.get_state()  # the legacy 5-tuple
+    name, keys, pos, has_gauss, cached = legacy
     state = {
         "python": random.getstate(),
         "numpy": {
@@ -100,3 +102,13 @@ def set_rng_state(state: dict) -> None:
     torch.set_rng_state(state["torch"])
     if "cuda" in state and torch.cuda.is_available():
         torch.cuda.set_rng_state_all(state["cuda"])
+
+
+def plain_dict(cfg) -> dict[str, Any]:
+    """A config node as a plain ``dict`` (interpolations resolved)."""
+    from omegaconf import OmegaConf
+
+    out = OmegaConf.to_container(cfg, resolve=True)
+    if not isinstance(out, dict):
+        raise TypeError(f"expected a mapping config node, got {type(out).__name__}")
+    return {str(k): v for k, v in out.items()}

@@ -30,7 +30,8 @@ class VideoRecorder:
         path = self.directory / f"{name}.mp4"
         h, w = self.frames[0].shape[:2]
         size = (w * self.upscale, h * self.upscale)
-        writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"mp4v"), self.fps, size)
+        fourcc = cv2.VideoWriter_fourcc(*"mp4v")  # type: ignore[attr-defined]
+        writer = cv2.VideoWriter(str(path), fourcc, self.fps, size)
         for f in self.frames:
             writer.write(cv2.resize(f[:, :, ::-1], size, interpolation=cv2.INTER_NEAREST))
         writer.release()

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import copy
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import torch
@@ -50,8 +51,6 @@ def _set_requires_grad(module: nn.Module, flag: bool) -> None:
 
 def _make_adam(params, lr: float) -> torch.optim.Optimizer:
     params = list(params)
-    if not params:
-        return None
     try:
         return torch.optim.Adam(params, lr=lr, fused=True)
     except (RuntimeError, TypeError):  # pragma: no cover - device without fused Adam
@@ -185,17 +184,18 @@ class DDPGAgent:
         self.aug = RandomShiftsAug(augmentation_pad if obs_type == "pixels" else 0)
         self.bf16_encoder = bool(bf16_encoder) and obs_type == "pixels"
 
-        self.encoder_opt = _make_adam(self.encoder.parameters(), lr)
+        encoder_params = list(self.encoder.parameters())  # none for features
+        self.encoder_opt = _make_adam(encoder_params, lr) if encoder_params else None
         self.actor_opt = _make_adam(self.actor.parameters(), lr)
         self.critic_opt = _make_adam(self.critic.parameters(), lr)
         # Frozen copy of the BC policy (soft Q-filter); set by load_bc.
         self.bc_encoder: nn.Module | None = None
-        self.bc_actor: nn.Module | None = None
+        self.bc_actor: Actor | None = None
         if self.residual_scale > 0:
             self._zero_offset()
         # The evaluated average of encoder + actor (eval_actor=ema); synced by load_bc.
         self.encoder_ema: nn.Module | None = None
-        self.actor_ema: nn.Module | None = None
+        self.actor_ema: Actor | None = None
         if self.eval_actor == "ema":
             self._sync_ema()
         self.train(True)
@@ -226,7 +226,10 @@ class DDPGAgent:
             raise ValueError(f"policy {policy!r} unknown; this agent has {self.eval_policies}")
         obs_t = self._obs_tensor(obs).unsqueeze(0)
         ema = eval_mode and self.actor_ema is not None and policy != "live"
-        encoder, actor = (self.encoder_ema, self.actor_ema) if ema else (self.encoder, self.actor)
+        encoder: nn.Module = self.encoder
+        actor: nn.Module = self.actor
+        if ema and self.encoder_ema is not None and self.actor_ema is not None:
+            encoder, actor = self.encoder_ema, self.actor_ema
         h = self._encode(encoder, obs_t)
         std = self._stddev(step)
         dist = actor(h, std)
@@ -252,7 +255,7 @@ class DDPGAgent:
         """The policies an eval plays: the agent's first; with IBRL acting the actor alone
         (``actor``); with the EMA eval actor the live weights (``live``). The others cost an
         eval each and change nothing in training (evals act without randomness)."""
-        extra = ("actor",) if self.ibrl_act != "none" else ()
+        extra: tuple[str, ...] = ("actor",) if self.ibrl_act != "none" else ()
         extra += ("live",) if self.actor_ema is not None else ()
         return ("agent", *extra)
 
@@ -276,7 +279,7 @@ class DDPGAgent:
 
     def _bc_action(self, obs: torch.Tensor) -> torch.Tensor:
         """The frozen BC policy's mean action ``(B, A)`` on (augmented) observations."""
-        if self.bc_actor is None:
+        if self.bc_actor is None or self.bc_encoder is None:
             raise ValueError(
                 "IBRL selection and the residual act through the BC policy: call "
                 "load_bc(<BC checkpoint>) first"
@@ -379,6 +382,7 @@ class DDPGAgent:
     def _zero_offset(self) -> None:
         """Zero the actor's last layer (the residual's offset starts at tanh(0) = 0)."""
         last = self.actor.policy[-1]
+        assert isinstance(last, nn.Linear)
         nn.init.zeros_(last.weight)
         nn.init.zeros_(last.bias)
 
@@ -392,10 +396,12 @@ class DDPGAgent:
 
     @torch.no_grad()
     def _update_ema(self) -> None:
+        assert self.encoder_ema is not None and self.actor_ema is not None
         for ema, live in ((self.encoder_ema, self.encoder), (self.actor_ema, self.actor)):
-            dst = list(ema.parameters())
+            dst: list[torch.Tensor] = list(ema.parameters())
+            src: list[torch.Tensor] = list(live.parameters())
             if dst:
-                torch._foreach_lerp_(dst, list(live.parameters()), self.eval_actor_tau)
+                torch._foreach_lerp_(dst, src, self.eval_actor_tau)
 
     # ------------------------------------------------------------------ RL (phase 2)
     def update(
@@ -571,7 +577,7 @@ class DDPGAgent:
         the Q-filter or the replay-state pull needs it."""
         if not self.regularizer.needs_reference_policy:
             return None
-        if self.bc_actor is None:
+        if self.bc_actor is None or self.bc_encoder is None:
             raise ValueError(
                 "the soft Q-filter and a pull toward the BC policy need the BC policy: call "
                 "load_bc(<BC checkpoint>) first"
@@ -583,7 +589,11 @@ class DDPGAgent:
         self, bc_action: torch.Tensor | None, replay_action: torch.Tensor | None
     ) -> torch.Tensor:
         """The replay-state pull's target actions ``(B, A)`` (``policy_reg_target``)."""
-        if self.regularizer.policy_reg_target == "bc_policy":
+        reg = self.regularizer
+        assert isinstance(reg, BCRegularizer)  # a pull is a BC term's
+        if reg.policy_reg_target == "bc_policy":
+            if bc_action is None:
+                raise ValueError("policy_reg_target=bc_policy needs the BC policy's actions")
             return bc_action
         if replay_action is None:
             raise ValueError("policy_reg_target=replay_action needs the batch's actions")
@@ -597,13 +607,13 @@ class DDPGAgent:
 
     @torch.no_grad()
     def soft_update_target(self) -> None:
-        src = list(self.critic.parameters())
-        dst = list(self.critic_target.parameters())
+        src: list[torch.Tensor] = list(self.critic.parameters())
+        dst: list[torch.Tensor] = list(self.critic_target.parameters())
         torch._foreach_lerp_(dst, src, self.critic_target_tau)
 
     # ------------------------------------------------------------------ state
     def state_dict(self) -> dict:
-        state = {
+        state: dict[str, Any] = {
             "encoder": self.encoder.state_dict(),
             "actor": self.actor.state_dict(),
             "critic": self.critic.state_dict(),
@@ -615,10 +625,10 @@ class DDPGAgent:
             state["encoder_opt"] = self.encoder_opt.state_dict()
         if self.first_actor_step is not None:
             state["first_actor_step"] = self.first_actor_step
-        if self.bc_actor is not None:
+        if self.bc_actor is not None and self.bc_encoder is not None:
             state["bc_encoder"] = self.bc_encoder.state_dict()
             state["bc_actor"] = self.bc_actor.state_dict()
-        if self.actor_ema is not None:
+        if self.actor_ema is not None and self.encoder_ema is not None:
             state["encoder_ema"] = self.encoder_ema.state_dict()
             state["actor_ema"] = self.actor_ema.state_dict()
         return state
@@ -637,6 +647,6 @@ class DDPGAgent:
             self.load_bc({"encoder": state["bc_encoder"], "actor": state["bc_actor"]}, init=False)
         if self.actor_ema is not None:
             self._sync_ema()  # a checkpoint without the average: start it here
-            if "actor_ema" in state:
+            if "actor_ema" in state and self.encoder_ema is not None:
                 self.encoder_ema.load_state_dict(state["encoder_ema"])
                 self.actor_ema.load_state_dict(state["actor_ema"])

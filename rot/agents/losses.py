@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import cast
 
 import torch
 import torch.nn.functional as F
@@ -52,7 +53,7 @@ def critic_loss(
     qs: Sequence[torch.Tensor], target: torch.Tensor
 ) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
     """``sum_i MSE(Q_i, y)`` over the heads; all ``(B, 1)``, target detached by the caller."""
-    loss = sum(F.mse_loss(q, target) for q in qs)
+    loss = cast(torch.Tensor, sum(F.mse_loss(q, target) for q in qs))
     return loss, {
         "train/critic_loss": loss.detach(),
         "train/critic_q1": qs[0].detach().mean(),
@@ -84,7 +85,8 @@ def conservative_penalty(
     """
     if floor is not None:
         q_policy = [torch.maximum(q, floor) for q in q_policy]
-    return sum(p - d for p, d in zip(q_policy, q_data, strict=True)).mean()
+    gap = cast(torch.Tensor, sum(p - d for p, d in zip(q_policy, q_data, strict=True)))
+    return gap.mean()
 
 
 def bc_loss(

@@ -37,6 +37,7 @@ class NoRegularizer:
 
     active = False
     needs_reference_policy = False
+    schedule_clock = "first_update"  # no schedule: the agent's clock reads it all the same
 
 
 class BCRegularizer:

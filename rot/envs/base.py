@@ -124,6 +124,7 @@ class Env:
         self.episode_steps = -(-episode_frames // action_repeat)  # agent steps per episode
         self.action_shape = (suite_env.action_dim,)
         if obs_type == "pixels":
+            assert img_size is not None  # checked above
             self.obs_spec = ObsSpec.pixels(img_size, frame_stack)
         else:
             self.obs_spec = ObsSpec.features(suite_env.features_dim)
@@ -136,8 +137,9 @@ class Env:
             pixels = self.suite_env.render()
             self.render_seconds += time.perf_counter() - t0
         if self.obs_spec.is_pixels:
-            if pixels.shape != self.obs_spec.frame_shape:
-                raise ValueError(f"frames are {pixels.shape}, expected {self.obs_spec.frame_shape}")
+            if pixels is None or pixels.shape != self.obs_spec.frame_shape:
+                shape = None if pixels is None else pixels.shape
+                raise ValueError(f"frames are {shape}, expected {self.obs_spec.frame_shape}")
             # online frame stacking: the rule of rot.obs_spec.stack_frames (first frame repeated)
             if first:
                 self._frames.extend([pixels] * self.frame_stack)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from rot.envs.base import SuiteEnv
@@ -33,7 +35,7 @@ class DMCEnv(SuiteEnv):
             sum(int(np.prod(v.shape)) for v in self._env.observation_spec().values())
         )
         self.camera, self.img_size = camera, img_size
-        self._camera = None
+        self._camera: Any = None  # dm_control Camera, made on first use
 
     @staticmethod
     def _flat(observation) -> np.ndarray:

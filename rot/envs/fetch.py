@@ -8,6 +8,8 @@ the episode begins (FetchReach's own start is always the same).
 
 from __future__ import annotations
 
+from typing import Any, cast
+
 import numpy as np
 
 from rot.envs.base import SuiteEnv
@@ -45,7 +47,7 @@ class FetchEnv(SuiteEnv):
             raise ConfigError(f"unknown Fetch task {env_id!r}; known: {list(TASKS)}")
         gym.register_envs(gymnasium_robotics)
         self._env = gym.make(env_id, disable_env_checker=True)
-        self._u = self._env.unwrapped
+        self._u: Any = cast(Any, self._env.unwrapped)  # MujocoRobotEnv: model, data, _sample_goal
         self.env_id = env_id
         self.goal = None if goal is None else np.asarray(goal, dtype=np.float64)
         if self.goal is not None:
@@ -54,9 +56,9 @@ class FetchEnv(SuiteEnv):
         self._seed: int | None = seed
         self._rng = np.random.default_rng(seed)
         self.start_jitter_steps = start_jitter_steps
-        space = self._env.observation_space
+        space: Any = self._env.observation_space  # a Dict space
         self.features_dim = int(space["observation"].shape[0] + space["desired_goal"].shape[0])
-        self.action_dim = int(self._env.action_space.shape[0])
+        self.action_dim = int(self._env.action_space.shape[0])  # type: ignore[index]
         self._renderer = FastRenderer(self._u.model, img_size, _free_camera(camera))
         self._obs: dict | None = None
 
@@ -91,6 +93,8 @@ class FetchEnv(SuiteEnv):
         """Scripted controllers: reach; push from behind the block along the block-to-goal line;
         hover, descend, grasp, carry."""
         obs = self._obs
+        if obs is None:
+            raise RuntimeError("expert_action before reset")
         grip, goal = obs["observation"][:3], obs["desired_goal"]
         if self.env_id == "FetchReach-v4":
             return _move(grip, goal, gripper=0.0)

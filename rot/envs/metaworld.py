@@ -44,8 +44,8 @@ class MetaWorldEnv(SuiteEnv):
         self._tasks = benchmark.train_tasks
         self._rng = np.random.default_rng(seed)
         self.env_name = env_name
-        self.features_dim = int(self._env.observation_space.shape[0])
-        self.action_dim = int(self._env.action_space.shape[0])
+        self.features_dim = int(self._env.observation_space.shape[0])  # type: ignore[index]
+        self.action_dim = int(self._env.action_space.shape[0])  # type: ignore[index]
         self._renderer = FastRenderer(
             self._env.model, img_size, camera, rotate_180=camera.startswith("corner")
         )
@@ -68,7 +68,7 @@ class MetaWorldEnv(SuiteEnv):
         if not hasattr(self, "_policy"):
             from metaworld.policies import ENV_POLICY_MAP
 
-            self._policy = ENV_POLICY_MAP[self.env_name]()
+            self._policy = ENV_POLICY_MAP[self.env_name]()  # type: ignore[abstract]
         return np.clip(self._policy.get_action(self._obs), -1.0, 1.0).astype(np.float32)
 
     def render(self) -> np.ndarray:

@@ -10,6 +10,8 @@ action reads them, so even an ``mj_forward`` on the live data would change the d
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 STATE_FIELDS = ("qpos", "qvel", "act", "mocap_pos", "mocap_quat")
@@ -53,7 +55,7 @@ class FastRenderer:
         self.img_size = img_size
         self.camera = camera
         self.rotate_180 = rotate_180
-        self._renderer = None
+        self._renderer: Any = None  # mujoco.Renderer, made on first use
         self._data = None  # the private MjData frames are drawn from
 
     def _make(self):

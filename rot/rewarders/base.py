@@ -105,7 +105,9 @@ class EnvRewarder(Rewarder):
     uses_demos = False
 
     @classmethod
-    def build(cls, context: RewarderContext) -> EnvRewarder:
+    def build(cls, context: RewarderContext, **settings) -> EnvRewarder:
+        if settings:
+            raise ValueError(f"the env rewarder has no settings, got {sorted(settings)}")
         return cls()
 
     def relabel(

@@ -104,6 +104,8 @@ class DACRewarder(TargetFeatureRewarder, LearnedRewarder):
     @classmethod
     def build(cls, context: RewarderContext, **settings) -> DACRewarder:
         c = context
+        if c.demo_obs is None:
+            raise ValueError("DAC's discriminator trains on the demos: the context has none")
         return cls(
             c.demo_obs, c.feature_processor, c.obs_spec, c.device,
             action_dim=c.action_dim, **settings,
@@ -194,8 +196,8 @@ class DACRewarder(TargetFeatureRewarder, LearnedRewarder):
         self.count_frames(frames, feature_processor)
         obs = self.episode_observations(episode)
         action = torch.as_tensor(episode.actions, device=self.device)
-        rewards = self.transition_rewards(obs[:-1], action, obs[1:])
-        rewards = rewards.cpu().numpy().astype(np.float32)
+        scored = self.transition_rewards(obs[:-1], action, obs[1:])
+        rewards = scored.cpu().numpy().astype(np.float32)
         if not np.all(np.isfinite(rewards)):
             bad = int((~np.isfinite(rewards)).sum())
             raise FloatingPointError(f"DAC rewards are not finite ({bad} of {len(rewards)})")

@@ -30,12 +30,6 @@ class TargetFeatureRewarder(Rewarder):
         encode_batch_size: chunk size when encoding observations.
     """
 
-    @classmethod
-    def build(cls, context: RewarderContext, **settings) -> TargetFeatureRewarder:
-        """``cls(demo_obs, feature_processor, obs_spec, device, **settings)``."""
-        c = context
-        return cls(c.demo_obs, c.feature_processor, c.obs_spec, c.device, **settings)
-
     def __init__(
         self,
         feature_processor: nn.Module,
@@ -68,8 +62,8 @@ class TargetFeatureRewarder(Rewarder):
     def count_frames(self, frames: int, feature_processor: nn.Module) -> None:
         """Add an episode's frames; refresh the target once ``target_update_frames`` are reached."""
         self.frames_since_refresh += frames
-        due = self.target_update_frames is not None
-        if due and self.frames_since_refresh >= self.target_update_frames:
+        every = self.target_update_frames
+        if every is not None and self.frames_since_refresh >= every:
             self.refresh(feature_processor)
 
     def episode_observations(self, episode: Episode) -> torch.Tensor:
@@ -110,6 +104,14 @@ class DemoFeatureRewarder(TargetFeatureRewarder):
         feature_processor, obs_spec, device, target_update_frames, encode_batch_size: as
             :class:`TargetFeatureRewarder`.
     """
+
+    @classmethod
+    def build(cls, context: RewarderContext, **settings) -> DemoFeatureRewarder:
+        """``cls(demo_obs, feature_processor, obs_spec, device, **settings)``."""
+        c = context
+        if c.demo_obs is None:
+            raise ValueError(f"{cls.__name__} scores against demos: the context has none")
+        return cls(c.demo_obs, c.feature_processor, c.obs_spec, c.device, **settings)
 
     def __init__(
         self,
