@@ -7,7 +7,8 @@
 #   CODE=<frozen worktree> bash benchmarks/levers_pilot.sh
 #   ARMS="ibrl residual" CODE=... bash benchmarks/levers_pilot.sh     # some arms only
 #
-# Rerun the same command to continue (finished runs return at once, killed ones resume). Runs:
+# Rerun the same command to continue (finished runs return at once, killed ones resume;
+# KEEP=<committed evals.csv> also skips the runs done there, for when runs/ was lost). Runs:
 # $OUT/sweep/<task>_<arm>_s<seed>; logs: $OUT/logs. The BC checkpoints are shared with the paper
 # table's (the same BC config), pretrained where missing.
 set -euo pipefail
@@ -35,7 +36,7 @@ declare -A ARM=(
   [ibrl_soft]="agent.ibrl_act=soft agent.ibrl_bootstrap=soft"
 )
 ARMS=${ARMS:-rot ibrl residual cal_ql ensemble warmup cql layernorm utd2 ibrl_soft}
-export PYTHONPATH=$CODE OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 PY CODE OUT
+export PYTHONPATH=$CODE OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 PY CODE OUT KEEP=${KEEP:-}
 export COMMON="suite=metaworld obs_type=features num_demos=1 device=cpu agent.hidden_dim=256 \
 weights_dir=$WEIGHTS use_tensorboard=false"
 mkdir -p "$OUT/logs"
@@ -52,13 +53,20 @@ run() {  # arm task seed overrides...
   local arm=$1 task=$2 seed=$3
   shift 3
   local name=${task}_${arm}_s$seed
+  if kept "$arm" "$task" "$seed"; then echo "kept $name (in $KEEP)"; return; fi
   # shellcheck disable=SC2086
   $PY "$CODE/scripts/train_rot.py" $COMMON task="$task" seed="$seed" method=rot "$@" \
       num_train_frames=50000 eval_every_frames=5000 dense_eval_every_frames=1000 \
       dense_eval_frames=8000 save_every_frames=10000 hydra.run.dir="$OUT/sweep/$name" \
       >> "$OUT/logs/$name.log" 2>&1 && echo "done $name" || echo "FAILED $name (see $OUT/logs/$name.log)"
 }
-export -f run
+kept() {  # group task seed: is the run done in $KEEP (a committed tidy evals.csv)?
+  [ -n "${KEEP:-}" ] && [ -f "$KEEP" ] && python3 -c 'import csv, sys
+want = tuple(sys.argv[2:])
+rows = csv.DictReader(open(sys.argv[1]))
+sys.exit(0 if any((r["group"], r["task"], r["seed"]) == want for r in rows) else 1)' "$KEEP" "$@"
+}
+export -f run kept
 for arm in $ARMS; do
   [ -n "${ARM[$arm]+x}" ] || { echo "unknown arm $arm; known: ${!ARM[*]}" >&2; exit 2; }
   for task in $TASKS; do

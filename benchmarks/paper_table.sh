@@ -10,7 +10,8 @@
 #   METHOD=rot bash benchmarks/paper_table.sh                             # another method
 #
 # Rerun the same command to continue: finished runs return at once, killed ones resume from their
-# last checkpoint. Each job's console goes to $OUT/logs/<task>_<method>_s<seed>.log.
+# last checkpoint; KEEP=<committed evals.csv> also skips the runs done there (runs/ lost).
+# Each job's console goes to $OUT/logs/<task>_<method>_s<seed>.log.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
@@ -22,7 +23,7 @@ JOBS=${JOBS:-2}
 OUT=$(realpath -m "${OUT:-$ROOT/runs/bench/paper_table}")
 # task:paper frames (Table 3):eval spacing
 TABLE=${TABLE:-drawer_close:20000:5000 hammer:200000:10000 door_open:400000:10000 bin_picking:700000:10000 door_unlock:1000000:10000}
-export PYTHONPATH=$CODE OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 PY CODE METHOD OUT
+export PYTHONPATH=$CODE OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 PY CODE METHOD OUT KEEP=${KEEP:-}
 export COMMON="suite=metaworld obs_type=features num_demos=1 device=cpu agent.hidden_dim=256 \
 weights_dir=$OUT/weights use_tensorboard=false ${EXTRA:-}"
 mkdir -p "$OUT/logs"
@@ -39,6 +40,7 @@ done
 run() {  # task paper_frames eval_every seed
   local task=$1 frames=$2 every=$3 seed=$4
   local name=${task}_${METHOD}_s$seed
+  if kept "$METHOD" "$task" "$seed"; then echo "kept $name (in $KEEP)"; return; fi
   # shellcheck disable=SC2086
   $PY "$CODE/scripts/train_rot.py" $COMMON task="$task" seed="$seed" method="$METHOD" \
       num_train_frames=$((frames + 2 * every)) eval_every_frames="$every" \
@@ -46,7 +48,13 @@ run() {  # task paper_frames eval_every seed
       save_every_frames=10000 hydra.run.dir="$OUT/sweep/$name" >> "$OUT/logs/$name.log" 2>&1 \
       && echo "done $name" || echo "FAILED $name (see $OUT/logs/$name.log)"
 }
-export -f run
+kept() {  # group task seed: is the run done in $KEEP (a committed tidy evals.csv)?
+  [ -n "${KEEP:-}" ] && [ -f "$KEEP" ] && python3 -c 'import csv, sys
+want = tuple(sys.argv[2:])
+rows = csv.DictReader(open(sys.argv[1]))
+sys.exit(0 if any((r["group"], r["task"], r["seed"]) == want for r in rows) else 1)' "$KEEP" "$@"
+}
+export -f run kept
 for entry in $TABLE; do
   IFS=: read -r task frames every <<< "$entry"
   for seed in $SEEDS; do echo "$task $frames $every $seed"; done
