@@ -84,3 +84,53 @@ def test_ads_progress_on_cuda_equals_the_cpus():
         trace[device] = rows
     assert trace["cuda"] == trace["cpu"]
     assert trace["cpu"][2]["ads/progress"] > trace["cpu"][0]["ads/progress"]  # demos advance it
+
+
+LEVERS = {  # issue 27's agent levers: one update's metrics and the next act, on both devices
+    "default": {},
+    "ibrl": {"ibrl_act": "soft", "ibrl_bootstrap": "hard"},
+    "residual": {"residual_scale": 0.2},
+    "ensemble": {"num_critics": 4, "target_min_of": 2, "critic_layer_norm": True},
+    "cal_ql": {"conservative_weight": 0.5, "conservative_floor": "mc_return"},
+    "ema": {"eval_actor": "ema"},
+}
+
+
+@pytest.mark.parametrize("name", list(LEVERS))
+def test_lever_updates_on_cuda_equal_the_cpus(name):
+    """The same weights and batch on both devices give the same update metrics and actions
+    (within float tolerance; the draws are made on the CPU and moved)."""
+    import copy
+
+    from rot.agents import DDPGAgent, ExpertBatch
+    from rot.agents.regularizers import QFilter
+    from rot.replay import Batch
+
+    g = torch.Generator().manual_seed(0)
+    b = 32
+    data = [torch.randn(b, 6, generator=g) for _ in range(3)]
+    act = torch.rand(b, 2, generator=g) * 2 - 1
+    reward, mc = torch.randn(b, 1, generator=g), torch.randn(b, 1, generator=g)
+    out = {}
+    ref = None
+    for device in ("cpu", "cuda"):
+        agent = DDPGAgent((6,), (2,), "features", device, hidden_dim=32, feature_dim=8,
+                          regularizer=QFilter(), stddev_schedule=0.0, **LEVERS[name])  # fmt: skip
+        if ref is None:
+            ref = copy.deepcopy(agent.state_dict())
+            bc = copy.deepcopy(
+                {"encoder": agent.encoder.state_dict(), "actor": agent.actor.state_dict()}
+            )
+        agent.load_state_dict(ref)
+        agent.load_bc(copy.deepcopy(bc), init=False)
+        on = [x.to(device) for x in data]
+        batch = Batch(on[0], act.to(device), reward.to(device), torch.full((b, 1), 0.97,
+                      device=device), on[1], mc.to(device))  # fmt: skip
+        expert = ExpertBatch(on[2], act.to(device))
+        torch.manual_seed(1)  # the same draws (soft choice, subsets) on each device's CPU RNG
+        metrics = agent.update(batch, expert, 0)
+        out[device] = (metrics, agent.act(data[0][0].numpy(), 0, eval_mode=True))
+    (m_cpu, a_cpu), (m_gpu, a_gpu) = out["cpu"], out["cuda"]
+    for k, v in m_cpu.items():
+        assert m_gpu[k] == pytest.approx(v, rel=1e-4, abs=1e-5), k
+    np.testing.assert_allclose(a_gpu, a_cpu, rtol=1e-4, atol=1e-5)
