@@ -10,7 +10,7 @@
 #
 # Everything it writes is under $ROT_SLURM_DIR (default /tmp/rot_slurm): slurm.conf with the
 # machine's real cores and memory (`slurmd -C`), one partition `debug`, no accounting
-# (accounting_storage/none: sacct has nothing to report; README "On a cluster"), state, logs.
+# (accounting_storage/none: sacct has nothing to report; docs/cluster.md), state, logs.
 # No file under /etc is changed; munge uses the key its package made. Exit status 2 with a
 # one-line reason on stderr when a cluster cannot be brought up here (not root, no packages).
 set -euo pipefail

@@ -1,4 +1,4 @@
-# SLURM through submitit (README "On a cluster"):
+# SLURM through submitit (docs/cluster.md):
 #   python scripts/train_rot.py -m hydra/launcher=slurm method=rot,ot seed=1,2,3
 # One job per run, as one job array. Each job's resources follow the sweep's obs_type from
 # `slurm` in cfgs/common.yaml (features: one core, no GPU; pixels: a GPU), so a sweep over
