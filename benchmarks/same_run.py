@@ -152,6 +152,11 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--old", type=Path, required=True, help="a checkout of the other commit")
     parser.add_argument("--cases", nargs="+", default=list(CASES), choices=list(CASES))
+    parser.add_argument(
+        "--same-overrides",
+        action="store_true",
+        help="give the other checkout the new overrides too (it has today's keys)",
+    )
     args = parser.parse_args()
     print("| case | eval rows | train rows | identical |\n|---|---|---|---|", flush=True)
     all_same = True
@@ -160,7 +165,10 @@ def main() -> None:
             new, old = CASES[name]
             runs = [
                 _run(code, Path(tmp) / side / name, ov)
-                for side, code, ov in (("new", ROOT, new), ("old", args.old, old or new))
+                for side, code, ov in (
+                    ("new", ROOT, new),
+                    ("old", args.old, new if args.same_overrides else old or new),
+                )
             ]
             same = {}
             for log in ("eval.csv", "train.csv"):
