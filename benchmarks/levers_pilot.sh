@@ -37,18 +37,13 @@ declare -A ARM=(
 )
 ARMS=${ARMS:-rot ibrl residual cal_ql ensemble warmup cql layernorm utd2 ibrl_soft}
 export PYTHONPATH=$CODE OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 PY CODE OUT KEEP=${KEEP:-}
+export WEIGHTS
 export COMMON="suite=metaworld obs_type=features num_demos=1 device=cpu agent.hidden_dim=256 \
 weights_dir=$WEIGHTS use_tensorboard=false"
 mkdir -p "$OUT/logs"
-for task in $TASKS; do
-  for seed in $SEEDS; do
-    if [ ! -f "$WEIGHTS/metaworld_features/$task/seed$seed/bc.pt" ]; then
-      # shellcheck disable=SC2086  # COMMON: overrides split on spaces
-      $PY "$CODE/scripts/pretrain_bc.py" $COMMON task="$task" seed="$seed" \
-          hydra.run.dir="$OUT/bc/${task}_s$seed" > "$OUT/logs/bc_${task}_s$seed.log" 2>&1
-    fi
-  done
-done
+# shellcheck source=benchmarks/study_lib.sh
+source "$ROOT/benchmarks/study_lib.sh"
+pretrain_missing_bc "$TASKS" "$SEEDS"
 run() {  # arm task seed overrides...
   local arm=$1 task=$2 seed=$3
   shift 3
@@ -59,12 +54,6 @@ run() {  # arm task seed overrides...
       num_train_frames=50000 eval_every_frames=5000 dense_eval_every_frames=1000 \
       dense_eval_frames=8000 save_every_frames=10000 hydra.run.dir="$OUT/sweep/$name" \
       >> "$OUT/logs/$name.log" 2>&1 && echo "done $name" || echo "FAILED $name (see $OUT/logs/$name.log)"
-}
-kept() {  # group task seed: is the run done in $KEEP (a committed tidy evals.csv)?
-  [ -n "${KEEP:-}" ] && [ -f "$KEEP" ] && python3 -c 'import csv, sys
-want = tuple(sys.argv[2:])
-rows = csv.DictReader(open(sys.argv[1]))
-sys.exit(0 if any((r["group"], r["task"], r["seed"]) == want for r in rows) else 1)' "$KEEP" "$@"
 }
 export -f run kept
 for arm in $ARMS; do

@@ -24,19 +24,13 @@ OUT=$(realpath -m "${OUT:-$ROOT/runs/bench/paper_table}")
 # task:paper frames (Table 3):eval spacing
 TABLE=${TABLE:-drawer_close:20000:5000 hammer:200000:10000 door_open:400000:10000 bin_picking:700000:10000 door_unlock:1000000:10000}
 export PYTHONPATH=$CODE OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 PY CODE METHOD OUT KEEP=${KEEP:-}
+export WEIGHTS=$OUT/weights
 export COMMON="suite=metaworld obs_type=features num_demos=1 device=cpu agent.hidden_dim=256 \
-weights_dir=$OUT/weights use_tensorboard=false ${EXTRA:-}"
+weights_dir=$WEIGHTS use_tensorboard=false ${EXTRA:-}"
 mkdir -p "$OUT/logs"
-for entry in $TABLE; do
-  task=${entry%%:*}
-  for seed in $SEEDS; do
-    if [ ! -f "$OUT/weights/metaworld_features/$task/seed$seed/bc.pt" ]; then
-      # shellcheck disable=SC2086  # COMMON: overrides split on spaces
-      $PY "$CODE/scripts/pretrain_bc.py" $COMMON task="$task" seed="$seed" \
-          hydra.run.dir="$OUT/bc/${task}_s$seed" > "$OUT/logs/bc_${task}_s$seed.log" 2>&1
-    fi
-  done
-done
+# shellcheck source=benchmarks/study_lib.sh
+source "$ROOT/benchmarks/study_lib.sh"
+pretrain_missing_bc "$(for e in $TABLE; do echo "${e%%:*}"; done)" "$SEEDS"
 run() {  # task paper_frames eval_every seed
   local task=$1 frames=$2 every=$3 seed=$4
   local name=${task}_${METHOD}_s$seed
@@ -47,12 +41,6 @@ run() {  # task paper_frames eval_every seed
       dense_eval_every_frames=1000 dense_eval_frames=8000 early_stop_threshold=0.9 \
       save_every_frames=10000 hydra.run.dir="$OUT/sweep/$name" >> "$OUT/logs/$name.log" 2>&1 \
       && echo "done $name" || echo "FAILED $name (see $OUT/logs/$name.log)"
-}
-kept() {  # group task seed: is the run done in $KEEP (a committed tidy evals.csv)?
-  [ -n "${KEEP:-}" ] && [ -f "$KEEP" ] && python3 -c 'import csv, sys
-want = tuple(sys.argv[2:])
-rows = csv.DictReader(open(sys.argv[1]))
-sys.exit(0 if any((r["group"], r["task"], r["seed"]) == want for r in rows) else 1)' "$KEEP" "$@"
 }
 export -f run kept
 for entry in $TABLE; do

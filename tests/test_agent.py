@@ -5,30 +5,13 @@ import copy
 import numpy as np
 import pytest
 import torch
+from tiny import random_batch, random_expert, tiny_agent
 
-from rot.agents import DDPGAgent, ExpertBatch
+from rot.agents import ExpertBatch
 from rot.agents.regularizers import FixedWeight, LinearSchedule, NoRegularizer, QFilter
 from rot.errors import ConfigError
-from rot.replay import Batch
 
-
-def _agent(obs_type="features", **kw):
-    shape = (9, 84, 84) if obs_type == "pixels" else (6,)
-    kw.setdefault("regularizer", QFilter())
-    return DDPGAgent(shape, (2,), obs_type, "cpu", hidden_dim=32, feature_dim=8, **kw)
-
-
-def _batch(agent, b=16):
-    if agent.obs_type == "pixels":
-        obs = torch.randint(0, 255, (b, *agent.obs_shape), dtype=torch.uint8)
-        nxt = torch.randint(0, 255, (b, *agent.obs_shape), dtype=torch.uint8)
-    else:
-        obs, nxt = torch.randn(b, *agent.obs_shape), torch.randn(b, *agent.obs_shape)
-    return Batch(obs, torch.rand(b, 2) * 2 - 1, torch.randn(b, 1), torch.full((b, 1), 0.97), nxt)
-
-
-def _expert(agent, b=16):
-    return ExpertBatch(_batch(agent, b).obs, torch.rand(b, 2) * 2 - 1)
+_agent, _batch, _expert = tiny_agent, random_batch, random_expert
 
 
 @pytest.mark.parametrize("obs_type", ["features", "pixels"])

@@ -44,18 +44,24 @@ def test_unknown_choices_and_keys(override, error, match):
         _compose([override])
 
 
-def test_demo_file_of_the_wrong_shape_for_the_task(tmp_path):
+def _drawer_demos(features_dim=39, states=None):
+    """One random 63-step drawer_close demo with ``features_dim``-d features."""
     rng = np.random.default_rng(0)
-    bad = Demos(  # 10-dim features: not Meta-World's 39
+    return Demos(
         suite="metaworld",
         task="drawer_close",
-        features=rng.normal(size=(1, 64, 10)).astype(np.float32),
+        features=rng.normal(size=(1, 64, features_dim)).astype(np.float32),
         actions=np.zeros((1, 63, 4), np.float32),
         rewards=np.zeros((1, 63), np.float32),
         successes=np.ones((1, 63), bool),
         seeds=np.zeros(1, np.int64),
         pixels=None,
+        states=states,
     )
+
+
+def test_demo_file_of_the_wrong_shape_for_the_task(tmp_path):
+    bad = _drawer_demos(10)  # 10-dim features: not Meta-World's 39
     save_demos(tmp_path / "d.npz", bad)
     cfg = _compose([*TINY, f"demo_path={tmp_path / 'd.npz'}"])
     with pytest.raises(ValueError, match="features dim 10 != env's 39"):
@@ -63,18 +69,8 @@ def test_demo_file_of_the_wrong_shape_for_the_task(tmp_path):
 
 
 def test_pixel_demos_with_states_of_the_wrong_width(tmp_path):
-    rng = np.random.default_rng(0)
-    good = Demos(
-        suite="metaworld",
-        task="drawer_close",
-        features=rng.normal(size=(1, 64, 39)).astype(np.float32),
-        actions=np.zeros((1, 63, 4), np.float32),
-        rewards=np.zeros((1, 63), np.float32),
-        successes=np.ones((1, 63), bool),
-        seeds=np.zeros(1, np.int64),
-        pixels=None,
-        states=rng.normal(size=(1, 64, 5)),  # Meta-World's states are wider
-    )
+    states = np.random.default_rng(1).normal(size=(1, 64, 5))  # Meta-World's states are wider
+    good = _drawer_demos(states=states)
     save_demos(tmp_path / "d.npz", good)
     cfg = _compose([*TINY, "obs_type=pixels", f"demo_path={tmp_path / 'd.npz'}",
                     f"cache_dir={tmp_path / 'cache'}"])  # fmt: skip

@@ -5,6 +5,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
@@ -130,3 +132,37 @@ def test_candidate_rule_by_hand():
     assert pick(table, "rot", {}) == []
     table = t(rot=(0.5, 0.6), a=(0.0, 0.701), b=(0.0, 0.699), c=(0.0, 0.6))
     assert pick(table, "rot", {"a": 9.0, "b": 3.0}) == ["b", "a"]  # 0.70 = 0.70: cheaper first
+
+
+@pytest.mark.slow
+def test_paper_table_driver_runs_resumes_and_keeps(tmp_path):
+    """benchmarks/paper_table.sh end to end at a tiny size: BC, the run, a rerun that finds it
+    finished, and KEEP= skipping what a tidy CSV holds (runs/ lost between sessions)."""
+    env = {
+        "PATH": "/usr/bin:/bin",
+        "PY": sys.executable,
+        "OUT": str(tmp_path / "out"),
+        "SEEDS": "1",
+        "TABLE": "drawer_close:252:126",  # 252 + 2 x 126 frames, evals every 126
+        "EXTRA": "agent.hidden_dim=16 agent.feature_dim=8 batch_size=8 num_eval_episodes=1",
+    }
+    script = str(ROOT / "benchmarks" / "paper_table.sh")
+
+    def drive(**more):
+        proc = subprocess.run(["bash", script], capture_output=True, text=True, cwd=ROOT,
+                              timeout=600, env={**env, **more})  # fmt: skip
+        assert proc.returncode == 0, proc.stderr[-3000:]
+        return proc.stdout
+
+    assert "done drawer_close_rot_paper_s1" in drive()
+    run = tmp_path / "out" / "sweep" / "drawer_close_rot_paper_s1"
+    rows = (run / "eval.csv").read_text().splitlines()
+    assert rows[0].startswith("frame,") and rows[-1].startswith("504,")
+    assert (tmp_path / "out" / "weights" / "metaworld_features" / "drawer_close").is_dir()
+    assert "done drawer_close_rot_paper_s1" in drive()  # finished: returns at once
+    assert (run / "eval.csv").read_text().splitlines() == rows
+    keep = tmp_path / "evals.csv"
+    keep.write_text(
+        "group,method,suite,task,seed,frame\nrot_paper,rot_paper,metaworld,drawer_close,1,0\n"
+    )
+    assert "kept drawer_close_rot_paper_s1" in drive(KEEP=str(keep))

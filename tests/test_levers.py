@@ -8,18 +8,14 @@ import math
 import numpy as np
 import pytest
 import torch
+from tiny import random_batch, random_expert, tiny_agent
 
-from rot.agents import DDPGAgent, ExpertBatch
+from rot.agents import DDPGAgent
 from rot.agents import bc_proposals as bp
-from rot.agents.regularizers import QFilter
 from rot.errors import ConfigError
-from rot.replay import Batch, discounted_return_to_go
+from rot.replay import discounted_return_to_go
 
-
-def _agent(obs_type="features", **kw):
-    shape = (9, 84, 84) if obs_type == "pixels" else (6,)
-    kw.setdefault("regularizer", QFilter())
-    return DDPGAgent(shape, (2,), obs_type, "cpu", hidden_dim=32, feature_dim=8, **kw)
+_agent = tiny_agent
 
 
 def _with_bc(agent, init=True):
@@ -30,17 +26,10 @@ def _with_bc(agent, init=True):
 
 
 def _batch(agent, b=16):
-    if agent.obs_type == "pixels":
-        obs = torch.randint(0, 255, (b, *agent.obs_shape), dtype=torch.uint8)
-        nxt = torch.randint(0, 255, (b, *agent.obs_shape), dtype=torch.uint8)
-    else:
-        obs, nxt = torch.randn(b, *agent.obs_shape), torch.randn(b, *agent.obs_shape)
-    act = torch.rand(b, 2) * 2 - 1
-    return Batch(obs, act, torch.randn(b, 1), torch.full((b, 1), 0.97), nxt, torch.randn(b, 1))
+    return random_batch(agent, b, mc_return=True)
 
 
-def _expert(agent, b=16):
-    return ExpertBatch(_batch(agent, b).obs, torch.rand(b, 2) * 2 - 1)
+_expert = random_expert
 
 
 class _ConstantHeads(torch.nn.Module):

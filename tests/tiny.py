@@ -26,3 +26,40 @@ def feature_episode(obs):
         env_rewards=np.arange(t, dtype=np.float32),
         successes=np.zeros(t, bool),
     )
+
+
+def tiny_agent(obs_type="features", **kw):
+    """A tiny :class:`~rot.agents.DDPGAgent` on 6-d features or 9x84x84 pixels, 2-d actions,
+    with the soft Q-filter unless ``regularizer=`` says otherwise."""
+    from rot.agents import DDPGAgent
+    from rot.agents.regularizers import QFilter
+
+    shape = (9, 84, 84) if obs_type == "pixels" else (6,)
+    kw.setdefault("regularizer", QFilter())
+    return DDPGAgent(shape, (2,), obs_type, "cpu", hidden_dim=32, feature_dim=8, **kw)
+
+
+def random_batch(agent, b=16, mc_return=False):
+    """A random replay :class:`~rot.replay.Batch` for ``agent`` (with Monte-Carlo returns if
+    ``mc_return``)."""
+    import torch
+
+    from rot.replay import Batch
+
+    if agent.obs_type == "pixels":
+        obs = torch.randint(0, 255, (b, *agent.obs_shape), dtype=torch.uint8)
+        nxt = torch.randint(0, 255, (b, *agent.obs_shape), dtype=torch.uint8)
+    else:
+        obs, nxt = torch.randn(b, *agent.obs_shape), torch.randn(b, *agent.obs_shape)
+    act, reward = torch.rand(b, 2) * 2 - 1, torch.randn(b, 1)
+    mc = torch.randn(b, 1) if mc_return else None
+    return Batch(obs, act, reward, torch.full((b, 1), 0.97), nxt, mc)
+
+
+def random_expert(agent, b=16):
+    """A random expert batch for ``agent``."""
+    import torch
+
+    from rot.agents import ExpertBatch
+
+    return ExpertBatch(random_batch(agent, b).obs, torch.rand(b, 2) * 2 - 1)
