@@ -79,23 +79,10 @@ def _last_frame(run_dir: Path) -> int:
 
 
 def _done(run_dir: Path) -> bool:
-    """Whether a run reached its ``num_train_frames`` or its curve meets its early stop's rule
-    (the trainer stops as soon as it does)."""
-    from rot.eval_schedule import first_sustained
-    from rot.plotting import load_run
+    """Whether a run reached its ``num_train_frames`` or stopped early (``rot.study.finished``)."""
+    from rot.study import finished
 
-    run = load_run(run_dir)
-    cfg = run.config
-    if int(run.frames[-1]) >= int(cfg["num_train_frames"]):
-        return True
-    threshold = cfg.get("early_stop_threshold")
-    if threshold is None or cfg.get("early_stop_metric") != "eval/success_rate":
-        return False
-    count = int(cfg["early_stop_evals"])
-    hit = first_sustained(
-        run.frames, run.values, threshold, count, run.dense, cfg["num_seed_frames"]
-    )
-    return hit is not None
+    return finished(run_dir)
 
 
 if __name__ == "__main__":

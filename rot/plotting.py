@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import csv
 from collections import defaultdict
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -75,7 +76,7 @@ class Run:
         return int(self.config.get("num_seed_frames", 0))
 
 
-def find_runs(paths: list[str | Path]) -> list[Path]:
+def find_runs(paths: Sequence[str | Path]) -> list[Path]:
     """Run directories (those holding an ``eval.csv``) under each path, sorted."""
     found = set()
     for p in map(Path, paths):
@@ -161,13 +162,16 @@ def load_run(
     run_dir = Path(run_dir)
     cfg, method = _config(run_dir)
     method = method or "rot"
-    if group_by and "bc_steps" not in cfg:
+    # a pretrain_bc run has bc_steps and no num_train_frames (a train run of a sweep given
+    # +bc_steps=N for its BC checkpoints has both)
+    is_bc = "bc_steps" in cfg and "num_train_frames" not in cfg
+    if group_by and not is_bc:
         method = run_label(cfg, method, group_by)
     with open(run_dir / "eval.csv") as f:
         rows = list(csv.DictReader(f))
     if not rows or metric not in rows[0]:
         raise ValueError(f"{run_dir / 'eval.csv'}: no {metric!r} column")
-    if "bc_steps" in cfg:  # pretrain_bc: evals after more and more BC steps, all at frame 0
+    if is_bc:  # pretrain_bc: evals after more and more BC steps, all at frame 0
         method, rows = "bc", rows[-1:]
     frames = np.array([int(r["frame"]) for r in rows])
     values = np.array([float(r[metric]) for r in rows])

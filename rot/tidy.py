@@ -16,7 +16,7 @@ from __future__ import annotations
 import csv
 import re
 from collections import defaultdict
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -40,7 +40,7 @@ def dirname_group(run_dir: Path, run: Run) -> str:
 
 
 def write_tidy(
-    paths: list[str | Path],
+    paths: Sequence[str | Path],
     out: str | Path,
     group_by: list[str] | None = None,
     label: Callable[[Path, Run], str] | None = None,

@@ -171,3 +171,14 @@ def test_tidy_split_makes_two_groups_from_one_run(tmp_path):
     runs = {r.method: r for r in load_tidy(out)}
     assert runs["rot"].values.tolist() == [0.5, 0.5, 0.2, 1.0]
     assert runs["rot_ema"].values.tolist() == [0.5, 0.5, 0.7, 0.9]
+
+
+def test_a_train_run_with_bc_steps_in_its_config_is_not_a_bc_run(tmp_path):
+    """A sweep given +bc_steps=N (for its BC checkpoints) writes bc_steps into its train runs'
+    configs: they stay train runs (a BC run has no num_train_frames)."""
+    extra = {"bc_steps": 20, "num_train_frames": 20000}
+    d = _write_run(tmp_path, "hammer_rot_s1", "hammer", 1, [0.5, 0.5, 0.6, 1.0], "rot", extra)
+    run = plotting.load_run(d)
+    assert run.method == "rot" and len(run.frames) == 4
+    bc = _write_run(tmp_path, "bc", "hammer", 1, [0.5, 0.5, 0.6, 1.0], "rot", {"bc_steps": 20})
+    assert plotting.load_run(bc).method == "bc"

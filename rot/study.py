@@ -1,0 +1,323 @@
+"""Studies as data: a YAML names a study's runs; one runner runs, lists, tidies and reports them.
+
+``benchmarks/studies/<name>.yaml``::
+
+    name: levers_pilot
+    code: 0e78e8f            # the commit the runs use (a worktree of it: ``--code DIR``)
+    suite: metaworld
+    obs_type: features
+    tasks: [drawer_close, hammer]
+    seeds: [1, 2, 3]
+    frames: 50000            # or per task: {drawer_close: 30000, hammer: 220000}
+    common: [num_demos=1, agent.hidden_dim=256, eval_every_frames=5000]   # every run's keys
+    arms:                    # group name -> its overrides (a method preset and/or keys)
+      rot: [method=rot]
+      ibrl: [method=rot, agent.ibrl_act=hard, agent.ibrl_bootstrap=hard]
+    per_task: {hammer: [eval_every_frames=10000]}   # optional: a task's own keys
+    split: {rot: [live_, rot_ema]}   # optional: tidy's second eval policy of a group
+    weights: runs/bench/paper_table/weights   # optional: the BC checkpoints' folder
+
+``python -m rot.study run <name>`` runs what ``benchmarks/results/<name>/evals.csv`` does not hold
+done yet, arm by arm, as Hydra multiruns of ``scripts/train_rot.py`` (``hydra/launcher=local``
+with ``--jobs`` or ``--launcher slurm``; the sweep callback pretrains the missing BC checkpoints,
+``rot/sweep.py``); rerun it to continue (killed runs resume from their checkpoints). ``missing``
+lists those runs, ``tidy`` writes the finished ones into ``evals.csv`` (keeping the ones already
+there), ``report`` writes ``table.md`` from it. Run directories:
+``<out>/sweep/<task>_<arm>_s<seed>`` (``--out``, default ``runs/bench/<name>``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import os
+import shlex
+import subprocess
+import sys
+from collections import defaultdict
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from rot.errors import ConfigError
+from rot.paths import REPO_ROOT
+
+STUDIES = REPO_ROOT / "benchmarks" / "studies"
+RESULTS = REPO_ROOT / "benchmarks" / "results"
+KEYS = {"name", "code", "suite", "obs_type", "tasks", "seeds", "frames", "common", "per_task",
+        "arms", "split", "weights", "notes"}  # fmt: skip
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """One run of a study: its group (arm), task and seed."""
+
+    arm: str
+    task: str
+    seed: int
+
+    @property
+    def name(self) -> str:
+        return f"{self.task}_{self.arm}_s{self.seed}"
+
+
+@dataclass
+class Study:
+    """A study's runs (module docstring). Every field is checked once, in :meth:`from_dict`."""
+
+    name: str
+    suite: str
+    tasks: list[str]
+    seeds: list[int]
+    frames: dict[str, int]
+    arms: dict[str, list[str]]
+    obs_type: str = "features"
+    common: list[str] = field(default_factory=list)
+    code: str | None = None
+    per_task: dict[str, list[str]] = field(default_factory=dict)
+    split: dict[str, tuple[str, str]] = field(default_factory=dict)
+    weights: str | None = None
+
+    @classmethod
+    def from_dict(cls, raw: dict, where: str = "study") -> Study:
+        unknown = set(raw) - KEYS
+        if unknown:
+            raise ConfigError(f"{where}: unknown keys {sorted(unknown)}; known: {sorted(KEYS)}")
+        for key in ("name", "suite", "tasks", "seeds", "frames", "arms"):
+            if key not in raw:
+                raise ConfigError(f"{where}: '{key}' is missing")
+        tasks = [str(t) for t in raw["tasks"]]
+        frames = raw["frames"]
+        frames = {t: int(frames) for t in tasks} if isinstance(frames, int) else dict(frames)
+        if set(frames) != set(tasks) or not all(int(f) > 0 for f in frames.values()):
+            raise ConfigError(
+                f"{where}: 'frames' must be a positive integer or one per task {tasks}, "
+                f"got {raw['frames']!r}"
+            )
+        arms = {str(a): [str(o) for o in ov] for a, ov in dict(raw["arms"]).items()}
+        bad = [a for a in arms if not a or "/" in a or a.startswith("_")]
+        if not arms or bad:
+            raise ConfigError(f"{where}: 'arms' must name groups (no '/', no leading '_'): {bad}")
+        split = {str(g): (str(p), str(o)) for g, (p, o) in dict(raw.get("split") or {}).items()}
+        per_task = {
+            str(t): [str(o) for o in ov] for t, ov in dict(raw.get("per_task") or {}).items()
+        }
+        stray = sorted(set(per_task) - set(tasks))
+        if stray:
+            raise ConfigError(f"{where}: 'per_task' names tasks not in 'tasks': {stray}")
+        return cls(
+            name=str(raw["name"]),
+            suite=str(raw["suite"]),
+            tasks=tasks,
+            seeds=[int(s) for s in raw["seeds"]],
+            frames={t: int(f) for t, f in frames.items()},
+            arms=arms,
+            obs_type=str(raw.get("obs_type", "features")),
+            common=[str(o) for o in raw.get("common") or []],
+            code=None if raw.get("code") is None else str(raw["code"]),
+            per_task=per_task,
+            split=split,
+            weights=raw.get("weights"),
+        )
+
+    @classmethod
+    def load(cls, name_or_path: str | Path) -> Study:
+        """``benchmarks/studies/<name>.yaml`` or a YAML path."""
+        import yaml
+
+        path = Path(name_or_path)
+        if not path.suffix:
+            path = STUDIES / f"{name_or_path}.yaml"
+        if not path.is_file():
+            known = sorted(p.stem for p in STUDIES.glob("*.yaml"))
+            raise ConfigError(f"no study {name_or_path!r} ({path}); known: {known}")
+        with path.open() as f:
+            return cls.from_dict(yaml.safe_load(f) or {}, str(path))
+
+    def runs(self) -> list[RunSpec]:
+        """Every run, arm by arm (the order they are run in)."""
+        return [RunSpec(a, t, s) for a in self.arms for t in self.tasks for s in self.seeds]
+
+
+def done_runs(evals_csv: Path) -> set[tuple[str, str, int]]:
+    """(group, task, seed) of the runs a tidy CSV holds (``tidy`` writes only finished ones)."""
+    if not evals_csv.is_file():
+        return set()
+    with evals_csv.open() as f:
+        return {(r["group"], r["task"], int(r["seed"])) for r in csv.DictReader(f)}
+
+
+def missing(study: Study, evals_csv: Path) -> list[RunSpec]:
+    """The study's runs ``evals_csv`` does not hold."""
+    done = done_runs(evals_csv)
+    return [r for r in study.runs() if (r.arm, r.task, r.seed) not in done]
+
+
+def batches(study: Study, runs: list[RunSpec]) -> list[tuple[str, list[str], list[int]]]:
+    """``(arm, tasks, seeds)`` multiruns covering ``runs``, in their order: one grid per arm and
+    task budget (frames and per-task keys), tasks missing the same seeds together (fewer, larger
+    multiruns keep the parallel jobs busy)."""
+    by_task: dict[tuple[str, str], list[int]] = defaultdict(list)
+    for r in runs:
+        by_task[(r.arm, r.task)].append(r.seed)
+    grids: dict[tuple, list[str]] = defaultdict(list)
+    for (arm, task), seeds in by_task.items():
+        budget = (study.frames[task], tuple(study.per_task.get(task, [])))
+        grids[(arm, budget, tuple(seeds))].append(task)
+    return [(arm, tasks, list(seeds)) for (arm, _, seeds), tasks in grids.items()]
+
+
+def multirun_command(
+    study: Study,
+    arm: str,
+    tasks: list[str],
+    seeds: list[int],
+    out: Path,
+    code: Path,
+    launcher: list[str],
+) -> list[str]:
+    """The ``train_rot.py -m`` command of one batch (its tasks share a budget)."""
+    weights = Path(study.weights) if study.weights else out / "weights"
+    if not weights.is_absolute():
+        weights = REPO_ROOT / weights
+    return [
+        sys.executable, str(code / "scripts" / "train_rot.py"), "-m",
+        f"suite={study.suite}", f"obs_type={study.obs_type}", f"task={','.join(tasks)}",
+        f"seed={','.join(str(s) for s in seeds)}", f"num_train_frames={study.frames[tasks[0]]}",
+        f"weights_dir={weights}", *study.common, *study.per_task.get(tasks[0], []),
+        *study.arms[arm], *launcher,
+        "pretrain_missing_bc=true", f"hydra.sweep.dir={out / 'sweep'}",
+        f"hydra.sweep.subdir=${{task.name}}_{arm}_s${{seed}}",
+    ]  # fmt: skip
+
+
+def run(
+    study: Study,
+    out: Path,
+    code: Path,
+    launcher: list[str],
+    dry_run: bool = False,
+    results: Path = RESULTS,
+) -> int:
+    """Run the missing runs, batch by batch; returns how many batches failed."""
+    todo = missing(study, results / study.name / "evals.csv")
+    total = len(study.runs())
+    print(f"[study {study.name}] {total - len(todo)} of {total} runs done; {len(todo)} to run",
+          flush=True)  # fmt: skip
+    env = {**os.environ, "PYTHONPATH": str(code), "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+    failed, started = 0, total - len(todo)
+    for arm, tasks, seeds in batches(study, todo):
+        cmd = multirun_command(study, arm, tasks, seeds, out, code, launcher)
+        what = f"{arm} {','.join(tasks)} seeds {seeds}"
+        print(f"[study {study.name}] {what}: {shlex.join(cmd)}", flush=True)
+        if dry_run:
+            continue
+        if subprocess.run(cmd, env=env, cwd=REPO_ROOT).returncode != 0:
+            failed += 1
+            print(f"[study {study.name}] FAILED: {what}", flush=True)
+        started += len(seeds) * len(tasks)
+        print(f"[study {study.name}] {started} of {total} runs through", flush=True)
+    return failed
+
+
+def finished(run_dir: Path) -> bool:
+    """A run that reached its ``num_train_frames`` or stopped early (its curve meets its early
+    stop's rule: the trainer stops as soon as it does)."""
+    from rot.eval_schedule import first_sustained
+    from rot.plotting import load_run
+
+    r = load_run(run_dir)
+    cfg = r.config
+    if int(r.frames[-1]) >= int(cfg["num_train_frames"]):
+        return True
+    threshold = cfg.get("early_stop_threshold")
+    if threshold is None:
+        return False
+    hit = first_sustained(
+        r.frames, r.values, threshold, int(cfg["early_stop_evals"]), r.dense, cfg["num_seed_frames"]
+    )
+    return hit is not None
+
+
+def tidy(study: Study, out: Path, results: Path = RESULTS) -> int:
+    """Write the finished runs into ``benchmarks/results/<name>/evals.csv``, keeping the runs
+    already there whose directories are gone. Returns how many runs the file holds."""
+    from rot import tidy as tidy_mod
+
+    names = {r.name for r in study.runs()}
+    sweep = out / "sweep"
+    dirs = [d for d in sorted(sweep.iterdir()) if d.name in names] if sweep.is_dir() else []
+    dirs = [d for d in dirs if (d / "eval.csv").is_file() and finished(d)]
+    target = results / study.name / "evals.csv"
+    keep = target if target.is_file() else None
+    if not dirs and keep is None:
+        raise ConfigError(f"study {study.name}: no finished runs under {sweep} and no {target}")
+    return tidy_mod.write_tidy(
+        dirs, target, label=tidy_mod.dirname_group, keep=keep, split=study.split or None
+    )
+
+
+def report(study: Study, results: Path = RESULTS, reps: int = 2000) -> Path:
+    """``table.md`` of the study from its ``evals.csv`` (the ranking table, last-3 headline)."""
+    from rot import ranking, tidy
+
+    src = results / study.name / "evals.csv"
+    runs = tidy.load_runs([src])
+    done = {(r.method, r.task, r.seed) for r in runs}
+    expected = {(r.arm, r.task, r.seed) for r in study.runs()}
+    expected |= {(o, r.task, r.seed) for r in study.runs() for g, (_, o) in study.split.items()
+                 if r.arm == g}  # fmt: skip
+    partial = len(expected - done)
+    head = f"# {study.name}: {len(done)} runs" + (
+        f" (**partial**: {partial} of the study's runs missing)" if partial else ""
+    )
+    table = ranking.summary_markdown(runs, reps=reps)
+    path = results / study.name / "table.md"
+    path.write_text(f"{head}\n\n{table}\n")
+    return path
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m rot.study", description=__doc__.split("\n")[0])
+    parser.add_argument("command", choices=["run", "missing", "tidy", "report"])
+    parser.add_argument("study", help="a name in benchmarks/studies/ or a YAML path")
+    parser.add_argument("--out", type=Path, default=None, help="default: runs/bench/<name>")
+    parser.add_argument("--code", type=Path, default=None, help="a checkout (worktree) to run")
+    parser.add_argument("--jobs", type=int, default=2, help="local parallel jobs")
+    parser.add_argument("--launcher", default="local", choices=["local", "slurm", "basic"])
+    parser.add_argument("--results", type=Path, default=RESULTS, help="the studies' results")
+    parser.add_argument("--dry-run", action="store_true", help="print the commands only")
+    args = parser.parse_args(argv)
+    from rot.errors import UserError
+
+    try:
+        study = Study.load(args.study)
+        out = (args.out or REPO_ROOT / "runs" / "bench" / study.name).resolve()
+        if args.command == "missing":
+            todo = missing(study, args.results / study.name / "evals.csv")
+            for r in todo:
+                print(r.name)
+            print(f"{len(todo)} of {len(study.runs())} runs missing", file=sys.stderr)
+        elif args.command == "run":
+            code = (args.code or REPO_ROOT).resolve()
+            if study.code and args.code is None:
+                note = f"its code is {study.code}; running this checkout (--code DIR pins it)"
+                print(f"[study {study.name}] note: {note}", flush=True)
+            launcher = {  # basic: Hydra's own, one job after another
+                "local": ["hydra/launcher=local", f"hydra.launcher.n_jobs={args.jobs}"],
+                "slurm": ["hydra/launcher=slurm"],
+                "basic": [],
+            }[args.launcher]
+            return 1 if run(study, out, code, launcher, args.dry_run, args.results) else 0
+        elif args.command == "tidy":
+            n = tidy(study, out, args.results)
+            print(f"{n} runs -> {args.results / study.name / 'evals.csv'}")
+        else:
+            print(f"-> {report(study, args.results)}")
+    except UserError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,149 @@
+"""Studies as data (``rot/study.py``): the YAML's checks, the missing runs and their multiruns by
+hand, the shipped study files, and a tiny study run, resumed, tidied and reported end to end."""
+
+import csv
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from rot.errors import ConfigError
+from rot.study import STUDIES, RunSpec, Study, batches, missing, multirun_command
+
+ROOT = Path(__file__).resolve().parents[1]
+BASE = {
+    "name": "s",
+    "suite": "metaworld",
+    "tasks": ["drawer_close", "hammer"],
+    "seeds": [1, 2],
+    "frames": 504,
+    "arms": {"rot": ["method=rot"], "ibrl": ["method=rot", "agent.ibrl_act=hard"]},
+}
+
+
+def test_study_checks_its_keys_once():
+    s = Study.from_dict(BASE)
+    assert s.frames == {"drawer_close": 504, "hammer": 504}
+    for bad, match in [
+        ({"methods": []}, "unknown keys \\['methods'\\]"),
+        ({"frames": {"hammer": 10}}, "'frames' must be a positive integer or one per task"),
+        ({"frames": 0}, "'frames' must be"),
+        ({"arms": {"a/b": []}}, "'arms' must name groups"),
+        ({"per_task": {"door_open": ["x=1"]}}, "'per_task' names tasks not in 'tasks'"),
+    ]:
+        with pytest.raises(ConfigError, match=match):
+            Study.from_dict({**BASE, **bad})
+    with pytest.raises(ConfigError, match="'seeds' is missing"):
+        Study.from_dict({k: v for k, v in BASE.items() if k != "seeds"})
+    with pytest.raises(ConfigError, match="no study 'nope'"):
+        Study.load("nope")
+
+
+def test_missing_runs_and_their_multiruns_by_hand(tmp_path):
+    study = Study.from_dict(
+        {**BASE, "frames": {"drawer_close": 504, "hammer": 756}, "per_task": {"hammer": ["x=1"]}}
+    )
+    assert [r.name for r in study.runs()][:3] == [
+        "drawer_close_rot_s1", "drawer_close_rot_s2", "hammer_rot_s1",
+    ]  # fmt: skip
+    evals = tmp_path / "evals.csv"
+    with evals.open("w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["group", "method", "suite", "task", "seed", "frame"])
+        w.writerow(["rot", "rot", "metaworld", "hammer", 2, 0])
+        w.writerow(["ibrl", "rot", "metaworld", "drawer_close", 1, 0])
+    todo = missing(study, evals)
+    assert RunSpec("rot", "hammer", 2) not in todo and len(todo) == 6
+    # rot: drawer_close seeds 1-2 (504 frames), hammer seed 1 (756, its own keys); ibrl likewise
+    assert batches(study, todo) == [
+        ("rot", ["drawer_close"], [1, 2]),
+        ("rot", ["hammer"], [1]),
+        ("ibrl", ["drawer_close"], [2]),
+        ("ibrl", ["hammer"], [1, 2]),
+    ]
+    same = Study.from_dict(BASE)  # one budget: both tasks in one grid
+    assert batches(same, same.runs()) == [
+        ("rot", ["drawer_close", "hammer"], [1, 2]),
+        ("ibrl", ["drawer_close", "hammer"], [1, 2]),
+    ]
+    cmd = multirun_command(study, "ibrl", ["hammer"], [1, 2], tmp_path, ROOT, ["hydra/launcher=x"])
+    assert cmd[1:3] == [str(ROOT / "scripts" / "train_rot.py"), "-m"]
+    for item in ("task=hammer", "seed=1,2", "num_train_frames=756", "x=1", "agent.ibrl_act=hard",
+                 "pretrain_missing_bc=true", "hydra/launcher=x",
+                 f"hydra.sweep.dir={tmp_path / 'sweep'}",
+                 "hydra.sweep.subdir=${task.name}_ibrl_s${seed}"):  # fmt: skip
+        assert item in cmd, item
+
+
+def test_shipped_study_files_load_and_compose():
+    """Every committed study: it loads, and each arm's overrides compose with train_rot."""
+    from hydra import compose, initialize_config_dir
+
+    files = sorted(STUDIES.glob("*.yaml"))
+    assert {"levers_pilot", "paper_table"} <= {p.stem for p in files}
+    with initialize_config_dir(config_dir=str(ROOT / "cfgs"), version_base="1.3"):
+        for path in files:
+            study = Study.load(path.stem)
+            for arm, overrides in study.arms.items():
+                for task in study.tasks[:1]:
+                    extra = [*study.common, *study.per_task.get(task, []), *overrides]
+                    cfg = compose("train_rot", [f"task={task}", *extra])
+                    assert cfg.task.name == task, (path.stem, arm)
+
+
+@pytest.mark.slow
+def test_a_tiny_study_runs_resumes_tidies_and_reports(tmp_path):
+    import yaml
+
+    study_file = tmp_path / "tiny_study.yaml"
+    results = tmp_path / "results"
+    study_file.write_text(
+        yaml.safe_dump(
+            {
+                "name": "tiny_study",
+                "suite": "metaworld",
+                "tasks": ["drawer_close"],
+                "seeds": [1, 2],
+                "frames": 504,
+                "common": [
+                    "device=cpu",
+                    "agent.hidden_dim=16",
+                    "agent.feature_dim=8",
+                    "batch_size=8",
+                    "num_eval_episodes=1",
+                    "use_tensorboard=false",
+                    "num_seed_frames=252",
+                    "eval_every_frames=126",
+                    "+bc_steps=20",
+                    "+eval_every_steps=20",
+                ],  # fmt: skip
+                "arms": {"rot": ["method=rot"], "ema": ["method=rot", "agent.eval_actor=ema"]},
+                "split": {"ema": ["live_", "ema_live"]},
+            }
+        )
+    )
+    out = tmp_path / "out"
+
+    def study(*args):
+        cmd = [sys.executable, "-m", "rot.study", *args, str(study_file), "--out", str(out),
+               "--results", str(results)]  # fmt: skip
+        proc = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, timeout=900)
+        assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-3000:]
+        return proc.stdout + proc.stderr
+
+    assert "4 of 4 runs missing" in study("missing")
+    log = study("run", "--launcher", "basic")
+    assert "0 of 4 runs done; 4 to run" in log and "4 of 4 runs through" in log
+    for name in ("drawer_close_rot_s1", "drawer_close_ema_s2"):
+        assert (out / "sweep" / name / "eval.csv").is_file()
+    assert "4 runs ->" in study("tidy")
+    with (results / "tiny_study" / "evals.csv").open() as f:
+        groups = {(r["group"], r["seed"]) for r in csv.DictReader(f)}
+    assert groups == {(g, s) for g in ("rot", "ema", "ema_live") for s in ("1", "2")}
+    # the live column of the EMA arm is the plain run: the same training, the same eval episodes
+    assert "0 of 4 runs missing" in study("missing")
+    assert "4 of 4 runs done; 0 to run" in study("run", "--launcher", "basic")
+    study("report")
+    table = (results / "tiny_study" / "table.md").read_text()
+    assert table.startswith("# tiny_study: 6 runs\n") and "last-3 IQM" in table
