@@ -129,8 +129,7 @@ def _update_fn():
     from update_step import TABLE1  # benchmarks/ is on sys.path when run as a script
 
     from rot.agents import DDPGAgent
-    from rot.agents.ddpg import ExpertBatch
-    from rot.replay import Batch
+    from rot.replay import Batch, ExpertBatch
 
     agent = DDPGAgent((39,), (4,), "features", "cpu", **TABLE1)
     agent.load_bc({"encoder": agent.encoder.state_dict(), "actor": agent.actor.state_dict()})

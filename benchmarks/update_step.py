@@ -35,9 +35,8 @@ from torch.utils._python_dispatch import TorchDispatchMode
 from torch.utils.flop_counter import FlopCounterMode
 
 from rot.agents import DDPGAgent, losses
-from rot.agents.ddpg import ExpertBatch
 from rot.agents.regularizers import QFilter
-from rot.replay import Batch
+from rot.replay import Batch, ExpertBatch
 
 TABLE1 = dict(
     lr=1e-4,

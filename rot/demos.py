@@ -34,6 +34,7 @@ import numpy as np
 
 from rot.errors import UserError
 from rot.obs_spec import ObsSpec
+from rot.replay import ExpertBatch
 
 SCHEMA_VERSION = 2
 READABLE_VERSIONS = (1, 2)  # version 1: the same fields without ``states``
@@ -267,8 +268,6 @@ class ExpertSampler:
 
     def sample(self, batch_size: int):
         import torch
-
-        from rot.agents.ddpg import ExpertBatch
 
         idx = torch.randint(len(self.action), (batch_size,), generator=self.generator)
         idx = idx.to(self.action.device)

@@ -10,6 +10,7 @@ No disk round trip, no worker processes.
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
@@ -35,6 +36,15 @@ class Batch(NamedTuple):
     discount: torch.Tensor
     next_obs: torch.Tensor
     mc_return: torch.Tensor | None = None
+
+
+@dataclass
+class ExpertBatch:
+    """Expert (observation, action) pairs on the agent's device (the BC term's, DAC's):
+    obs ``(B, *obs_shape)``; action ``(B, A)`` float32."""
+
+    obs: torch.Tensor
+    action: torch.Tensor
 
 
 # (o_t (K, *obs), a_t (K, A), o_{t+1} (K, *obs)) -> r_t (K,)

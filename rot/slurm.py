@@ -114,7 +114,7 @@ class SlurmSweep(Callback):
     def on_multirun_start(self, config: DictConfig, **kwargs: Any) -> None:
         if not is_slurm(config.hydra.launcher):
             return
-        from rot.sweep import job_overrides
+        from rot.multirun import job_overrides
 
         obs_types = {
             o.split("=", 1)[1]

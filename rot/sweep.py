@@ -16,15 +16,7 @@ from typing import Any
 from hydra.experimental.callback import Callback
 from omegaconf import DictConfig, OmegaConf
 
-
-def job_overrides(config: DictConfig) -> list[list[str]]:
-    """The override list of every job of the multirun ``config`` (the basic sweeper's grid)."""
-    from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
-    from hydra.core.override_parser.overrides_parser import OverridesParser
-
-    parsed = OverridesParser.create().parse_overrides(list(config.hydra.overrides.task))
-    batches = BasicSweeper.split_arguments(parsed, max_batch_size=None)
-    return [job for batch in batches for job in batch]
+from rot.multirun import job_overrides
 
 
 def pretrain_overrides(job: list[str], pretrain_cfg: DictConfig) -> list[str]:

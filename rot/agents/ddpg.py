@@ -8,30 +8,22 @@ config, not by copied classes.
 from __future__ import annotations
 
 import copy
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 import torch
 from torch import nn
 
-from rot.agents import bc_proposals, losses
+import rot.agents.bc_proposals as bc_proposals
+import rot.agents.losses as losses
 from rot.agents.regularizers import BCRegularizer, NoRegularizer
 from rot.errors import ConfigError
 from rot.networks import Actor, Critic, RandomShiftsAug, make_encoder
-from rot.replay import Batch
+from rot.replay import Batch, ExpertBatch
 from rot.schedules import parse_schedule
 
 EVAL_ACTORS = ("live", "ema")
 CONSERVATIVE_FLOORS = ("none", "mc_return")
-
-
-@dataclass
-class ExpertBatch:
-    """Expert (observation, action) pairs. obs: ``(B, *obs_shape)``; action: ``(B, A)`` float32."""
-
-    obs: torch.Tensor
-    action: torch.Tensor
 
 
 def acts_through_bc(residual_scale: float, ibrl_act: str, ibrl_bootstrap: str) -> bool:
