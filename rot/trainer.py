@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import contextlib
 import csv
+import dataclasses
 import time
 from collections import defaultdict
 from pathlib import Path
@@ -24,6 +25,24 @@ from rot.replay import ReplayBuffer
 from rot.rewarders.base import LearnedRewarder
 from rot.utils import resolve_device, rng_state, set_rng_state, set_seed
 from rot.video import VideoRecorder
+
+
+@dataclasses.dataclass
+class Counters:
+    """Where a run is: saved and restored as one (a checkpoint's ``counters``)."""
+
+    step: int = 0  # agent steps
+    episode: int = 0  # finished training episodes
+    next_eval: int = 0  # the next scheduled eval's frame
+    next_save: int = 0  # the frame from which the next checkpoint is due
+    next_log: int = 0  # the frame from which the next console line is due
+    last_eval_frame: int = -1  # the frame of the last eval (-1: none yet)
+
+    @classmethod
+    def from_dict(cls, state: dict) -> Counters:
+        """The fields of a checkpoint's ``counters`` (its other entries, e.g. ``frame``, are
+        derived)."""
+        return cls(**{f.name: int(state[f.name]) for f in dataclasses.fields(cls)})
 
 
 class Trainer:
@@ -75,9 +94,7 @@ class Trainer:
             else None
         )
         self.action_repeat = cfg.suite.action_repeat
-        self.step = 0
-        self.episode = 0
-        self.next_eval = self.next_save = 0
+        self.counters = Counters()
         self.schedule = EvalSchedule(
             every_frames=cfg.eval_every_frames,
             dense_start=cfg.num_seed_frames,
@@ -87,10 +104,8 @@ class Trainer:
         self.early_stop = EarlyStop(
             cfg.early_stop_metric, cfg.early_stop_threshold, cfg.early_stop_evals
         )
-        self._last_eval_frame = -1
         self._last_eval: dict[str, float] = {}
         self._start_eval: dict[str, float] = {}  # the frame-0 eval: the BC start
-        self._next_log = 0
         if resume is not None and resume_from is not None:
             self._restore(resume, Path(resume_from))
         purge = self.frame + 1 if resume is not None else None  # TensorBoard drops later events
@@ -110,7 +125,17 @@ class Trainer:
 
     @property
     def frame(self) -> int:
-        return self.step * self.action_repeat
+        return self.counters.step * self.action_repeat
+
+    @property
+    def step(self) -> int:
+        """Agent steps so far (:attr:`counters`)."""
+        return self.counters.step
+
+    @property
+    def episode(self) -> int:
+        """Finished training episodes so far (:attr:`counters`)."""
+        return self.counters.episode
 
     def eval(self, num_episodes: int | None = None, dense: bool = False) -> dict[str, float]:
         """Evaluate on the run's fixed eval episodes (``num_eval_episodes`` unless given); the
@@ -136,7 +161,7 @@ class Trainer:
         metrics["eval/episode"] = float(self.episode)
         metrics["eval/num_episodes"] = float(num_episodes or self.cfg.num_eval_episodes)
         metrics["eval/dense"] = float(dense)
-        self._last_eval_frame = self.frame
+        self.counters.last_eval_frame = self.frame
         self._last_eval = metrics
         if self.frame == 0 and not self._start_eval:
             self._start_eval = dict(metrics)
@@ -164,13 +189,8 @@ class Trainer:
             rewarder=self.rewarder.state_dict(),
             discount_schedule=self.discount.state_dict(),
             counters={
-                "step": self.step,
-                "episode": self.episode,
-                "frame": self.frame,
-                "next_eval": self.next_eval,
-                "next_save": self.next_save,
-                "next_log": self._next_log,
-                "last_eval_frame": self._last_eval_frame,
+                **dataclasses.asdict(self.counters),
+                "frame": self.frame,  # for readers of the checkpoint
                 "log_rows": self.logger.rows(),
             },
             early_stop=self.early_stop.state_dict(),
@@ -196,10 +216,7 @@ class Trainer:
         self.rewarder.load_state_dict(state["rewarder"])
         if "discount_schedule" in state:  # checkpoints before the schedules had none: constant
             self.discount.load_state_dict(state["discount_schedule"])
-        c = state["counters"]
-        self.step, self.episode = int(c["step"]), int(c["episode"])
-        self.next_eval, self.next_save = int(c["next_eval"]), int(c["next_save"])
-        self._next_log, self._last_eval_frame = int(c["next_log"]), int(c["last_eval_frame"])
+        self.counters = Counters.from_dict(state["counters"])
         self._last_eval = dict(state["last_eval"])
         self._start_eval = dict(state.get("start_eval", {}))
         if "early_stop" in state:  # checkpoints before the early stop had none: no streak
@@ -213,7 +230,10 @@ class Trainer:
             self.expert.generator.set_state(state["expert_rng"])
         self.train_env.suite_env.set_rng_state(state["train_env_rng"])
         set_rng_state(state["rng"])
-        print(f"resumed from {where} at frame {self.frame} (episode {self.episode})", flush=True)
+        print(
+            f"resumed from {where} at frame {self.frame} (episode {self.episode})",
+            flush=True,
+        )
 
     def train(self) -> dict[str, float]:
         """Run to ``num_train_frames``; returns the last eval metrics."""
@@ -236,8 +256,8 @@ class Trainer:
         eval_metrics: dict[str, float] = dict(self._last_eval)
         try:
             while True:
-                if self.frame >= self.next_eval:
-                    dense = self.schedule.is_dense(self.next_eval)
+                if self.frame >= self.counters.next_eval:
+                    dense = self.schedule.is_dense(self.counters.next_eval)
                     with self._stats.timed("eval"):
                         eval_metrics = self.eval(dense=dense)
                     before = self.frame <= cfg.num_seed_frames  # the BC policy, unchanged
@@ -245,11 +265,11 @@ class Trainer:
                     if self.early_stop.observe(self.frame, eval_metrics, dense, before):
                         if not was_stopped:
                             self._report_early_stop()
-                    self.next_eval = self.schedule.next_after(self.next_eval)
+                    self.counters.next_eval = self.schedule.next_after(self.counters.next_eval)
                 if ts.last:
                     self._end_episode(builder.build())
-                    if self.frame >= self.next_save and cfg.save_every_frames > 0:
-                        self.next_save = self.frame + cfg.save_every_frames
+                    if self.frame >= self.counters.next_save and cfg.save_every_frames > 0:
+                        self.counters.next_save = self.frame + cfg.save_every_frames
                         with self._stats.timed("save"):
                             self.save()
                     if self._finished():
@@ -265,7 +285,7 @@ class Trainer:
                 with self._stats.timed("env"):
                     ts = self.train_env.step(action)
                 builder.add(action, ts)
-                self.step += 1
+                self.counters.step += 1
             if not self._final_eval_done():  # always end on an eval of final_eval_episodes
                 eval_metrics = self.eval(self._final_eval_episodes())
             self.save()
@@ -296,7 +316,9 @@ class Trainer:
         """Whether the last eval can stand as the final one: at this frame, of at least
         final_eval_episodes episodes."""
         episodes = self._last_eval.get("eval/num_episodes", 0)
-        return self._last_eval_frame == self.frame and episodes >= self._final_eval_episodes()
+        return (
+            self.counters.last_eval_frame == self.frame and episodes >= self._final_eval_episodes()
+        )
 
     def _update(self, update_actor: bool = True) -> None:
         """One agent update on a replay batch (and an expert batch when the actor regularizes)."""
@@ -323,7 +345,10 @@ class Trainer:
         with self._stats.timed("update"):
             metrics.update(
                 self.agent.update(
-                    batch, expert if bc_term else None, self.step, update_actor=update_actor
+                    batch,
+                    expert if bc_term else None,
+                    self.step,
+                    update_actor=update_actor,
                 )
             )
         bad = {k: v for k, v in metrics.items() if not np.isfinite(v)}
@@ -357,7 +382,7 @@ class Trainer:
             self.replay.add_episode(episode)
             if self.store is not None:
                 self.store.add(self.episode, episode, head)
-        self.episode += 1
+        self.counters.episode += 1
         row = {
             "train/episode": float(self.episode),
             "train/episode_reward": float(episode.env_rewards.sum()),
@@ -372,7 +397,7 @@ class Trainer:
         }
         with self._stats.timed("log"):
             self.logger.log("train", self.frame, self.step, row)
-        if self.frame >= self._next_log:
+        if self.frame >= self.counters.next_log:
             rewards = ["ot/return", "dac/return", "pwil/return"]
             keys = [
                 "train/episode",
@@ -386,7 +411,7 @@ class Trainer:
             total = int(self.cfg.num_train_frames)
             done = progress(self.frame, total, self._start_frame, elapsed)
             print(f"{summary_line('train', self.frame, row, keys)} | frame {done}", flush=True)
-            self._next_log += self.cfg.log_every_frames
+            self.counters.next_log += self.cfg.log_every_frames
 
     def close(self) -> None:
         if self._trace is not None:
