@@ -6,7 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from hydra.utils import get_class, instantiate
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import DictConfig
 
 from rot import checkpoint, paths
 from rot.agents import DDPGAgent
@@ -87,11 +87,8 @@ def make_regularizer(cfg: DictConfig) -> BCRegularizer | NoRegularizer:
 
 
 def make_agent(cfg: DictConfig, env: Env, device) -> DDPGAgent:
-    agent_cfg = cfg.agent
-    if "bc" in agent_cfg:  # the agent.bc block of checkpoints saved before cfgs/regularizer
-        agent_cfg = OmegaConf.masked_copy(agent_cfg, [k for k in agent_cfg if k != "bc"])
     return instantiate(
-        agent_cfg,
+        cfg.agent,
         regularizer=make_regularizer(cfg),
         obs_shape=env.obs_spec.shape,
         action_shape=env.action_shape,

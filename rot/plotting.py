@@ -108,30 +108,14 @@ def _config(run_dir: Path) -> tuple[dict, str | None]:
     return cfg, method
 
 
-# Runs saved before the BC term became the regularizer config group kept it under agent.bc.*:
-# they answer to the new keys (regularizer.policy_reg reads agent.bc.policy_reg).
-LEGACY_KEYS = {
-    "regularizer.margin": "agent.bc.q_filter_margin",
-    "regularizer.spread": "agent.bc.q_filter_spread",
-    "regularizer.schedule": "agent.bc.linear_schedule",
-}
-
-
 def config_value(cfg: dict, key: str):
-    """``cfg`` at a dotted ``key`` (``rewarder.scale_rule``), or at its older name
-    (:data:`LEGACY_KEYS`, ``regularizer.* -> agent.bc.*``); KeyError naming the key if absent."""
-    old = LEGACY_KEYS.get(key)
-    if old is None and key.startswith("regularizer."):
-        old = "agent.bc." + key.removeprefix("regularizer.")
-    for name in (key, old) if old else (key,):
-        node = cfg
-        for part in name.split("."):
-            if not isinstance(node, dict) or part not in node:
-                break
-            node = node[part]
-        else:
-            return node
-    raise KeyError(f"config has no key {key!r}")
+    """``cfg`` at a dotted ``key`` (``rewarder.scale_rule``); KeyError naming the key if absent."""
+    node = cfg
+    for part in key.split("."):
+        if not isinstance(node, dict) or part not in node:
+            raise KeyError(f"config has no key {key!r}")
+        node = node[part]
+    return node
 
 
 def run_label(cfg: dict, method: str, group_by: list[str] | None) -> str:

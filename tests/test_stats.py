@@ -111,14 +111,14 @@ def test_group_by_config_keys(tmp_path):
         plotting.config_value(run.config, "rewarder.nope")
 
 
-def test_runs_saved_with_agent_bc_answer_to_the_regularizer_keys():
-    old = {"agent": {"bc": {"policy_reg": 1.0, "q_filter_margin": 0.05}}}
-    new = {"regularizer": {"policy_reg": 0.0, "margin": 0.1}}
-    assert plotting.config_value(old, "regularizer.policy_reg") == 1.0
-    assert plotting.config_value(old, "regularizer.margin") == 0.05  # renamed, not only moved
-    assert plotting.config_value(new, "regularizer.margin") == 0.1
+def test_config_value_reads_dotted_keys():
+    cfg = {"regularizer": {"policy_reg": 0.0, "margin": 0.1}}
+    assert plotting.config_value(cfg, "regularizer.margin") == 0.1
     with pytest.raises(KeyError, match="no key 'regularizer.spread'"):
-        plotting.config_value(old, "regularizer.spread")
+        plotting.config_value(cfg, "regularizer.spread")
+    # the agent.bc.* keys of runs saved before cfgs/regularizer are not read any more
+    with pytest.raises(KeyError, match="no key 'regularizer.policy_reg'"):
+        plotting.config_value({"agent": {"bc": {"policy_reg": 1.0}}}, "regularizer.policy_reg")
 
 
 def test_bootstrap_tables_are_reproducible_and_leave_numpys_rng_alone():
