@@ -87,6 +87,11 @@ def make_regularizer(cfg: DictConfig) -> BCRegularizer | NoRegularizer:
 
 
 def make_agent(cfg: DictConfig, env: Env, device) -> DDPGAgent:
+    if "bc" in cfg.agent:
+        raise CheckpointError(
+            "this config has agent.bc, from before the BC term moved to cfgs/regularizer; "
+            "it is no longer read: retrain, or move agent.bc to regularizer=qfilter keys"
+        )
     return instantiate(
         cfg.agent,
         regularizer=make_regularizer(cfg),

@@ -142,13 +142,14 @@ def test_handoff_keys_and_their_defaults():
     assert cfg.regularizer.schedule_clock == "first_update" and cfg.trace_updates == 0
 
 
-def test_a_checkpoint_config_from_before_the_regularizer_group_still_builds_its_agent():
-    # checkpoints keep their run's config; eval.py rebuilds the agent from it
+def test_a_checkpoint_config_from_before_the_regularizer_group_is_refused_in_one_line():
+    # checkpoints keep their run's config; eval.py rebuilds the agent from it. The agent.bc
+    # shim is gone (no shipped file needs it): such a config gets a clear error, not a TypeError.
     from omegaconf import OmegaConf
 
     from rot import factory
-    from rot.agents.regularizers import NoRegularizer
     from rot.envs import make_env
+    from rot.errors import CheckpointError
 
     cfg = OmegaConf.to_container(_compose("train_rot", ["agent.hidden_dim=32"]), resolve=True)
     del cfg["regularizer"]
@@ -156,8 +157,7 @@ def test_a_checkpoint_config_from_before_the_regularizer_group_still_builds_its_
     cfg = OmegaConf.create(cfg)
     env = make_env(cfg.suite, cfg.task, "features", seed=0)
     try:
-        agent = factory.make_agent(cfg, env, "cpu")
+        with pytest.raises(CheckpointError, match="agent.bc"):
+            factory.make_agent(cfg, env, "cpu")
     finally:
         env.close()
-    assert isinstance(agent.regularizer, NoRegularizer)  # acting needs no BC term
-    assert agent.actor.policy[0].out_features == 32  # hidden_dim from the saved config

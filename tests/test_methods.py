@@ -21,6 +21,7 @@ ALLOWED = {
     "agent.stddev_schedule",
     "agent.normalize_q",
     "agent.conservative_weight",
+    "expert_batch_size",  # rot_paper: the 2022 code's batch_size // 2
 }
 # method: (BC init, rewarder, BC regularizer: None | weight type, from-scratch exploration)
 TABLE = {
@@ -88,6 +89,8 @@ def test_rot_paper_keeps_every_choice_of_the_paper():
         0.1,
     )
     assert cfg.num_seed_frames == 12000 and cfg.critic_warmup_frames == 0
+    assert cfg.expert_batch_size == cfg.batch_size // 2 == 128
+    assert cfg.rewarder.scale_counts_first_obs is True  # train.py sums all T+1 rewards
 
 
 def test_command_line_beats_the_preset():
