@@ -9,7 +9,7 @@
 #       --keep benchmarks/results/successor_rewards/evals.csv --out benchmarks/results/successor_rewards/evals.csv
 #   bash benchmarks/make_results.sh successor_rewards
 #
-# Tasks: those in both the TemporalOT and the ADS lists (../shared/SUCCESSORS.md) but basketball,
+# Tasks: those in both the TemporalOT and the ADS papers' task lists but basketball,
 # where BC never succeeds from one demo (RESULTS 8.3), so there is no handoff to measure.
 # The rewarders: sinkhorn_cosine (ROT), temporal_mask (k=10), context_cost (3 frames),
 # temporal_ot (both: the combination fixed before the sweep ran), pwil; then ROT's reward with
