@@ -106,11 +106,11 @@ nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader 2>
 step tests 90 "$PY" -m pytest -q -x -p no:cacheprovider "${TESTS[@]}"
 
 # 4. speed, device=cuda (each benchmark times the reference it is compared with in the same run)
-step ot_rewarder 60 "$PY" benchmarks/ot_rewarder.py --device $DEVICE "${OT_ARGS[@]}" \
+step ot_rewarder 60 "$PY" benchmarks/perf/ot_rewarder.py --device $DEVICE "${OT_ARGS[@]}" \
   > "$OUT/ot_rewarder.md"
-step update_step 75 "$PY" benchmarks/update_step.py --device $DEVICE "${UPDATE_ARGS[@]}" \
+step update_step 75 "$PY" benchmarks/perf/update_step.py --device $DEVICE "${UPDATE_ARGS[@]}" \
   > "$OUT/update_step.md"
-step end_to_end 100 "$PY" benchmarks/end_to_end.py --device $DEVICE --out "$RUNS/e2e" \
+step end_to_end 100 "$PY" benchmarks/perf/end_to_end.py --device $DEVICE --out "$RUNS/e2e" \
   "${E2E_ARGS[@]}" > "$OUT/end_to_end.md"
 cat "$OUT/ot_rewarder.md" "$OUT/update_step.md" "$OUT/end_to_end.md"
 

@@ -4,7 +4,7 @@
 #   bash benchmarks/make_results.sh                 # all studies
 #   bash benchmarks/make_results.sh handoff_matrix  # one
 # A study's evals.csv comes from its runs: python benchmarks/tidy_results.py <runs> --out ...
-# (RESULTS.md gives the command for each).
+# (each study's NOTES.md gives the command).
 set -euo pipefail
 cd "$(dirname "$0")/results"
 PY=${PY:-../../.venv/bin/python}

@@ -16,7 +16,7 @@ save_video: false
 use_tensorboard: true
 batch_size: ${oc.select:task.batch_size,256}   # Walker tasks: 512 (paper)
 debug: false                 # true: a user error raises with its traceback (default: one line)
-tune_malloc: true            # keep freed memory for reuse (glibc; benchmarks/update_step.py)
+tune_malloc: true            # keep freed memory for reuse (glibc; benchmarks/perf/update_step.py)
 # Per-job resources of hydra/launcher=slurm (cfgs/hydra/launcher/slurm.yaml), by obs_type
 slurm:
   features: {cpus_per_task: 1, gpus_per_node: 0, mem_gb: 4}   # small MLPs: one core each

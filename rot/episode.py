@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from rot.envs.base import TimeStep
+from rot.obs_spec import ObsSpec
 
 
 @dataclass
@@ -32,9 +33,9 @@ class Episode:
         """Success at any step (Meta-World), or at the last step (``at_end``: Fetch)."""
         return succeeded(self.successes, at_end)
 
-    def observations(self, obs_type: str) -> np.ndarray:
-        """Unstacked observations ``(T+1, ...)`` of the given type."""
-        if obs_type == "pixels":
+    def observations(self, obs_spec: ObsSpec) -> np.ndarray:
+        """Unstacked observations ``(T+1, *obs_spec.frame_shape)``: pixels or features."""
+        if obs_spec.is_pixels:
             if self.pixels is None:
                 raise ValueError("episode has no pixels")
             return self.pixels

@@ -92,14 +92,13 @@ def make_agent(cfg: DictConfig, env: Env, device) -> DDPGAgent:
             "this config has agent.bc, from before the BC term moved to cfgs/regularizer; "
             "it is no longer read: retrain, or move agent.bc to regularizer=qfilter keys"
         )
-    return instantiate(
-        cfg.agent,
-        regularizer=make_regularizer(cfg),
-        obs_shape=env.obs_spec.shape,
+    # the run's objects go to the partial's call: instantiate would turn the ObsSpec into a dict
+    build = instantiate(cfg.agent, _partial_=True, _convert_="all")
+    return build(
+        obs_spec=env.obs_spec,
         action_shape=env.action_shape,
-        obs_type=env.obs_spec.kind,
         device=device,
-        _convert_="all",
+        regularizer=make_regularizer(cfg),
     )
 
 

@@ -6,6 +6,8 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
+from rot.obs_spec import ObsSpec
+
 
 def weight_init(m: nn.Module) -> None:
     """DrQ-v2 init: orthogonal weights, zero biases (ReLU gain for convolutions)."""
@@ -61,8 +63,9 @@ class IdentityEncoder(nn.Module):
         return obs
 
 
-def make_encoder(obs_type: str, obs_shape: tuple[int, ...]) -> PixelEncoder | IdentityEncoder:
-    return PixelEncoder(obs_shape) if obs_type == "pixels" else IdentityEncoder(obs_shape)
+def make_encoder(obs_spec: ObsSpec) -> PixelEncoder | IdentityEncoder:
+    """The DrQ-v2 conv encoder for pixels, the identity for features (``obs_spec.shape``)."""
+    return PixelEncoder(obs_spec.shape) if obs_spec.is_pixels else IdentityEncoder(obs_spec.shape)
 
 
 def trunk(repr_dim: int, feature_dim: int) -> nn.Sequential:

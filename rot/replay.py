@@ -122,7 +122,7 @@ class ReplayBuffer:
         """Store an episode whose ``rewards`` are set (raises otherwise)."""
         if episode.rewards is None:
             raise ValueError("episode has no rewards: relabel it with a rewarder first")
-        obs = episode.observations(self.obs_spec.kind)
+        obs = episode.observations(self.obs_spec)
         t = len(episode)
         if t + 1 > self.capacity:
             raise ValueError(f"episode of {t} steps does not fit a replay of {self.capacity}")

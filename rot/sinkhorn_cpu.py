@@ -2,7 +2,7 @@
 
 One ``(n, m)`` problem at a time, on numpy arrays, so the kernel stays in the core's cache over
 all iterations and a small problem is not dominated by per-operation overhead
-(``benchmarks/ot_rewarder.py``). Four things make it fast and keep it exact:
+(``benchmarks/perf/ot_rewarder.py``). Four things make it fast and keep it exact:
 
 1. **One exponential for iteration 1** (:func:`first_iteration`): each column of ``-C/eps`` is
    shifted by its maximum, so nothing overflows; where an entry would underflow it declines and

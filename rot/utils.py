@@ -50,7 +50,7 @@ def tune_malloc(enabled: bool = True, trim_threshold: int = 1 << 30) -> bool:
     By default glibc serves every allocation above ~128 kB-32 MB (batches, activations, gradients)
     with a fresh ``mmap`` and returns it on free, so each update page-faults its tensors in
     again. Serving them from the heap and not trimming it makes the buffers reusable
-    (benchmarks/update_step.py on the 2-vCPU box: a features update 84 -> 69 ms, a pixel update
+    (benchmarks/perf/update_step.py on the 2-vCPU box: a features update 84 -> 69 ms, a pixel update
     2.4 -> 1.2 s, with narrower ranges). Call from ``main`` (it changes the process's allocator).
     Returns whether the settings were applied.
     """

@@ -24,14 +24,14 @@ def _run(script, *args):
 
 
 def test_update_step_benchmark_runs():
-    out = _run("update_step.py", "--obs", "features", "--repeats", "2", "--batch-size", "8")
+    out = _run("perf/update_step.py", "--obs", "features", "--repeats", "2", "--batch-size", "8")
     row = [line for line in out.splitlines() if line.startswith("| features | malloc default |")]
     assert len(row) == 1 and row[0].count("|") == 9  # ours and the 2022-style update both timed
 
 
 def test_update_step_times_every_lever():
     out = _run(
-        "update_step.py", "--levers", "--obs", "features", "--hidden", "16",
+        "perf/update_step.py", "--levers", "--obs", "features", "--hidden", "16",
         "--repeats", "3", "--batch-size", "8",
     )  # fmt: skip
     rows = [line for line in out.splitlines() if line.startswith("| features |")]
@@ -50,7 +50,7 @@ def test_task_draw_is_seeded_and_takes_only_unused_eligible_tasks():
 
 
 def test_ot_rewarder_benchmark_runs():
-    out = _run("ot_rewarder.py", "--repeats", "1", "--only", "features 63x1 shipped")
+    out = _run("perf/ot_rewarder.py", "--repeats", "1", "--only", "features 63x1 shipped")
     row = [line for line in out.splitlines() if line.startswith("| features | 63x1 | shipped |")]
     assert len(row) == 1
     # the plans' minimum mass (ours, 2022's): no mass lost

@@ -114,7 +114,7 @@ def test_lever_updates_on_cuda_equal_the_cpus(name):
     out = {}
     ref = None
     for device in ("cpu", "cuda"):
-        agent = DDPGAgent((6,), (2,), "features", device, hidden_dim=32, feature_dim=8,
+        agent = DDPGAgent(ObsSpec.features(6), (2,), device, hidden_dim=32, feature_dim=8,
                           regularizer=QFilter(), stddev_schedule=0.0, **LEVERS[name])  # fmt: skip
         if ref is None:
             ref = copy.deepcopy(agent.state_dict())

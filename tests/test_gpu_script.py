@@ -106,7 +106,7 @@ from hydra import compose, initialize_config_dir
 with initialize_config_dir(config_dir=sys.argv[1] + "/cfgs", version_base="1.3"):
     compose("train_rot", ["obs_type=pixels"])
 from torch.utils.tensorboard import SummaryWriter
-sys.path.insert(0, sys.argv[1] + "/benchmarks")
+sys.path.insert(0, sys.argv[1] + "/benchmarks/perf")
 import update_step, end_to_end, ot_rewarder, pytest
 names = md.packages_distributions()
 tops = {m.split(".")[0] for m in list(sys.modules)}

@@ -20,7 +20,7 @@ _agent = tiny_agent
 
 def _with_bc(agent, init=True):
     """The agent's own random weights as its BC policy (a fresh actor as the reference)."""
-    ref = DDPGAgent(agent.obs_shape, (2,), agent.obs_type, "cpu", hidden_dim=32, feature_dim=8)
+    ref = DDPGAgent(agent.obs_spec, (2,), "cpu", hidden_dim=32, feature_dim=8)
     agent.load_bc({"encoder": ref.encoder.state_dict(), "actor": ref.actor.state_dict()}, init)
     return agent
 

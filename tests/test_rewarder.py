@@ -192,7 +192,7 @@ def test_every_rewarder_config_builds_through_the_contract(rewarder, cls, uses_d
     with initialize_config_dir(config_dir=cfgs, version_base="1.3"):
         overrides = [f"rewarder={rewarder}", "load_bc=false", "regularizer=none"]
         cfg = compose("train_rot", overrides)
-    agent = DDPGAgent((3,), (2,), "features", "cpu", hidden_dim=16, feature_dim=4)
+    agent = DDPGAgent(ObsSpec.features(3), (2,), "cpu", hidden_dim=16, feature_dim=4)
 
     class Demos:  # what make_rewarder reads of a demo file
         def observations(self, obs_spec):
@@ -221,6 +221,6 @@ def test_a_target_that_is_not_a_rewarder_is_refused():
     cfgs = str(Path(__file__).resolve().parents[1] / "cfgs")
     with initialize_config_dir(config_dir=cfgs, version_base="1.3"):
         cfg = compose("train_rot", ["rewarder=env", "rewarder._target_=torch.nn.Identity"])
-    agent = DDPGAgent((3,), (2,), "features", "cpu", hidden_dim=16, feature_dim=4)
+    agent = DDPGAgent(ObsSpec.features(3), (2,), "cpu", hidden_dim=16, feature_dim=4)
     with pytest.raises(ConfigError, match="not a rot Rewarder"):
         factory.make_rewarder(cfg, None, agent, ObsSpec.features(3), "cpu")

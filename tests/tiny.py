@@ -33,10 +33,11 @@ def tiny_agent(obs_type="features", **kw):
     with the soft Q-filter unless ``regularizer=`` says otherwise."""
     from rot.agents import DDPGAgent
     from rot.agents.regularizers import QFilter
+    from rot.obs_spec import ObsSpec
 
-    shape = (9, 84, 84) if obs_type == "pixels" else (6,)
+    spec = ObsSpec.pixels(84, 3) if obs_type == "pixels" else ObsSpec.features(6)
     kw.setdefault("regularizer", QFilter())
-    return DDPGAgent(shape, (2,), obs_type, "cpu", hidden_dim=32, feature_dim=8, **kw)
+    return DDPGAgent(spec, (2,), "cpu", hidden_dim=32, feature_dim=8, **kw)
 
 
 def random_batch(agent, b=16, mc_return=False):
@@ -46,7 +47,7 @@ def random_batch(agent, b=16, mc_return=False):
 
     from rot.replay import Batch
 
-    if agent.obs_type == "pixels":
+    if agent.obs_spec.is_pixels:
         obs = torch.randint(0, 255, (b, *agent.obs_shape), dtype=torch.uint8)
         nxt = torch.randint(0, 255, (b, *agent.obs_shape), dtype=torch.uint8)
     else:

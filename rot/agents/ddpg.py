@@ -19,6 +19,7 @@ import rot.agents.losses as losses
 from rot.agents.regularizers import BCRegularizer, NoRegularizer
 from rot.errors import ConfigError
 from rot.networks import Actor, Critic, RandomShiftsAug, make_encoder
+from rot.obs_spec import ObsSpec
 from rot.replay import Batch, ExpertBatch
 from rot.schedules import parse_schedule
 
@@ -53,9 +54,9 @@ class DDPGAgent:
     """DrQ-v2 actor-critic with optional BC regularization.
 
     Args:
-        obs_shape: ``(9, 84, 84)`` pixels or ``(d,)`` features.
+        obs_spec: what the agent sees (``rot.obs_spec.ObsSpec``): ``obs_spec.shape`` is
+            ``(9, 84, 84)`` for stacked pixels or ``(d,)`` for features.
         action_shape: ``(A,)``; actions in [-1, 1].
-        obs_type: ``pixels`` or ``features``.
         device: torch device.
         lr, feature_dim, hidden_dim, critic_target_tau, num_expl_steps, stddev_schedule,
         stddev_clip, augmentation_pad: DrQ-v2 hyperparameters (paper Table 1).
@@ -91,14 +92,13 @@ class DDPGAgent:
         bf16_encoder: run the pixel encoder's convolutions under bf16 autocast (weights, their
             gradients and everything after the encoder stay float32). On the 2-vCPU AVX512-BF16
             box: conv kernels ~2x faster, a pixel update 1.21 -> 0.90 s; BC learned the same
-            (benchmarks/update_step.py, RESULTS.md section 6).
+            (benchmarks/perf/update_step.py, RESULTS.md section 6).
     """
 
     def __init__(
         self,
-        obs_shape: tuple[int, ...],
+        obs_spec: ObsSpec,
         action_shape: tuple[int, ...],
-        obs_type: str,
         device: str | torch.device,
         lr: float = 1e-4,
         feature_dim: int = 50,
@@ -124,9 +124,9 @@ class DDPGAgent:
         eval_actor: str = "live",
         eval_actor_tau: float = 0.01,
     ) -> None:
-        self.obs_shape = tuple(obs_shape)
+        self.obs_spec = obs_spec
+        self.obs_shape = obs_spec.shape
         self.action_shape = tuple(action_shape)
-        self.obs_type = obs_type
         self.device = torch.device(device)
         self.critic_target_tau = critic_target_tau
         self.num_expl_steps = num_expl_steps
@@ -165,7 +165,7 @@ class DDPGAgent:
         self.track_step_size = False  # True: report the actor's parameter step (traces)
         action_dim = self.action_shape[0]
 
-        self.encoder = make_encoder(obs_type, self.obs_shape).to(self.device)
+        self.encoder = make_encoder(obs_spec).to(self.device)
         repr_dim = self.encoder.repr_dim
         self.actor = Actor(repr_dim, action_dim, feature_dim, hidden_dim).to(self.device)
         self.critic = Critic(
@@ -173,8 +173,8 @@ class DDPGAgent:
         ).to(self.device)
         self.critic_target = copy.deepcopy(self.critic)
         _set_requires_grad(self.critic_target, False)
-        self.aug = RandomShiftsAug(augmentation_pad if obs_type == "pixels" else 0)
-        self.bf16_encoder = bool(bf16_encoder) and obs_type == "pixels"
+        self.aug = RandomShiftsAug(augmentation_pad if obs_spec.is_pixels else 0)
+        self.bf16_encoder = bool(bf16_encoder) and obs_spec.is_pixels
 
         encoder_params = list(self.encoder.parameters())  # none for features
         self.encoder_opt = _make_adam(encoder_params, lr) if encoder_params else None

@@ -69,7 +69,7 @@ class TargetFeatureRewarder(Rewarder):
     def episode_observations(self, episode: Episode) -> torch.Tensor:
         """``(T+1, *obs_spec.shape)`` observations of an episode as the agent sees them, on the
         device."""
-        obs = self.obs_spec.stack(episode.observations(self.obs_spec.kind))
+        obs = self.obs_spec.stack(episode.observations(self.obs_spec))
         return torch.as_tensor(obs, device=self.device)
 
     @torch.no_grad()

@@ -9,8 +9,8 @@ Two measurements:
   every frame is a seed frame) until the ring has wrapped; report the child's peak RSS
   (``getrusage``) and the final buffer size from ``train.csv``.
 
-    python benchmarks/replay_memory.py --synthetic
-    python benchmarks/replay_memory.py --run [--frames 320000]
+    python benchmarks/perf/replay_memory.py --synthetic
+    python benchmarks/perf/replay_memory.py --run [--frames 320000]
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 CAPACITY = 150_000
 FRAME_BYTES = 3 * 84 * 84
 

@@ -6,7 +6,7 @@ draw uniform (episode, step) samples with n-step returns, batched by a ``DataLoa
 (``pin_memory`` off on a CPU). Ours: :class:`rot.replay.ReplayBuffer` (unstacked uint8 frames,
 stacked at sample time, vectorised n-step windows, no workers).
 
-    python benchmarks/replay_sampling.py [--batches 200] [--with-update]
+    python benchmarks/perf/replay_sampling.py [--batches 200] [--with-update]
 
 Reports ms per batch (median, range) at batch 256 with n-step 3 for features (39-dim, 63-step
 episodes) and pixels (3x84x84 frames stacked 3, 500-step episodes); with ``--with-update``
@@ -126,12 +126,12 @@ def _fmt(t: list[float]) -> str:
 
 
 def _update_fn():
-    from update_step import TABLE1  # benchmarks/ is on sys.path when run as a script
+    from update_step import TABLE1  # benchmarks/perf/ is on sys.path when run as a script
 
     from rot.agents import DDPGAgent
     from rot.replay import Batch, ExpertBatch
 
-    agent = DDPGAgent((39,), (4,), "features", "cpu", **TABLE1)
+    agent = DDPGAgent(ObsSpec.features(39), (4,), "cpu", **TABLE1)
     agent.load_bc({"encoder": agent.encoder.state_dict(), "actor": agent.actor.state_dict()})
     expert = ExpertBatch(torch.randn(BATCH, 39), torch.rand(BATCH, 4) * 2 - 1)
 

@@ -4,7 +4,7 @@ Runs BC pretraining (short) then ROT for each case, then reads the run's ``train
 trainer times every stage (``time/*``: env = physics + render, render, act, sample, update,
 rewarder = OT on the finished episode, store = replay insert + episode file, eval, save, log).
 
-    python benchmarks/end_to_end.py [--cases drawer_features,drawer_pixels,cartpole_features]
+    python benchmarks/perf/end_to_end.py [--cases drawer_features,drawer_pixels,cartpole_features]
         [--device cpu] [--out runs/bench/end_to_end] [--scale 1.0] [override ...]
 
 Each case is short (a few thousand frames, updates from the 2000th frame); frames/s is over the
@@ -20,7 +20,7 @@ import sys
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 # name: (suite, task, obs_type, num_demos, train frames, seed frames, eval episodes)
 CASES = {
     "drawer_features": ("metaworld", "drawer_close", "features", 1, 8000, 2000, 5),

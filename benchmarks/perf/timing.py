@@ -1,5 +1,5 @@
 """Timing helpers shared by the benchmark scripts (imported as ``timing``: the scripts run from
-``benchmarks/``)."""
+``benchmarks/perf/``)."""
 
 from __future__ import annotations
 

@@ -11,10 +11,10 @@ Paper-sized agent (Table 1): hidden 1024, feature 50, batch 256, BC term with th
   dispatch mode), each timed alone on the same shapes; their sum is the time an update cannot
   beat with these kernels. FLOPs from ``torch.utils.flop_counter``.
 
-    python benchmarks/update_step.py [--obs features|pixels|both] [--repeats 30]
-    python benchmarks/update_step.py --allocators default,tuned   # each in its own process
-    python benchmarks/update_step.py --obs pixels --bf16          # + ours with bf16 convolutions
-    python benchmarks/update_step.py --levers --hidden 256         # issue 27's levers vs default
+    python benchmarks/perf/update_step.py [--obs features|pixels|both] [--repeats 30]
+    python benchmarks/perf/update_step.py --allocators default,tuned  # each in its own process
+    python benchmarks/perf/update_step.py --obs pixels --bf16  # + ours with bf16 convolutions
+    python benchmarks/perf/update_step.py --levers --hidden 256  # issue 27's levers vs default
 
 Reports ms per update (median, range), GFLOP per update, the floor and the ratios.
 """
@@ -36,6 +36,7 @@ from torch.utils.flop_counter import FlopCounterMode
 
 from rot.agents import DDPGAgent, losses
 from rot.agents.regularizers import QFilter
+from rot.obs_spec import ObsSpec
 from rot.replay import Batch, ExpertBatch
 
 TABLE1 = dict(
@@ -89,9 +90,10 @@ class Agent2022(DDPGAgent):
 
 
 def _make(obs: str, cls, device, batch_size: int, bf16_encoder: bool = False, **agent_kw):
-    obs_shape = (39,) if obs == "features" else (9, 84, 84)
+    spec = ObsSpec.features(39) if obs == "features" else ObsSpec.pixels(84, 3)
+    obs_shape = spec.shape
     agent = cls(
-        obs_shape, (4,), obs, device, bf16_encoder=bf16_encoder,
+        spec, (4,), device, bf16_encoder=bf16_encoder,
         regularizer=QFilter(**REGULARIZER), **{**TABLE1, **agent_kw},
     )  # fmt: skip
     agent.load_bc({"encoder": agent.encoder.state_dict(), "actor": agent.actor.state_dict()})

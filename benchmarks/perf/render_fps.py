@@ -6,7 +6,7 @@ and Fetch's gymnasium ``render()`` (``render_mode='rgb_array'``, 84x84, same cam
 dm_control's ``physics.render(84, 84, camera_id)``. Stepping: physics steps/s of our adapter
 without rendering.
 
-    python benchmarks/render_fps.py [--frames 300]
+    python benchmarks/perf/render_fps.py [--frames 300]
 
 Reports the median of 3 rounds (and the range) per scene. Set MUJOCO_GL=egl (the default here).
 """
@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 from omegaconf import OmegaConf
 
-CFGS = Path(__file__).resolve().parents[1] / "cfgs"
+CFGS = Path(__file__).resolve().parents[2] / "cfgs"
 SCENES = [
     ("metaworld", "drawer_close"),
     ("fetch", "fetch_push"),
