@@ -3,6 +3,7 @@ VENV ?= .venv
 PY := $(VENV)/bin/python
 PYTHON ?= python3
 SEED ?= 1
+TEST_JOBS ?= 2  # pytest-xdist processes for make test (the CI machine has 2 cores)
 
 .PHONY: venv train test test-slow lint format clean
 
@@ -22,11 +23,13 @@ train: venv
 		num_demos=1 seed=$(SEED) device=cpu load_bc=true \
 		num_train_frames=20000 eval_every_frames=5000
 
+# Test files are spread over TEST_JOBS processes (pytest-xdist, a file's tests in one process, each
+# process and its subprocesses on one thread); --durations shows what keeps it under 10 min.
 test: venv
-	$(PY) -m pytest -q --durations=15  # the slowest tests, for keeping the suite under ~15 min
+	$(PY) -m pytest -q -n $(TEST_JOBS) --dist loadfile --durations=15
 
 test-slow: venv
-	$(PY) -m pytest -q -m slow
+	$(PY) -m pytest -q -m slow -n $(TEST_JOBS) --dist loadfile
 
 lint: venv
 	$(VENV)/bin/ruff check rot scripts tests benchmarks
