@@ -30,6 +30,10 @@ def main() -> None:
     import cv2
     from hydra import compose, initialize_config_dir
 
+    from rot.schemas import register_configs
+
+    register_configs()
+
     from rot.envs import make_env
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])

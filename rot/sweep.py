@@ -109,9 +109,11 @@ def pretrain_job(overrides: list[str], run_dir: str, expected: str) -> str:
 
     from rot.bc import pretrain_bc
     from rot.paths import REPO_ROOT
+    from rot.schemas import register_configs
     from rot.utils import setup_rendering
 
     setup_rendering()
+    register_configs()
     if GlobalHydra.instance().is_initialized():  # inside the sweep's own process
         cfg = compose("pretrain_bc", overrides=overrides)
     else:

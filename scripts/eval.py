@@ -20,4 +20,7 @@ def main(cfg: DictConfig) -> float:
 
 
 if __name__ == "__main__":
+    from rot.schemas import register_configs
+
+    register_configs()  # the settings classes, the YAML files' schemas
     main()

@@ -33,4 +33,7 @@ def train_expert(cfg: DictConfig) -> float:
 
 
 if __name__ == "__main__":
+    from rot.schemas import register_configs
+
+    register_configs()  # the settings classes, the YAML files' schemas
     main()

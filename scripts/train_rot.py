@@ -43,4 +43,7 @@ def train(cfg: DictConfig) -> float:
 
 
 if __name__ == "__main__":
+    from rot.schemas import register_configs
+
+    register_configs()  # the settings classes, the YAML files' schemas
     main()

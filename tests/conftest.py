@@ -15,6 +15,15 @@ if os.environ.get("PYTEST_XDIST_WORKER"):
 os.environ.setdefault("ROT_CACHE_DIR", tempfile.mkdtemp(prefix="rot-test-cache-"))
 
 
+@pytest.fixture(autouse=True, scope="session")
+def _settings_schemas():
+    """The settings classes as Hydra schemas, for the tests that compose configs (as the scripts
+    register them)."""
+    from rot.schemas import register_configs
+
+    register_configs()
+
+
 @pytest.fixture(autouse=True)
 def _torch_seed():
     import torch

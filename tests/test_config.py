@@ -5,6 +5,7 @@ from pathlib import Path
 import pytest
 from hydra import compose, initialize_config_dir
 from hydra.errors import MissingConfigException
+from omegaconf import OmegaConf
 
 CFGS = str(Path(__file__).resolve().parents[1] / "cfgs")
 TASKS = sorted(p.stem for p in Path(CFGS, "task").glob("*.yaml"))
@@ -161,3 +162,33 @@ def test_a_checkpoint_config_from_before_the_regularizer_group_is_refused_in_one
             factory.make_agent(cfg, env, "cpu")
     finally:
         env.close()
+
+
+def test_agent_settings_have_one_home_with_a_doc_and_a_bound():
+    # cfgs/agent/ddpg.yaml holds no value of its own: the composed agent is AgentSettings' defaults
+    import dataclasses
+
+    from rot.agents.settings import AgentSettings
+    from rot.settings import docs, rules
+
+    agent = OmegaConf.to_container(_compose("train_rot", ["~method"]).agent, resolve=True)
+    assert agent.pop("_target_") == "rot.agents.DDPGAgent"
+    assert agent == dataclasses.asdict(AgentSettings())
+    assert all(len(doc) > 10 for doc in docs(AgentSettings).values())
+    assert set(rules(AgentSettings, "agent")) == {f"agent.{k}" for k in agent}
+
+
+def test_agent_settings_are_checked_once_in_one_format():
+    from rot.agents import DDPGAgent
+    from rot.agents.settings import AgentSettings
+    from rot.errors import ConfigError
+    from rot.obs_spec import ObsSpec
+
+    with pytest.raises(ConfigError, match=r"^agent.hidden_dim must be an integer >= 1, got 0$"):
+        AgentSettings.of(hidden_dim=0)
+    with pytest.raises(ConfigError, match=r"unknown agent setting\(s\) \['hiden_dim'\]; known"):
+        DDPGAgent(ObsSpec.features(3), (2,), "cpu", hiden_dim=8)
+    base = AgentSettings.of(hidden_dim=16, feature_dim=4)
+    agent = DDPGAgent(ObsSpec.features(3), (2,), "cpu", settings=base, num_critics=4)
+    assert agent.settings == AgentSettings.of(base, num_critics=4)
+    assert agent.actor.policy[0].out_features == 16 and agent.critic.num_q == 4

@@ -17,24 +17,16 @@ from torch import nn
 import rot.agents.bc_proposals as bc_proposals
 import rot.agents.losses as losses
 from rot.agents.regularizers import BCRegularizer, NoRegularizer
-from rot.errors import ConfigError
+from rot.agents.settings import AgentSettings
 from rot.networks import Actor, Critic, RandomShiftsAug, make_encoder
 from rot.obs_spec import ObsSpec
 from rot.replay import Batch, ExpertBatch
 from rot.schedules import parse_schedule
 
-EVAL_ACTORS = ("live", "ema")
-CONSERVATIVE_FLOORS = ("none", "mc_return")
-
 
 def acts_through_bc(residual_scale: float, ibrl_act: str, ibrl_bootstrap: str) -> bool:
     """Whether an agent with these settings acts or bootstraps through the frozen BC policy."""
     return residual_scale > 0 or "none" not in (ibrl_act, ibrl_bootstrap)
-
-
-def _check_choice(key: str, value: str, known: tuple[str, ...]) -> None:
-    if value not in known:
-        raise ConfigError(f"agent.{key} must be one of {list(known)}, got {value!r}")
 
 
 def _set_requires_grad(module: nn.Module, flag: bool) -> None:
@@ -58,108 +50,46 @@ class DDPGAgent:
             ``(9, 84, 84)`` for stacked pixels or ``(d,)`` for features.
         action_shape: ``(A,)``; actions in [-1, 1].
         device: torch device.
-        lr, feature_dim, hidden_dim, critic_target_tau, num_expl_steps, stddev_schedule,
-        stddev_clip, augmentation_pad: DrQ-v2 hyperparameters (paper Table 1).
         regularizer: the actor loss's BC term and its weight (``rot/agents/regularizers.py``);
             None: no BC term.
-        normalize_q: divide the actor's Q term by its detached batch mean ``|Q|`` (TD3+BC), so
-            the BC/RL balance does not depend on the reward's size.
-        conservative_weight: > 0 adds this times ``losses.conservative_penalty`` (the critics'
-            values at the actor's actions minus those at the replay's) to the critic loss.
-        conservative_floor: ``none`` (CQL-like) or ``mc_return`` (Cal-QL): the penalty's
-            push-down stops at the Monte-Carlo return of the episode the replay state came from
-            (the BC policy's seed episodes first), under the current reward scale.
-        num_critics: Q heads (2: DrQ-v2's twin critic; more: a REDQ/RLPD ensemble).
-        target_min_of: the TD target is the minimum over this many heads, a random subset drawn
-            each update when fewer than ``num_critics`` (REDQ: 2).
-        actor_q: how the actor (and the Q-filter) read the heads: ``min`` or ``mean`` (REDQ).
-        critic_layer_norm: LayerNorm after each hidden layer of the Q heads (RLPD).
-        ibrl_act, ibrl_bootstrap: IBRL's selection between the actor's and the frozen BC
-            policy's action (``rot/agents/bc_proposals.py``) for the executed action and the TD
-            target's next action: ``none``, ``hard`` (argmax of the target critics' minimum) or
-            ``soft`` (softmax with ``ibrl_beta``). With ``ibrl_act`` the greedy eval policy is
-            the hard choice between the two means.
-        ibrl_beta: the soft selection's inverse temperature (IBRL: 10).
-        residual_scale: > 0: FISH's residual, the executed action is
-            ``clip(a_BC(s) + residual_scale * offset(s), -1, 1)`` with the actor's output as the
-            offset and the frozen BC policy as the base; the actor's last layer starts at zero
-            (offset 0: the BC policy), the rest from BC with ``load_bc``.
-        eval_actor: ``live`` or ``ema``: evaluate a Polyak average of the encoder + actor
-            weights, ``w_ema <- (1 - eval_actor_tau) w_ema + eval_actor_tau w`` after every
-            update, instead of the live actor (training always acts with the live one).
-        eval_actor_tau: the average's rate (0.01: the critic target's; a window of ~100
-            updates, 400 frames with action repeat 2, against evals 1000-5000 frames apart).
-        bf16_encoder: run the pixel encoder's convolutions under bf16 autocast (weights, their
-            gradients and everything after the encoder stay float32). On the 2-vCPU AVX512-BF16
-            box: conv kernels ~2x faster, a pixel update 1.21 -> 0.90 s; BC learned the same
-            (benchmarks/perf/update_step.py, RESULTS.md section 6).
+        settings: the hyperparameters (:class:`~rot.agents.settings.AgentSettings`: each
+            one's type, default, doc and bound), default: the defaults;
+        overrides: settings by name, on top of ``settings`` (what ``_target_`` passes from
+            ``cfgs/agent/ddpg.yaml``).
     """
+
+    settings_class = AgentSettings  # its keys' types, defaults, docs and bounds
 
     def __init__(
         self,
         obs_spec: ObsSpec,
         action_shape: tuple[int, ...],
         device: str | torch.device,
-        lr: float = 1e-4,
-        feature_dim: int = 50,
-        hidden_dim: int = 1024,
-        critic_target_tau: float = 0.01,
-        num_expl_steps: int = 0,
-        stddev_schedule: str | float = 0.1,
-        stddev_clip: float = 0.3,
-        augmentation_pad: int = 4,
         regularizer: BCRegularizer | NoRegularizer | None = None,
-        normalize_q: bool = False,
-        bf16_encoder: bool = False,
-        conservative_weight: float = 0.0,
-        conservative_floor: str = "none",
-        num_critics: int = 2,
-        target_min_of: int = 2,
-        actor_q: str = "min",
-        critic_layer_norm: bool = False,
-        ibrl_act: str = "none",
-        ibrl_bootstrap: str = "none",
-        ibrl_beta: float = 10.0,
-        residual_scale: float = 0.0,
-        eval_actor: str = "live",
-        eval_actor_tau: float = 0.01,
+        settings: AgentSettings | None = None,
+        **overrides: Any,
     ) -> None:
+        s = AgentSettings.of(settings, **overrides)  # checked once, there
+        self.settings = s
         self.obs_spec = obs_spec
         self.obs_shape = obs_spec.shape
         self.action_shape = tuple(action_shape)
         self.device = torch.device(device)
-        self.critic_target_tau = critic_target_tau
-        self.num_expl_steps = num_expl_steps
-        self.stddev_schedule = stddev_schedule
-        self._stddev = parse_schedule(stddev_schedule)
-        self.stddev_clip = stddev_clip
+        self.critic_target_tau = s.critic_target_tau
+        self.num_expl_steps = s.num_expl_steps
+        self.stddev_schedule = s.stddev_schedule
+        self._stddev = parse_schedule(s.stddev_schedule)
+        self.stddev_clip = s.stddev_clip
         self.regularizer = NoRegularizer() if regularizer is None else regularizer
-        self.normalize_q = bool(normalize_q)
-        if conservative_weight < 0:
-            raise ConfigError(f"agent.conservative_weight must be >= 0, got {conservative_weight}")
-        self.conservative_weight = float(conservative_weight)
-        _check_choice("conservative_floor", conservative_floor, CONSERVATIVE_FLOORS)
-        self.conservative_floor = conservative_floor
-        if not 2 <= target_min_of <= num_critics:
-            raise ConfigError(
-                f"agent.target_min_of must be between 2 and agent.num_critics={num_critics}, "
-                f"got {target_min_of}"
-            )
-        self.num_critics, self.target_min_of = int(num_critics), int(target_min_of)
-        _check_choice("actor_q", actor_q, losses.Q_REDUCTIONS)
-        self.actor_q = actor_q
-        _check_choice("ibrl_act", ibrl_act, bc_proposals.SELECTIONS)
-        _check_choice("ibrl_bootstrap", ibrl_bootstrap, bc_proposals.SELECTIONS)
-        if not ibrl_beta > 0:
-            raise ConfigError(f"agent.ibrl_beta must be > 0, got {ibrl_beta}")
-        self.ibrl_act, self.ibrl_bootstrap, self.ibrl_beta = ibrl_act, ibrl_bootstrap, ibrl_beta
-        if not 0 <= residual_scale <= 2:
-            raise ConfigError(f"agent.residual_scale must be in [0, 2], got {residual_scale}")
-        self.residual_scale = float(residual_scale)
-        _check_choice("eval_actor", eval_actor, EVAL_ACTORS)
-        if not 0 < eval_actor_tau <= 1:
-            raise ConfigError(f"agent.eval_actor_tau must be in (0, 1], got {eval_actor_tau}")
-        self.eval_actor, self.eval_actor_tau = eval_actor, float(eval_actor_tau)
+        self.normalize_q = bool(s.normalize_q)
+        self.conservative_weight = float(s.conservative_weight)
+        self.conservative_floor = s.conservative_floor
+        self.num_critics, self.target_min_of = int(s.num_critics), int(s.target_min_of)
+        self.actor_q = s.actor_q
+        self.ibrl_act, self.ibrl_bootstrap = s.ibrl_act, s.ibrl_bootstrap
+        self.ibrl_beta = s.ibrl_beta
+        self.residual_scale = float(s.residual_scale)
+        self.eval_actor, self.eval_actor_tau = s.eval_actor, float(s.eval_actor_tau)
         self._act_counts = [0, 0]  # IBRL acting: BC's action chosen, steps
         self.first_actor_step: int | None = None  # the regularizer's schedule clock starts here
         self.track_step_size = False  # True: report the actor's parameter step (traces)
@@ -167,19 +97,19 @@ class DDPGAgent:
 
         self.encoder = make_encoder(obs_spec).to(self.device)
         repr_dim = self.encoder.repr_dim
-        self.actor = Actor(repr_dim, action_dim, feature_dim, hidden_dim).to(self.device)
+        self.actor = Actor(repr_dim, action_dim, s.feature_dim, s.hidden_dim).to(self.device)
         self.critic = Critic(
-            repr_dim, action_dim, feature_dim, hidden_dim, num_critics, critic_layer_norm
+            repr_dim, action_dim, s.feature_dim, s.hidden_dim, s.num_critics, s.critic_layer_norm
         ).to(self.device)
         self.critic_target = copy.deepcopy(self.critic)
         _set_requires_grad(self.critic_target, False)
-        self.aug = RandomShiftsAug(augmentation_pad if obs_spec.is_pixels else 0)
-        self.bf16_encoder = bool(bf16_encoder) and obs_spec.is_pixels
+        self.aug = RandomShiftsAug(s.augmentation_pad if obs_spec.is_pixels else 0)
+        self.bf16_encoder = bool(s.bf16_encoder) and obs_spec.is_pixels
 
         encoder_params = list(self.encoder.parameters())  # none for features
-        self.encoder_opt = _make_adam(encoder_params, lr) if encoder_params else None
-        self.actor_opt = _make_adam(self.actor.parameters(), lr)
-        self.critic_opt = _make_adam(self.critic.parameters(), lr)
+        self.encoder_opt = _make_adam(encoder_params, s.lr) if encoder_params else None
+        self.actor_opt = _make_adam(self.actor.parameters(), s.lr)
+        self.critic_opt = _make_adam(self.critic.parameters(), s.lr)
         # Frozen copy of the BC policy (soft Q-filter); set by load_bc.
         self.bc_encoder: nn.Module | None = None
         self.bc_actor: Actor | None = None
