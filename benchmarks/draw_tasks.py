@@ -17,8 +17,10 @@ from pathlib import Path
 RESULTS = Path(__file__).resolve().parent / "results"
 
 
-def eligible(min_success: int) -> tuple[list[str], set[str]]:
-    """``(eligible tasks, used tasks)``: tasks at or above ``min_success``/50, unused."""
+def eligible(min_success: int, for_study: str = "matrix") -> tuple[list[str], set[str]]:
+    """``(eligible tasks, used tasks)``: tasks at or above ``min_success``/50 that no study but
+    ``for_study`` (the one the draw is for: its own runs of the drawn tasks do not count, so the
+    draw stays the same once they are committed) has used."""
     table = (RESULTS / "metaworld_tasks" / "table.md").read_text().splitlines()
     success = {}
     for line in table:
@@ -27,6 +29,8 @@ def eligible(min_success: int) -> tuple[list[str], set[str]]:
             success[m.group(1)] = int(m.group(2))
     used = set()
     for f in RESULTS.glob("*/evals*.csv"):
+        if f.parent.name == for_study:
+            continue
         with f.open() as fh:
             used |= {row["task"] for row in csv.DictReader(fh)}
     return sorted(t for t, k in success.items() if k >= min_success and t not in used), used
@@ -39,8 +43,9 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=27)
     parser.add_argument("--n", type=int, default=5)
     parser.add_argument("--min-success", type=int, default=45)
+    parser.add_argument("--for-study", default="matrix", help="the study the draw is for")
     args = parser.parse_args()
-    pool, used = eligible(args.min_success)
+    pool, used = eligible(args.min_success, args.for_study)
     drawn = np.random.default_rng(args.seed).choice(pool, size=args.n, replace=False)
     print(f"used by a study: {', '.join(sorted(used))}")
     print(f"eligible ({len(pool)}): {', '.join(pool)}")
