@@ -7,7 +7,7 @@
 #   python benchmarks/tidy_results.py runs/bench/successor_rewards/sweep --finished 50000 \
 #       --group-from-dirname --rename sinkhorn_cosine=rot \
 #       --keep benchmarks/results/successor_rewards/evals.csv --out benchmarks/results/successor_rewards/evals.csv
-#   bash benchmarks/make_results.sh successor_rewards
+#   python -m rot.study report successor_rewards
 #
 # Tasks: those in both the TemporalOT and the ADS papers' task lists but basketball,
 # where BC never succeeds from one demo (RESULTS 8.3), so there is no handoff to measure.

@@ -16,13 +16,20 @@
     per_task: {hammer: [eval_every_frames=10000]}   # optional: a task's own keys
     split: {rot: [live_, rot_ema]}   # optional: tidy's second eval policy of a group
     weights: runs/bench/paper_table/weights   # optional: the BC checkpoints' folder
+    report: [--reference, rot, --profile, profiles.png]   # optional: scripts/plot.py's options
+    notes: "..."             # optional: what the keys cannot say (phases, reused runs, ...)
 
 ``python -m rot.study run <name>`` runs what ``benchmarks/results/<name>/evals.csv`` does not hold
 done yet, arm by arm, as Hydra multiruns of ``scripts/train_rot.py`` (``hydra/launcher=local``
 with ``--jobs`` or ``--launcher slurm``; the sweep callback pretrains the missing BC checkpoints,
 ``rot/sweep.py``); rerun it to continue (killed runs resume from their checkpoints). ``missing``
 lists those runs, ``tidy`` writes the finished ones into ``evals.csv`` (keeping the ones already
-there), ``report`` writes ``table.md`` from it. Run directories:
+there), ``report`` writes ``table.md`` from it: with ``report:``, ``scripts/plot.py`` with those
+options (run in ``benchmarks/results``: ``<name>/evals.csv --out <name>/curves.png <options>``,
+its stdout the table, ``--out`` / ``--profile`` paths relative to the study folder), without it
+the ranking table (``rot.ranking``). ``report --all`` reports every study that has a ``report:``
+key and an ``evals.csv``; ``--to DIR`` writes the table and figures under ``DIR/<name>/``
+instead (to compare with the committed ones). Run directories:
 ``<out>/sweep/<task>_<arm>_s<seed>`` (``--out``, default ``runs/bench/<name>``).
 """
 
@@ -38,13 +45,15 @@ from collections import defaultdict
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from rot.errors import ConfigError
+from rot.errors import ConfigError, MissingFileError, UserError
 from rot.paths import REPO_ROOT
 
 STUDIES = REPO_ROOT / "benchmarks" / "studies"
 RESULTS = REPO_ROOT / "benchmarks" / "results"
 KEYS = {"name", "code", "suite", "obs_type", "tasks", "seeds", "frames", "common", "per_task",
-        "arms", "split", "weights", "notes"}  # fmt: skip
+        "arms", "split", "weights", "report", "notes"}  # fmt: skip
+PLOT = REPO_ROOT / "scripts" / "plot.py"
+STUDY_PATHS = ("--out", "--profile")  # plot.py's options naming files: in the study folder
 
 
 @dataclass(frozen=True)
@@ -76,6 +85,7 @@ class Study:
     per_task: dict[str, list[str]] = field(default_factory=dict)
     split: dict[str, tuple[str, str]] = field(default_factory=dict)
     weights: str | None = None
+    report: list[str] | None = None  # scripts/plot.py's options; None: the ranking table
 
     @classmethod
     def from_dict(cls, raw: dict, where: str = "study") -> Study:
@@ -104,6 +114,14 @@ class Study:
         stray = sorted(set(per_task) - set(tasks))
         if stray:
             raise ConfigError(f"{where}: 'per_task' names tasks not in 'tasks': {stray}")
+        report = raw.get("report")
+        if report is not None:
+            if not isinstance(report, list):
+                raise ConfigError(
+                    f"{where}: 'report' must be a list of plot.py options: {report!r}"
+                )
+            report = [str(o) for o in report]
+            _study_paths(report, where)  # checks the file options
         return cls(
             name=str(raw["name"]),
             suite=str(raw["suite"]),
@@ -117,6 +135,7 @@ class Study:
             per_task=per_task,
             split=split,
             weights=raw.get("weights"),
+            report=report,
         )
 
     @classmethod
@@ -256,11 +275,77 @@ def tidy(study: Study, out: Path, results: Path = RESULTS) -> int:
     )
 
 
-def report(study: Study, results: Path = RESULTS, reps: int = 2000) -> Path:
-    """``table.md`` of the study from its ``evals.csv`` (the ranking table, last-3 headline)."""
+def _study_paths(options: list[str], where: str) -> dict[str, str]:
+    """The ``--out`` / ``--profile`` values of plot.py ``options`` (``--opt value`` or
+    ``--opt=value``): relative paths in the study folder."""
+    found = {}
+    for i, o in enumerate(options):
+        key, eq, value = o.partition("=")
+        if key not in STUDY_PATHS:
+            continue
+        if not eq:
+            value = options[i + 1] if i + 1 < len(options) else ""
+        if (
+            not value
+            or value.startswith("-")
+            or Path(value).is_absolute()
+            or ".." in Path(value).parts
+        ):
+            raise ConfigError(
+                f"{where}: 'report' option {key} needs a path relative to the study folder, "
+                f"got {value!r}"
+            )
+        found[key] = value
+    return found
+
+
+def plot_command(study: Study, evals: str) -> list[str]:
+    """The ``scripts/plot.py`` command of ``report:``, run in the results folder (its table names
+    the figures by these relative paths): ``evals``, ``--out <name>/curves.png`` and the options,
+    with ``--out`` / ``--profile`` in the study folder."""
+    options = list(study.report or [])
+    paths = _study_paths(options, study.name)
+    args, skip = [], False
+    for o in options:
+        if skip:  # the value of a file option, placed below
+            skip = False
+            continue
+        key, eq, _ = o.partition("=")
+        if key in STUDY_PATHS:
+            skip = not eq
+            if key == "--profile":
+                args += [key, f"{study.name}/{paths[key]}"]
+            continue
+        args.append(o)
+    out = f"{study.name}/{paths.get('--out', 'curves.png')}"
+    return [sys.executable, str(PLOT), evals, "--out", out, *args]
+
+
+def report(study: Study, results: Path = RESULTS, reps: int = 2000, to: Path | None = None) -> Path:
+    """``table.md`` of the study from its ``evals.csv``, in ``results`` (or ``to``)``/<name>/``:
+    with ``report:``, what ``scripts/plot.py`` prints with those options (and its figures);
+    without, the ranking table with the last-3 headline."""
     from rot import ranking, tidy
 
     src = results / study.name / "evals.csv"
+    if not src.is_file():
+        raise MissingFileError(f"study {study.name}: no {src} (python -m rot.study tidy ...)")
+    dest = to if to is not None else results
+    path = dest / study.name / "table.md"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if study.report is not None:
+        same = dest.resolve() == results.resolve()
+        cmd = plot_command(study, f"{study.name}/evals.csv" if same else str(src.resolve()))
+        pythonpath = [str(REPO_ROOT), *filter(None, [os.environ.get("PYTHONPATH")])]
+        env = {**os.environ, "OMP_NUM_THREADS": os.environ.get("OMP_NUM_THREADS", "1"),
+               "PYTHONPATH": os.pathsep.join(pythonpath)}  # fmt: skip
+        proc = subprocess.run(cmd, cwd=dest, env=env, stdout=subprocess.PIPE)
+        if proc.returncode != 0:
+            raise UserError(
+                f"study {study.name}: plot.py exited {proc.returncode}: {shlex.join(cmd)}"
+            )
+        path.write_bytes(proc.stdout)
+        return path
     runs = tidy.load_runs([src])
     done = {(r.method, r.task, r.seed) for r in runs}
     expected = {(r.arm, r.task, r.seed) for r in study.runs()}
@@ -271,15 +356,39 @@ def report(study: Study, results: Path = RESULTS, reps: int = 2000) -> Path:
         f" (**partial**: {partial} of the study's runs missing)" if partial else ""
     )
     table = ranking.summary_markdown(runs, reps=reps)
-    path = results / study.name / "table.md"
     path.write_text(f"{head}\n\n{table}\n")
     return path
+
+
+def report_all(results: Path = RESULTS, to: Path | None = None) -> int:
+    """``report`` of every study in ``benchmarks/studies`` with a ``report:`` key and an
+    ``evals.csv``, one after another; returns 1 if one failed. A study without ``report:`` (its
+    table made otherwise: ``paper_table`` by ``benchmarks/paper_table.py``) is skipped."""
+    failed = 0
+    for name in sorted(p.stem for p in STUDIES.glob("*.yaml")):
+        study = Study.load(name)
+        if study.report is None:
+            print(f"{name}: no report: key (see its NOTES.md), skipped", flush=True)
+            continue
+        if not (results / name / "evals.csv").is_file():
+            print(f"{name}: no evals.csv yet, skipped", flush=True)
+            continue
+        try:
+            print(f"{name}: -> {report(study, results, to=to)}", flush=True)
+        except UserError as e:
+            print(f"{name}: error: {e}", file=sys.stderr, flush=True)
+            failed += 1
+    return 1 if failed else 0
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m rot.study", description=__doc__.split("\n")[0])
     parser.add_argument("command", choices=["run", "missing", "tidy", "report"])
-    parser.add_argument("study", help="a name in benchmarks/studies/ or a YAML path")
+    parser.add_argument("study", nargs="?", help="a name in benchmarks/studies/ or a YAML path")
+    parser.add_argument("--all", action="store_true", help="report: every study with report:")
+    parser.add_argument(
+        "--to", type=Path, default=None, help="report: write under DIR/<name>/, not the results'"
+    )
     parser.add_argument("--out", type=Path, default=None, help="default: runs/bench/<name>")
     parser.add_argument("--code", type=Path, default=None, help="a checkout (worktree) to run")
     parser.add_argument("--jobs", type=int, default=2, help="local parallel jobs")
@@ -287,9 +396,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--results", type=Path, default=RESULTS, help="the studies' results")
     parser.add_argument("--dry-run", action="store_true", help="print the commands only")
     args = parser.parse_args(argv)
-    from rot.errors import UserError
-
+    if args.all == (args.study is not None) or (args.all and args.command != "report"):
+        parser.error("name one study, or report --all")
     try:
+        if args.all:
+            return report_all(args.results, args.to)
         study = Study.load(args.study)
         out = (args.out or REPO_ROOT / "runs" / "bench" / study.name).resolve()
         if args.command == "missing":
@@ -312,7 +423,7 @@ def main(argv: list[str] | None = None) -> int:
             n = tidy(study, out, args.results)
             print(f"{n} runs -> {args.results / study.name / 'evals.csv'}")
         else:
-            print(f"-> {report(study, args.results)}")
+            print(f"-> {report(study, args.results, to=args.to)}")
     except UserError as e:
         print(f"error: {e}", file=sys.stderr)
         return 1

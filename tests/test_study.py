@@ -1,5 +1,6 @@
 """Studies as data (``rot/study.py``): the YAML's checks, the missing runs and their multiruns by
-hand, the shipped study files, and a tiny study run, resumed, tidied and reported end to end."""
+hand, the shipped study files, ``report`` through ``scripts/plot.py`` with a study's ``report:``
+options, and a tiny study run, resumed, tidied and reported end to end."""
 
 import csv
 import subprocess
@@ -8,8 +9,18 @@ from pathlib import Path
 
 import pytest
 
-from rot.errors import ConfigError
-from rot.study import STUDIES, RunSpec, Study, batches, missing, multirun_command
+from rot.errors import ConfigError, UserError
+from rot.study import (
+    PLOT,
+    STUDIES,
+    RunSpec,
+    Study,
+    batches,
+    missing,
+    multirun_command,
+    plot_command,
+    report,
+)
 
 ROOT = Path(__file__).resolve().parents[1]
 BASE = {
@@ -34,6 +45,9 @@ def test_study_checks_its_keys_once():
     ]:
         with pytest.raises(ConfigError, match=match):
             Study.from_dict({**BASE, **bad})
+    for bad in (["--profile"], ["--out", "/abs.png"], ["--profile=../up.png"], "--ours rot"):
+        with pytest.raises(ConfigError, match="'report'"):
+            Study.from_dict({**BASE, "report": bad})
     with pytest.raises(ConfigError, match="'seeds' is missing"):
         Study.from_dict({k: v for k, v in BASE.items() if k != "seeds"})
     with pytest.raises(ConfigError, match="no study 'nope'"):
@@ -76,6 +90,89 @@ def test_missing_runs_and_their_multiruns_by_hand(tmp_path):
         assert item in cmd, item
 
 
+def test_every_study_file_loads_and_names_task_configs():
+    """Every benchmarks/studies YAML: it loads, is named after its file, and names task configs
+    that exist; a converted study (``report:``) has its results folder with an evals.csv."""
+    files = sorted(STUDIES.glob("*.yaml"))
+    assert len(files) >= 20
+    for path in files:
+        study = Study.load(path.stem)
+        assert study.name == path.stem
+        assert (ROOT / "cfgs" / "suite" / f"{study.suite}.yaml").is_file(), path.stem
+        for task in study.tasks:
+            assert (ROOT / "cfgs" / "task" / f"{task}.yaml").is_file(), (path.stem, task)
+        if study.report is not None:
+            assert (ROOT / "benchmarks" / "results" / study.name / "evals.csv").is_file()
+
+
+def tiny_evals(path: Path, groups=("rot", "ibrl")) -> None:
+    """A tidy evals.csv (rot/tidy.py) of two groups x two seeds on one task, 4 evals each."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with path.open("w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["group", "method", "suite", "task", "seed", "first_update_frame", "frame",
+                    "success_rate", "success_rate_strict", "episode_reward"])  # fmt: skip
+        for g, lift in zip(groups, (0.2, 0.0), strict=True):
+            for seed in (1, 2):
+                for i, frame in enumerate((0, 2500, 5000, 7500)):
+                    v = min(1.0, 0.3 + lift * i + 0.05 * seed)
+                    w.writerow([g, "rot", "metaworld", "drawer_close", seed, 2500, frame, v, v, v])
+
+
+def test_report_command_of_a_study_with_report_options(tmp_path, monkeypatch):
+    """``report:``: plot.py is run in the results folder with the study's options (file options in
+    the study folder), its stdout is table.md; ``to`` writes elsewhere and reads the same CSV."""
+    import subprocess as sp
+
+    study = Study.from_dict(
+        {**BASE, "report": ["--reference", "rot", "--profile", "profiles.png", "--reps=10"]}
+    )
+    assert plot_command(study, "s/evals.csv") == [
+        sys.executable, str(PLOT), "s/evals.csv", "--out", "s/curves.png",
+        "--reference", "rot", "--profile", "s/profiles.png", "--reps=10",
+    ]  # fmt: skip
+    moved = Study.from_dict({**BASE, "report": ["--out=c.png", "--ours", "ibrl"]})
+    assert plot_command(moved, "e")[3:] == ["--out", "s/c.png", "--ours", "ibrl"]
+    results = tmp_path / "results"
+    tiny_evals(results / "s" / "evals.csv")
+    calls = []
+
+    def fake_run(cmd, cwd, env, stdout):
+        calls.append((cmd, Path(cwd)))
+        return sp.CompletedProcess(cmd, 0, stdout=b"the table\n")
+
+    monkeypatch.setattr("rot.study.subprocess.run", fake_run)
+    assert report(study, results) == results / "s" / "table.md"
+    assert (results / "s" / "table.md").read_bytes() == b"the table\n"
+    assert calls[-1] == (plot_command(study, "s/evals.csv"), results)
+    other = tmp_path / "other"
+    assert report(study, results, to=other) == other / "s" / "table.md"
+    assert calls[-1] == (plot_command(study, str((results / "s" / "evals.csv").resolve())), other)
+    monkeypatch.setattr(
+        "rot.study.subprocess.run", lambda cmd, **kw: sp.CompletedProcess(cmd, 2, stdout=b"")
+    )
+    with pytest.raises(UserError, match="plot.py exited 2"):
+        report(study, results)
+
+
+def test_report_runs_plot_with_the_report_options(tmp_path):
+    """The real plot.py on a tiny CSV (few bootstrap resamples): the table names the figures in
+    the study folder, ``--reference`` and ``--profile`` took effect; without ``report:`` the
+    ranking table as before."""
+    results = tmp_path / "results"
+    tiny_evals(results / "s" / "evals.csv")
+    options = ["--reference", "ibrl", "--profile", "profiles.png", "--reps", "20"]
+    table = report(Study.from_dict({**BASE, "report": options}), results).read_text()
+    assert table.startswith(
+        "4 runs; expert success_rate: {'drawer_close': 1.0}; curves: s/curves.png"
+    )
+    assert "P(method > ibrl)" in table and "performance profiles: s/profiles.png" in table
+    assert (results / "s" / "curves.png").is_file() and (results / "s" / "profiles.png").is_file()
+    plain = Study.from_dict({**BASE, "tasks": ["drawer_close"], "frames": 504})
+    table = report(plain, results, reps=20).read_text()
+    assert table.startswith("# s: 4 runs\n") and "last-3 IQM" in table
+
+
 def test_shipped_study_files_load_and_compose():
     """Every committed study: it loads, and each arm's overrides compose with train_rot."""
     from hydra import compose, initialize_config_dir
@@ -88,7 +185,8 @@ def test_shipped_study_files_load_and_compose():
             for arm, overrides in study.arms.items():
                 for task in study.tasks[:1]:
                     extra = [*study.common, *study.per_task.get(task, []), *overrides]
-                    cfg = compose("train_rot", [f"task={task}", *extra])
+                    where = [f"suite={study.suite}", f"obs_type={study.obs_type}", f"task={task}"]
+                    cfg = compose("train_rot", [*where, *extra])
                     assert cfg.task.name == task, (path.stem, arm)
 
 
