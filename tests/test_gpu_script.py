@@ -103,6 +103,8 @@ import rot.trainer, rot.bc, rot.slurm, rot.sweep
 from rot.envs.metaworld import MetaWorldEnv
 env = MetaWorldEnv("drawer-close-v3", seed=0); env.reset(); env.render(); env.close()
 from hydra import compose, initialize_config_dir
+from rot.schemas import register_configs
+register_configs()
 with initialize_config_dir(config_dir=sys.argv[1] + "/cfgs", version_base="1.3"):
     compose("train_rot", ["obs_type=pixels"])
 from torch.utils.tensorboard import SummaryWriter

@@ -255,7 +255,7 @@ def test_ema_actor_weights_after_k_updates_by_hand():
 def test_lever_settings_are_checked():
     for kw, match in [
         ({"ibrl_act": "greedy"}, "agent.ibrl_act must be one of"),
-        ({"ibrl_beta": 0.0}, "agent.ibrl_beta must be > 0"),
+        ({"ibrl_beta": 0.0}, "agent.ibrl_beta must be a number > 0, got 0.0"),
         ({"residual_scale": -0.1}, "agent.residual_scale"),
         ({"eval_actor": "polyak"}, "agent.eval_actor must be one of"),
         ({"eval_actor_tau": 0.0}, "agent.eval_actor_tau"),
