@@ -6,7 +6,8 @@ be: ``num_demos must be an integer >= 1, got 0``. The entry points that take a c
 (:class:`rot.trainer.Trainer`, :func:`rot.bc.pretrain_bc`, :func:`rot.collect.collect_demos`,
 :func:`rot.eval_checkpoint.evaluate_checkpoint`) call it first, so a bad value fails before an env
 is built, never thousands of steps in. A component with a settings class (the agent:
-``rot/agents/settings.py``) checks its own keys, by the same rules and in the same words; any
+``rot/agents/settings.py``; the BC term: ``rot/agents/regularizers.py``) checks its own keys, by
+the same rules and in the same words; any
 other key with a range gets one line here.
 """
 
@@ -17,8 +18,6 @@ import re
 from hydra.utils import get_class
 from omegaconf import DictConfig, OmegaConf
 
-from rot.agents.losses import BC_LOSSES
-from rot.agents.regularizers import POLICY_REG_TARGETS, POLICY_REG_WEIGHTINGS, SCHEDULE_CLOCKS
 from rot.discount_schedules import DISCOUNT_SCHEDULES
 from rot.envs.base import OBS_TYPES
 from rot.errors import ConfigError
@@ -31,7 +30,6 @@ from rot.settings import (
     OneOf,
     Pattern,
     Rule,
-    Schedule,
     integer,
     positive,
 )
@@ -74,18 +72,8 @@ RULES: dict[str, Rule] = {
     "nstep": integer(1),
     "discount": Number(low=0.0, high=1.0, open_low=True),
     "resume": OneOf((True, False, "auto")),
-    # the agent's keys: its settings class checks them (rot/agents/settings.py, check_config)
-    # the BC term (cfgs/regularizer/*.yaml)
-    "regularizer.alpha": NON_NEGATIVE,
-    "regularizer.loss": OneOf(BC_LOSSES),
-    "regularizer.sigma": positive(),
-    "regularizer.schedule_clock": OneOf(SCHEDULE_CLOCKS),
-    "regularizer.policy_reg": Schedule(low=0.0),
-    "regularizer.policy_reg_weighting": OneOf(POLICY_REG_WEIGHTINGS),
-    "regularizer.policy_reg_target": OneOf(POLICY_REG_TARGETS),
-    "regularizer.margin": NON_NEGATIVE,
-    "regularizer.spread": NON_NEGATIVE,
-    "regularizer.schedule": Schedule(),
+    # the agent's and the BC term's keys: their settings classes check them (rot/agents/settings.py,
+    # rot/agents/regularizers.py; check_config)
     # the rewarder (cfgs/rewarder/*.yaml)
     "rewarder.epsilon": positive(),
     "rewarder.num_iters": integer(1),
@@ -153,6 +141,7 @@ def check_config(cfg: DictConfig, nullable: tuple[str, ...] = ()) -> None:
         if problem is not None:
             raise ConfigError(f"{key} must be {problem}, got {value!r}")
     _check_settings(cfg, "agent")
+    _check_settings(cfg, "regularizer")
     warmup = OmegaConf.select(cfg, "critic_warmup_frames", default=None)
     seed_frames = OmegaConf.select(cfg, "num_seed_frames", default=None)
     if warmup is not None and seed_frames is not None and warmup > seed_frames:

@@ -102,17 +102,19 @@ def test_qfilter_lambda_on_constructed_critic():
 
 
 def test_linear_schedule_counts_from_the_first_actor_update():
-    agent = _agent(regularizer=LinearSchedule("linear(1.0,0.0,100)"))
+    agent = _agent(regularizer=LinearSchedule(schedule="linear(1.0,0.0,100)"))
     m = agent.update(_batch(agent), _expert(agent), step=50)  # first update: the clock's 0
     assert agent.first_actor_step == 50 and m["bc/lambda"] == pytest.approx(1.0)
     m = agent.update(_batch(agent), _expert(agent), step=75)
     assert m["bc/lambda"] == pytest.approx(0.75)
     assert agent.regularizer.weight(None, None, agent._clock(1000)) == pytest.approx(0.0)
-    restored = _agent(regularizer=LinearSchedule("linear(1.0,0.0,100)"))
+    restored = _agent(regularizer=LinearSchedule(schedule="linear(1.0,0.0,100)"))
     restored.load_state_dict(agent.state_dict())  # the clock survives resume
     assert restored.first_actor_step == 50
     # the 2022 code's clock: agent steps since step 0
-    old = _agent(regularizer=LinearSchedule("linear(1.0,0.0,100)", schedule_clock="agent_step"))
+    old = _agent(
+        regularizer=LinearSchedule(schedule="linear(1.0,0.0,100)", schedule_clock="agent_step")
+    )
     m = old.update(_batch(old), _expert(old), step=50)
     assert m["bc/lambda"] == pytest.approx(0.5)
     with pytest.raises(ConfigError, match="schedule_clock must be one of .*, got 'frames'"):
@@ -167,8 +169,8 @@ def test_bad_regularizer_settings():
     with pytest.raises(ConfigError, match="regularizer.loss must be one of"):
         QFilter(loss="nope")
     with pytest.raises(ConfigError, match="regularizer.schedule"):
-        LinearSchedule("cosine(1)")
-    with pytest.raises(ConfigError, match="regularizer.margin must be >= 0"):
+        LinearSchedule(schedule="cosine(1)")
+    with pytest.raises(ConfigError, match="regularizer.margin must be a number >= 0, got -0.1"):
         QFilter(margin=-0.1)
 
 
@@ -285,7 +287,7 @@ def test_policy_reg_without_a_reference_policy_is_refused():
     assert agent.needs_reference_policy
     with pytest.raises(ValueError, match="need the BC policy"):
         agent.update(_batch(agent), _expert(agent), step=0)
-    with pytest.raises(ConfigError, match="policy_reg must be >= 0"):
+    with pytest.raises(ConfigError, match="regularizer.policy_reg must be .* never below 0"):
         QFilter(policy_reg=-1.0)
 
 
@@ -335,7 +337,7 @@ def test_policy_reg_schedule_lets_go_after_the_first_updates():
     assert float(m["bc/loss"]) == pytest.approx(total, rel=1e-5)
     m = agent.update_actor(batch.obs, batch.obs, _expert(agent, 16), step=200)  # past the end
     assert "bc/policy_reg_loss" not in m
-    with pytest.raises(ConfigError, match="policy_reg must be >= 0"):
+    with pytest.raises(ConfigError, match="regularizer.policy_reg must be .* never below 0"):
         FixedWeight(policy_reg="linear(1.0,-1.0,10)")
 
 

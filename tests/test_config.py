@@ -93,7 +93,7 @@ def test_the_regularizer_is_a_config_group():
     reg = factory.make_regularizer(
         _compose("train_rot", ["regularizer=linear", "regularizer.alpha=0.5"])
     )
-    assert reg.alpha == 0.5 and reg.schedule == "linear(1.0,0.1,20000)"
+    assert reg.settings.alpha == 0.5 and reg.settings.schedule == "linear(1.0,0.1,20000)"
     with pytest.raises(Exception, match="margin"):
         _compose("train_rot", ["regularizer=linear", "regularizer.margin=0.1"])
 
@@ -192,3 +192,42 @@ def test_agent_settings_are_checked_once_in_one_format():
     agent = DDPGAgent(ObsSpec.features(3), (2,), "cpu", settings=base, num_critics=4)
     assert agent.settings == AgentSettings.of(base, num_critics=4)
     assert agent.actor.policy[0].out_features == 16 and agent.critic.num_q == 4
+
+
+@pytest.mark.parametrize("name", ["qfilter", "linear", "fixed"])
+def test_regularizer_settings_have_one_home_with_a_doc_and_a_bound(name):
+    # cfgs/regularizer/<name>.yaml holds no value of its own: its schema's defaults are the config
+    import dataclasses
+
+    from hydra.utils import get_class
+
+    from rot import factory
+    from rot.agents.regularizers import SCHEMAS
+    from rot.settings import docs, rules
+
+    node = OmegaConf.to_container(
+        _compose("train_rot", ["~method", f"regularizer={name}"]).regularizer
+    )
+    settings_class = get_class(node.pop("_target_")).settings_class
+    assert SCHEMAS[name].__mro__[1] is settings_class
+    assert node == dataclasses.asdict(settings_class())
+    assert all(len(doc) > 10 for doc in docs(settings_class).values())
+    assert set(rules(settings_class, "regularizer")) == {f"regularizer.{k}" for k in node}
+    reg = factory.make_regularizer(_compose("train_rot", [f"regularizer={name}"]))
+    assert reg.settings == settings_class()
+
+
+def test_regularizer_settings_are_checked_once_in_one_format():
+    from rot.agents.regularizers import QFilter, QFilterSettings
+    from rot.config_check import check_config
+    from rot.errors import ConfigError
+
+    with pytest.raises(ConfigError, match=r"^regularizer.sigma must be a number > 0, got 0.0$"):
+        QFilter(sigma=0.0)
+    with pytest.raises(ConfigError, match=r"unknown regularizer setting\(s\) \['schedule'\]"):
+        QFilter(schedule="linear(1,0,10)")  # linear's key, not the Q-filter's
+    base = QFilterSettings.of(alpha=0.5)
+    assert QFilter(base, margin=0.2).settings == QFilterSettings(alpha=0.5, margin=0.2)
+    cfg = _compose("train_rot", ["regularizer.spread=-1"])  # the YAML's value, checked at start
+    with pytest.raises(ConfigError, match=r"^regularizer.spread must be a number >= 0, got -1"):
+        check_config(cfg)

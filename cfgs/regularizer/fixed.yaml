@@ -1,5 +1,5 @@
-# The paper's fixed-weight ablation: -Q + alpha * BC (lambda = 1, the Q term unscaled).
+# The paper's fixed-weight ablation: -Q + alpha * BC (lambda = 1, the Q term unscaled). Every key is a
+# field of rot/agents/regularizers.py (RegularizerSettings), this file's schema.
 defaults:
-  - _base
+  - fixed_schema
   - _self_
-_target_: rot.agents.regularizers.FixedWeight

@@ -1,8 +1,7 @@
 # ROT's soft Q-filter (paper Eq. 2-3): lambda = mean 1[Q(s, pi_BC(s)) + m(s) > Q(s, pi(s))] with the
-# margin m(s) = margin + spread * |Q1(s, pi(s)) - Q2(s, pi(s))|; 0, 0 is Eq. 3.
+# margin m(s) = margin + spread * |Q1(s, pi(s)) - Q2(s, pi(s))|; 0, 0 is Eq. 3. Every key, with its
+# type, default, doc and bound, is a field of rot/agents/regularizers.py (QFilterSettings: the BC
+# term's alpha, loss, sigma, schedule clock and replay-state pull, and the margin), this file's schema.
 defaults:
-  - _base
+  - qfilter_schema
   - _self_
-_target_: rot.agents.regularizers.QFilter
-margin: 0.0
-spread: 0.0

@@ -468,7 +468,7 @@ class DDPGAgent:
             extra["bc/policy_reg_loss"] = pull.detach()
             extra["bc/expert_loss"] = bc.detach()
             extra["bc/policy_reg"] = torch.tensor(beta, device=self.device)
-            if reg.policy_reg_weighting == "lambda":
+            if reg.settings.policy_reg_weighting == "lambda":
                 bc, pull = bc + beta * pull, None
             else:
                 pull = beta * pull
@@ -485,7 +485,7 @@ class DDPGAgent:
         q_coef, bc_coef = reg.coefficients(weight)
         loss, metrics = losses.actor_loss(q, bc, q_coef, bc_coef, self.normalize_q)
         if pull is not None:  # constant weighting: outside lambda
-            loss = loss + reg.alpha * pull
+            loss = loss + reg.settings.alpha * pull
             metrics["train/actor_loss"] = loss.detach()
         metrics["bc/lambda"] = torch.as_tensor(weight, dtype=loss.dtype, device=loss.device)
         metrics.update(extra)
@@ -513,7 +513,7 @@ class DDPGAgent:
         """The replay-state pull's target actions ``(B, A)`` (``policy_reg_target``)."""
         reg = self.regularizer
         assert isinstance(reg, BCRegularizer)  # a pull is a BC term's
-        if reg.policy_reg_target == "bc_policy":
+        if reg.settings.policy_reg_target == "bc_policy":
             if bc_action is None:
                 raise ValueError("policy_reg_target=bc_policy needs the BC policy's actions")
             return bc_action
