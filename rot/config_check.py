@@ -18,7 +18,6 @@ import re
 from hydra.utils import get_class
 from omegaconf import DictConfig, OmegaConf
 
-from rot.discount_schedules import DISCOUNT_SCHEDULES
 from rot.envs.base import OBS_TYPES
 from rot.errors import ConfigError
 from rot.rewarders.ot import PRECISIONS
@@ -72,8 +71,8 @@ RULES: dict[str, Rule] = {
     "nstep": integer(1),
     "discount": Number(low=0.0, high=1.0, open_low=True),
     "resume": OneOf((True, False, "auto")),
-    # the agent's and the BC term's keys: their settings classes check them (rot/agents/settings.py,
-    # rot/agents/regularizers.py; check_config)
+    # the agent's, the BC term's and the discount schedule's keys: their settings classes check
+    # them (rot/agents/settings.py, rot/agents/regularizers.py, rot/discount_schedules.py)
     # the rewarder (cfgs/rewarder/*.yaml)
     "rewarder.epsilon": positive(),
     "rewarder.num_iters": integer(1),
@@ -94,16 +93,6 @@ RULES: dict[str, Rule] = {
     "rewarder.context_window": integer(1),
     "rewarder.alpha": positive(),
     "rewarder.beta": positive(),
-    # the discount schedule (cfgs/discount_schedule/*.yaml)
-    "discount_schedule.name": OneOf(DISCOUNT_SCHEDULES),
-    "discount_schedule.alpha": Number(low=0.0, high=1.0, open_low=True),
-    "discount_schedule.threshold": Number(low=0.0, high=1.0),
-    "discount_schedule.progress_start": Number(low=0.0, high=1.0),
-    "discount_schedule.max_progress_delta": integer(1),
-    "discount_schedule.agent_score_percentile": Number(low=0.0, high=100.0),
-    "discount_schedule.ref_score_percentile": Number(low=0.0, high=100.0),
-    "discount_schedule.window_episodes": integer(1),
-    "discount_schedule.update_every_episodes": integer(1),
     # expert demos (cfgs/collect_demos.yaml)
     "max_attempts": integer(1),
     "min_return": Number(nullable=True),
@@ -142,6 +131,7 @@ def check_config(cfg: DictConfig, nullable: tuple[str, ...] = ()) -> None:
             raise ConfigError(f"{key} must be {problem}, got {value!r}")
     _check_settings(cfg, "agent")
     _check_settings(cfg, "regularizer")
+    _check_settings(cfg, "discount_schedule")
     warmup = OmegaConf.select(cfg, "critic_warmup_frames", default=None)
     seed_frames = OmegaConf.select(cfg, "num_seed_frames", default=None)
     if warmup is not None and seed_frames is not None and warmup > seed_frames:

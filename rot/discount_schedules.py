@@ -36,12 +36,18 @@ import bisect
 import math
 from collections import deque
 from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any, ClassVar
 
 import numpy as np
 import torch
 
 from rot.episode import Episode
 from rot.errors import ConfigError
+from rot.settings import Number, Settings, integer, setting
+
+_UNIT = Number(low=0.0, high=1.0)
+_PERCENTILE = Number(low=0.0, high=100.0)
 
 
 def longest_increasing_subsequence(seq: Sequence[int]) -> int:
@@ -66,9 +72,14 @@ def match_score(cost: torch.Tensor, progress: int) -> int:
 
 
 class ConstantDiscount:
-    """The paper's fixed ``discount`` (nothing to observe, nothing to save)."""
+    """The paper's fixed ``discount`` (nothing to observe, nothing to save).
 
-    def __init__(self, discount: float) -> None:
+    Args:
+        discount: the run's ``discount``.
+        horizon: unused (every schedule takes the demos' length; see :class:`ProgressDiscount`).
+    """
+
+    def __init__(self, discount: float, horizon: int | None = None) -> None:
         self.value = float(discount)
 
     def observe(self, episode: Episode, rewarder) -> dict[str, float]:
@@ -81,43 +92,71 @@ class ConstantDiscount:
         pass
 
 
+@dataclass
+class ADSSettings(Settings):
+    """ADS's constants (Liu et al. 2024), and the two of ours that score training episodes."""
+
+    alpha: float = setting(
+        0.2, "the weight of the reward p steps ahead (ADS: 0.2)", Number(0.0, 1.0, open_low=True)
+    )
+    threshold: float = setting(
+        0.9, "advance once the agent scores int(threshold * reference) (ADS: 0.9)", _UNIT
+    )
+    progress_start: float = setting(
+        0.2, "the first progress, as a fraction of the demo's length (ADS: 0.2)", _UNIT
+    )
+    max_progress_delta: int = setting(
+        5, "the most steps progress advances per update (ADS: 5)", integer(1)
+    )
+    agent_score_percentile: float = setting(
+        90.0, "the percentile over the recent episodes' scores (ADS: 90)", _PERCENTILE
+    )
+    ref_score_percentile: float = setting(
+        50.0, "the percentile over the demo-vs-demo scores (ADS: 50)", _PERCENTILE
+    )
+    window_episodes: int = setting(
+        10, "ours: the recent training episodes scored (ADS scores its evals)", integer(1)
+    )
+    update_every_episodes: int = setting(
+        10, "ours: progress is updated after this many training episodes", integer(1)
+    )
+
+    prefix: ClassVar[str] = "discount_schedule"
+
+
 class ProgressDiscount:
     """ADS's discount ``alpha ** (1 / p)`` on the agent's progress ``p`` (module docstring).
 
     Args:
-        horizon: the most demo observations progress can reach (``T_e + 1``).
-        alpha: the weight of the reward ``p`` steps ahead (ADS: 0.2).
-        threshold: the agent advances once it scores ``int(threshold * reference)`` (ADS: 0.9).
-        progress_start: the first progress, as a fraction of ``horizon`` (ADS: 0.2).
-        max_progress_delta: the most steps progress advances per update (ADS: 5).
-        agent_score_percentile: the percentile over recent episodes of their scores (ADS: 90).
-        ref_score_percentile: the percentile over demo pairs of their scores (ADS: 50).
-        window_episodes: how many recent training episodes are scored.
-        update_every_episodes: progress is updated after this many episodes.
+        discount: the run's ``discount``, unused: ADS sets its own.
+        horizon: the most demo observations progress can reach (``T_e + 1``); None when the
+            rewarder matches no demo trajectory (ADS cannot measure progress then).
+        settings: ADS's constants (:class:`ADSSettings`), default: ADS's;
+        overrides: settings by name (what ``_target_`` passes from
+            ``cfgs/discount_schedule/ads.yaml``).
     """
+
+    settings_class = ADSSettings
 
     def __init__(
         self,
-        horizon: int,
-        alpha: float,
-        threshold: float,
-        progress_start: float,
-        max_progress_delta: int,
-        agent_score_percentile: float,
-        ref_score_percentile: float,
-        window_episodes: int,
-        update_every_episodes: int,
+        discount: float,
+        horizon: int | None,
+        settings: ADSSettings | None = None,
+        **overrides: Any,
     ) -> None:
+        s = self.settings = ADSSettings.of(settings, **overrides)
+        if horizon is None:
+            raise ConfigError(
+                "discount_schedule=ads measures progress in the rewarder's cost against the "
+                "demos: it needs a trajectory-matching rewarder (sinkhorn_*, temporal_*, "
+                "context_cost, cosine, euclidean, otr)"
+            )
         if horizon < 1:
             raise ConfigError(f"ADS needs demos of at least one observation, got {horizon}")
         self.horizon = int(horizon)
-        self.alpha, self.threshold = float(alpha), float(threshold)
-        self.max_progress_delta = int(max_progress_delta)
-        self.agent_score_percentile = float(agent_score_percentile)
-        self.ref_score_percentile = float(ref_score_percentile)
-        self.update_every_episodes = int(update_every_episodes)
-        self.progress = max(1, min(self.horizon, int(progress_start * self.horizon)))
-        self.costs: deque[torch.Tensor] = deque(maxlen=int(window_episodes))  # (N, T+1, T_e+1)
+        self.progress = max(1, min(self.horizon, int(s.progress_start * self.horizon)))
+        self.costs: deque[torch.Tensor] = deque(maxlen=s.window_episodes)  # (N, T+1, T_e+1)
         self.episodes_since_update = 0
         self._reference: np.ndarray | None = None  # (horizon,) score per progress, 1-based
         self._reference_refreshes = -1  # the target refresh it was computed for
@@ -126,12 +165,12 @@ class ProgressDiscount:
     @property
     def value(self) -> float:
         """The discount now: ``alpha ** (1 / progress)``."""
-        return math.exp(math.log(self.alpha) / self.progress)
+        return math.exp(math.log(self.settings.alpha) / self.progress)
 
     def agent_score(self, progress: int) -> float:
         """The percentile over the window's episodes of each one's best score over the demos."""
         best = [max(match_score(c, progress) for c in per_demo) for per_demo in self.costs]
-        return float(np.percentile(best, self.agent_score_percentile))
+        return float(np.percentile(best, self.settings.agent_score_percentile))
 
     def reference_scores(self, demo_costs: torch.Tensor) -> np.ndarray:
         """``(horizon,)``: at index ``p - 1``, the percentile over ordered demo pairs ``(a, b)``,
@@ -150,7 +189,9 @@ class ProgressDiscount:
             for b in range(n)
             if a != b
         ]
-        return np.percentile(np.asarray(scores, np.float64), self.ref_score_percentile, axis=0)
+        return np.percentile(
+            np.asarray(scores, np.float64), self.settings.ref_score_percentile, axis=0
+        )
 
     def observe(self, episode: Episode, rewarder) -> dict[str, float]:
         """Score a finished training episode (after the rewarder relabelled it); every
@@ -160,7 +201,7 @@ class ProgressDiscount:
             self._reference = self.reference_scores(rewarder.demo_pair_costs().float().cpu())
             self._reference_refreshes = rewarder.num_refreshes
         self.episodes_since_update += 1
-        if self.episodes_since_update >= self.update_every_episodes:
+        if self.episodes_since_update >= self.settings.update_every_episodes:
             self.episodes_since_update = 0
             self.last_metrics = self._advance()
         return {
@@ -173,10 +214,10 @@ class ProgressDiscount:
         """ADS's update: one step at a time, at most ``max_progress_delta`` steps, each while
         the agent's score at the current progress reaches the bar."""
         assert self._reference is not None  # set by observe
-        for _ in range(self.max_progress_delta):
+        for _ in range(self.settings.max_progress_delta):
             score = self.agent_score(self.progress)
             reference = float(self._reference[self.progress - 1])
-            if self.progress < self.horizon and score >= int(self.threshold * reference):
+            if self.progress < self.horizon and score >= int(self.settings.threshold * reference):
                 self.progress += 1
             else:
                 break
@@ -199,4 +240,19 @@ class ProgressDiscount:
         self._reference = None  # recomputed from the restored target at the next episode
 
 
-DISCOUNT_SCHEDULES = ("constant", "ads")
+@dataclass
+class ConstantNode:
+    """The Hydra schema of ``cfgs/discount_schedule/constant.yaml``."""
+
+    _target_: str = "rot.discount_schedules.ConstantDiscount"
+
+
+@dataclass
+class ADSNode(ADSSettings):
+    """The Hydra schema of ``cfgs/discount_schedule/ads.yaml``."""
+
+    _target_: str = "rot.discount_schedules.ProgressDiscount"
+
+
+SCHEMAS = {"constant": ConstantNode, "ads": ADSNode}
+"""``cfgs/discount_schedule/<name>.yaml``'s schema, stored as ``<name>_schema``."""

@@ -14,7 +14,7 @@ from rot.agents.ddpg import acts_through_bc
 from rot.agents.regularizers import BCRegularizer, NoRegularizer
 from rot.demo_frames import with_frames
 from rot.demos import DemoError, Demos, load_demos
-from rot.discount_schedules import DISCOUNT_SCHEDULES, ConstantDiscount, ProgressDiscount
+from rot.discount_schedules import ConstantDiscount, ProgressDiscount
 from rot.envs import Env, make_env
 from rot.errors import CheckpointError, ConfigError, MissingFileError
 from rot.obs_spec import ObsSpec
@@ -180,21 +180,13 @@ def make_rewarder(
 def make_discount_schedule(
     cfg: DictConfig, rewarder: Rewarder
 ) -> ConstantDiscount | ProgressDiscount:
-    """``cfg.discount_schedule``: ``constant`` (``cfg.discount``, also when the config has no
-    schedule) or ``ads`` (``rot/discount_schedules.py``), which measures progress against the
-    demos with the rewarder's cost and target features."""
+    """``cfg.discount_schedule`` (``rot/discount_schedules.py``), built from its ``_target_`` with
+    the run's ``discount`` and the demos' length in the rewarder's trajectories (ADS measures
+    progress along them; None for a rewarder that matches none). A config without one (a
+    checkpoint's from before the schedules) is ``constant``."""
     spec = cfg.get("discount_schedule")
-    name = "constant" if spec is None else spec.name
-    if name == "constant":
+    if spec is None:
         return ConstantDiscount(cfg.discount)
-    if name != "ads":
-        raise ConfigError(f"unknown discount_schedule {name!r}; known: {list(DISCOUNT_SCHEDULES)}")
-    if not isinstance(rewarder, ClosestDemoRewarder):
-        raise ConfigError(
-            f"discount_schedule=ads measures progress in the rewarder's cost against the demos: "
-            f"it needs a trajectory-matching rewarder (sinkhorn_*, temporal_*, context_cost, "
-            f"cosine, euclidean, otr), not {type(rewarder).__name__}"
-        )
-    settings = plain_dict(spec)
-    settings.pop("name")
-    return ProgressDiscount(horizon=rewarder.demo_obs.shape[1], **settings)
+    horizon = rewarder.demo_obs.shape[1] if isinstance(rewarder, ClosestDemoRewarder) else None
+    build = instantiate(spec, _partial_=True, _convert_="all")
+    return build(discount=cfg.discount, horizon=horizon)

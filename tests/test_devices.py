@@ -75,7 +75,7 @@ def test_ads_progress_on_cuda_equals_the_cpus():
     for device in ("cpu", "cuda"):
         fp = _target_on(device, target)
         rw = OTRewarder(demos, fp, ObsSpec.features(6), device)
-        ads = ProgressDiscount(21, 0.2, 0.9, 0.2, 5, 90.0, 50.0, 2, 1)
+        ads = ProgressDiscount(0.99, 21, window_episodes=2, update_every_episodes=1)
         rows = []
         for obs in [*demos, *episodes]:  # the demos themselves advance the progress
             ep = feature_episode(obs)

@@ -3,6 +3,7 @@ measure and the schedule by hand, the replay's n-step returns under a changed di
 errors, and a run that trains with it, logs it and resumes it exactly."""
 
 import csv
+import dataclasses
 import itertools
 import math
 from pathlib import Path
@@ -11,6 +12,7 @@ import numpy as np
 import pytest
 import torch
 from hydra import compose, initialize_config_dir
+from omegaconf import OmegaConf
 from tiny import TINY, feature_episode
 
 from rot.discount_schedules import (
@@ -75,7 +77,7 @@ def _schedule(horizon=10, **kw):
         update_every_episodes=1,
     )
     settings.update(kw)
-    return ProgressDiscount(horizon, **settings)
+    return ProgressDiscount(0.99, horizon, **settings)
 
 
 class _FakeRewarder:
@@ -138,7 +140,7 @@ def test_agent_score_is_the_percentile_over_episodes_of_the_best_demo():
         ]
     )
     assert s.agent_score(6) == 6.0  # median of 6, 1, 6
-    s.agent_score_percentile = 0  # the lowest
+    s.settings = dataclasses.replace(s.settings, agent_score_percentile=0)  # the lowest
     assert s.agent_score(6) == 1.0
 
 
@@ -235,24 +237,35 @@ def _compose(overrides):
 
 
 def test_config_defaults_and_errors():
-    assert _compose([]).discount_schedule.name == "constant"
-    ads = _compose(["discount_schedule=ads"]).discount_schedule
-    assert (ads.alpha, ads.threshold, ads.progress_start, ads.max_progress_delta) == (
-        0.2,
-        0.9,
-        0.2,
-        5,
-    )
-    assert (ads.agent_score_percentile, ads.ref_score_percentile) == (90, 50)
+    import dataclasses
+
+    from rot.discount_schedules import ADSSettings
+    from rot.settings import docs, rules
+
+    assert _compose([]).discount_schedule._target_.endswith("ConstantDiscount")
+    ads = OmegaConf.to_container(_compose(["discount_schedule=ads"]).discount_schedule)
+    assert ads.pop("_target_") == "rot.discount_schedules.ProgressDiscount"
+    assert ads == dataclasses.asdict(ADSSettings())  # the YAML holds no value of its own
+    assert (ads["alpha"], ads["threshold"], ads["progress_start"]) == (0.2, 0.9, 0.2)
+    assert (ads["max_progress_delta"], ads["agent_score_percentile"]) == (5, 90)
+    assert ads["ref_score_percentile"] == 50
+    assert all(len(doc) > 10 for doc in docs(ADSSettings).values())
+    assert set(rules(ADSSettings, "discount_schedule")) == {f"discount_schedule.{k}" for k in ads}
     from rot.config_check import check_config
 
-    for bad, key in (
-        ("discount_schedule.alpha=1.5", "discount_schedule.alpha"),
-        ("discount_schedule.max_progress_delta=0", "discount_schedule.max_progress_delta"),
-        ("discount_schedule.name=cosine", "discount_schedule.name"),
+    for bad, message in (
+        ("discount_schedule.alpha=1.5", r"^discount_schedule.alpha must be a number > 0 and <= 1"),
+        (
+            "discount_schedule.max_progress_delta=0",
+            r"^discount_schedule.max_progress_delta must be an integer >= 1, got 0$",
+        ),
     ):
-        with pytest.raises(ConfigError, match=key):
+        with pytest.raises(ConfigError, match=message):
             check_config(_compose(["discount_schedule=ads", bad]))
+    with pytest.raises(ConfigError, match=r"unknown discount_schedule setting\(s\) \['aplha'\]"):
+        ProgressDiscount(0.99, 10, aplha=0.5)
+    with pytest.raises(Exception, match="cosine"):  # no such schedule: Hydra's own message
+        _compose(["discount_schedule=cosine"])
 
 
 RUN = [

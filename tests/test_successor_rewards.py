@@ -360,7 +360,7 @@ def test_successor_rewards_train_end_to_end(obs_type, overrides, bc_weights, tmp
     pwil = cfg.rewarder._target_.endswith("PWILRewarder")
     assert ("pwil/return" in header) is pwil and ("ot/return" in header) is not pwil
     assert ("bc/lambda" in header) is (cfg.regularizer._target_.endswith("QFilter"))
-    ads = cfg.discount_schedule.name == "ads"
+    ads = cfg.discount_schedule._target_.endswith("ProgressDiscount")
     assert ("ads/discount" in header) is ads
     if ads:  # the replay's n-step returns use the schedule's discount
         assert trainer.replay.gamma == trainer.discount.value < cfg.discount

@@ -1,13 +1,8 @@
-# Automatic Discount Scheduling (Liu et al., ICLR 2024; rot/discount_schedules.py): the discount
-# is alpha ** (1 / p) on the agent's progress p along the demo, which grows while the agent's
-# first p steps follow the demo's in order. `discount` is not used. ADS's constants:
-name: ads
-alpha: 0.2                    # the reward p steps ahead weighs alpha
-threshold: 0.9                # advance once the agent scores int(threshold * reference)
-progress_start: 0.2           # the first p, as a fraction of the demo's length
-max_progress_delta: 5         # the most steps p advances per update
-agent_score_percentile: 90    # over the recent episodes' scores
-ref_score_percentile: 50      # over the demo-vs-demo scores (one demo: p, a perfect match)
-# Ours (ADS scores its eval episodes at each eval; here training episodes, evals stay read-only):
-window_episodes: 10           # the recent training episodes scored
-update_every_episodes: 10     # p is updated after this many episodes
+# Automatic Discount Scheduling (Liu et al., ICLR 2024): the discount is alpha ** (1 / p) on the
+# agent's progress p along the demo, which grows while the agent's first p steps follow the demo's in
+# order; `discount` is not used. Every key (ADS's constants: alpha 0.2, threshold 0.9, start 0.2,
+# <= 5 steps per update, percentiles 90 and 50; ours: 10 training episodes scored, every 10) is a
+# field of rot/discount_schedules.py (ADSSettings), this file's schema.
+defaults:
+  - ads_schema
+  - _self_
