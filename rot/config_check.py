@@ -20,17 +20,12 @@ from omegaconf import DictConfig, OmegaConf
 
 from rot.envs.base import OBS_TYPES
 from rot.errors import ConfigError
-from rot.rewarders.ot import PRECISIONS
-from rot.rewarders.scale import SCALE_RULES
-from rot.rewarders.squash import SQUASHES
 from rot.settings import (
-    NON_NEGATIVE,
     Number,
     OneOf,
     Pattern,
     Rule,
     integer,
-    positive,
 )
 
 _ABSENT = object()
@@ -71,28 +66,9 @@ RULES: dict[str, Rule] = {
     "nstep": integer(1),
     "discount": Number(low=0.0, high=1.0, open_low=True),
     "resume": OneOf((True, False, "auto")),
-    # the agent's, the BC term's and the discount schedule's keys: their settings classes check
-    # them (rot/agents/settings.py, rot/agents/regularizers.py, rot/discount_schedules.py)
-    # the rewarder (cfgs/rewarder/*.yaml)
-    "rewarder.epsilon": positive(),
-    "rewarder.num_iters": integer(1),
-    "rewarder.tol": NON_NEGATIVE,
-    "rewarder.precision": OneOf(tuple(PRECISIONS)),
-    "rewarder.scale_rule": OneOf(SCALE_RULES),
-    "rewarder.scale": positive(),
-    "rewarder.scale_factor": positive(),
-    "rewarder.scale_cap": positive(nullable=True),
-    "rewarder.target_update_frames": integer(1, nullable=True),
-    "rewarder.encode_batch_size": integer(1),
-    "rewarder.grad_penalty": NON_NEGATIVE,
-    "rewarder.top_k": integer(1),
-    "rewarder.squash": OneOf(SQUASHES),
-    "rewarder.squash_alpha": positive(),
-    "rewarder.squash_beta": positive(),
-    "rewarder.mask_k": Number(low=0.0, nullable=True),
-    "rewarder.context_window": integer(1),
-    "rewarder.alpha": positive(),
-    "rewarder.beta": positive(),
+    # the agent's, the BC term's, the rewarder's and the discount schedule's keys: their settings
+    # classes check them (rot/agents/settings.py, rot/agents/regularizers.py, rot/rewarders/*.py,
+    # rot/discount_schedules.py)
     # expert demos (cfgs/collect_demos.yaml)
     "max_attempts": integer(1),
     "min_return": Number(nullable=True),
@@ -131,6 +107,7 @@ def check_config(cfg: DictConfig, nullable: tuple[str, ...] = ()) -> None:
             raise ConfigError(f"{key} must be {problem}, got {value!r}")
     _check_settings(cfg, "agent")
     _check_settings(cfg, "regularizer")
+    _check_settings(cfg, "rewarder")
     _check_settings(cfg, "discount_schedule")
     warmup = OmegaConf.select(cfg, "critic_warmup_frames", default=None)
     seed_frames = OmegaConf.select(cfg, "num_seed_frames", default=None)

@@ -20,7 +20,6 @@ from rot.errors import CheckpointError, ConfigError, MissingFileError
 from rot.obs_spec import ObsSpec
 from rot.rewarders.base import Rewarder, RewarderContext
 from rot.rewarders.ot import ClosestDemoRewarder
-from rot.utils import plain_dict
 
 
 def make_train_eval_envs(cfg: DictConfig, record_eval_pixels: bool = False) -> tuple[Env, Env]:
@@ -160,8 +159,8 @@ def needs_demos(cfg: DictConfig) -> bool:
 def make_rewarder(
     cfg: DictConfig, demos: Demos | None, agent: DDPGAgent, obs_spec: ObsSpec, device
 ) -> Rewarder:
-    """The ``cfg.rewarder`` class, built from its settings and the run's context (demos, the
-    agent's feature processor, the observations: ``rot/rewarders/base.py``)."""
+    """The ``cfg.rewarder`` class, built from its ``_target_`` with its settings and the run's
+    context (demos, the agent's feature processor, the observations: ``rot/rewarders/base.py``)."""
     cls = get_class(cfg.rewarder._target_)
     if not (isinstance(cls, type) and issubclass(cls, Rewarder)):
         raise ConfigError(f"rewarder._target_={cfg.rewarder._target_} is not a rot Rewarder")
@@ -172,9 +171,8 @@ def make_rewarder(
         device=device,
         action_dim=agent.action_shape[0],
     )
-    settings = plain_dict(cfg.rewarder)
-    settings.pop("_target_")
-    return cls.build(context, **settings)
+    build = instantiate(cfg.rewarder, _partial_=True, _convert_="all")
+    return build(context)
 
 
 def make_discount_schedule(

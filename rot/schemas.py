@@ -14,10 +14,13 @@ def register_configs() -> None:
     from rot.agents.regularizers import SCHEMAS as REGULARIZERS
     from rot.agents.settings import AgentNode
     from rot.discount_schedules import SCHEMAS as DISCOUNT_SCHEDULES
+    from rot.rewarders import SCHEMAS as REWARDERS
 
     store = ConfigStore.instance()
     store.store(group="agent", name="ddpg_schema", node=AgentNode)
     for name, node in REGULARIZERS.items():
         store.store(group="regularizer", name=f"{name}_schema", node=node)
+    for name, node in REWARDERS.items():
+        store.store(group="rewarder", name=f"{name}_schema", node=node)
     for name, node in DISCOUNT_SCHEDULES.items():
         store.store(group="discount_schedule", name=f"{name}_schema", node=node)

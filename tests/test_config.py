@@ -231,3 +231,62 @@ def test_regularizer_settings_are_checked_once_in_one_format():
     cfg = _compose("train_rot", ["regularizer.spread=-1"])  # the YAML's value, checked at start
     with pytest.raises(ConfigError, match=r"^regularizer.spread must be a number >= 0, got -1"):
         check_config(cfg)
+
+
+@pytest.mark.parametrize(
+    "name",
+    [
+        "sinkhorn_cosine",
+        "sinkhorn_euclidean",
+        "cosine",
+        "euclidean",
+        "pwil",
+        "dac",
+        "otr",
+        "temporal_ot",
+    ],
+)
+def test_rewarder_settings_have_one_home_with_a_doc_and_a_bound(name):
+    # a rewarder's YAML sets only what differs from its class's settings (and the interpolations)
+    import dataclasses
+
+    from hydra.utils import get_class
+
+    from rot.settings import docs, rules
+
+    node = OmegaConf.to_container(_compose("train_rot", ["~method", f"rewarder={name}"]).rewarder)
+    settings_class = get_class(node.pop("_target_")).settings_class
+    defaults = dataclasses.asdict(settings_class())
+    assert set(node) == set(defaults)
+    assert all(len(doc) > 10 for doc in docs(settings_class).values())
+    assert set(rules(settings_class, "rewarder")) == {f"rewarder.{k}" for k in node}
+    differ = {k for k in node if node[k] != defaults[k]}
+    allowed = {"cost", "scale_factor", "hidden_dim", "lr", "augmentation_pad"}
+    allowed |= {"otr": {"squash"}, "temporal_ot": {"mask_k", "context_window"}}.get(name, set())
+    assert differ <= allowed, differ
+
+
+def test_rewarder_settings_are_checked_once_in_one_format():
+    import numpy as np
+    from torch import nn
+
+    from rot.config_check import check_config
+    from rot.errors import ConfigError
+    from rot.obs_spec import ObsSpec
+    from rot.rewarders import OTRewarder, RewarderContext
+    from rot.rewarders.ot import OTSettings
+
+    context = RewarderContext(
+        np.zeros((1, 5, 3), np.float32), nn.Identity(), ObsSpec.features(3), "cpu"
+    )
+    with pytest.raises(ConfigError, match=r"^rewarder.num_iters must be an integer >= 1, got 0$"):
+        OTRewarder(context, num_iters=0)
+    with pytest.raises(ConfigError, match=r"unknown rewarder setting\(s\) \['alpha'\]"):
+        OTRewarder(context, alpha=5.0)  # PWIL's key, not OT's
+    base = OTSettings.of(epsilon=0.05)
+    assert OTRewarder(context, base, mask_k=3).settings == OTSettings(epsilon=0.05, mask_k=3)
+    cfg = _compose("train_rot", ["rewarder.precision=float16"])
+    with pytest.raises(ConfigError, match=r"^rewarder.precision must be one of .*'float16'$"):
+        check_config(cfg)
+    with pytest.raises(ConfigError, match="scores against demos: the run loaded none"):
+        OTRewarder(RewarderContext(None, nn.Identity(), ObsSpec.features(3), "cpu"))

@@ -11,6 +11,7 @@ from torch import nn
 from rot.episode import Episode
 from rot.obs_spec import ObsSpec
 from rot.replay import ReplayBuffer
+from rot.rewarders import RewarderContext
 from rot.rewarders.dac import (
     DACRewarder,
     Discriminator,
@@ -87,7 +88,9 @@ def _fp(dim=3, feat=4):
 
 def _rewarder(fp, **kw):
     demo_obs = np.zeros((1, 6, 3), np.float32)
-    return DACRewarder(demo_obs, fp, ObsSpec.features(3), "cpu", action_dim=2, hidden_dim=32, **kw)
+    return DACRewarder(
+        RewarderContext(demo_obs, fp, ObsSpec.features(3), "cpu", action_dim=2), hidden_dim=32, **kw
+    )
 
 
 def test_discriminator_separates_and_never_trains_the_agent_encoder():

@@ -13,7 +13,7 @@ from tiny import feature_episode
 
 from rot.discount_schedules import ProgressDiscount
 from rot.obs_spec import ObsSpec
-from rot.rewarders import OTRewarder, PWILRewarder, StepwiseRewarder
+from rot.rewarders import OTRewarder, PWILRewarder, RewarderContext, StepwiseRewarder
 
 pytestmark = pytest.mark.skipif(not torch.cuda.is_available(), reason="needs a CUDA device")
 
@@ -74,7 +74,7 @@ def test_ads_progress_on_cuda_equals_the_cpus():
     trace = {}
     for device in ("cpu", "cuda"):
         fp = _target_on(device, target)
-        rw = OTRewarder(demos, fp, ObsSpec.features(6), device)
+        rw = OTRewarder(RewarderContext(demos, fp, ObsSpec.features(6), device))
         ads = ProgressDiscount(0.99, 21, window_episodes=2, update_every_episodes=1)
         rows = []
         for obs in [*demos, *episodes]:  # the demos themselves advance the progress

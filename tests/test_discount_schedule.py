@@ -186,12 +186,12 @@ def test_progress_reads_the_features_relabel_encoded():
     episode, a new pass for a new episode or after a target refresh, and the same costs as a
     fresh computation."""
     from rot.obs_spec import ObsSpec
-    from rot.rewarders import OTRewarder
+    from rot.rewarders import OTRewarder, RewarderContext
 
     rng = np.random.default_rng(0)
     demos = rng.normal(size=(2, 11, 4)).astype(np.float32)
     fp = torch.nn.Linear(4, 3)
-    rw = OTRewarder(demos, fp, ObsSpec.features(4), "cpu", target_update_frames=30)
+    rw = OTRewarder(RewarderContext(demos, fp, ObsSpec.features(4), "cpu"), target_update_frames=30)
     calls = []
     rw.target.register_forward_hook(lambda m, i, o: calls.append(len(i[0])))
     ep = feature_episode(rng.normal(size=(11, 4)).astype(np.float32))

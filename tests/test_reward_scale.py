@@ -8,11 +8,11 @@ from test_rewarder import _traj
 from tiny import feature_episode
 from torch import nn
 
+from rot.errors import ConfigError
 from rot.obs_spec import ObsSpec
 from rot.ot import cosine_cost, ot_rewards, sinkhorn
 from rot.replay import ReplayBuffer
-from rot.rewarders import OTRewarder, StepwiseRewarder
-from rot.rewarders.scale import RewardScale
+from rot.rewarders import OTRewarder, RewarderContext, StepwiseRewarder
 
 SPEC = ObsSpec.features(3)  # the test trajectories: 3 features per step
 
@@ -26,10 +26,7 @@ def _ot_return(x, y):
 def test_first_episode_rule_is_the_papers():
     demos = np.stack([_traj(20, 0.0)])
     rw = OTRewarder(
-        demos,
-        nn.Identity(),
-        ObsSpec.features(3),
-        "cpu",
+        RewarderContext(demos, nn.Identity(), ObsSpec.features(3), "cpu"),
         scale_rule="first_episode",
         scale_factor=10.0,
     )
@@ -44,7 +41,7 @@ def test_first_episode_rule_is_the_papers():
 def test_null_reference_rule_by_hand():
     demos = np.stack([_traj(20, 0.0), _traj(20, 0.7)])
     rw = OTRewarder(
-        demos, nn.Identity(), ObsSpec.features(3), "cpu", scale_factor=10.0
+        RewarderContext(demos, nn.Identity(), ObsSpec.features(3), "cpu"), scale_factor=10.0
     )  # the default
     # no rollout involved: each demo's first observation held still, against that demo
     nulls = [_ot_return(np.repeat(d[:1], len(d), 0), d) for d in demos]
@@ -52,7 +49,8 @@ def test_null_reference_rule_by_hand():
     np.testing.assert_allclose(rw.null_returns().numpy(), nulls, rtol=1e-4)
     for phase in (0.05, 2.0):  # whatever the first episode is, the scale is the same
         other = OTRewarder(
-            demos, nn.Identity(), ObsSpec.features(3), "cpu", scale_rule="null_reference"
+            RewarderContext(demos, nn.Identity(), ObsSpec.features(3), "cpu"),
+            scale_rule="null_reference",
         )
         other.relabel(feature_episode(_traj(20, phase)), nn.Identity(), frames=40)
         assert other.scale == pytest.approx(expect, rel=1e-4)
@@ -73,10 +71,7 @@ def test_null_reference_recomputed_at_a_target_refresh():
     demos = np.stack([_traj(20, 0.0)])
     online = Scaled()
     rw = OTRewarder(
-        demos,
-        online,
-        ObsSpec.features(3),
-        "cpu",
+        RewarderContext(demos, online, ObsSpec.features(3), "cpu"),
         scale_rule="null_reference",
         target_update_frames=50,
     )
@@ -93,17 +88,25 @@ def test_null_reference_recomputed_at_a_target_refresh():
 
 def test_fixed_rule_cap_and_state_roundtrip():
     demos = np.stack([_traj(20, 0.0)])
-    rw = OTRewarder(demos, nn.Identity(), ObsSpec.features(3), "cpu", scale_rule="fixed", scale=7.0)
+    rw = OTRewarder(
+        RewarderContext(demos, nn.Identity(), ObsSpec.features(3), "cpu"),
+        scale_rule="fixed",
+        scale=7.0,
+    )
     rw.relabel(feature_episode(_traj(20, 0.2)), nn.Identity(), frames=40)
     assert rw.scale == 7.0
     capped = OTRewarder(
-        demos, nn.Identity(), ObsSpec.features(3), "cpu", scale_rule="first_episode", scale_cap=3.0
+        RewarderContext(demos, nn.Identity(), ObsSpec.features(3), "cpu"),
+        scale_rule="first_episode",
+        scale_cap=3.0,
     )
     capped.relabel(feature_episode(_traj(20, 0.01)), nn.Identity(), frames=40)  # close match: huge
     first = 10.0 / abs(_ot_return(_traj(20, 0.01), demos[0]))
     assert first > 3.0 and capped.scale == 3.0
     other = OTRewarder(
-        demos, nn.Identity(), ObsSpec.features(3), "cpu", scale_rule="first_episode", scale_cap=3.0
+        RewarderContext(demos, nn.Identity(), ObsSpec.features(3), "cpu"),
+        scale_rule="first_episode",
+        scale_cap=3.0,
     )
     other.load_state_dict(capped.state_dict())
     assert other.scale == 3.0 and other.reward_scale.set
@@ -112,10 +115,7 @@ def test_fixed_rule_cap_and_state_roundtrip():
 def test_degenerate_first_return_warns_and_falls_back():
     demos = np.stack([_traj(10, 0.0)])
     rw = StepwiseRewarder(
-        demos,
-        nn.Identity(),
-        ObsSpec.features(3),
-        "cpu",
+        RewarderContext(demos, nn.Identity(), ObsSpec.features(3), "cpu"),
         cost="euclidean",
         scale_rule="first_episode",
         scale=2.5,
@@ -128,15 +128,17 @@ def test_degenerate_first_return_warns_and_falls_back():
 @pytest.mark.parametrize(
     "kw, match",
     [
-        ({"rule": "median"}, "scale_rule='median' unknown"),
-        ({"rule": "fixed", "cap": -1.0}, "scale_cap must be > 0"),
-        ({"rule": "fixed", "scale": 0.0}, "rewarder.scale must be > 0"),
-        ({"rule": "first_episode", "factor": -10.0}, "scale_factor must be > 0"),
+        ({"scale_rule": "median"}, r"^rewarder.scale_rule must be one of \[.*\], got 'median'$"),
+        ({"scale_cap": -1.0}, r"^rewarder.scale_cap must be a number > 0 or null, got -1.0$"),
+        ({"scale": 0.0}, r"^rewarder.scale must be a number > 0, got 0.0$"),
+        ({"scale_factor": -10.0}, r"^rewarder.scale_factor must be a number > 0, got -10.0$"),
     ],
 )
 def test_bad_scale_settings_name_the_key(kw, match):
-    with pytest.raises(ValueError, match=match):
-        RewardScale(**kw)
+    # checked once, by the rewarder's settings (RewardScale takes them checked)
+    demos = np.stack([_traj(20, 0.0)])
+    with pytest.raises(ConfigError, match=match):
+        OTRewarder(RewarderContext(demos, nn.Identity(), ObsSpec.features(3), "cpu"), **kw)
 
 
 def test_replay_stores_raw_rewards_and_scales_batches():
@@ -182,9 +184,16 @@ def test_sampled_returns_equal_the_old_prescaled_store_bit_for_bit():
 
 def test_target_update_frames_null_never_refreshes_and_bad_value_is_refused():
     demos = np.stack([_traj(10, 0.0)])
-    rw = OTRewarder(demos, nn.Identity(), ObsSpec.features(3), "cpu", target_update_frames=None)
+    rw = OTRewarder(
+        RewarderContext(demos, nn.Identity(), ObsSpec.features(3), "cpu"), target_update_frames=None
+    )
     for _ in range(50):
         rw.relabel(feature_episode(_traj(10, 0.3)), nn.Identity(), frames=1000)
     assert rw.num_refreshes == 0
-    with pytest.raises(ValueError, match="target_update_frames must be >= 1 or null"):
-        OTRewarder(demos, nn.Identity(), ObsSpec.features(3), "cpu", target_update_frames=0)
+    with pytest.raises(
+        ValueError, match="rewarder.target_update_frames must be an integer >= 1 or null, got 0"
+    ):
+        OTRewarder(
+            RewarderContext(demos, nn.Identity(), ObsSpec.features(3), "cpu"),
+            target_update_frames=0,
+        )

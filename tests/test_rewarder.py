@@ -7,7 +7,7 @@ from tiny import feature_episode
 from torch import nn
 
 from rot.obs_spec import ObsSpec
-from rot.rewarders import EnvRewarder, OTRewarder
+from rot.rewarders import EnvRewarder, OTRewarder, RewarderContext
 
 
 class CountingIdentity(nn.Module):
@@ -27,7 +27,7 @@ def _traj(t, phase):
 
 
 def _rewarder(demos, fp, **kw):
-    return OTRewarder(demos, fp, ObsSpec.features(3), "cpu", **kw)
+    return OTRewarder(RewarderContext(demos, fp, ObsSpec.features(3), "cpu"), **kw)
 
 
 def test_picks_closest_demo_and_auto_scales():
@@ -122,7 +122,9 @@ def test_stepwise_reward_by_hand(cost):
     demos = rng.normal(size=(2, 5, 3)).astype(np.float32)  # T_e = 4
     obs = rng.normal(size=(8, 3)).astype(np.float32)  # T = 7 > T_e: the demo's last step repeats
     rw = StepwiseRewarder(
-        demos, nn.Identity(), ObsSpec.features(3), "cpu", cost=cost, scale_rule="fixed"
+        RewarderContext(demos, nn.Identity(), ObsSpec.features(3), "cpu"),
+        cost=cost,
+        scale_rule="fixed",
     )
     ep = feature_episode(obs)
     m = rw.relabel(ep, nn.Identity(), frames=14)

@@ -15,7 +15,7 @@ from tiny import TINY, feature_episode
 from rot import ot
 from rot.errors import ConfigError
 from rot.obs_spec import ObsSpec
-from rot.rewarders import OTRewarder, PWILRewarder
+from rot.rewarders import OTRewarder, PWILRewarder, RewarderContext
 from rot.rewarders.pwil import pwil_rewards, standardizer
 from rot.sinkhorn_cpu import sinkhorn_cpu
 
@@ -86,10 +86,7 @@ def test_rewarder_with_mask_and_context_equals_the_pieces():
     demos = np.stack([_traj(20, 0.0), _traj(20, 0.7)])
     fp = _identity()
     rw = OTRewarder(
-        demos,
-        fp,
-        ObsSpec.features(3),
-        "cpu",
+        RewarderContext(demos, fp, ObsSpec.features(3), "cpu"),
         scale_rule="fixed",
         mask_k=4,
         context_window=3,
@@ -115,14 +112,14 @@ def test_rewarder_with_mask_and_context_equals_the_pieces():
     expected = -(plan * cost.numpy()).sum(-1)[1:]
     np.testing.assert_allclose(ep.rewards, expected, rtol=1e-5, atol=1e-7)
     with pytest.raises(ConfigError, match="mask_k"):
-        OTRewarder(demos, fp, ObsSpec.features(3), "cpu", mask_k=-1)
+        OTRewarder(RewarderContext(demos, fp, ObsSpec.features(3), "cpu"), mask_k=-1)
     with pytest.raises(ConfigError, match="context_window"):
-        OTRewarder(demos, fp, ObsSpec.features(3), "cpu", context_window=0)
+        OTRewarder(RewarderContext(demos, fp, ObsSpec.features(3), "cpu"), context_window=0)
 
 
 def test_a_mask_that_leaves_a_row_empty_is_a_config_error():
     demos = np.stack([_traj(40, 0.0)])
-    rw = OTRewarder(demos, _identity(), ObsSpec.features(3), "cpu", mask_k=0.5)
+    rw = OTRewarder(RewarderContext(demos, _identity(), ObsSpec.features(3), "cpu"), mask_k=0.5)
     with pytest.raises(ConfigError, match="mask_k"):
         rw.relabel(feature_episode(_traj(10, 0.1)), _identity(), frames=11)
 
@@ -187,7 +184,7 @@ def test_standardizer_is_sklearns_and_keeps_flat_dimensions():
 def test_pwil_rewarder_scores_standardised_features_of_all_demos():
     demos = np.stack([_traj(20, 0.0), _traj(20, 0.9)])
     fp = _identity()
-    rw = PWILRewarder(demos, fp, ObsSpec.features(3), "cpu")
+    rw = PWILRewarder(RewarderContext(demos, fp, ObsSpec.features(3), "cpu"))
     obs = _traj(20, 0.1)
     ep = feature_episode(obs)
     metrics = rw.relabel(ep, fp, frames=21)
@@ -200,7 +197,7 @@ def test_pwil_rewarder_scores_standardised_features_of_all_demos():
     assert metrics["pwil/return"] == pytest.approx(float(ep.rewards.sum()), rel=1e-6)
     assert rw.replay_scale == 1.0
     # against one demo, the demo itself earns the most (alpha at every step), then a near copy
-    one = PWILRewarder(demos[:1], fp, ObsSpec.features(3), "cpu")
+    one = PWILRewarder(RewarderContext(demos[:1], fp, ObsSpec.features(3), "cpu"))
     returns = []
     for phase in (0.0, 0.1, 2.5):
         episode = feature_episode(_traj(20, phase))
@@ -215,9 +212,12 @@ def test_pwil_rewarder_scores_standardised_features_of_all_demos():
 def test_exp_squash_by_hand_and_replaces_the_scale():
     demos = np.stack([_traj(20, 0.0), _traj(20, 0.8)])
     fp = _identity()
-    plain = OTRewarder(demos, fp, ObsSpec.features(3), "cpu", scale_rule="fixed")
+    plain = OTRewarder(RewarderContext(demos, fp, ObsSpec.features(3), "cpu"), scale_rule="fixed")
     squashed = OTRewarder(
-        demos, fp, ObsSpec.features(3), "cpu", squash="exp", squash_alpha=2.0, squash_beta=3.0
+        RewarderContext(demos, fp, ObsSpec.features(3), "cpu"),
+        squash="exp",
+        squash_alpha=2.0,
+        squash_beta=3.0,
     )
     obs = torch.tensor(_traj(20, 0.2))
     raw = plain.rewards(obs)  # (N, 21)
@@ -230,12 +230,12 @@ def test_exp_squash_by_hand_and_replaces_the_scale():
     np.testing.assert_allclose(ep.rewards, expected, rtol=1e-6)
     assert squashed.replay_scale == 1.0 and metrics["ot/scale"] == 1.0
     with pytest.raises(ConfigError, match="squash"):
-        OTRewarder(demos, fp, ObsSpec.features(3), "cpu", squash="tanh")
+        OTRewarder(RewarderContext(demos, fp, ObsSpec.features(3), "cpu"), squash="tanh")
     # the step-aligned reward is a whole step's cost already: no n in the slope
     from rot.rewarders import StepwiseRewarder
 
-    step = StepwiseRewarder(demos, fp, ObsSpec.features(3), "cpu", squash="exp")
-    raw_step = StepwiseRewarder(demos, fp, ObsSpec.features(3), "cpu").rewards(obs)
+    step = StepwiseRewarder(RewarderContext(demos, fp, ObsSpec.features(3), "cpu"), squash="exp")
+    raw_step = StepwiseRewarder(RewarderContext(demos, fp, ObsSpec.features(3), "cpu")).rewards(obs)
     ep = feature_episode(_traj(20, 0.2))
     metrics = step.relabel(ep, fp, frames=21)
     expected = 5.0 * torch.exp(5.0 / 3 * raw_step[int(metrics["ot/demo"]), 1:])
@@ -245,7 +245,9 @@ def test_exp_squash_by_hand_and_replaces_the_scale():
 def test_top_k_is_the_mean_over_the_k_closest_demos():
     demos = np.stack([_traj(20, 1.5), _traj(20, 0.0), _traj(20, 0.3), _traj(20, -2.0)])
     fp = _identity()
-    rw = OTRewarder(demos, fp, ObsSpec.features(3), "cpu", scale_rule="fixed", top_k=2)
+    rw = OTRewarder(
+        RewarderContext(demos, fp, ObsSpec.features(3), "cpu"), scale_rule="fixed", top_k=2
+    )
     obs = _traj(20, 0.1)
     per_demo = rw.rewards(torch.tensor(obs))
     ep = feature_episode(obs)
@@ -253,18 +255,15 @@ def test_top_k_is_the_mean_over_the_k_closest_demos():
     assert metrics["ot/demo"] == 1.0  # the closest
     np.testing.assert_allclose(ep.rewards, per_demo[[1, 2], 1:].mean(0).numpy(), rtol=1e-6)
     with pytest.raises(ConfigError, match="top_k"):
-        OTRewarder(demos, fp, ObsSpec.features(3), "cpu", top_k=5)
+        OTRewarder(RewarderContext(demos, fp, ObsSpec.features(3), "cpu"), top_k=5)
 
 
 def test_defaults_are_rots_rewards_bit_for_bit():
     demos = np.stack([_traj(20, 0.0), _traj(20, 0.6)])
     fp = _identity()
-    base = OTRewarder(demos, fp, ObsSpec.features(3), "cpu")
+    base = OTRewarder(RewarderContext(demos, fp, ObsSpec.features(3), "cpu"))
     same = OTRewarder(
-        demos,
-        fp,
-        ObsSpec.features(3),
-        "cpu",
+        RewarderContext(demos, fp, ObsSpec.features(3), "cpu"),
         mask_k=None,
         context_window=1,
         top_k=1,

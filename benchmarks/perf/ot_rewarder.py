@@ -140,7 +140,7 @@ def _case(obs_type, t, n, kind, rng, device, repeats) -> str:
     from rot import networks
     from rot.obs_spec import ObsSpec
     from rot.ot import sinkhorn
-    from rot.rewarders.ot import OTRewarder
+    from rot.rewarders import OTRewarder, RewarderContext
     from rot.sinkhorn_cpu import sinkhorn_cpu
 
     if kind == "shipped":
@@ -176,7 +176,7 @@ def _case(obs_type, t, n, kind, rng, device, repeats) -> str:
     medians = {}
     for name, kw in variants.items():
         spec = ObsSpec.pixels(84, 3) if obs_type == "pixels" else ObsSpec.features(demos.shape[-1])
-        rw = OTRewarder(demos, target, spec, device, scale_rule="fixed", **kw)
+        rw = OTRewarder(RewarderContext(demos, target, spec, device), scale_rule="fixed", **kw)
         med, lo, hi, ours = _time(lambda rw=rw: rw.rewards(ep), repeats, device)  # demo cache warm
         err = float((ours.cpu().double() - ref).abs().max() / scale)
         medians[name] = med

@@ -1,2 +1,4 @@
-# The environment's own reward (DrQ-v2 with task reward).
-_target_: rot.rewarders.EnvRewarder
+# The environment's own reward (DrQ-v2 with task reward): no settings.
+defaults:
+  - env_schema
+  - _self_

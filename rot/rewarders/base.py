@@ -6,9 +6,11 @@ checkpointed with the run (:meth:`~Rewarder.state_dict`). A learned rewarder (DA
 (:meth:`LearnedRewarder.update`, once per agent update) and rescores every replay batch
 (:meth:`LearnedRewarder.transition_rewards`), so it never serves stale rewards.
 
-Each rewarder is built by ``cls.build(context, **settings)``: ``settings`` are its config's keys
-(``cfgs/rewarder/*.yaml`` without ``_target_``), ``context`` is what the run provides
-(:class:`RewarderContext`); each class takes from it what it needs.
+Each rewarder is built the way every component is, from its config's ``_target_``:
+``cls(context, **settings)``, with ``settings`` its config's keys (the fields of its
+``settings_class``, each with its type, default, doc and bound: the schema of its
+``cfgs/rewarder/*.yaml``) and ``context`` what the run provides (:class:`RewarderContext`); each
+class takes from it what it needs.
 """
 
 from __future__ import annotations
@@ -20,7 +22,9 @@ import torch
 from torch import nn
 
 from rot.episode import Episode
+from rot.errors import ConfigError
 from rot.obs_spec import ObsSpec
+from rot.settings import Settings
 
 
 @dataclass(frozen=True)
@@ -31,14 +35,21 @@ class RewarderContext:
     or frame-stacked uint8 pixels); None when the run has no demos (the env reward).
     feature_processor: the agent's online ``f_phi`` (encoder + actor trunk).
     obs_spec: the run's observations (:class:`~rot.obs_spec.ObsSpec`).
-    device: where rewards are computed; action_dim: A.
+    device: where rewards are computed; action_dim: A (a rewarder of actions needs it).
     """
 
     demo_obs: np.ndarray | None
     feature_processor: nn.Module
     obs_spec: ObsSpec
     device: torch.device | str
-    action_dim: int
+    action_dim: int | None = None
+
+    def require_demos(self, who: str) -> np.ndarray:
+        """The demo observations, or a :class:`~rot.errors.ConfigError` saying ``who`` needs
+        them."""
+        if self.demo_obs is None:
+            raise ConfigError(f"{who} scores against demos: the run loaded none")
+        return self.demo_obs
 
 
 class Rewarder:
@@ -52,15 +63,11 @@ class Rewarder:
 
     uses_demos = True
     recomputes_rewards = False
+    settings_class: type[Settings] | None = None  # its config's keys (None: it has none)
 
     @property
     def replay_scale(self) -> float:
         return 1.0
-
-    @classmethod
-    def build(cls, context: RewarderContext, **settings) -> Rewarder:
-        """The rewarder of a run: its config's ``settings`` and what it needs of ``context``."""
-        raise NotImplementedError
 
     def relabel(
         self, episode: Episode, feature_processor: nn.Module, frames: int
@@ -104,14 +111,18 @@ class EnvRewarder(Rewarder):
 
     uses_demos = False
 
-    @classmethod
-    def build(cls, context: RewarderContext, **settings) -> EnvRewarder:
-        if settings:
-            raise ValueError(f"the env rewarder has no settings, got {sorted(settings)}")
-        return cls()
+    def __init__(self, context: RewarderContext | None = None) -> None:
+        pass
 
     def relabel(
         self, episode: Episode, feature_processor: nn.Module, frames: int
     ) -> dict[str, float]:
         episode.rewards = episode.env_rewards.astype(np.float32)
         return {}
+
+
+@dataclass
+class EnvNode:
+    """The Hydra schema of ``cfgs/rewarder/env.yaml``: no settings."""
+
+    _target_: str = "rot.rewarders.EnvRewarder"

@@ -10,6 +10,9 @@ episode ends.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+from typing import Any
+
 import numpy as np
 import torch
 import torch.nn.functional as F
@@ -17,9 +20,9 @@ from torch import nn
 
 from rot.episode import Episode
 from rot.networks import RandomShiftsAug, mlp, weight_init
-from rot.obs_spec import ObsSpec
 from rot.rewarders.base import LearnedRewarder, RewarderContext
-from rot.rewarders.target import TargetFeatureRewarder
+from rot.rewarders.target import TargetFeatureRewarder, TargetSettings
+from rot.settings import NON_NEGATIVE, OneOf, integer, positive, setting
 
 
 class Discriminator(nn.Module):
@@ -72,6 +75,25 @@ def dac_reward(logits: torch.Tensor) -> torch.Tensor:
     return logits
 
 
+@dataclass
+class DACSettings(TargetSettings):
+    """The discriminator's keys (DAC, Kostrikov et al. 2019); ``cfgs/rewarder/dac.yaml`` ties
+    hidden_dim, lr and augmentation_pad to the agent's."""
+
+    hidden_dim: int = setting(1024, "the discriminator's width", integer(1))
+    lr: float = setting(1e-4, "the discriminator's Adam learning rate", positive())
+    grad_penalty: float = setting(
+        10.0, "the gradient penalty's coefficient (DAC: 10)", NON_NEGATIVE
+    )
+    use_actions: bool = setting(
+        False, "discriminate (o_t, a_t), DAC's form; false: o_{t+1}, as OT", OneOf((True, False))
+    )
+    scale: float = setting(1.0, "the reward's multiplier", positive())
+    augmentation_pad: int = setting(
+        4, "pixels: the random shift's pad in the discriminator's step (the agent's)", integer(0)
+    )
+
+
 class DACRewarder(TargetFeatureRewarder, LearnedRewarder):
     """Adversarial imitation reward of transition ``o_t -> o_{t+1}``:
     ``scale * logit D(f_target(o_{t+1}))`` (state only, the default) or
@@ -85,63 +107,30 @@ class DACRewarder(TargetFeatureRewarder, LearnedRewarder):
     random shift during its training step (``augmentation_pad``), never when scoring.
 
     Args:
-        demo_obs: ``(N, T_e+1, *obs_shape)`` expert observations (only their shape is used here:
-            expert batches come from the trainer's expert sampler).
-        feature_processor, obs_spec, device, target_update_frames,
-            encode_batch_size: as :class:`~rot.rewarders.target.TargetFeatureRewarder`.
-        action_dim: A.
-        hidden_dim: discriminator width.
-        lr: discriminator Adam learning rate.
-        grad_penalty: gradient-penalty coefficient (DAC: 10).
-        use_actions: discriminate ``(o, a)`` instead of ``o``.
-        scale: reward multiplier.
-        augmentation_pad: random-shift padding of pixel inputs in the discriminator's training
-            step (the agent's ``augmentation_pad``; features: unused).
+        context: the run's; its demos ``(N, T_e+1, *obs_shape)`` (only their shape is used here:
+            expert batches come from the trainer's expert sampler) and ``action_dim`` are
+            needed, the rest as :class:`~rot.rewarders.target.TargetFeatureRewarder`.
+        settings: :class:`DACSettings`, default: the defaults; overrides: settings by name.
     """
 
     replay_scale = 1.0  # batches are rescored by transition_rewards (scale included)
-
-    @classmethod
-    def build(cls, context: RewarderContext, **settings) -> DACRewarder:
-        c = context
-        if c.demo_obs is None:
-            raise ValueError("DAC's discriminator trains on the demos: the context has none")
-        return cls(
-            c.demo_obs, c.feature_processor, c.obs_spec, c.device,
-            action_dim=c.action_dim, **settings,
-        )  # fmt: skip
+    settings_class = DACSettings
 
     def __init__(
-        self,
-        demo_obs: np.ndarray,
-        feature_processor: nn.Module,
-        obs_spec: ObsSpec,
-        device,
-        action_dim: int,
-        hidden_dim: int = 1024,
-        lr: float = 1e-4,
-        grad_penalty: float = 10.0,
-        use_actions: bool = False,
-        scale: float = 1.0,
-        target_update_frames: int | None = 20000,
-        encode_batch_size: int = 512,
-        augmentation_pad: int = 4,
+        self, context: RewarderContext, settings: DACSettings | None = None, **overrides: Any
     ) -> None:
-        super().__init__(
-            feature_processor,
-            obs_spec,
-            device,
-            target_update_frames,
-            encode_batch_size,
-        )
+        demo_obs = context.require_demos("DAC's discriminator")
+        if context.action_dim is None:
+            raise ValueError("DAC's discriminator needs the context's action_dim")
+        super().__init__(context, settings, **overrides)
+        s = self.settings
         probe = torch.as_tensor(np.asarray(demo_obs)[0, :1], device=self.device)
         feature_dim = self.encode(probe).shape[-1]
-        self.disc = Discriminator(feature_dim, action_dim, hidden_dim, use_actions).to(self.device)
-        self.opt = torch.optim.Adam(self.disc.parameters(), lr=lr)
-        self.grad_penalty = grad_penalty
-        self.scale = float(scale)
-        self.use_actions = use_actions
-        self.aug = RandomShiftsAug(augmentation_pad if obs_spec.is_pixels else 0)
+        self.disc = Discriminator(feature_dim, context.action_dim, s.hidden_dim, s.use_actions)
+        self.disc.to(self.device)
+        self.opt = torch.optim.Adam(self.disc.parameters(), lr=s.lr)
+        self.aug = RandomShiftsAug(s.augmentation_pad if self.obs_spec.is_pixels else 0)
+        self.scale = s.scale  # saved with the state (the checkpoints' format)
 
     def _inputs(self, obs: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
         return self.disc.inputs(self.encode(obs), action.float())
@@ -152,7 +141,7 @@ class DACRewarder(TargetFeatureRewarder, LearnedRewarder):
     ) -> torch.Tensor:
         """Rewards ``(K,)`` of transitions ``o_t`` ``(K, *obs_shape)``, ``a_t`` ``(K, A)``,
         ``o_{t+1}`` ``(K, *obs_shape)`` with the current discriminator."""
-        scored = obs if self.use_actions else next_obs
+        scored = obs if self.settings.use_actions else next_obs
         return self.scale * dac_reward(self.disc(self._inputs(scored, action))).squeeze(-1)
 
     def update(
@@ -172,7 +161,7 @@ class DACRewarder(TargetFeatureRewarder, LearnedRewarder):
         n = min(len(x_policy), len(x_expert))
         mix = torch.rand(n, 1, device=self.device)
         gp = gradient_penalty(self.disc, x_expert[:n], x_policy[:n], mix)
-        loss = bce + self.grad_penalty * gp
+        loss = bce + self.settings.grad_penalty * gp
         self.opt.zero_grad(set_to_none=True)
         loss.backward()
         self.opt.step()
@@ -221,3 +210,10 @@ class DACRewarder(TargetFeatureRewarder, LearnedRewarder):
         self.disc.load_state_dict(state["disc"])
         self.opt.load_state_dict(state["opt"])
         self.scale = float(state["scale"])
+
+
+@dataclass
+class DACNode(DACSettings):
+    """The Hydra schema of ``cfgs/rewarder/dac.yaml``."""
+
+    _target_: str = "rot.rewarders.DACRewarder"

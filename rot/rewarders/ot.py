@@ -10,6 +10,9 @@ The later works' changes are settings of the same rewarder (``benchmarks/RESULTS
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
 import numpy as np
 import torch
 from torch import nn
@@ -17,10 +20,11 @@ from torch import nn
 from rot import ot
 from rot.episode import Episode
 from rot.errors import ConfigError
-from rot.obs_spec import ObsSpec
-from rot.rewarders.scale import RewardScale
-from rot.rewarders.squash import RewardSquash
-from rot.rewarders.target import DemoFeatureRewarder
+from rot.rewarders.base import RewarderContext
+from rot.rewarders.scale import SCALE_RULES, RewardScale
+from rot.rewarders.squash import SQUASHES, RewardSquash
+from rot.rewarders.target import DemoFeatureRewarder, TargetSettings
+from rot.settings import NON_NEGATIVE, Number, OneOf, integer, positive, setting
 
 COSTS = {"cosine": ot.cosine_cost, "euclidean": ot.euclidean_cost}
 # precision: (dtype of the costs and potentials, dtype of the Sinkhorn kernel iterations)
@@ -31,6 +35,51 @@ PRECISIONS = {
 }
 
 
+_BOOL = OneOf((True, False))
+
+
+@dataclass
+class MatchingSettings(TargetSettings):
+    """The keys of every trajectory-matching reward (:class:`ClosestDemoRewarder`): the cost,
+    the scale rule (``rot/rewarders/scale.py``) and the later works' aggregation and squash."""
+
+    cost: str = setting(
+        "cosine", "the cost between features: cosine or euclidean", OneOf(tuple(COSTS))
+    )
+    scale_rule: str = setting(
+        "null_reference",
+        "the reward scale: null_reference (scale_factor / |return of a demo's first observation "
+        "held still|, the default), first_episode (the paper: scale_factor / |first episode's "
+        "return|) or fixed (scale)",
+        OneOf(SCALE_RULES),
+    )
+    scale: float = setting(1.0, "the fixed rule's scale; the other rules' fallback", positive())
+    scale_factor: float = setting(
+        10.0,
+        "c, the magnitude a rule's reference return is mapped to (the suites set it)",
+        positive(),
+    )
+    scale_cap: float | None = setting(
+        None, "an upper bound on any rule's scale", positive(nullable=True)
+    )
+    scale_counts_first_obs: bool = setting(
+        False, "first_episode: count o_0's reward too (the 2022 code; method=rot_paper)", _BOOL
+    )
+    top_k: int = setting(
+        1, "OTR: the mean reward over the k closest demos; 1: the closest (ROT)", integer(1)
+    )
+    squash: str | None = setting(
+        None,
+        "OTR: exp, r -> squash_alpha * exp(squash_beta * n/d * r), replaces the scale; null: none",
+        OneOf(SQUASHES),
+    )
+    squash_alpha: float = setting(5.0, "the squashed reward's maximum (OTR: 5)", positive())
+    squash_beta: float = setting(5.0, "the squash's slope (OTR: 5)", positive())
+    squash_per_dim: bool = setting(
+        True, "OTR's normalize_by_atom: the slope over the feature dimension d", _BOOL
+    )
+
+
 class ClosestDemoRewarder(DemoFeatureRewarder):
     """Base of the trajectory-matching rewards: each episode is scored against every demo in the
     target features, and the demo with the highest total gives its per-step rewards, scaled by
@@ -38,72 +87,37 @@ class ClosestDemoRewarder(DemoFeatureRewarder):
     the demos (:meth:`feature_rewards`, :meth:`paired_rewards`).
 
     Args:
-        demo_obs: ``(N, T_e+1, *obs_shape)`` expert observations as the agent sees them
-            (features, or frame-stacked uint8 pixels).
-        feature_processor: the agent's online ``f_phi`` (encoder + trunk); a frozen target copy
-            is taken now and refreshed every ``target_update_frames`` frames.
-        obs_spec: the run's observations (:class:`~rot.obs_spec.ObsSpec`).
-        device: where the features and costs are computed.
-        cost: ``cosine`` or ``euclidean``.
-        scale_rule: how the reward scale is set (``rot/rewarders/scale.py``): ``first_episode``
-            (the paper: ``scale_factor / |first episode's return|``), ``null_reference``
-            (``scale_factor / |return of the demo's first observation held still|``, from the
-            demos alone, recomputed at each target refresh) or ``fixed`` (``scale``).
-        scale: the ``fixed`` rule's value and the other rules' fallback.
-        scale_factor: ``c``, the magnitude the rule's reference return is mapped to.
-        scale_cap: upper bound on the scale of any rule (None: none).
-        scale_counts_first_obs: the ``first_episode`` rule's reference return also counts the
-            reward of ``o_0`` (no transition earns it): the 2022 code's sum over all ``T+1``
-            steps (``method=rot_paper``); False: the transitions' ``T`` rewards.
-        target_update_frames: refresh the target feature processor after this many frames
-            (None: never, the BC features for the whole run).
-        encode_batch_size: chunk size when encoding observations.
-        top_k: the episode's rewards are the mean of the per-step rewards against the ``top_k``
-            demos with the highest totals (OTR's top-k aggregation); 1: the closest demo (ROT).
-        squash: None, or ``exp``: each demo's per-step rewards become ``squash_alpha *
-            exp(squash_beta * n / d * r)`` (OTR, ``rot/rewarders/squash.py``), before the demos
-            are ranked; the squashed reward replaces the scale (the replay's scale is 1).
-        squash_alpha, squash_beta, squash_per_dim: the squash's constants (OTR: 5, 5, true).
+        context: the run's demos ``(N, T_e+1, *obs_shape)`` as the agent sees them (features, or
+            frame-stacked uint8 pixels), the agent's online ``f_phi`` (encoder + trunk; a frozen
+            target copy is taken now and refreshed every ``target_update_frames`` frames), the
+            observations and the device.
+        settings: :class:`MatchingSettings` (a subclass's ``settings_class``), default: the
+            defaults; overrides: settings by name (what ``_target_`` passes). ``top_k``
+            averages the rewards of the ``top_k`` demos with the highest totals; ``squash=exp``
+            makes each demo's rewards ``squash_alpha * exp(squash_beta * n / d * r)``
+            (``rot/rewarders/squash.py``) before the demos are ranked and replaces the scale
+            (the replay's scale is 1).
     """
 
+    settings_class: ClassVar[type[MatchingSettings]] = MatchingSettings
+
     def __init__(
-        self,
-        demo_obs: np.ndarray,
-        feature_processor: nn.Module,
-        obs_spec: ObsSpec,
-        device,
-        cost: str = "cosine",
-        scale_rule: str = "null_reference",
-        scale: float = 1.0,
-        scale_factor: float = 10.0,
-        scale_cap: float | None = None,
-        scale_counts_first_obs: bool = False,
-        target_update_frames: int | None = 20000,
-        encode_batch_size: int = 512,
-        top_k: int = 1,
-        squash: str | None = None,
-        squash_alpha: float = 5.0,
-        squash_beta: float = 5.0,
-        squash_per_dim: bool = True,
+        self, context: RewarderContext, settings: MatchingSettings | None = None, **overrides: Any
     ) -> None:
-        if cost not in COSTS:
-            raise ConfigError(f"unknown OT cost {cost!r}; known: {sorted(COSTS)}")
-        num_demos = len(demo_obs)
-        if not 1 <= top_k <= num_demos:
+        super().__init__(context, settings, **overrides)
+        s = self.settings
+        num_demos = len(self.demo_obs)
+        if not s.top_k <= num_demos:
             raise ConfigError(
                 f"rewarder.top_k must be between 1 and the number of demos ({num_demos}), "
-                f"got {top_k}"
+                f"got {s.top_k}"
             )
-        super().__init__(
-            demo_obs, feature_processor, obs_spec, device, target_update_frames, encode_batch_size
-        )
-        self.cost_fn = COSTS[cost]
-        self.top_k = top_k
-        self.squash = RewardSquash(squash, squash_alpha, squash_beta, squash_per_dim)
+        self.cost_fn = COSTS[s.cost]
+        self.squash = RewardSquash(s.squash, s.squash_alpha, s.squash_beta, s.squash_per_dim)
+        scale_rule, scale = s.scale_rule, s.scale
         if self.squash.enabled:  # the squash sets the reward's size: no scale on top of it
             scale_rule, scale = "fixed", 1.0
-        self.reward_scale = RewardScale(scale_rule, scale_factor, scale, scale_cap)
-        self.scale_counts_first_obs = bool(scale_counts_first_obs)
+        self.reward_scale = RewardScale(scale_rule, s.scale_factor, scale, s.scale_cap)
         self._encoded: tuple[Episode, int, torch.Tensor] | None = None  # episode_features' cache
 
     # each step's reward carries its mass 1/(T+1) of the plan (OT), or is a whole step's cost
@@ -201,14 +215,18 @@ class ClosestDemoRewarder(DemoFeatureRewarder):
         per_demo = self.feature_rewards(self.episode_features(episode))  # (N, T+1)
         per_demo = self.squash(per_demo, self.demo_features().shape[-1], self.mass_weighted)
         totals = per_demo[:, 1:].sum(-1)
-        chosen = torch.argsort(totals, descending=True, stable=True)[: self.top_k]  # closest 1st
+        chosen = torch.argsort(totals, descending=True, stable=True)[
+            : self.settings.top_k
+        ]  # closest 1st
         best = int(chosen[0])
         aggregated = per_demo[chosen, 1:].mean(0)
         raw = aggregated.cpu().numpy().astype(np.float32)
         if not np.all(np.isfinite(raw)):
             bad = int((~np.isfinite(raw)).sum())
             raise FloatingPointError(f"OT rewards are not finite ({bad} of {len(raw)})")
-        self._set_scale(per_demo[chosen].mean(0) if self.scale_counts_first_obs else aggregated)
+        self._set_scale(
+            per_demo[chosen].mean(0) if self.settings.scale_counts_first_obs else aggregated
+        )
         scaled = raw * np.float32(self.scale)  # what the replay's batches see
         episode.rewards = raw
         return {
@@ -229,53 +247,55 @@ class ClosestDemoRewarder(DemoFeatureRewarder):
         self.reward_scale.load_state_dict(state)
 
 
+@dataclass
+class OTSettings(MatchingSettings):
+    """The Sinkhorn plan's keys (paper Table 1) and TemporalOT's (Fu et al. 2024)."""
+
+    epsilon: float = setting(0.01, "the entropic regularizer (paper Table 1: 0.01)", positive())
+    num_iters: int = setting(100, "Sinkhorn iterations (paper: 100)", integer(1))
+    tol: float = setting(
+        0.0, "> 0: stop once the column marginals are within tol (relative)", NON_NEGATIVE
+    )
+    precision: str = setting(
+        "mixed",
+        "mixed (float64 costs, float32 kernel iterations: ~1e-7 from float64), float64 or float32",
+        OneOf(tuple(PRECISIONS)),
+    )
+    mask_k: float | None = setting(
+        None,
+        "TemporalOT: the plan restricted to |i T_e/T - j| <= mask_k (theirs: 10); null: none",
+        Number(low=0.0, nullable=True),
+    )
+    context_window: int = setting(
+        1,
+        "TemporalOT: the cost averaged over the next w step pairs (theirs: 3); 1: none",
+        integer(1),
+    )
+
+
 class OTRewarder(ClosestDemoRewarder):
     """Entropic-OT trajectory matching reward (paper Eq. 4): per demo, one Sinkhorn plan between
     the episode's and the demo's target features, ``r_t = -sum_j C_tj P_tj``.
 
-    Args:
-        demo_obs, feature_processor, obs_spec, device, cost, scale_rule, scale,
-            scale_factor, scale_cap, scale_counts_first_obs, target_update_frames,
-            encode_batch_size: as
-            :class:`ClosestDemoRewarder`.
-        epsilon, num_iters: Sinkhorn settings.
-        tol: stop the Sinkhorn iterations early once the column marginals are within ``tol``
-            (relative); 0 runs all ``num_iters``.
-        precision: ``mixed`` (costs and potentials in float64, iterations on a float32 kernel:
-            rewards within ~1e-7 of all-float64), ``float64``, or ``float32`` (costs rounded
-            before the exponential: ~1e-4 off on unconverged plans).
-        mask_k: TemporalOT's temporal mask (Fu et al. 2024): the plan is restricted, exactly, to
-            ``|i T_e/T - j| <= mask_k`` (:func:`rot.ot.band_mask`); None: no mask (ROT). Their
-            value: 10.
-        context_window: TemporalOT's context cost: the cost of a pair of steps averaged over the
-            ``context_window`` pairs that follow (:func:`rot.ot.context_cost`), for the plan and
-            the reward; 1: the plain cost (ROT). Their value: 3.
+    Its settings (:class:`OTSettings`), besides :class:`ClosestDemoRewarder`'s: ``epsilon``,
+    ``num_iters`` (Sinkhorn); ``tol`` stops the iterations early once the column marginals are
+    within ``tol`` (relative; 0 runs all ``num_iters``); ``precision`` ``mixed`` (costs and
+    potentials in float64, iterations on a float32 kernel: rewards within ~1e-7 of all-float64),
+    ``float64``, or ``float32`` (costs rounded before the exponential: ~1e-4 off on unconverged
+    plans); ``mask_k``, TemporalOT's temporal mask: the plan restricted, exactly, to
+    ``|i T_e/T - j| <= mask_k`` (:func:`rot.ot.band_mask`; None: no mask, ROT; theirs: 10);
+    ``context_window``, TemporalOT's context cost: a pair's cost averaged over the
+    ``context_window`` pairs that follow (:func:`rot.ot.context_cost`), for the plan and the
+    reward (1: the plain cost, ROT; theirs: 3).
     """
 
+    settings_class = OTSettings
+
     def __init__(
-        self,
-        demo_obs: np.ndarray,
-        feature_processor: nn.Module,
-        obs_spec: ObsSpec,
-        device,
-        epsilon: float = 0.01,
-        num_iters: int = 100,
-        tol: float = 0.0,
-        precision: str = "mixed",
-        mask_k: float | None = None,
-        context_window: int = 1,
-        **matching,
+        self, context: RewarderContext, settings: OTSettings | None = None, **overrides: Any
     ) -> None:
-        super().__init__(demo_obs, feature_processor, obs_spec, device, **matching)
-        if precision not in PRECISIONS:
-            raise ConfigError(f"OT precision {precision!r} unknown; known: {sorted(PRECISIONS)}")
-        if mask_k is not None and mask_k < 0:
-            raise ConfigError(f"rewarder.mask_k must be >= 0 or null, got {mask_k}")
-        if context_window < 1:
-            raise ConfigError(f"rewarder.context_window must be >= 1, got {context_window}")
-        self.epsilon, self.num_iters, self.tol = epsilon, num_iters, tol
-        self.cost_dtype, self.kernel_dtype = PRECISIONS[precision]
-        self.mask_k, self.context_window = mask_k, context_window
+        super().__init__(context, settings, **overrides)
+        self.cost_dtype, self.kernel_dtype = PRECISIONS[self.settings.precision]
         self._masks: dict[tuple[int, int], torch.Tensor] = {}
 
     @torch.no_grad()
@@ -297,12 +317,13 @@ class OTRewarder(ClosestDemoRewarder):
     def _sinkhorn_rewards(self, cost: torch.Tensor) -> torch.Tensor:
         """``(N, T+1, T_e+1)`` costs -> ``(N, T+1)`` float32 rewards ``-sum_j C_tj P_tj``, with
         the context cost and the temporal mask where configured."""
-        cost = ot.context_cost(cost, self.context_window)
+        s = self.settings
+        cost = ot.context_cost(cost, s.context_window)
         rewards = ot.sinkhorn_rewards(
             cost,
-            self.epsilon,
-            self.num_iters,
-            tol=self.tol,
+            s.epsilon,
+            s.num_iters,
+            tol=s.tol,
             kernel_dtype=self.kernel_dtype,
             mask=self._mask(cost.shape[-2], cost.shape[-1]),
         )
@@ -310,11 +331,12 @@ class OTRewarder(ClosestDemoRewarder):
 
     def _mask(self, n: int, m: int) -> torch.Tensor | None:
         """The ``(n, m)`` temporal mask (cached per shape), or None without one."""
-        if self.mask_k is None:
+        k = self.settings.mask_k
+        if k is None:
             return None
         if (n, m) not in self._masks:
             try:
-                self._masks[n, m] = ot.band_mask(n, m, self.mask_k, device=self.device)
+                self._masks[n, m] = ot.band_mask(n, m, k, device=self.device)
             except ValueError as e:
                 raise ConfigError(f"rewarder.mask_k: {e}") from None
         return self._masks[n, m]
@@ -352,3 +374,17 @@ class StepwiseRewarder(ClosestDemoRewarder):
         aligned = torch.arange(x.shape[1], device=x.device).clamp_max(y.shape[1] - 1)
         index = aligned.view(1, -1, 1).expand(len(y), -1, 1)
         return -cost.gather(-1, index).squeeze(-1)
+
+
+@dataclass
+class OTNode(OTSettings):
+    """The Hydra schema of ``cfgs/rewarder/sinkhorn_*.yaml`` (and the presets built on them)."""
+
+    _target_: str = "rot.rewarders.OTRewarder"
+
+
+@dataclass
+class StepwiseNode(MatchingSettings):
+    """The Hydra schema of ``cfgs/rewarder/cosine.yaml`` and ``euclidean.yaml``."""
+
+    _target_: str = "rot.rewarders.StepwiseRewarder"

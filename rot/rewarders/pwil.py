@@ -16,6 +16,7 @@ pixels do not have. The reward is bounded by ``alpha`` and needs no scale rule.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 import torch
@@ -23,9 +24,8 @@ from torch import nn
 
 from rot import ot
 from rot.episode import Episode
-from rot.errors import ConfigError
-from rot.obs_spec import ObsSpec
-from rot.rewarders.target import DemoFeatureRewarder
+from rot.rewarders.target import DemoFeatureRewarder, TargetSettings
+from rot.settings import OneOf, positive, setting
 
 
 def pwil_rewards(
@@ -52,43 +52,36 @@ def standardizer(atoms: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
     return mean, torch.where(std > 0, std, torch.ones_like(std))
 
 
+@dataclass
+class PWILSettings(TargetSettings):
+    """PWIL's constants (Dadashi et al. 2021)."""
+
+    alpha: float = setting(5.0, "the reward's maximum (PWIL: 5)", positive())
+    beta: float = setting(
+        5.0, "the kernel's width, sigma = beta * T / sqrt(d) (PWIL: 5)", positive()
+    )
+    standardize: bool = setting(
+        True,
+        "standardise the atoms by the expert atoms' mean and std (PWIL's StandardScaler)",
+        OneOf((True, False)),
+    )
+
+
 class PWILRewarder(DemoFeatureRewarder):
     """PWIL rewards of each finished episode against all demos (module docstring).
 
-    Args:
-        demo_obs: ``(N, T_e+1, *obs_shape)`` expert observations as the agent sees them.
-        feature_processor, obs_spec, device, target_update_frames, encode_batch_size: as
-            :class:`~rot.rewarders.target.DemoFeatureRewarder`.
-        alpha: the reward's maximum (PWIL: 5).
-        beta: the kernel's width, ``sigma = beta * T / sqrt(d)`` (PWIL: 5).
-        standardize: standardise the atoms by the expert atoms' statistics (PWIL: yes).
+    The context and settings (:class:`PWILSettings`) as
+    :class:`~rot.rewarders.target.DemoFeatureRewarder`'s.
     """
 
-    def __init__(
-        self,
-        demo_obs: np.ndarray,
-        feature_processor: nn.Module,
-        obs_spec: ObsSpec,
-        device,
-        alpha: float = 5.0,
-        beta: float = 5.0,
-        standardize: bool = True,
-        target_update_frames: int | None = 20000,
-        encode_batch_size: int = 512,
-    ) -> None:
-        if not alpha > 0 or not beta > 0:
-            raise ConfigError(f"rewarder.alpha and rewarder.beta must be > 0, got {alpha}, {beta}")
-        super().__init__(
-            demo_obs, feature_processor, obs_spec, device, target_update_frames, encode_batch_size
-        )
-        self.alpha, self.beta, self.standardize = float(alpha), float(beta), standardize
+    settings_class = PWILSettings
 
     def expert_atoms(self) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
         """Standardised expert atoms ``(N*T_e, d)`` (demo steps ``1 .. T_e`` of the cached
         demo features) and the ``(d,)`` mean and scale that standardise them."""
         y = self.demo_features()[:, 1:]
         atoms = y.reshape(-1, y.shape[-1]).double()
-        if self.standardize:
+        if self.settings.standardize:
             mean, scale = standardizer(atoms)
         else:
             mean, scale = torch.zeros_like(atoms[0]), torch.ones_like(atoms[0])
@@ -99,7 +92,7 @@ class PWILRewarder(DemoFeatureRewarder):
         """``(T+1, *obs_shape)`` observations -> ``(T,)`` rewards of ``o_1 .. o_T``."""
         expert, mean, scale = self.expert_atoms()
         agent = (self.encode(obs[1:]).double() - mean) / scale
-        return pwil_rewards(agent, expert, self.alpha, self.beta).float()
+        return pwil_rewards(agent, expert, self.settings.alpha, self.settings.beta).float()
 
     def relabel(
         self, episode: Episode, feature_processor: nn.Module, frames: int
@@ -116,3 +109,10 @@ class PWILRewarder(DemoFeatureRewarder):
             "pwil/return": float(rewards.sum()),
             "pwil/refreshes": float(self.num_refreshes),
         }
+
+
+@dataclass
+class PWILNode(PWILSettings):
+    """The Hydra schema of ``cfgs/rewarder/pwil.yaml``."""
+
+    _target_: str = "rot.rewarders.PWILRewarder"

@@ -25,14 +25,15 @@ from __future__ import annotations
 import math
 import warnings
 
-from rot.errors import ConfigError
-
 SCALE_RULES = ("first_episode", "null_reference", "fixed")
 DEGENERATE_RETURN = 1e-8  # |R| at or below this cannot set a scale: the rule falls back
 
 
 class RewardScale:
     """The current reward scale and the rule that sets it.
+
+    The values come checked, from the rewarder's settings
+    (:class:`~rot.rewarders.ot.MatchingSettings`).
 
     Args:
         rule: one of :data:`SCALE_RULES`.
@@ -44,14 +45,6 @@ class RewardScale:
     def __init__(
         self, rule: str, factor: float = 10.0, scale: float = 1.0, cap: float | None = None
     ) -> None:
-        if rule not in SCALE_RULES:
-            raise ConfigError(f"rewarder.scale_rule={rule!r} unknown; known: {list(SCALE_RULES)}")
-        if not factor > 0:
-            raise ConfigError(f"rewarder.scale_factor must be > 0, got {factor}")
-        if not scale > 0:
-            raise ConfigError(f"rewarder.scale must be > 0, got {scale}")
-        if cap is not None and not cap > 0:
-            raise ConfigError(f"rewarder.scale_cap must be > 0 or null, got {cap}")
         self.rule, self.factor, self.fallback_scale, self.cap = rule, float(factor), scale, cap
         self.value = self._capped(float(scale))
         self.set = rule == "fixed"  # first_episode / null_reference: not yet computed

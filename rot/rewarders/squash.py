@@ -12,13 +12,14 @@ from __future__ import annotations
 
 import torch
 
-from rot.errors import ConfigError
-
 SQUASHES = (None, "exp")
 
 
 class RewardSquash:
     """``rewarder.squash``: None (the OT reward as it is, scaled by the scale rule) or ``exp``.
+
+    The values come checked, from the rewarder's settings
+    (:class:`~rot.rewarders.ot.MatchingSettings`).
 
     Args:
         kind: one of :data:`SQUASHES`.
@@ -30,12 +31,6 @@ class RewardSquash:
     def __init__(
         self, kind: str | None, alpha: float = 5.0, beta: float = 5.0, per_dim: bool = True
     ) -> None:
-        if kind not in SQUASHES:
-            raise ConfigError(f"rewarder.squash={kind!r} unknown; known: {list(SQUASHES)}")
-        if not alpha > 0 or not beta > 0:
-            raise ConfigError(
-                f"rewarder.squash_alpha and squash_beta must be > 0, got {alpha}, {beta}"
-            )
         self.kind, self.alpha, self.beta, self.per_dim = kind, float(alpha), float(beta), per_dim
 
     @property

@@ -3,15 +3,31 @@
 from __future__ import annotations
 
 import copy
+from dataclasses import dataclass
+from typing import Any, ClassVar
 
 import numpy as np
 import torch
 from torch import nn
 
 from rot.episode import Episode
-from rot.errors import ConfigError
-from rot.obs_spec import ObsSpec
 from rot.rewarders.base import Rewarder, RewarderContext
+from rot.settings import Settings, integer, setting
+
+
+@dataclass
+class TargetSettings(Settings):
+    """The target feature processor's keys, shared by every learned-feature rewarder."""
+
+    target_update_frames: int | None = setting(
+        20000,
+        "refresh the target features every this many frames; null: never (the BC features "
+        "for the whole run, what the 2022 code's Meta-World runs had)",
+        integer(1, nullable=True),
+    )
+    encode_batch_size: int = setting(512, "chunk size when encoding observations", integer(1))
+
+    prefix: ClassVar[str] = "rewarder"
 
 
 class TargetFeatureRewarder(Rewarder):
@@ -22,34 +38,25 @@ class TargetFeatureRewarder(Rewarder):
     stay comparable between refreshes).
 
     Args:
-        feature_processor: the agent's online feature processor.
-        obs_spec: the run's observations (which records of an episode to read, how to stack).
-        device: where the features are computed.
-        target_update_frames: refresh after this many frames; None: never (the features of the
-            starting policy for the whole run, what the 2022 code's Meta-World runs had).
-        encode_batch_size: chunk size when encoding observations.
+        context: the run's (:class:`~rot.rewarders.base.RewarderContext`): the agent's online
+            feature processor, the observations (which records of an episode to read, how to
+            stack) and the device.
+        settings: the rewarder's settings (its ``settings_class``), default: the defaults;
+        overrides: settings by name, on top of ``settings`` (what ``_target_`` passes from
+            ``cfgs/rewarder/*.yaml``).
     """
 
+    settings_class: ClassVar[type[TargetSettings]] = TargetSettings
+
     def __init__(
-        self,
-        feature_processor: nn.Module,
-        obs_spec: ObsSpec,
-        device,
-        target_update_frames: int | None,
-        encode_batch_size: int,
+        self, context: RewarderContext, settings: TargetSettings | None = None, **overrides: Any
     ) -> None:
-        if target_update_frames is not None and target_update_frames < 1:
-            raise ConfigError(
-                f"rewarder.target_update_frames must be >= 1 or null (never), got "
-                f"{target_update_frames}"
-            )
-        self.obs_spec = obs_spec
-        self.device = torch.device(device)
-        self.target_update_frames = target_update_frames
-        self.encode_batch_size = encode_batch_size
+        self.settings = self.settings_class.of(settings, **overrides)  # checked once, there
+        self.obs_spec = context.obs_spec
+        self.device = torch.device(context.device)
         self.frames_since_refresh = 0
         self.num_refreshes = 0
-        self.target = copy.deepcopy(feature_processor).eval()
+        self.target = copy.deepcopy(context.feature_processor).eval()
         for p in self.target.parameters():
             p.requires_grad_(False)
 
@@ -62,7 +69,7 @@ class TargetFeatureRewarder(Rewarder):
     def count_frames(self, frames: int, feature_processor: nn.Module) -> None:
         """Add an episode's frames; refresh the target once ``target_update_frames`` are reached."""
         self.frames_since_refresh += frames
-        every = self.target_update_frames
+        every = self.settings.target_update_frames
         if every is not None and self.frames_since_refresh >= every:
             self.refresh(feature_processor)
 
@@ -75,10 +82,8 @@ class TargetFeatureRewarder(Rewarder):
     @torch.no_grad()
     def encode(self, obs: torch.Tensor) -> torch.Tensor:
         """``(T, *obs_shape) -> (T, feature_dim)`` through the target (no gradient)."""
-        chunks = [
-            self.target(obs[i : i + self.encode_batch_size].float())
-            for i in range(0, len(obs), self.encode_batch_size)
-        ]
+        size = self.settings.encode_batch_size
+        chunks = [self.target(obs[i : i + size].float()) for i in range(0, len(obs), size)]
         return torch.cat(chunks)
 
     def state_dict(self) -> dict:
@@ -99,32 +104,15 @@ class DemoFeatureRewarder(TargetFeatureRewarder):
     observations on the device and their features, encoded once per target (dropped at every
     refresh and load).
 
-    Args:
-        demo_obs: ``(N, T_e+1, *obs_shape)`` expert observations as the agent sees them.
-        feature_processor, obs_spec, device, target_update_frames, encode_batch_size: as
-            :class:`TargetFeatureRewarder`.
+    ``context.demo_obs``: ``(N, T_e+1, *obs_shape)`` expert observations as the agent sees
+    them; the rest as :class:`TargetFeatureRewarder`.
     """
 
-    @classmethod
-    def build(cls, context: RewarderContext, **settings) -> DemoFeatureRewarder:
-        """``cls(demo_obs, feature_processor, obs_spec, device, **settings)``."""
-        c = context
-        if c.demo_obs is None:
-            raise ValueError(f"{cls.__name__} scores against demos: the context has none")
-        return cls(c.demo_obs, c.feature_processor, c.obs_spec, c.device, **settings)
-
     def __init__(
-        self,
-        demo_obs: np.ndarray,
-        feature_processor: nn.Module,
-        obs_spec: ObsSpec,
-        device,
-        target_update_frames: int | None,
-        encode_batch_size: int,
+        self, context: RewarderContext, settings: TargetSettings | None = None, **overrides: Any
     ) -> None:
-        super().__init__(
-            feature_processor, obs_spec, device, target_update_frames, encode_batch_size
-        )
+        demo_obs = context.require_demos(type(self).__name__)
+        super().__init__(context, settings, **overrides)
         self.demo_obs = torch.as_tensor(np.asarray(demo_obs), device=self.device)
         self._demo_features: torch.Tensor | None = None  # cache, valid until the next refresh
 
