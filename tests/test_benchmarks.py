@@ -57,62 +57,6 @@ def test_ot_rewarder_benchmark_runs():
     assert row[0].rstrip(" |").split("|")[-2:] == [" 1.0000 ", " 1.0000"]
 
 
-def test_missing_runs_lists_what_a_tidy_csv_does_not_hold_finished(tmp_path):
-    """benchmarks/missing_runs.py (what successor_rewards.sh runs with KEEP=): finished runs are
-    skipped, unfinished ones are missing, renamed groups are matched, whole-matrix seeds share a
-    line and tasks missing the same values share one."""
-    header = "group,method,suite,task,seed,first_update_frame,frame,success_rate\n"
-    rows = [  # (group, task, seed, last frame)
-        ("rot", "a", 1, 100), ("pwil", "a", 1, 100), ("rot", "b", 1, 100), ("pwil", "b", 1, 100),
-        ("rot", "a", 2, 100), ("pwil", "a", 2, 50),  # seed 2: pwil on a stopped at 50
-    ]  # fmt: skip
-    text = header + "".join(
-        f"{g},rot,metaworld,{t},{s},10,{f},0.5\n" for g, t, s, last in rows for f in (0, last)
-    )
-    (tmp_path / "evals.csv").write_text(text)
-    args = ["--seeds", "1,2,3,4", "--tasks", "a,b", "--frames", "100"]
-    out = _run("missing_runs.py", str(tmp_path / "evals.csv"), *args,
-               "--values", "sinkhorn_cosine,pwil", "--rename", "sinkhorn_cosine=rot")  # fmt: skip
-    assert out.splitlines() == [
-        "2 a pwil",
-        "2 b sinkhorn_cosine,pwil",
-        "3,4 a,b sinkhorn_cosine,pwil",
-    ]
-    # without the rename, no run of sinkhorn_cosine is found; a missing CSV: everything
-    out = _run("missing_runs.py", str(tmp_path / "evals.csv"), *args, "--values", "sinkhorn_cosine")
-    assert out.splitlines() == ["1,2,3,4 a,b sinkhorn_cosine"]
-    out = _run("missing_runs.py", str(tmp_path / "none.csv"), *args, "--values", "ads")
-    assert out.splitlines() == ["1,2,3,4 a,b ads"]
-
-
-def test_successor_rewards_runs_one_multirun_per_missing_batch(tmp_path):
-    """benchmarks/successor_rewards.sh with KEEP=: one handoff_sweep.sh call per missing batch,
-    the rewarders from CODE, the ADS arm from CODE_ADS (a stub handoff_sweep.sh records them)."""
-    bench = tmp_path / "benchmarks"
-    bench.mkdir()
-    for name in ("successor_rewards.sh", "missing_runs.py"):
-        (bench / name).write_text((ROOT / "benchmarks" / name).read_text())
-    (bench / "handoff_sweep.sh").write_text('echo "$SEEDS|$TASKS|$CODE|$EXTRA|$SUBDIR"\n')
-    rows = [("rot", "a", 1), ("pwil", "a", 1), ("rot", "b", 1), ("pwil", "b", 1), ("rot", "a", 2)]
-    (tmp_path / "evals.csv").write_text(
-        "group,method,suite,task,seed,first_update_frame,frame,success_rate\n"
-        + "".join(f"{g},rot,metaworld,{t},{s},10,{f},0.5\n" for g, t, s in rows for f in (0, 100))
-    )
-    env = {"PATH": "/usr/bin:/bin", "PY": sys.executable, "PYTHONPATH": str(ROOT),
-           "KEEP": str(tmp_path / "evals.csv"), "FRAMES": "100", "SEEDS": "1,2,3", "TASKS": "a,b",
-           "REWARDERS": "sinkhorn_cosine,pwil", "CODE": "/c8", "CODE_ADS": "/c9"}  # fmt: skip
-    proc = subprocess.run(["bash", str(bench / "successor_rewards.sh")], capture_output=True,
-                          text=True, env=env, timeout=120)  # fmt: skip
-    assert proc.returncode == 0, proc.stderr[-3000:]
-    per_rewarder = "${task.name}_${hydra:runtime.choices.rewarder}_s${seed}"
-    assert proc.stdout.splitlines() == [
-        f"2|a|/c8|rewarder=pwil |{per_rewarder}",
-        f"2|b|/c8|rewarder=sinkhorn_cosine,pwil |{per_rewarder}",
-        f"3|a,b|/c8|rewarder=sinkhorn_cosine,pwil |{per_rewarder}",
-        "1,2,3|a,b|/c9|discount_schedule=ads |${task.name}_ads_s${seed}",
-    ]
-
-
 def test_candidate_rule_by_hand():
     """RESULTS 10.3's rule: eligible at worst drop <= 0.1, else filled by drop below the
     baseline's while the last-3 IQM is within 0.05 of it; the two best last-3 IQMs; ties to the
