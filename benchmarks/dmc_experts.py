@@ -49,7 +49,7 @@ def frames_to_reach(task: str, value: float, step: int = 10_000, last: int = 3_0
 def rows() -> list[str]:
     from omegaconf import OmegaConf
 
-    from rot.demos import load_demos
+    from rot.data.demos import load_demos
     from rot.paths import REPO_ROOT, demo_path
 
     out = []

@@ -1,5 +1,6 @@
 """Two groups of a study on the same (task, seed) pairs: wins, losses, ties, mean difference
-with its 95% bootstrap CI, and a Wilcoxon signed-rank test (``rot.stats.paired_comparison``).
+with its 95% bootstrap CI, and a Wilcoxon signed-rank test
+(``rot.analysis.stats.paired_comparison``).
 
     python benchmarks/paired.py benchmarks/results/handoff_matrix/evals.csv rot rot_paper \\
         --score drop
@@ -16,7 +17,7 @@ import argparse
 def main() -> None:
     import numpy as np
 
-    from rot import ranking, stats, tidy
+    from rot.analysis import ranking, stats, tidy
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("path", help="a tidy evals.csv")

@@ -2,7 +2,8 @@
 
     python benchmarks/paper_table.py benchmarks/results/paper_table/evals.csv
 
-Prints markdown (``rot.ranking.frames_to_target_markdown``): per task and method, frames to 90%
+Prints markdown (``rot.analysis.ranking.frames_to_target_markdown``): per task and method, frames
+to 90%
 (median and range over seeds, the early stop's rule), the paper's figure, the best last-3 score of
 the runs that never got there, and the handoff drop.
 """
@@ -22,7 +23,7 @@ PAPER_TABLE3 = {
 
 
 def main() -> None:
-    from rot import ranking, tidy
+    from rot.analysis import ranking, tidy
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("paths", nargs="+", help="tidy CSVs or run directories")

@@ -2,7 +2,7 @@
 # Issue 27 section 4: the paper's Table 3 (frames to 90% of the expert) on the five Meta-World tasks
 # its ROT reaches 90% on, each run up to the paper's frames (+ two evals, so a streak that starts at
 # the paper's figure can be confirmed), stopping early once 3 counted evals are >= 0.9
-# (rot/eval_schedule.py). Features, 1 demo, hidden 256 (the paper: pixels); dense evals every 1000
+# (rot/training/eval_schedule.py). Features, 1 demo, hidden 256 (the paper: pixels); dense evals every 1000
 # frames for the 8000 frames after the first update; 50 fixed eval episodes.
 #
 #   CODE=<frozen worktree> bash benchmarks/paper_table.sh                 # rot_paper, seeds 1-3

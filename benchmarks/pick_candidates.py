@@ -27,7 +27,7 @@ WORST_DROP, SLACK = 0.1, 0.05
 
 def arm_stats(runs, reps: int = 2000) -> dict[str, dict[str, float]]:
     """Per arm: runs, worst and median drop, last-3 IQM with its CI, final IQM."""
-    from rot import ranking, stats
+    from rot.analysis import ranking, stats
 
     _, last3 = ranking.score_matrices(runs)
     _, final = ranking.score_matrices(runs, score="final")
@@ -97,7 +97,7 @@ def ema_effect(runs, live: str, ema: str) -> str:
 
 
 def main() -> None:
-    from rot import tidy
+    from rot.analysis import tidy
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("path", help="the pilot's tidy evals.csv")

@@ -15,7 +15,8 @@ import argparse
 import numpy as np
 from omegaconf import OmegaConf
 
-from rot import checkpoint, factory, paths
+from rot import paths
+from rot.training import checkpoint, factory
 from rot.utils import resolve_device, set_seed
 
 OBJ = slice(4, 7)  # Meta-World v3 state: hand (3), gripper (1), object position (3), ...

@@ -31,7 +31,7 @@ VARIANTS = {
 
 
 def main() -> None:
-    from rot.episode import Episode
+    from rot.data.episode import Episode
     from rot.obs_spec import ObsSpec
     from rot.rewarders import OTRewarder, PWILRewarder
 

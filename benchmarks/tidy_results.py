@@ -1,4 +1,4 @@
-"""Write a study's runs as one tidy CSV (``rot/tidy.py``): what benchmarks/results commits.
+"""Write a study's runs as one tidy CSV (``rot/analysis/tidy.py``): what benchmarks/results commits.
 
     python benchmarks/tidy_results.py runs/bench/handoff_matrix/sweep --only '*_rot_s?' \\
         '*_rot_paper_s?' --out benchmarks/results/handoff_matrix/evals.csv
@@ -9,7 +9,7 @@
 names groups after the run directories (``hammer_rot_margin0.05_s1`` -> ``rot_margin0.05``);
 ``--rename rot=rot_paper`` relabels runs made before the default changed; ``--finished N`` keeps
 only runs whose last eval is at frame >= N (a sweep still running), ``--done`` those that
-reached their own ``num_train_frames`` or stopped early (``rot/eval_schedule.py``);
+reached their own ``num_train_frames`` or stopped early (``rot/training/eval_schedule.py``);
 ``--keep <earlier evals.csv>`` keeps that file's runs that the run directories no longer hold
 (``runs/`` lost between sessions).
 """
@@ -22,7 +22,7 @@ from pathlib import Path
 
 
 def main() -> None:
-    from rot import plotting, tidy
+    from rot.analysis import plotting, tidy
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("paths", nargs="+", help="run directories or folders of runs")
@@ -32,7 +32,8 @@ def main() -> None:
     parser.add_argument(
         "--group-from-dirname",
         action="store_true",
-        help="group = the run directory's name without the task and _s<seed> (rot/tidy.py)",
+        help="group = the run directory's name without the task and _s<seed> "
+        "(rot/analysis/tidy.py)",
     )
     parser.add_argument("--rename", nargs="+", default=[], help="old=new group/method names")
     parser.add_argument("--finished", type=int, default=None, help="last eval frame >= this")
@@ -79,8 +80,9 @@ def _last_frame(run_dir: Path) -> int:
 
 
 def _done(run_dir: Path) -> bool:
-    """Whether a run reached its ``num_train_frames`` or stopped early (``rot.study.finished``)."""
-    from rot.study import finished
+    """Whether a run reached its ``num_train_frames`` or stopped early
+    (``rot.launch.study.finished``)."""
+    from rot.launch.study import finished
 
     return finished(run_dir)
 

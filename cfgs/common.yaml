@@ -5,7 +5,7 @@ obs_type: features           # features | pixels
 num_demos: 1
 demo_dir: expert_demos       # relative paths are from the repository root
 demo_path: null              # default: <demo_dir>/<suite>/<task>/demos.npz
-cache_dir: null              # demo pixels rendered from states (rot/demo_frames.py); null: $ROT_CACHE_DIR or ~/.cache/rot
+cache_dir: null              # demo pixels rendered from states (rot/data/demo_frames.py); null: $ROT_CACHE_DIR or ~/.cache/rot
 weights_dir: weights
 bc_checkpoint: null          # default: <weights_dir>/<suite>_<obs_type>/<task>/seed<seed>/bc.pt
 eval_seed_offset: 1000       # eval env seed = seed + offset (its episodes are fixed per run)

@@ -13,7 +13,7 @@ log_every_steps: 100
 hydra:
   callbacks:
     slurm_sweep:              # hydra/launcher=slurm: one obs_type per sweep; without
-      _target_: rot.slurm.SlurmSweep   # accounting, job states from scontrol
+      _target_: rot.launch.slurm.SlurmSweep   # accounting, job states from scontrol
   run:
     dir: runs/pretrain_bc/${suite.name}_${task.name}_${obs_type}/${now:%Y%m%d_%H%M%S}_s${seed}
   job:

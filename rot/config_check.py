@@ -3,8 +3,10 @@
 :func:`check_config` reads the keys of :data:`RULES` that the config has (each script composes a
 subset) and raises one :class:`~rot.errors.ConfigError` naming the key, the value and what it must
 be: ``num_demos must be an integer >= 1, got 0``. The entry points that take a config
-(:class:`rot.trainer.Trainer`, :func:`rot.bc.pretrain_bc`, :func:`rot.collect.collect_demos`,
-:func:`rot.eval_checkpoint.evaluate_checkpoint`) call it first, so a bad value fails before an env
+(:class:`rot.training.trainer.Trainer`, :func:`rot.training.bc.pretrain_bc`,
+:func:`rot.data.collect.collect_demos`,
+:func:`rot.training.eval_checkpoint.evaluate_checkpoint`) call it first, so a bad value fails
+before an env
 is built, never thousands of steps in. A component with a settings class (the agent:
 ``rot/agents/settings.py``; the BC term: ``rot/agents/regularizers.py``) checks its own keys, by
 the same rules and in the same words; any
@@ -68,7 +70,7 @@ RULES: dict[str, Rule] = {
     "resume": OneOf((True, False, "auto")),
     # the agent's, the BC term's, the rewarder's and the discount schedule's keys: their settings
     # classes check them (rot/agents/settings.py, rot/agents/regularizers.py, rot/rewarders/*.py,
-    # rot/discount_schedules.py)
+    # rot/training/discount_schedules.py)
     # expert demos (cfgs/collect_demos.yaml)
     "max_attempts": integer(1),
     "min_return": Number(nullable=True),

@@ -13,8 +13,8 @@ def register_configs() -> None:
 
     from rot.agents.regularizers import SCHEMAS as REGULARIZERS
     from rot.agents.settings import AgentNode
-    from rot.discount_schedules import SCHEMAS as DISCOUNT_SCHEDULES
     from rot.rewarders import SCHEMAS as REWARDERS
+    from rot.training.discount_schedules import SCHEMAS as DISCOUNT_SCHEDULES
 
     store = ConfigStore.instance()
     store.store(group="agent", name="ddpg_schema", node=AgentNode)

@@ -6,12 +6,12 @@ from omegaconf import DictConfig
 
 @hydra.main(config_path="../cfgs", config_name="collect_demos", version_base="1.3")
 def main(cfg: DictConfig) -> None:
-    from rot.cli import user_errors
+    from rot.launch.cli import user_errors
     from rot.utils import setup_rendering
 
     setup_rendering()
     with user_errors(cfg):
-        from rot.collect import collect_demos
+        from rot.data.collect import collect_demos
         from rot.paths import demo_file
 
         out = demo_file(cfg)

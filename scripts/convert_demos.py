@@ -22,7 +22,7 @@ def main() -> None:
     )
     parser.add_argument("--debug", action="store_true", help="a refused file raises with its trace")
     args = parser.parse_args()
-    from rot.cli import user_errors
+    from rot.launch.cli import user_errors
 
     hint = "(--debug shows the traceback)"
     with user_errors({"debug": args.debug}, hint):  # a refused or malformed pickle: one line
@@ -31,8 +31,8 @@ def main() -> None:
 
 def convert_file(args: argparse.Namespace) -> None:
     from rot import paths
-    from rot.demos import load_demos, save_demos
-    from rot.legacy_demos import convert, load_pickle
+    from rot.data.demos import load_demos, save_demos
+    from rot.data.legacy_demos import convert, load_pickle
 
     out = (
         paths.resolve(args.demo_path)

@@ -7,12 +7,12 @@ from omegaconf import DictConfig
 
 @hydra.main(config_path="../cfgs", config_name="eval", version_base="1.3")
 def main(cfg: DictConfig) -> float:
-    from rot.cli import user_errors
+    from rot.launch.cli import user_errors
     from rot.utils import setup_rendering
 
     setup_rendering()
     with user_errors(cfg):
-        from rot.eval_checkpoint import evaluate_checkpoint
+        from rot.training.eval_checkpoint import evaluate_checkpoint
 
         metrics = evaluate_checkpoint(cfg, HydraConfig.get().runtime.output_dir)
         print(" | ".join(f"{k} {v:.3f}" for k, v in metrics.items()))

@@ -1,7 +1,7 @@
 """Learning curves (seed mean with 95% bootstrap CI bands, one panel per task, plus the IQM over
 tasks), the frames-to-90%-of-expert table and the ranking table (IQM with stratified-bootstrap
 CIs, strict success, handoff drop, probability of improvement), from run directories or the tidy
-CSVs of committed results (``rot/tidy.py``, ``benchmarks/tidy_results.py``).
+CSVs of committed results (``rot/analysis/tidy.py``, ``benchmarks/tidy_results.py``).
 
     python scripts/plot.py runs/multirun/<time> [more runs ...] --out curves.png
     python scripts/plot.py <sweep> --group-by rewarder.scale_rule --reference first_episode
@@ -14,11 +14,13 @@ import collections
 
 
 def main() -> None:
-    from rot import plotting, ranking, tidy
+    from rot.analysis import plotting, ranking, tidy
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument(
-        "paths", nargs="+", help="run directories, folders holding runs, or tidy CSVs (rot/tidy.py)"
+        "paths",
+        nargs="+",
+        help="run directories, folders holding runs, or tidy CSVs (rot/analysis/tidy.py)",
     )
     parser.add_argument("--metric", default="success_rate", help="an eval.csv column")
     parser.add_argument("--fraction", type=float, default=0.9, help="of expert performance")

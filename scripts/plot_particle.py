@@ -16,9 +16,10 @@ def main() -> None:
     setup_rendering()
     from omegaconf import OmegaConf
 
-    from rot import checkpoint, particle_trajectories
-    from rot.demos import load_demos
+    from rot.data import particle_trajectories
+    from rot.data.demos import load_demos
     from rot.paths import demo_file
+    from rot.training import checkpoint
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("policies", nargs="+", help="method=checkpoint pairs")

@@ -10,13 +10,13 @@ from omegaconf import DictConfig
 
 @hydra.main(config_path="../cfgs", config_name="pretrain_bc", version_base="1.3")
 def main(cfg: DictConfig) -> float:
-    from rot.cli import user_errors
+    from rot.launch.cli import user_errors
     from rot.utils import setup_rendering, tune_malloc
 
     setup_rendering()
     tune_malloc(cfg.tune_malloc)
     with user_errors(cfg):
-        from rot.bc import pretrain_bc
+        from rot.training.bc import pretrain_bc
 
         _, metrics = pretrain_bc(cfg, HydraConfig.get().runtime.output_dir)
         return metrics["eval/success_rate"]

@@ -8,7 +8,7 @@ from omegaconf import DictConfig
 
 @hydra.main(config_path="../cfgs", config_name="train_expert", version_base="1.3")
 def main(cfg: DictConfig) -> float:
-    from rot.cli import user_errors
+    from rot.launch.cli import user_errors
     from rot.utils import setup_rendering, tune_malloc
 
     setup_rendering()
@@ -18,8 +18,9 @@ def main(cfg: DictConfig) -> float:
 
 
 def train_expert(cfg: DictConfig) -> float:
-    from rot import checkpoint, paths, resume
-    from rot.trainer import Trainer
+    from rot import paths
+    from rot.training import checkpoint, resume
+    from rot.training.trainer import Trainer
 
     hydra_cfg = HydraConfig.get()
     run_dir, ckpt = resume.resolve(cfg, hydra_cfg.runtime.output_dir)

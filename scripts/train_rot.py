@@ -7,7 +7,7 @@ from omegaconf import DictConfig
 
 @hydra.main(config_path="../cfgs", config_name="train_rot", version_base="1.3")
 def main(cfg: DictConfig) -> float:
-    from rot.cli import user_errors
+    from rot.launch.cli import user_errors
     from rot.utils import setup_rendering, tune_malloc
 
     setup_rendering()
@@ -17,8 +17,8 @@ def main(cfg: DictConfig) -> float:
 
 
 def train(cfg: DictConfig) -> float:
-    from rot import resume
-    from rot.trainer import Trainer
+    from rot.training import resume
+    from rot.training.trainer import Trainer
 
     hydra_cfg = HydraConfig.get()
     method = hydra_cfg.runtime.choices.get("method")

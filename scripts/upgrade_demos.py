@@ -1,6 +1,6 @@
 """Upgrade demo files to schema version 2: add the simulator states (replayed from each demo's
 seed and actions, checked against its features bit for bit) and drop the pixels, which runs then
-render from the states (``rot/demo_frames.py``).
+render from the states (``rot/data/demo_frames.py``).
 
     python scripts/upgrade_demos.py expert_demos/metaworld/hammer/demos.npz [...] [--keep-pixels]
     # demos collected with overrides replay under the same ones:
@@ -16,9 +16,9 @@ import dataclasses
 
 def main() -> None:
     from rot import paths
-    from rot.collect import replay_states
-    from rot.demo_frames import render_frames, task_config
-    from rot.demos import load_demos, save_demos
+    from rot.data.collect import replay_states
+    from rot.data.demo_frames import render_frames, task_config
+    from rot.data.demos import load_demos, save_demos
     from rot.utils import setup_rendering
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])

@@ -11,7 +11,7 @@ os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
 if os.environ.get("PYTEST_XDIST_WORKER"):
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     os.environ.setdefault("MKL_NUM_THREADS", "1")
-# Demo frames rendered by the tests (rot/demo_frames.py) stay out of the user's cache.
+# Demo frames rendered by the tests (rot/data/demo_frames.py) stay out of the user's cache.
 os.environ.setdefault("ROT_CACHE_DIR", tempfile.mkdtemp(prefix="rot-test-cache-"))
 
 

@@ -10,11 +10,11 @@ from hydra import compose, initialize_config_dir
 from hydra.errors import ConfigCompositionException, MissingConfigException
 from tiny import TINY as TINY_BASE
 
-from rot import checkpoint
 from rot.config_check import check_config
-from rot.demos import DemoError, Demos, save_demos
+from rot.data.demos import DemoError, Demos, save_demos
 from rot.errors import ConfigError
-from rot.trainer import Trainer
+from rot.training import checkpoint
+from rot.training.trainer import Trainer
 
 CFGS = str(Path(__file__).resolve().parents[1] / "cfgs")
 TINY = [

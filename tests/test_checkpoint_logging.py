@@ -5,8 +5,8 @@ import csv
 import pytest
 import torch
 
-from rot import checkpoint
-from rot.logger import CSVLog, Logger
+from rot.training import checkpoint
+from rot.training.logger import CSVLog, Logger
 
 
 def test_checkpoint_roundtrip_and_last_link(tmp_path):
@@ -89,7 +89,7 @@ def test_every_checkpoint_kind_shares_one_layout_and_one_meta_check():
 
 
 def test_progress_and_eta_by_hand():
-    from rot.logger import duration, progress
+    from rot.training.logger import duration, progress
 
     # 3000 of 10000 frames, 1000 of them in this process's 10 s: 100 frames/s, 70 s left
     assert progress(3000, 10000, 2000, 10.0) == "3000/10000 (30%), ETA 1m10s"

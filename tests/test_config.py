@@ -81,8 +81,8 @@ def test_task_and_suite_must_match():
 
 
 def test_the_regularizer_is_a_config_group():
-    from rot import factory
     from rot.agents.regularizers import FixedWeight, LinearSchedule, NoRegularizer, QFilter
+    from rot.training import factory
 
     kinds = {"none": NoRegularizer, "qfilter": QFilter, "linear": LinearSchedule}
     kinds["fixed"] = FixedWeight
@@ -148,9 +148,9 @@ def test_a_checkpoint_config_from_before_the_regularizer_group_is_refused_in_one
     # shim is gone (no shipped file needs it): such a config gets a clear error, not a TypeError.
     from omegaconf import OmegaConf
 
-    from rot import factory
     from rot.envs import make_env
     from rot.errors import CheckpointError
+    from rot.training import factory
 
     cfg = OmegaConf.to_container(_compose("train_rot", ["agent.hidden_dim=32"]), resolve=True)
     del cfg["regularizer"]
@@ -201,9 +201,9 @@ def test_regularizer_settings_have_one_home_with_a_doc_and_a_bound(name):
 
     from hydra.utils import get_class
 
-    from rot import factory
     from rot.agents.regularizers import SCHEMAS
     from rot.settings import docs, rules
+    from rot.training import factory
 
     node = OmegaConf.to_container(
         _compose("train_rot", ["~method", f"regularizer={name}"]).regularizer

@@ -8,9 +8,9 @@ import torch
 from test_replay import batch_at
 from torch import nn
 
-from rot.episode import Episode
+from rot.data.episode import Episode
+from rot.data.replay import ReplayBuffer
 from rot.obs_spec import ObsSpec
-from rot.replay import ReplayBuffer
 from rot.rewarders import RewarderContext
 from rot.rewarders.dac import (
     DACRewarder,

@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 from hydra import compose, initialize_config_dir
 
-from rot import demo_frames
-from rot.collect import collect_demos, replay_states
-from rot.demo_frames import frames_key, render_frames, with_frames
-from rot.demos import DemoError, Demos, load_demos, save_demos
+from rot.data import demo_frames
+from rot.data.collect import collect_demos, replay_states
+from rot.data.demo_frames import frames_key, render_frames, with_frames
+from rot.data.demos import DemoError, Demos, load_demos, save_demos
 from rot.envs import make_env
 
 CFGS = str(Path(__file__).resolve().parents[1] / "cfgs")

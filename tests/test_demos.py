@@ -6,7 +6,7 @@ import zipfile
 import numpy as np
 import pytest
 
-from rot.demos import DemoError, Demos, ExpertSampler, load_demos, save_demos
+from rot.data.demos import DemoError, Demos, ExpertSampler, load_demos, save_demos
 from rot.obs_spec import ObsSpec
 
 SHIPPED = [  # ROT's seven, then the ten more of ADS and TemporalOT (issue 13)
@@ -224,7 +224,7 @@ def test_shipped_demos_are_valid(task):
 def test_shipped_demos_are_small_and_carry_states():
     """Issue 13's budget: every shipped demo file together in <= 20 MB (pixels are rendered
     from the states on use, not shipped)."""
-    from rot.demos import SCHEMA_VERSION
+    from rot.data.demos import SCHEMA_VERSION
     from rot.paths import REPO_ROOT
 
     files = sorted((REPO_ROOT / "expert_demos").glob("*/*/demos.npz"))

@@ -1,6 +1,6 @@
 """Every reward, and ADS's progress, the same on a GPU as on the CPU.
 
-The CPU solves each Sinkhorn problem with the tuned kernel of :mod:`rot.sinkhorn_cpu`; a GPU runs
+The CPU solves each Sinkhorn problem with the tuned kernel of :mod:`rot.ot.cpu_sinkhorn`; a GPU runs
 the batched log-domain reference of :mod:`rot.ot` (with the band mask as an infinite cost), so the
 two devices take different code paths to the same rewards. Skipped without CUDA; the GPU check
 (``benchmarks/gpu.sh``) runs this module on the lent machine. Needs no POT.
@@ -11,9 +11,9 @@ import pytest
 import torch
 from tiny import feature_episode
 
-from rot.discount_schedules import ProgressDiscount
 from rot.obs_spec import ObsSpec
 from rot.rewarders import OTRewarder, PWILRewarder, RewarderContext, StepwiseRewarder
+from rot.training.discount_schedules import ProgressDiscount
 
 pytestmark = pytest.mark.skipif(not torch.cuda.is_available(), reason="needs a CUDA device")
 
@@ -104,7 +104,7 @@ def test_lever_updates_on_cuda_equal_the_cpus(name):
 
     from rot.agents import DDPGAgent, ExpertBatch
     from rot.agents.regularizers import QFilter
-    from rot.replay import Batch
+    from rot.data.replay import Batch
 
     g = torch.Generator().manual_seed(0)
     b = 32

@@ -1,4 +1,5 @@
-"""ADS's discount schedule (rot/discount_schedules.py): the LIS against a brute force, the progress
+"""ADS's discount schedule (rot/training/discount_schedules.py): the LIS against a brute force, the
+progress
 measure and the schedule by hand, the replay's n-step returns under a changed discount, config
 errors, and a run that trains with it, logs it and resumes it exactly."""
 
@@ -15,13 +16,13 @@ from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 from tiny import TINY, feature_episode
 
-from rot.discount_schedules import (
+from rot.errors import ConfigError
+from rot.training.discount_schedules import (
     ConstantDiscount,
     ProgressDiscount,
     longest_increasing_subsequence,
     match_score,
 )
-from rot.errors import ConfigError
 
 ROOT = Path(__file__).resolve().parents[1]
 CFGS = str(ROOT / "cfgs")
@@ -216,8 +217,8 @@ def test_progress_reads_the_features_relabel_encoded():
 
 
 def test_replay_returns_follow_a_changed_discount():
+    from rot.data.replay import ReplayBuffer
     from rot.obs_spec import ObsSpec
-    from rot.replay import ReplayBuffer
 
     spec = ObsSpec(kind="features", frame_shape=(2,))
     replay = ReplayBuffer(100, spec, 1, nstep=3, discount=0.99)
@@ -239,12 +240,12 @@ def _compose(overrides):
 def test_config_defaults_and_errors():
     import dataclasses
 
-    from rot.discount_schedules import ADSSettings
     from rot.settings import docs, rules
+    from rot.training.discount_schedules import ADSSettings
 
     assert _compose([]).discount_schedule._target_.endswith("ConstantDiscount")
     ads = OmegaConf.to_container(_compose(["discount_schedule=ads"]).discount_schedule)
-    assert ads.pop("_target_") == "rot.discount_schedules.ProgressDiscount"
+    assert ads.pop("_target_") == "rot.training.discount_schedules.ProgressDiscount"
     assert ads == dataclasses.asdict(ADSSettings())  # the YAML holds no value of its own
     assert (ads["alpha"], ads["threshold"], ads["progress_start"]) == (0.2, 0.9, 0.2)
     assert (ads["max_progress_delta"], ads["agent_score_percentile"]) == (5, 90)
@@ -293,14 +294,14 @@ def _rows(path):
 
 
 def test_ads_needs_a_trajectory_matching_rewarder(tmp_path):
-    from rot.trainer import Trainer
+    from rot.training.trainer import Trainer
 
     with pytest.raises(ConfigError, match="trajectory-matching rewarder"):
         Trainer(_compose([*RUN, "rewarder=pwil"]), tmp_path / "run")
 
 
 def test_ads_run_logs_its_discount_and_resumes_exactly(tmp_path, monkeypatch):
-    from rot.trainer import Trainer
+    from rot.training.trainer import Trainer
 
     ref = Trainer(_compose(RUN), tmp_path / "ref")
     ref.train()

@@ -192,7 +192,7 @@ def test_unknown_tasks():
 
 
 def test_success_any_step_or_at_the_end():
-    from rot.episode import succeeded
+    from rot.data.episode import succeeded
 
     flicker = np.array([False, True, False])
     assert succeeded(flicker) and not succeeded(flicker, at_end=True)
@@ -209,7 +209,7 @@ def test_success_any_step_or_at_the_end():
     ],
 )
 def test_train_rot_runs_on_each_suite(suite, task, obs_type, method, frames, tmp_path):
-    from rot.trainer import Trainer
+    from rot.training.trainer import Trainer
 
     with initialize_config_dir(config_dir=CFGS, version_base="1.3"):
         cfg = compose(

@@ -7,10 +7,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from rot import ranking
+from rot.analysis import ranking
+from rot.analysis.plotting import Run
 from rot.errors import ConfigError
-from rot.eval_schedule import EarlyStop, EvalSchedule, first_sustained, last_k_score
-from rot.plotting import Run
+from rot.training.eval_schedule import EarlyStop, EvalSchedule, first_sustained, last_k_score
 
 
 def test_schedule_regular_and_dense_frames():
@@ -114,7 +114,7 @@ def test_summary_headline_is_the_last3_score():
 def test_tidy_keeps_the_dense_flag(tmp_path):
     import csv
 
-    from rot.tidy import load_tidy
+    from rot.analysis.tidy import load_tidy
 
     rows = [
         {"group": "rot", "method": "rot", "suite": "metaworld", "task": "hammer", "seed": "1",

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from rot.demos import load_demos
+from rot.data.demos import load_demos
 
 ROOT = Path(__file__).resolve().parents[1]
 TINY = ["device=cpu", "agent.hidden_dim=32", "agent.feature_dim=16", "batch_size=16"]

@@ -99,7 +99,7 @@ def test_slim_wheel_drops_only_files_nothing_names(tmp_path):
 # a composed config, TensorBoard, the benchmarks and pytest
 _IMPORTS = r"""
 import importlib.metadata as md, sys
-import rot.trainer, rot.bc, rot.slurm, rot.sweep
+import rot.training.trainer, rot.training.bc, rot.launch.slurm, rot.launch.sweep
 from rot.envs.metaworld import MetaWorldEnv
 env = MetaWorldEnv("drawer-close-v3", seed=0); env.reset(); env.render(); env.close()
 from hydra import compose, initialize_config_dir

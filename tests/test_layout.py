@@ -1,4 +1,5 @@
-"""The package's import graph has no cycles (module-level and function-level imports alike)."""
+"""The package's layout: subpackages that follow the data flow, a few shared modules at the top,
+and an import graph without cycles (module-level and function-level imports alike)."""
 
 import ast
 from pathlib import Path
@@ -24,7 +25,7 @@ def _imports() -> dict[str, set[str]]:
 
 def test_no_import_cycles():
     graph = _imports()
-    assert "rot.ot" in graph and "rot.sinkhorn_cpu" in graph["rot.ot"]
+    assert "rot.ot.core" in graph["rot.ot"] and "rot.ot.cpu_sinkhorn" in graph["rot.ot.core"]
     # a package importing its own modules (rot.agents -> rot.agents.ddpg) is not a cycle
     # unless the module imports the package back
     state: dict[str, int] = {}
@@ -43,3 +44,39 @@ def test_no_import_cycles():
         if node not in state:
             visit(node, [node])
     assert not cycles, f"import cycles: {cycles}"
+
+
+def test_the_layout_shows_the_flow():
+    # env -> episode -> rewarder -> replay -> agent, and demos -> BC -> checkpoint -> ROT: each
+    # stage a subpackage; at the top only what every stage shares
+    packages = {p.name for p in ROOT.iterdir() if (p / "__init__.py").is_file()}
+    assert packages == {
+        "agents",
+        "analysis",
+        "data",
+        "envs",
+        "launch",
+        "ot",
+        "rewarders",
+        "training",
+    }
+    shared = {p.stem for p in ROOT.glob("*.py")} - {"__init__"}
+    assert shared == {
+        "config_check", "errors", "obs_spec", "paths", "schedules", "schemas", "settings", "utils"
+    }  # fmt: skip
+    graph = _imports()
+    # the OT core and the data (but collection, which rolls out a trained policy) know nothing of
+    # training; analysis reads results (the eval schedule defines the score) and never trains
+    rollouts = {"rot.data.collect", "rot.data.particle_trajectories"}
+    for module, deps in graph.items():
+        if module.startswith(("rot.data", "rot.ot")) and module not in rollouts:
+            assert not any(d.startswith(("rot.training", "rot.launch")) for d in deps), module
+        if module.startswith("rot.analysis"):
+            trains = (
+                "rot.agents",
+                "rot.rewarders",
+                "rot.envs",
+                "rot.launch",
+                "rot.training.trainer",
+            )
+            assert not any(d.startswith(trains) for d in deps), module

@@ -9,9 +9,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from rot.demos import load_demos
+from rot.data.demos import load_demos
+from rot.data.legacy_demos import convert, load_pickle
 from rot.envs import stack_frames
-from rot.legacy_demos import convert, load_pickle
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -12,8 +12,8 @@ from tiny import random_batch, random_expert, tiny_agent
 
 from rot.agents import DDPGAgent
 from rot.agents import bc_proposals as bp
+from rot.data.replay import discounted_return_to_go
 from rot.errors import ConfigError
-from rot.replay import discounted_return_to_go
 
 _agent = tiny_agent
 
@@ -191,8 +191,8 @@ def test_return_to_go_by_hand_and_in_batches():
     )
     from tiny import feature_episode
 
+    from rot.data.replay import ReplayBuffer
     from rot.obs_spec import ObsSpec
-    from rot.replay import ReplayBuffer
 
     spec = ObsSpec("features", (3,), 1)
     replay = ReplayBuffer(64, spec, 1, nstep=3, discount=0.5)
@@ -303,7 +303,7 @@ def _compose(name, overrides):
 def bc_weights(tmp_path_factory):
     from tiny import TINY
 
-    from rot.bc import pretrain_bc
+    from rot.training.bc import pretrain_bc
 
     root = tmp_path_factory.mktemp("bc")
     for obs_type in ("features", "pixels"):
@@ -322,7 +322,7 @@ def _rows(path):
 
 
 def _killed_and_resumed_equals_uninterrupted(cfg, tmp_path, monkeypatch, kill_after_saves=2):
-    from rot.trainer import Trainer
+    from rot.training.trainer import Trainer
 
     ref = Trainer(cfg, tmp_path / "ref")
     ref.train()
@@ -374,7 +374,7 @@ def test_each_lever_trains_and_resumes_exactly_on_features(
     header = set(train[0]) | {k for r in train for k, v in r.items() if v}
     if lever == "ema":  # the EMA changes no training: the same rows as the live actor's run
         plain = _lever_cfg("features", [], bc_weights)
-        from rot.trainer import Trainer
+        from rot.training.trainer import Trainer
 
         Trainer(plain, tmp_path / "plain").train()
         plain_train = _rows(tmp_path / "plain" / "train.csv")

@@ -8,9 +8,9 @@ from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 from tiny import TINY
 
-from rot import checkpoint, factory
-from rot.bc import pretrain_bc
-from rot.trainer import Trainer
+from rot.training import checkpoint, factory
+from rot.training.bc import pretrain_bc
+from rot.training.trainer import Trainer
 
 CFGS = str(Path(__file__).resolve().parents[1] / "cfgs")
 METHODS = sorted(p.stem for p in Path(CFGS, "method").glob("*.yaml"))

@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from rot.episode import Episode
+from rot.data.episode import Episode
+from rot.data.replay import ReplayBuffer
 from rot.obs_spec import ObsSpec, stack_frames, stack_offsets
-from rot.replay import ReplayBuffer
 
 
 def test_shapes_and_dtypes():

@@ -1,14 +1,14 @@
 """OT core against POT (an independent reference) and hand computations: the log-domain
-reference ``rot.ot.sinkhorn`` (the GPU path) and the CPU kernel ``rot.sinkhorn_cpu`` both."""
+reference ``rot.ot.sinkhorn`` (the GPU path) and the CPU kernel ``rot.ot.cpu_sinkhorn`` both."""
 
 import numpy as np
 import ot as pot
 import pytest
 import torch
 
-import rot.sinkhorn_cpu as cpu
+import rot.ot.cpu_sinkhorn as cpu
 from rot.ot import cosine_cost, euclidean_cost, ot_rewards, sinkhorn, sinkhorn_potentials
-from rot.sinkhorn_cpu import sinkhorn_cpu
+from rot.ot.cpu_sinkhorn import sinkhorn_cpu
 
 SOLVERS = pytest.mark.parametrize("solve", [sinkhorn, sinkhorn_cpu], ids=["reference", "cpu"])
 

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from hydra import compose, initialize_config_dir
 
-from rot import particle_trajectories
-from rot.bc import pretrain_bc
+from rot.data import particle_trajectories
+from rot.training.bc import pretrain_bc
 
 CFGS = str(Path(__file__).resolve().parents[1] / "cfgs")
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import yaml
 
-from rot import plotting
+from rot.analysis import plotting
 
 ROOT = Path(__file__).resolve().parents[1]
 FRAMES = [0, 10000, 20000, 40000, 80000]
@@ -117,7 +117,7 @@ def test_tidy_keeps_the_runs_an_earlier_file_holds(tmp_path):
     a run in both from its directory; the result reads back run for run."""
     import csv
 
-    from rot import tidy
+    from rot.analysis import tidy
 
     first, second = tmp_path / "first", tmp_path / "second"
     _run(first, "rot", 1, [0.4, 0.5, 0.8, 1.0, 1.0])

@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from rot.episode import Episode
+from rot.data.episode import Episode
+from rot.data.replay import ReplayBuffer
 from rot.obs_spec import ObsSpec
-from rot.replay import ReplayBuffer
 
 
 def _episode(t, obs_dim=2, start=0.0, rewards=None):

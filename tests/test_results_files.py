@@ -30,9 +30,10 @@ def test_drqv2_reference_curves_are_in_the_repository():
 
 
 def test_committed_studies_are_tidy():
-    """Each study holds its curves as one tidy evals.csv (rot/tidy.py), tables, figures and raw
+    """Each study holds its curves as one tidy evals.csv (rot/analysis/tidy.py), tables, figures
+    and raw
     benchmark outputs: no run directories, videos or logs of one machine."""
-    from rot.tidy import load_tidy
+    from rot.analysis.tidy import load_tidy
 
     studies = [p for p in RESULTS.iterdir() if p.is_dir()]
     assert studies

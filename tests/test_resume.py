@@ -14,10 +14,10 @@ import pytest
 from hydra import compose, initialize_config_dir
 from tiny import TINY as TINY_BASE
 
-from rot import resume
-from rot.episode import Episode
-from rot.episode_store import EpisodeStore
-from rot.trainer import Trainer
+from rot.data.episode import Episode
+from rot.data.episode_store import EpisodeStore
+from rot.training import resume
+from rot.training.trainer import Trainer
 
 ROOT = Path(__file__).resolve().parents[1]
 CFGS = str(ROOT / "cfgs")

@@ -8,10 +8,10 @@ from test_rewarder import _traj
 from tiny import feature_episode
 from torch import nn
 
+from rot.data.replay import ReplayBuffer
 from rot.errors import ConfigError
 from rot.obs_spec import ObsSpec
 from rot.ot import cosine_cost, ot_rewards, sinkhorn
-from rot.replay import ReplayBuffer
 from rot.rewarders import OTRewarder, RewarderContext, StepwiseRewarder
 
 SPEC = ObsSpec.features(3)  # the test trajectories: 3 features per step

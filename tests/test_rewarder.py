@@ -186,9 +186,9 @@ def test_every_rewarder_config_builds_through_the_contract(rewarder, cls, uses_d
 
     from hydra import compose, initialize_config_dir
 
-    from rot import factory
     from rot.agents import DDPGAgent
     from rot.rewarders import LearnedRewarder, Rewarder
+    from rot.training import factory
 
     cfgs = str(Path(__file__).resolve().parents[1] / "cfgs")
     with initialize_config_dir(config_dir=cfgs, version_base="1.3"):
@@ -216,9 +216,9 @@ def test_a_target_that_is_not_a_rewarder_is_refused():
 
     from hydra import compose, initialize_config_dir
 
-    from rot import factory
     from rot.agents import DDPGAgent
     from rot.errors import ConfigError
+    from rot.training import factory
 
     cfgs = str(Path(__file__).resolve().parents[1] / "cfgs")
     with initialize_config_dir(config_dir=cfgs, version_base="1.3"):

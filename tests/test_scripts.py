@@ -197,7 +197,7 @@ def test_unknown_task_is_a_clear_error(tmp_path):
 
 def test_collect_regenerates_the_shipped_demos(demo_file):
     """collect_demos.py with seed 0 reproduces the first shipped drawer_close demos exactly."""
-    from rot.demos import load_demos
+    from rot.data.demos import load_demos
     from rot.paths import demo_path
 
     fresh = load_demos(demo_file)

@@ -1,4 +1,5 @@
-"""The ranking statistics (rot/stats.py, rot/ranking.py) on synthetic runs with known answers."""
+"""The ranking statistics (rot/analysis/stats.py, rot/analysis/ranking.py) on synthetic runs with
+known answers."""
 
 import csv
 
@@ -6,7 +7,7 @@ import numpy as np
 import pytest
 import yaml
 
-from rot import plotting, ranking, stats
+from rot.analysis import plotting, ranking, stats
 
 
 def test_handoff_drop_by_hand():
@@ -157,7 +158,7 @@ def test_paired_comparison_by_hand():
 def test_tidy_split_makes_two_groups_from_one_run(tmp_path):
     """The EMA arm logs the live actor beside it: --split rot=live_:rot_ema writes the live
     columns as `rot` and the EMA's as `rot_ema`."""
-    from rot.tidy import load_tidy, write_tidy
+    from rot.analysis.tidy import load_tidy, write_tidy
 
     suite = {"suite": {"name": "metaworld"}}
     d = _write_run(tmp_path, "hammer_rot_s1", "hammer", 1, [0.5] * 4, "rot", suite)

@@ -1,4 +1,5 @@
-"""Studies as data (``rot/study.py``): the YAML's checks, the missing runs and their multiruns by
+"""Studies as data (``rot/launch/study.py``): the YAML's checks, the missing runs and their
+multiruns by
 hand, the shipped study files, ``report`` through ``scripts/plot.py`` with a study's ``report:``
 options, and a tiny study run, resumed, tidied and reported end to end."""
 
@@ -10,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from rot.errors import ConfigError, UserError
-from rot.study import (
+from rot.launch.study import (
     PLOT,
     STUDIES,
     RunSpec,
@@ -106,7 +107,8 @@ def test_every_study_file_loads_and_names_task_configs():
 
 
 def tiny_evals(path: Path, groups=("rot", "ibrl")) -> None:
-    """A tidy evals.csv (rot/tidy.py) of two groups x two seeds on one task, 4 evals each."""
+    """A tidy evals.csv (rot/analysis/tidy.py) of two groups x two seeds on one task, 4 evals
+    each."""
     path.parent.mkdir(parents=True, exist_ok=True)
     with path.open("w", newline="") as f:
         w = csv.writer(f)
@@ -141,7 +143,7 @@ def test_report_command_of_a_study_with_report_options(tmp_path, monkeypatch):
         calls.append((cmd, Path(cwd)))
         return sp.CompletedProcess(cmd, 0, stdout=b"the table\n")
 
-    monkeypatch.setattr("rot.study.subprocess.run", fake_run)
+    monkeypatch.setattr("rot.launch.study.subprocess.run", fake_run)
     assert report(study, results) == results / "s" / "table.md"
     assert (results / "s" / "table.md").read_bytes() == b"the table\n"
     assert calls[-1] == (plot_command(study, "s/evals.csv"), results)
@@ -149,7 +151,7 @@ def test_report_command_of_a_study_with_report_options(tmp_path, monkeypatch):
     assert report(study, results, to=other) == other / "s" / "table.md"
     assert calls[-1] == (plot_command(study, str((results / "s" / "evals.csv").resolve())), other)
     monkeypatch.setattr(
-        "rot.study.subprocess.run", lambda cmd, **kw: sp.CompletedProcess(cmd, 2, stdout=b"")
+        "rot.launch.study.subprocess.run", lambda cmd, **kw: sp.CompletedProcess(cmd, 2, stdout=b"")
     )
     with pytest.raises(UserError, match="plot.py exited 2"):
         report(study, results)
@@ -224,7 +226,7 @@ def test_a_tiny_study_runs_resumes_tidies_and_reports(tmp_path):
     out = tmp_path / "out"
 
     def study(*args):
-        cmd = [sys.executable, "-m", "rot.study", *args, str(study_file), "--out", str(out),
+        cmd = [sys.executable, "-m", "rot.launch.study", *args, str(study_file), "--out", str(out),
                "--results", str(results)]  # fmt: skip
         proc = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, timeout=900)
         assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-3000:]

@@ -15,9 +15,9 @@ from tiny import TINY, feature_episode
 from rot import ot
 from rot.errors import ConfigError
 from rot.obs_spec import ObsSpec
+from rot.ot.cpu_sinkhorn import sinkhorn_cpu
 from rot.rewarders import OTRewarder, PWILRewarder, RewarderContext
 from rot.rewarders.pwil import pwil_rewards, standardizer
-from rot.sinkhorn_cpu import sinkhorn_cpu
 
 CFGS = str(Path(__file__).resolve().parents[1] / "cfgs")
 
@@ -302,7 +302,7 @@ def test_presets_set_the_papers_constants():
 
 @pytest.fixture(scope="module")
 def bc_weights(tmp_path_factory):
-    from rot.bc import pretrain_bc
+    from rot.training.bc import pretrain_bc
 
     root = tmp_path_factory.mktemp("bc")
     for obs_type in ("features", "pixels"):
@@ -336,7 +336,7 @@ def bc_weights(tmp_path_factory):
     ],
 )
 def test_successor_rewards_train_end_to_end(obs_type, overrides, bc_weights, tmp_path):
-    from rot.trainer import Trainer
+    from rot.training.trainer import Trainer
 
     cfg = _compose(
         "train_rot",

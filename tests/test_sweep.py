@@ -7,7 +7,7 @@ from pathlib import Path
 from hydra import compose, initialize_config_dir
 from tiny import TINY
 
-from rot.sweep import job_overrides, pretrain_overrides
+from rot.launch.sweep import job_overrides, pretrain_overrides
 
 ROOT = Path(__file__).resolve().parents[1]
 CFGS = str(ROOT / "cfgs")

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from hydra import compose, initialize_config_dir
 
-from rot.trainer import Trainer
+from rot.training.trainer import Trainer
 
 CFGS = str(Path(__file__).resolve().parents[1] / "cfgs")
 

@@ -12,11 +12,11 @@ TINY = [
 
 
 def feature_episode(obs):
-    """An :class:`~rot.episode.Episode` of feature observations ``(T+1, d)`` (zero actions,
+    """An :class:`~rot.data.episode.Episode` of feature observations ``(T+1, d)`` (zero actions,
     env rewards ``0..T-1``, no success): what a rewarder's ``relabel`` reads."""
     import numpy as np
 
-    from rot.episode import Episode
+    from rot.data.episode import Episode
 
     t = len(obs) - 1
     return Episode(
@@ -41,11 +41,11 @@ def tiny_agent(obs_type="features", **kw):
 
 
 def random_batch(agent, b=16, mc_return=False):
-    """A random replay :class:`~rot.replay.Batch` for ``agent`` (with Monte-Carlo returns if
+    """A random replay :class:`~rot.data.replay.Batch` for ``agent`` (with Monte-Carlo returns if
     ``mc_return``)."""
     import torch
 
-    from rot.replay import Batch
+    from rot.data.replay import Batch
 
     if agent.obs_spec.is_pixels:
         obs = torch.randint(0, 255, (b, *agent.obs_shape), dtype=torch.uint8)

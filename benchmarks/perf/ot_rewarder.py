@@ -109,8 +109,8 @@ def _float64(target, episode, demos) -> torch.Tensor:
 def _shipped(suite: str, task: str, obs_type: str, n: int, t: int):
     """Episode and demos from a shipped demo file: the episode is demo 0 three steps late (and,
     for features, with noise); the demos are the first ``n``."""
-    from rot.demo_frames import task_config, with_frames
-    from rot.demos import load_demos
+    from rot.data.demo_frames import task_config, with_frames
+    from rot.data.demos import load_demos
     from rot.obs_spec import ObsSpec
     from rot.paths import REPO_ROOT
 
@@ -137,11 +137,11 @@ SHIPPED = {(63, 1): ("metaworld", "drawer_close"), (500, 10): ("dmc", "cartpole_
 
 def _case(obs_type, t, n, kind, rng, device, repeats) -> str:
     """One table row: time every path on the same episode and demos, errors vs float64."""
-    from rot import networks
+    from rot.agents import networks
     from rot.obs_spec import ObsSpec
     from rot.ot import sinkhorn
+    from rot.ot.cpu_sinkhorn import sinkhorn_cpu
     from rot.rewarders import OTRewarder, RewarderContext
-    from rot.sinkhorn_cpu import sinkhorn_cpu
 
     if kind == "shipped":
         episode, demos = _shipped(*SHIPPED[(t, n)], obs_type, n, t)

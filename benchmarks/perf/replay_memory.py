@@ -2,7 +2,7 @@
 
 Two measurements:
 
-- ``--synthetic``: fill :class:`rot.replay.ReplayBuffer` (capacity 150000, 3x84x84 uint8, frame
+- ``--synthetic``: fill :class:`rot.data.replay.ReplayBuffer` (capacity 150000, 3x84x84 uint8, frame
   stack 3) with 500-step episodes in this process; report VmRSS before/after against the payload
   (150000 x 3x84x84 bytes = 3.18 GB) and what frame-stacked storage would take (3x that).
 - ``--run``: a real ``train_rot.py`` pixel run on DMC cartpole_swingup (method ot, no updates:
@@ -38,9 +38,9 @@ def _rss_gb() -> float:
 
 
 def synthetic() -> None:
-    from rot.episode import Episode
+    from rot.data.episode import Episode
+    from rot.data.replay import ReplayBuffer
     from rot.obs_spec import ObsSpec
-    from rot.replay import ReplayBuffer
 
     before = _rss_gb()
     replay = ReplayBuffer(CAPACITY, ObsSpec.pixels(84, 3), 1, nstep=3, discount=0.99)

@@ -3,7 +3,7 @@
 Reference (DrQ-v2's ``replay_buffer.py`` design): each episode saved as an ``.npz`` with its
 frame-stacked observations, an ``IterableDataset`` whose 2 worker processes load the files and
 draw uniform (episode, step) samples with n-step returns, batched by a ``DataLoader``
-(``pin_memory`` off on a CPU). Ours: :class:`rot.replay.ReplayBuffer` (unstacked uint8 frames,
+(``pin_memory`` off on a CPU). Ours: :class:`rot.data.replay.ReplayBuffer` (unstacked uint8 frames,
 stacked at sample time, vectorised n-step windows, no workers).
 
     python benchmarks/perf/replay_sampling.py [--batches 200] [--with-update]
@@ -25,9 +25,9 @@ import torch
 from timing import fmt, time_ms
 from torch.utils.data import DataLoader, IterableDataset, get_worker_info
 
-from rot.episode import Episode
+from rot.data.episode import Episode
+from rot.data.replay import ReplayBuffer
 from rot.obs_spec import ObsSpec
-from rot.replay import ReplayBuffer
 
 NSTEP, DISCOUNT, BATCH = 3, 0.99, 256
 
@@ -129,7 +129,7 @@ def _update_fn():
     from update_step import TABLE1  # benchmarks/perf/ is on sys.path when run as a script
 
     from rot.agents import DDPGAgent
-    from rot.replay import Batch, ExpertBatch
+    from rot.data.replay import Batch, ExpertBatch
 
     agent = DDPGAgent(ObsSpec.features(39), (4,), "cpu", **TABLE1)
     agent.load_bc({"encoder": agent.encoder.state_dict(), "actor": agent.actor.state_dict()})

@@ -36,8 +36,8 @@ from torch.utils.flop_counter import FlopCounterMode
 
 from rot.agents import DDPGAgent, losses
 from rot.agents.regularizers import QFilter
+from rot.data.replay import Batch, ExpertBatch
 from rot.obs_spec import ObsSpec
-from rot.replay import Batch, ExpertBatch
 
 TABLE1 = dict(
     lr=1e-4,

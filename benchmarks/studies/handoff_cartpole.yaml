@@ -22,4 +22,4 @@ notes: >-
   The `rot` arm ran as plain method=rot, whose c was 10 at ad3d94a; today's DMC default is 25
   (7.11), hence its explicit rewarder.scale_factor=10. Today's rot_paper (since 164df0f) also sets
   expert_batch_size=128 and rewarder.scale_counts_first_obs=true; at ad3d94a it did not. No DMC
-  study has gone through `python -m rot.study run` yet.
+  study has gone through `python -m rot.launch.study run` yet.

@@ -18,4 +18,4 @@ arms:
 report: [--ours, null_reference, --reference, first_episode]
 notes: >-
   One multirun sweeping rewarder.scale_rule, its runs named <task>_<scale_rule>_s<seed>. No Fetch
-  study has gone through `python -m rot.study run` yet.
+  study has gone through `python -m rot.launch.study run` yet.

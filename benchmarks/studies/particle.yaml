@@ -21,4 +21,4 @@ notes: >-
   group of evals.csv is the pretrain_bc run, not an arm. particle_s1.png is
   scripts/plot_particle.py's figure (particle.sh), and evals_cosine_cost.csv and its figures are the
   same runs with the default cosine cost: neither is made by `report`. No particle study has gone
-  through `python -m rot.study run` yet.
+  through `python -m rot.launch.study run` yet.

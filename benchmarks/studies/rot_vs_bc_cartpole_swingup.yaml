@@ -17,4 +17,4 @@ notes: >-
   No commit recorded. The runs ran as method=rot, the default of the time (the paper's), renamed
   rot_paper in evals.csv; today's rot_paper also sets expert_batch_size=128 and
   rewarder.scale_counts_first_obs=true. The `bc` group of evals.csv is the pretrain_bc runs, not an
-  arm. No DMC study has gone through `python -m rot.study run` yet.
+  arm. No DMC study has gone through `python -m rot.launch.study run` yet.

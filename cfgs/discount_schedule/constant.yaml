@@ -1,5 +1,5 @@
 # The paper: the n-step returns and the bootstrap use `discount` for the whole run
-# (rot/discount_schedules.py: ConstantDiscount).
+# (rot/training/discount_schedules.py: ConstantDiscount).
 defaults:
   - constant_schema
   - _self_

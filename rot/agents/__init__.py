@@ -1,6 +1,6 @@
 """Agents: one DDPG family whose variants are selected by config."""
 
 from rot.agents.ddpg import DDPGAgent
-from rot.replay import ExpertBatch  # beside Batch; imported from here too
+from rot.data.replay import ExpertBatch  # beside Batch; imported from here too
 
 __all__ = ["DDPGAgent", "ExpertBatch"]

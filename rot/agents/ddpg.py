@@ -16,11 +16,11 @@ from torch import nn
 
 import rot.agents.bc_proposals as bc_proposals
 import rot.agents.losses as losses
+from rot.agents.networks import Actor, Critic, RandomShiftsAug, make_encoder
 from rot.agents.regularizers import BCRegularizer, NoRegularizer
 from rot.agents.settings import AgentSettings
-from rot.networks import Actor, Critic, RandomShiftsAug, make_encoder
+from rot.data.replay import Batch, ExpertBatch
 from rot.obs_spec import ObsSpec
-from rot.replay import Batch, ExpertBatch
 from rot.schedules import parse_schedule
 
 

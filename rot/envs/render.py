@@ -3,7 +3,7 @@
 A frame is a function of the simulator state alone: :class:`FastRenderer` copies the state
 (:func:`mujoco_state`) into a private ``MjData``, brings its positions up to date and draws that.
 So a state recorded during a rollout renders the same frame later (demo files ship states, not
-pixels: ``rot/demo_frames.py``), and drawing never touches the live simulation (gymnasium's and
+pixels: ``rot/data/demo_frames.py``), and drawing never touches the live simulation (gymnasium's and
 Meta-World's ``mj_step`` leave positions one physics substep behind ``qpos``, and Fetch's next
 action reads them, so even an ``mj_forward`` on the live data would change the dynamics).
 """

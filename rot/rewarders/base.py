@@ -21,7 +21,7 @@ import numpy as np
 import torch
 from torch import nn
 
-from rot.episode import Episode
+from rot.data.episode import Episode
 from rot.errors import ConfigError
 from rot.obs_spec import ObsSpec
 from rot.settings import Settings

@@ -18,8 +18,8 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
-from rot.episode import Episode
-from rot.networks import RandomShiftsAug, mlp, weight_init
+from rot.agents.networks import RandomShiftsAug, mlp, weight_init
+from rot.data.episode import Episode
 from rot.rewarders.base import LearnedRewarder, RewarderContext
 from rot.rewarders.target import TargetFeatureRewarder, TargetSettings
 from rot.settings import NON_NEGATIVE, OneOf, integer, positive, setting

@@ -18,7 +18,7 @@ import torch
 from torch import nn
 
 from rot import ot
-from rot.episode import Episode
+from rot.data.episode import Episode
 from rot.errors import ConfigError
 from rot.rewarders.base import RewarderContext
 from rot.rewarders.scale import SCALE_RULES, RewardScale
@@ -165,7 +165,8 @@ class ClosestDemoRewarder(DemoFeatureRewarder):
     @torch.no_grad()
     def episode_costs(self, episode: Episode) -> torch.Tensor:
         """``(N, T+1, T_e+1)`` cost of each of the episode's observations against each demo's,
-        in the target features (ADS's progress measure reads it: ``rot/discount_schedules.py``).
+        in the target features (ADS's progress measure reads it:
+        ``rot/training/discount_schedules.py``).
         """
         x = self.episode_features(episode)
         y = self.demo_features()

@@ -23,7 +23,7 @@ import torch
 from torch import nn
 
 from rot import ot
-from rot.episode import Episode
+from rot.data.episode import Episode
 from rot.rewarders.target import DemoFeatureRewarder, TargetSettings
 from rot.settings import OneOf, positive, setting
 

@@ -10,7 +10,7 @@ import numpy as np
 import torch
 from torch import nn
 
-from rot.episode import Episode
+from rot.data.episode import Episode
 from rot.rewarders.base import Rewarder, RewarderContext
 from rot.settings import Settings, integer, setting
 

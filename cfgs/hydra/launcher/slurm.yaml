@@ -4,7 +4,7 @@
 # `slurm` in cfgs/common.yaml (features: one core, no GPU; pixels: a GPU), so a sweep over
 # obs_type is refused: send one command per obs type. Cluster settings go on the command line
 # or here: hydra.launcher.partition=<p>, hydra.launcher.account=<a>, hydra.launcher.qos=<q>.
-# Without SLURM accounting, job states come from scontrol instead of sacct (rot/slurm.py:
+# Without SLURM accounting, job states come from scontrol instead of sacct (rot/launch/slurm.py:
 # the SlurmSweep callback of train_rot.yaml and pretrain_bc.yaml).
 defaults:
   - submitit_slurm

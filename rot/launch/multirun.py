@@ -1,5 +1,5 @@
 """What a Hydra multirun will run, read before it starts (for the sweep callbacks of
-``rot/sweep.py`` and ``rot/slurm.py``)."""
+``rot/launch/sweep.py`` and ``rot/launch/slurm.py``)."""
 
 from __future__ import annotations
 

@@ -16,8 +16,8 @@ from typing import NamedTuple
 import numpy as np
 import torch
 
-from rot.episode import Episode
-from rot.episode_store import EpisodeStore
+from rot.data.episode import Episode
+from rot.data.episode_store import EpisodeStore
 from rot.obs_spec import ObsSpec, stack_offsets
 
 

@@ -12,19 +12,19 @@ from pathlib import Path
 import numpy as np
 from omegaconf import DictConfig
 
-from rot import checkpoint, factory
 from rot.config_check import check_config
-from rot.demos import ExpertSampler
-from rot.episode import EpisodeBuilder
-from rot.episode_store import EpisodeStore
+from rot.data.demos import ExpertSampler
+from rot.data.episode import EpisodeBuilder
+from rot.data.episode_store import EpisodeStore
+from rot.data.replay import ReplayBuffer
 from rot.errors import CheckpointError
-from rot.eval_episodes import evaluate
-from rot.eval_schedule import EarlyStop, EvalSchedule
-from rot.logger import Logger, progress, summary_line
-from rot.replay import ReplayBuffer
 from rot.rewarders.base import LearnedRewarder
+from rot.training import checkpoint, factory
+from rot.training.eval_episodes import evaluate
+from rot.training.eval_schedule import EarlyStop, EvalSchedule
+from rot.training.logger import Logger, progress, summary_line
+from rot.training.video import VideoRecorder
 from rot.utils import resolve_device, rng_state, set_rng_state, set_seed
-from rot.video import VideoRecorder
 
 
 @dataclasses.dataclass
@@ -140,7 +140,7 @@ class Trainer:
     def eval(self, num_episodes: int | None = None, dense: bool = False) -> dict[str, float]:
         """Evaluate on the run's fixed eval episodes (``num_eval_episodes`` unless given); the
         first eval (frame 0, before any update) is kept as the run's start. ``dense``: a dense
-        handoff eval (``rot/eval_schedule.py``), flagged ``eval/dense``."""
+        handoff eval (``rot/training/eval_schedule.py``), flagged ``eval/dense``."""
         metrics: dict[str, float] = {}
         for policy in self.agent.eval_policies:  # IBRL: the hybrid, then the actor alone
             played = evaluate(

@@ -1,6 +1,6 @@
 """Demo pixels: a rendering of the demos' simulator states, made on first use and cached.
 
-Shipped demo files hold simulator states, not pixels (``rot/demos.py``). A run that trains on
+Shipped demo files hold simulator states, not pixels (``rot/data/demos.py``). A run that trains on
 pixels renders each demo step's state with the renderer the agent trains with
 (``SuiteEnv.render_state``, after a reset of the demo's seed so the task variation's model is in
 place), which gives the frames bit for bit as they were recorded during collection on the same
@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 from omegaconf import DictConfig
 
-from rot.demos import DemoError, Demos
+from rot.data.demos import DemoError, Demos
 from rot.utils import plain_dict
 
 RENDER_VERSION = 1  # bump when the renderer changes what a state looks like

@@ -8,18 +8,19 @@ from pathlib import Path
 from hydra.utils import get_class, instantiate
 from omegaconf import DictConfig
 
-from rot import checkpoint, paths
+from rot import paths
 from rot.agents import DDPGAgent
 from rot.agents.ddpg import acts_through_bc
 from rot.agents.regularizers import BCRegularizer, NoRegularizer
-from rot.demo_frames import with_frames
-from rot.demos import DemoError, Demos, load_demos
-from rot.discount_schedules import ConstantDiscount, ProgressDiscount
+from rot.data.demo_frames import with_frames
+from rot.data.demos import DemoError, Demos, load_demos
 from rot.envs import Env, make_env
 from rot.errors import CheckpointError, ConfigError, MissingFileError
 from rot.obs_spec import ObsSpec
 from rot.rewarders.base import Rewarder, RewarderContext
 from rot.rewarders.ot import ClosestDemoRewarder
+from rot.training import checkpoint
+from rot.training.discount_schedules import ConstantDiscount, ProgressDiscount
 
 
 def make_train_eval_envs(cfg: DictConfig, record_eval_pixels: bool = False) -> tuple[Env, Env]:
@@ -178,7 +179,8 @@ def make_rewarder(
 def make_discount_schedule(
     cfg: DictConfig, rewarder: Rewarder
 ) -> ConstantDiscount | ProgressDiscount:
-    """``cfg.discount_schedule`` (``rot/discount_schedules.py``), built from its ``_target_`` with
+    """``cfg.discount_schedule`` (``rot/training/discount_schedules.py``), built from its
+    ``_target_`` with
     the run's ``discount`` and the demos' length in the rewarder's trajectories (ADS measures
     progress along them; None for a rewarder that matches none). A config without one (a
     checkpoint's from before the schedules) is ``constant``."""

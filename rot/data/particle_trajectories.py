@@ -7,8 +7,8 @@ from pathlib import Path
 import numpy as np
 from omegaconf import OmegaConf
 
-from rot import checkpoint, factory
 from rot.envs import make_env
+from rot.training import checkpoint, factory
 from rot.utils import resolve_device
 
 COLOURS = {"demo": "black", "bc": "tab:blue", "bc_ot": "tab:cyan", "rot": "tab:green"}

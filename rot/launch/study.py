@@ -19,15 +19,18 @@
     report: [--reference, rot, --profile, profiles.png]   # optional: scripts/plot.py's options
     notes: "..."             # optional: what the keys cannot say (phases, reused runs, ...)
 
-``python -m rot.study run <name>`` runs what ``benchmarks/results/<name>/evals.csv`` does not hold
+``python -m rot.launch.study run <name>`` runs what ``benchmarks/results/<name>/evals.csv`` does
+not hold
 done yet, arm by arm, as Hydra multiruns of ``scripts/train_rot.py`` (``hydra/launcher=local``
 with ``--jobs`` or ``--launcher slurm``; the sweep callback pretrains the missing BC checkpoints,
-``rot/sweep.py``); rerun it to continue (killed runs resume from their checkpoints). ``missing``
+``rot/launch/sweep.py``); rerun it to continue (killed runs resume from their checkpoints).
+``missing``
 lists those runs, ``tidy`` writes the finished ones into ``evals.csv`` (keeping the ones already
 there), ``report`` writes ``table.md`` from it: with ``report:``, ``scripts/plot.py`` with those
 options (run in ``benchmarks/results``: ``<name>/evals.csv --out <name>/curves.png <options>``,
 its stdout the table, ``--out`` / ``--profile`` paths relative to the study folder), without it
-the ranking table (``rot.ranking``). ``report --all`` reports every study that has a ``report:``
+the ranking table (``rot.analysis.ranking``). ``report --all`` reports every study that has a
+``report:``
 key and an ``evals.csv``; ``--to DIR`` writes the table and figures under ``DIR/<name>/``
 instead (to compare with the committed ones). Run directories:
 ``<out>/sweep/<task>_<arm>_s<seed>`` (``--out``, default ``runs/bench/<name>``).
@@ -241,8 +244,8 @@ def run(
 def finished(run_dir: Path) -> bool:
     """A run that reached its ``num_train_frames`` or stopped early (its curve meets its early
     stop's rule: the trainer stops as soon as it does)."""
-    from rot.eval_schedule import first_sustained
-    from rot.plotting import load_run
+    from rot.analysis.plotting import load_run
+    from rot.training.eval_schedule import first_sustained
 
     r = load_run(run_dir)
     cfg = r.config
@@ -260,7 +263,7 @@ def finished(run_dir: Path) -> bool:
 def tidy(study: Study, out: Path, results: Path = RESULTS) -> int:
     """Write the finished runs into ``benchmarks/results/<name>/evals.csv``, keeping the runs
     already there whose directories are gone. Returns how many runs the file holds."""
-    from rot import tidy as tidy_mod
+    from rot.analysis import tidy as tidy_mod
 
     names = {r.name for r in study.runs()}
     sweep = out / "sweep"
@@ -325,11 +328,13 @@ def report(study: Study, results: Path = RESULTS, reps: int = 2000, to: Path | N
     """``table.md`` of the study from its ``evals.csv``, in ``results`` (or ``to``)``/<name>/``:
     with ``report:``, what ``scripts/plot.py`` prints with those options (and its figures);
     without, the ranking table with the last-3 headline."""
-    from rot import ranking, tidy
+    from rot.analysis import ranking, tidy
 
     src = results / study.name / "evals.csv"
     if not src.is_file():
-        raise MissingFileError(f"study {study.name}: no {src} (python -m rot.study tidy ...)")
+        raise MissingFileError(
+            f"study {study.name}: no {src} (python -m rot.launch.study tidy ...)"
+        )
     dest = to if to is not None else results
     path = dest / study.name / "table.md"
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -382,7 +387,9 @@ def report_all(results: Path = RESULTS, to: Path | None = None) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m rot.study", description=__doc__.split("\n")[0])
+    parser = argparse.ArgumentParser(
+        prog="python -m rot.launch.study", description=__doc__.split("\n")[0]
+    )
     parser.add_argument("command", choices=["run", "missing", "tidy", "report"])
     parser.add_argument("study", nargs="?", help="a name in benchmarks/studies/ or a YAML path")
     parser.add_argument("--all", action="store_true", help="report: every study with report:")

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from rot.envs import Env
-from rot.video import VideoRecorder
+from rot.training.video import VideoRecorder
 
 
 def evaluate(

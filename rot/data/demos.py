@@ -18,7 +18,8 @@ Format (schema version 2): one ``.npz`` per task (a zip of ``.npy`` arrays, read
 ``states`` (``SuiteEnv.get_state``: MuJoCo's qpos, qvel, act and mocap; dm_control's
 ``physics.get_state()``) replace pixels in the shipped files: a run that trains on pixels renders
 them from the states with its own renderer on first use and caches them outside the repository
-(``rot/demo_frames.py``). ``pixels`` remain for demos that have no simulator (imported 2022 files).
+(``rot/data/demo_frames.py``). ``pixels`` remain for demos that have no simulator (imported 2022
+files).
 Version 1 files (no ``states``) still load. Files are written with fixed zip timestamps, so the
 same demos give the same bytes.
 """
@@ -32,9 +33,9 @@ from pathlib import Path
 
 import numpy as np
 
+from rot.data.replay import ExpertBatch
 from rot.errors import UserError
 from rot.obs_spec import ObsSpec
-from rot.replay import ExpertBatch
 
 SCHEMA_VERSION = 2
 READABLE_VERSIONS = (1, 2)  # version 1: the same fields without ``states``
@@ -77,7 +78,7 @@ class Demos:
             if self.pixels is None:
                 raise DemoError(
                     f"demos of {self.suite}/{self.task} have no pixels: render them from their "
-                    f"states first (rot.demo_frames.with_frames)"
+                    f"states first (rot.data.demo_frames.with_frames)"
                 )
             return np.stack([obs_spec.stack(p) for p in self.pixels])
         return self.features
@@ -206,7 +207,7 @@ def load_demos(
         num_demos: keep the first ``num_demos`` (error if the file has fewer).
         suite, task: if given, must match the file's.
         require_pixels: error if the file can give no pixels (``obs_type=pixels``): neither
-            ``pixels`` nor ``states`` to render them from (``rot/demo_frames.py``).
+            ``pixels`` nor ``states`` to render them from (``rot/data/demo_frames.py``).
     """
     path = Path(path)
     if not path.is_file():

@@ -16,7 +16,7 @@ from typing import Any
 from hydra.experimental.callback import Callback
 from omegaconf import DictConfig, OmegaConf
 
-from rot.multirun import job_overrides
+from rot.launch.multirun import job_overrides
 
 
 def pretrain_overrides(job: list[str], pretrain_cfg: DictConfig) -> list[str]:
@@ -49,7 +49,7 @@ class BCCheckpoints(Callback):
     def on_multirun_start(self, config: DictConfig, **kwargs: Any) -> None:
         from hydra import compose
 
-        from rot import factory
+        from rot.training import factory
 
         name = config.hydra.job.config_name
         missing: dict[Path, list[str]] = {}
@@ -82,7 +82,7 @@ class BCCheckpoints(Callback):
             print(
                 f"[sweep] pretraining the missing BC checkpoint {bc_path} ({run_dir})", flush=True
             )
-        from rot.slurm import is_slurm, run_jobs
+        from rot.launch.slurm import is_slurm, run_jobs
 
         if is_slurm(config.hydra.launcher):  # as SLURM jobs, with the sweep's resources
             columns = [list(col) for col in zip(*runs, strict=True)]
@@ -107,9 +107,9 @@ def pretrain_job(overrides: list[str], run_dir: str, expected: str) -> str:
     from hydra import compose, initialize_config_dir
     from hydra.core.global_hydra import GlobalHydra
 
-    from rot.bc import pretrain_bc
     from rot.paths import REPO_ROOT
     from rot.schemas import register_configs
+    from rot.training.bc import pretrain_bc
     from rot.utils import setup_rendering
 
     setup_rendering()

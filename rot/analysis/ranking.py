@@ -1,7 +1,8 @@
 """Method rankings from run directories: the tables of ``scripts/plot.py``.
 
 A run's headline score is its **last-3 score**: the mean of its last 3 regular evals, each at
-least 2500 frames before the next one taken (:func:`rot.eval_schedule.last_k_score`); one eval
+least 2500 frames before the next one taken (:func:`rot.training.eval_schedule.last_k_score`); one
+eval
 moves by up to 0.5 within a few updates, so a ranking on the final eval alone is partly noise.
 The final eval stays as the second column.
 
@@ -9,7 +10,7 @@ Per method (or ``--group-by`` label): the IQM of the last-3 score and of the fin
 task and seed with 95% stratified-bootstrap CIs, the strict success criterion, the BC start, the
 handoff drop (median and worst run, dense evals included) and the probability of improvement
 (on the last-3 score) over a reference method. Per task: the same as means. The paper's Table 3:
-:func:`frames_to_target_markdown`. Statistics: :mod:`rot.stats`.
+:func:`frames_to_target_markdown`. Statistics: :mod:`rot.analysis.stats`.
 """
 
 from __future__ import annotations
@@ -18,9 +19,9 @@ from collections import defaultdict
 
 import numpy as np
 
-from rot import stats
-from rot.eval_schedule import first_sustained, last_k_score
-from rot.plotting import Run, is_offline
+from rot.analysis import stats
+from rot.analysis.plotting import Run, is_offline
+from rot.training.eval_schedule import first_sustained, last_k_score
 
 SCORES = ("last3", "final")
 LAST_K, LAST_K_GAP = 3, 2500
@@ -86,7 +87,7 @@ def score_matrices(
 
 
 def handoff_drops(runs: list[Run]) -> dict[str, dict[str, list[float]]]:
-    """``{method: {task: [drop per run]}}`` (:func:`rot.stats.handoff_drop`)."""
+    """``{method: {task: [drop per run]}}`` (:func:`rot.analysis.stats.handoff_drop`)."""
     out: dict[str, dict[str, list[float]]] = defaultdict(lambda: defaultdict(list))
     for r in online_runs(runs):
         out[r.method][r.task].append(stats.handoff_drop(r.frames, r.values, r.first_update_frame))
@@ -243,7 +244,7 @@ def plot_profiles(runs: list[Run], out_png: str, metric: str, reps: int = 2000) 
 
 def frames_to_target(run: Run, threshold: float = 0.9, count: int = 3) -> float | None:
     """The run's frames to ``threshold`` by the early stop's rule (``count`` counted evals at or
-    above it; :func:`rot.eval_schedule.first_sustained`), or None if it never got there."""
+    above it; :func:`rot.training.eval_schedule.first_sustained`), or None if it never got there."""
     return first_sustained(
         run.frames, run.values, threshold, count, run.dense, run.first_update_frame
     )
@@ -273,8 +274,9 @@ def frames_to_target_markdown(
     pct = int(round(100 * threshold))
     lines = [
         f"Frames to {pct}% per run: the first of {count} counted evals >= {threshold:g} "
-        "(rot/eval_schedule.py; the evals before the first update count once, a dense eval below "
-        "it breaks the streak). A run that never got there: '> budget' (its last eval frame).",
+        "(rot/training/eval_schedule.py; the evals before the first update count once, "
+        "a dense eval below it breaks the streak). A run that never got there: '> budget' "
+        "(its last eval frame).",
         "",
         f"| task | method | runs | reached | frames to {pct}%: median [min, max] | paper (Table 3) "
         "| best last-3 of the rest | handoff drop: median / worst |",

@@ -1,4 +1,5 @@
-"""The CPU Sinkhorn kernel: the iterates of :func:`rot.sinkhorn.sinkhorn`, 3-10x faster on a CPU.
+"""The CPU Sinkhorn kernel: the iterates of :func:`rot.ot.torch_sinkhorn.sinkhorn`, 3-10x faster on
+a CPU.
 
 One ``(n, m)`` problem at a time, on numpy arrays, so the kernel stays in the core's cache over
 all iterations and a small problem is not dominated by per-operation overhead
@@ -6,7 +7,7 @@ all iterations and a small problem is not dominated by per-operation overhead
 
 1. **One exponential for iteration 1** (:func:`first_iteration`): each column of ``-C/eps`` is
    shifted by its maximum, so nothing overflows; where an entry would underflow it declines and
-   iteration 1 runs in the log domain (:func:`rot.sinkhorn.sinkhorn_potentials`).
+   iteration 1 runs in the log domain (:func:`rot.ot.torch_sinkhorn.sinkhorn_potentials`).
 2. **A stabilized kernel**: the potentials ``f, g`` are absorbed into
    ``K~ = exp(f_i + g_j - C_ij/eps)`` (entries <= 1/n), and later iterations are matrix-vector
    products on ``K~`` with scalings ``u, v`` near 1, in ``kernel_dtype`` (float32 halves the
@@ -26,7 +27,7 @@ import math
 import numpy as np
 import torch
 
-from rot.sinkhorn import check_sinkhorn_args, sinkhorn_potentials
+from rot.ot.torch_sinkhorn import check_sinkhorn_args, sinkhorn_potentials
 
 
 @torch.no_grad()

@@ -2,7 +2,7 @@
 
 Torch tensors in and out, no agent state; every function is batched over leading dimensions.
 :func:`sinkhorn` is the log-domain reference, written as the equations, and what a GPU runs;
-:func:`sinkhorn_rewards` hands CPU problems to the tuned kernel of :mod:`rot.sinkhorn_cpu`
+:func:`sinkhorn_rewards` hands CPU problems to the tuned kernel of :mod:`rot.ot.cpu_sinkhorn`
 (the same iterates, tested against this reference and POT).
 """
 
@@ -13,9 +13,11 @@ import math
 import numpy as np
 import torch
 
-# the log-domain Sinkhorn (rot/sinkhorn.py) and the CPU kernel built on it, re-exported here
-from rot.sinkhorn import check_sinkhorn_args, sinkhorn, sinkhorn_potentials
-from rot.sinkhorn_cpu import sinkhorn_cpu
+from rot.ot.cpu_sinkhorn import sinkhorn_cpu
+
+# the log-domain Sinkhorn (rot/ot/torch_sinkhorn.py) and the CPU kernel built on it, re-exported
+# here
+from rot.ot.torch_sinkhorn import check_sinkhorn_args, sinkhorn, sinkhorn_potentials
 
 __all__ = [
     "band_mask",
@@ -172,7 +174,7 @@ def sinkhorn_rewards(
 ) -> torch.Tensor:
     """``ot_rewards(cost, plan)`` of each problem's Sinkhorn plan.
 
-    CPU tensors go to :func:`rot.sinkhorn_cpu.sinkhorn_cpu` one problem at a time (each plan is
+    CPU tensors go to :func:`rot.ot.cpu_sinkhorn.sinkhorn_cpu` one problem at a time (each plan is
     scored while it is still in the cache; its iterations run on a ``kernel_dtype`` kernel);
     others (a GPU) to :func:`sinkhorn`, the whole batch at once in the costs' dtype.
 

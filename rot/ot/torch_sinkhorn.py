@@ -1,5 +1,6 @@
 """The entropic OT plan in the log domain: the reference every Sinkhorn path here is tested
-against (``rot/ot.py`` scores it into rewards and runs it on a GPU; ``rot/sinkhorn_cpu.py`` is
+against (``rot/ot/core.py`` scores it into rewards and runs it on a GPU; ``rot/ot/cpu_sinkhorn.py``
+is
 the CPU kernel of the same iterates). Uniform marginals, POT's iteration order.
 """
 

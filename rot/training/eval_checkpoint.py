@@ -7,11 +7,12 @@ from pathlib import Path
 
 from omegaconf import DictConfig, OmegaConf
 
-from rot import checkpoint, factory, paths
+from rot import paths
 from rot.config_check import check_config
-from rot.eval_episodes import evaluate
+from rot.training import checkpoint, factory
+from rot.training.eval_episodes import evaluate
+from rot.training.video import VideoRecorder
 from rot.utils import resolve_device, set_seed
-from rot.video import VideoRecorder
 
 
 def evaluate_checkpoint(cfg: DictConfig, out_dir: str | Path) -> dict[str, float]:

@@ -9,9 +9,9 @@ from omegaconf import DictConfig
 
 from rot import paths
 from rot.config_check import check_config
-from rot.demos import DemoError, Demos, save_demos
+from rot.data.demos import DemoError, Demos, save_demos
+from rot.data.episode import Episode, EpisodeBuilder
 from rot.envs import Env, make_env
-from rot.episode import Episode, EpisodeBuilder
 
 
 def trained_expert(path: str | Path, cfg: DictConfig, env: Env, device="cpu"):
@@ -19,7 +19,7 @@ def trained_expert(path: str | Path, cfg: DictConfig, env: Env, device="cpu"):
     against ``cfg``'s suite and task. Returns ``act(features (d,)) -> action (A,)``."""
     from omegaconf import OmegaConf
 
-    from rot import checkpoint, factory
+    from rot.training import checkpoint, factory
 
     state = checkpoint.load(path)
     want = {"suite": cfg.suite.name, "task": cfg.task.name, "obs_type": "features"}
@@ -49,7 +49,7 @@ def collect_demos(cfg: DictConfig, out: Path) -> Demos:
 
     Episode ``i`` uses env seed ``cfg.seed + i`` (so the file is reproducible and each demo's seed
     is stored). The simulator state of every step is stored (pixels are rendered from it on
-    use, ``rot/demo_frames.py``); ``cfg.record_pixels`` also stores the frames. At most
+    use, ``rot/data/demo_frames.py``); ``cfg.record_pixels`` also stores the frames. At most
     ``cfg.max_attempts`` episodes are tried; then it fails clearly.
     """
     check_config(cfg)
@@ -115,7 +115,7 @@ def replay_states(demos: Demos, suite_cfg: DictConfig, task_cfg: DictConfig) -> 
     """The simulator states ``(N, T+1, S)`` of demos recorded without them (schema version 1):
     each demo's actions replayed from a reset with its collection seed.
 
-    Raises :class:`~rot.demos.DemoError` unless every replayed step reproduces the recorded
+    Raises :class:`~rot.data.demos.DemoError` unless every replayed step reproduces the recorded
     features bit for bit (a different simulator build, or demos not made by this collector)."""
     out = []
     for i, (seed, actions) in enumerate(zip(demos.seeds, demos.actions, strict=True)):

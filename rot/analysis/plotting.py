@@ -50,7 +50,8 @@ LABELS = {
 @dataclass
 class Run:
     """One run: its method, task, seed and eval curve (``frames`` ``(K,)``, ``values`` ``(K,)``;
-    ``dense`` ``(K,)`` bool: which evals are dense handoff evals, ``rot/eval_schedule.py``)."""
+    ``dense`` ``(K,)`` bool: which evals are dense handoff evals,
+    ``rot/training/eval_schedule.py``)."""
 
     path: Path
     method: str
@@ -196,7 +197,7 @@ def aggregate_ci(
 ) -> dict[tuple[str, str], tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]:
     """``{(task, method): (frames, mean, CI low, CI high)}``: the seed mean and its 95%
     bootstrap CI at every shared eval frame."""
-    from rot.stats import mean_ci
+    from rot.analysis.stats import mean_ci
 
     out = {}
     for key, group in _group(runs).items():
@@ -348,7 +349,7 @@ def expert_performance(run: Run, metric: str) -> float:
     """The demos' own score on ``metric``: success at any step, or the mean env return."""
     from omegaconf import OmegaConf
 
-    from rot.demos import load_demos
+    from rot.data.demos import load_demos
     from rot.paths import demo_file
 
     demos = load_demos(demo_file(OmegaConf.create(run.config)))

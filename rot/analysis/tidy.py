@@ -2,7 +2,7 @@
 
 Run directories hold logs, configs and checkpoints of one machine; a study's claim needs only
 its eval curves. :func:`write_tidy` keeps those, in long format (DrQ-v2 publishes its curves the
-same way), and :func:`load_tidy` reads them back as :class:`~rot.plotting.Run` objects, so
+same way), and :func:`load_tidy` reads them back as :class:`~rot.analysis.plotting.Run` objects, so
 ``scripts/plot.py`` draws the curves and prints the tables from the CSV exactly as from the runs.
 
 Columns: ``group`` (the method, or the ``--group-by`` label), ``method`` (the preset), ``suite``,
@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from rot.plotting import Run, find_runs, load_run
+from rot.analysis.plotting import Run, find_runs, load_run
 
 METRICS = ("success_rate", "success_rate_strict", "episode_reward")
 KEYS = ("group", "method", "suite", "task", "seed", "first_update_frame", "frame")
@@ -133,7 +133,8 @@ def _run_key(row: dict) -> tuple[str, ...]:
 
 
 def load_tidy(path: str | Path, metric: str | None = "success_rate") -> list[Run]:
-    """The runs of a tidy CSV, one :class:`~rot.plotting.Run` per (group, suite, task, seed).
+    """The runs of a tidy CSV, one :class:`~rot.analysis.plotting.Run` per (group, suite, task,
+    seed).
 
     ``metric=None``: the first of :data:`METRICS` the file holds (for the runs, not a curve).
     """

@@ -7,11 +7,11 @@ from pathlib import Path
 
 from omegaconf import DictConfig
 
-from rot import checkpoint, factory
 from rot.config_check import check_config
-from rot.demos import ExpertSampler
-from rot.eval_episodes import evaluate
-from rot.logger import Logger, progress
+from rot.data.demos import ExpertSampler
+from rot.training import checkpoint, factory
+from rot.training.eval_episodes import evaluate
+from rot.training.logger import Logger, progress
 from rot.utils import resolve_device, rng_state, set_seed
 
 

@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from rot.demos import DemoError, Demos
+from rot.data.demos import DemoError, Demos
 from rot.errors import MissingFileError
 
 # What a pickle of numpy arrays, lists, tuples and numbers needs, and nothing else.

@@ -10,7 +10,7 @@ submitit read the states from ``scontrol show job`` instead (it keeps ended jobs
 nothing changes.
 
 BC checkpoints a sweep lacks are pretrained as SLURM jobs too (:func:`run_jobs`, from
-``rot/sweep.py``), not on the machine that submits.
+``rot/launch/sweep.py``), not on the machine that submits.
 """
 
 from __future__ import annotations
@@ -114,7 +114,7 @@ class SlurmSweep(Callback):
     def on_multirun_start(self, config: DictConfig, **kwargs: Any) -> None:
         if not is_slurm(config.hydra.launcher):
             return
-        from rot.multirun import job_overrides
+        from rot.launch.multirun import job_overrides
 
         obs_types = {
             o.split("=", 1)[1]

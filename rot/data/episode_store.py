@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from rot.episode import Episode
+from rot.data.episode import Episode
 
 FIELDS = ("features", "actions", "env_rewards", "successes", "rewards")
 

@@ -42,7 +42,7 @@ from typing import Any, ClassVar
 import numpy as np
 import torch
 
-from rot.episode import Episode
+from rot.data.episode import Episode
 from rot.errors import ConfigError
 from rot.settings import Number, Settings, integer, setting
 
@@ -244,14 +244,14 @@ class ProgressDiscount:
 class ConstantNode:
     """The Hydra schema of ``cfgs/discount_schedule/constant.yaml``."""
 
-    _target_: str = "rot.discount_schedules.ConstantDiscount"
+    _target_: str = "rot.training.discount_schedules.ConstantDiscount"
 
 
 @dataclass
 class ADSNode(ADSSettings):
     """The Hydra schema of ``cfgs/discount_schedule/ads.yaml``."""
 
-    _target_: str = "rot.discount_schedules.ProgressDiscount"
+    _target_: str = "rot.training.discount_schedules.ProgressDiscount"
 
 
 SCHEMAS = {"constant": ConstantNode, "ads": ADSNode}
