@@ -107,6 +107,7 @@ def check_config(cfg: DictConfig, nullable: tuple[str, ...] = ()) -> None:
         problem = rule.problem(value)
         if problem is not None:
             raise ConfigError(f"{key} must be {problem}, got {value!r}")
+    _check_settings(cfg, "suite")
     _check_settings(cfg, "agent")
     _check_settings(cfg, "regularizer")
     _check_settings(cfg, "rewarder")

@@ -13,11 +13,13 @@ def register_configs() -> None:
 
     from rot.agents.regularizers import SCHEMAS as REGULARIZERS
     from rot.agents.settings import AgentNode
+    from rot.envs.suites import SuiteNode
     from rot.rewarders import SCHEMAS as REWARDERS
     from rot.training.discount_schedules import SCHEMAS as DISCOUNT_SCHEDULES
 
     store = ConfigStore.instance()
     store.store(group="agent", name="ddpg_schema", node=AgentNode)
+    store.store(group="suite", name="suite_schema", node=SuiteNode)
     for name, node in REGULARIZERS.items():
         store.store(group="regularizer", name=f"{name}_schema", node=node)
     for name, node in REWARDERS.items():

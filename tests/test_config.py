@@ -290,3 +290,23 @@ def test_rewarder_settings_are_checked_once_in_one_format():
         check_config(cfg)
     with pytest.raises(ConfigError, match="scores against demos: the run loaded none"):
         OTRewarder(RewarderContext(None, nn.Identity(), ObsSpec.features(3), "cpu"))
+
+
+@pytest.mark.parametrize("suite", ["metaworld", "dmc", "fetch", "particle"])
+def test_suite_settings_have_one_home_with_a_doc_and_a_bound(suite):
+    # each suite's YAML fills SuiteSettings (its values differ by suite) and names its class
+    import dataclasses
+
+    from hydra.utils import get_class
+
+    from rot.envs.suites import SuiteSettings
+    from rot.settings import docs, rules
+
+    node = OmegaConf.to_container(_compose("train_rot", [f"suite={suite}"]).suite, resolve=True)
+    cls = get_class(node.pop("_target_"))
+    assert cls.name == node["name"] == suite and cls.settings_class is SuiteSettings
+    assert set(node) == {f.name for f in dataclasses.fields(SuiteSettings)}
+    assert all(len(doc) > 10 for doc in docs(SuiteSettings).values())
+    ruled = set(rules(SuiteSettings, "suite"))
+    assert ruled == {f"suite.{k}" for k in node} - {"suite.name"}  # the class checks the name
+    assert cls(**node).settings == SuiteSettings(**node)

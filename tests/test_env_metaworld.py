@@ -8,6 +8,7 @@ from rot.envs import make_env, stack_frames
 
 SUITE = OmegaConf.create(
     {
+        "_target_": "rot.envs.suites.MetaWorld",
         "name": "metaworld",
         "action_repeat": 2,
         "frame_stack": 3,
@@ -108,8 +109,22 @@ def test_bin_picking_length_and_bad_inputs():
     with pytest.raises(ValueError, match="obs_type"):
         make_env(SUITE, _task(), "rgb", seed=0)
     bad_suite = OmegaConf.merge(SUITE, {"name": "atari"})
-    with pytest.raises(ValueError, match="unknown suite"):
+    with pytest.raises(
+        ValueError, match=r"^suite.name must be 'metaworld' for MetaWorld, got 'atari'"
+    ):
         make_env(bad_suite, _task(), "features", seed=0)
+    with pytest.raises(
+        ValueError, match=r"unknown suite class suite._target_='rot.envs.suites.Atari'"
+    ):
+        make_env(
+            OmegaConf.merge(SUITE, {"_target_": "rot.envs.suites.Atari"}), _task(), "features", 0
+        )
+    with pytest.raises(
+        ValueError, match=r"suite 'metaworld' has no _target_ .*known suites: \['dmc'"
+    ):
+        make_env(OmegaConf.masked_copy(SUITE, ["name"]), _task(), "features", seed=0)
+    with pytest.raises(ValueError, match=r"^suite.frame_stack must be an integer >= 1, got 0$"):
+        make_env(OmegaConf.merge(SUITE, {"frame_stack": 0}), _task(), "features", seed=0)
 
 
 def test_stack_frames():

@@ -92,6 +92,7 @@ def row(suite: str, task_name: str, frames: int) -> str:
     from rot.envs import make_env
 
     suite_cfg = OmegaConf.load(CFGS / "suite" / f"{suite}.yaml")
+    del suite_cfg["defaults"]  # the schema (rot/envs/suites.py) is Hydra's; the values are here
     task = OmegaConf.load(CFGS / "task" / f"{task_name}.yaml")
     env = make_env(suite_cfg, task, "pixels", seed=0)
     try:

@@ -1,4 +1,10 @@
 # DeepMind Control (paper Appendix D, DrQ-v2 conventions): action repeat 2, 84x84, frame stack 3.
+# Every key's type, doc and bound: rot/envs/suites.py (SuiteSettings), this file's schema.
+defaults:
+  - suite_schema
+  - _self_
+
+_target_: rot.envs.suites.DMC
 name: dmc
 action_repeat: 2
 frame_stack: 3

@@ -1,4 +1,10 @@
 # gymnasium-robotics Fetch (v4): action repeat 2, 84x84, frame stack 3; success = the episode's end.
+# Every key's type, doc and bound: rot/envs/suites.py (SuiteSettings), this file's schema.
+defaults:
+  - suite_schema
+  - _self_
+
+_target_: rot.envs.suites.Fetch
 name: fetch
 action_repeat: 2
 frame_stack: 3

@@ -1,4 +1,10 @@
 # Meta-World v3 (paper Appendix D): action repeat 2, 84x84 pixels, frame stack 3.
+# Every key's type, doc and bound: rot/envs/suites.py (SuiteSettings), this file's schema.
+defaults:
+  - suite_schema
+  - _self_
+
+_target_: rot.envs.suites.MetaWorld
 name: metaworld
 action_repeat: 2
 frame_stack: 3

@@ -1,4 +1,10 @@
 # The 2D toy task of the paper's Sec. 3 / Fig. 2 (state observations; pixels render a map).
+# Every key's type, doc and bound: rot/envs/suites.py (SuiteSettings), this file's schema.
+defaults:
+  - suite_schema
+  - _self_
+
+_target_: rot.envs.suites.Particle
 name: particle
 action_repeat: 1
 frame_stack: 3
