@@ -67,14 +67,14 @@ class Agent2022(DDPGAgent):
 
     @torch.no_grad()
     def soft_update_target(self):
-        t = self.critic_target_tau
+        t = self.settings.critic_target_tau
         for p, tp in zip(self.critic.parameters(), self.critic_target.parameters(), strict=True):
             tp.data.copy_(t * p.data + (1 - t) * tp.data)
 
     def update_actor(self, h, obs_aug, expert, step, replay_action=None):
         # the critic keeps requires_grad: backward also computes its weight gradients
         std = self._stddev(step)
-        action = self.actor(h, std).sample(clip=self.stddev_clip)
+        action = self.actor(h, std).sample(clip=self.settings.stddev_clip)
         q = torch.min(*self.critic(h, action))
         reg = self.regularizer
         with torch.no_grad():

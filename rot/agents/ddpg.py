@@ -75,21 +75,8 @@ class DDPGAgent:
         self.obs_shape = obs_spec.shape
         self.action_shape = tuple(action_shape)
         self.device = torch.device(device)
-        self.critic_target_tau = s.critic_target_tau
-        self.num_expl_steps = s.num_expl_steps
-        self.stddev_schedule = s.stddev_schedule
         self._stddev = parse_schedule(s.stddev_schedule)
-        self.stddev_clip = s.stddev_clip
         self.regularizer = NoRegularizer() if regularizer is None else regularizer
-        self.normalize_q = bool(s.normalize_q)
-        self.conservative_weight = float(s.conservative_weight)
-        self.conservative_floor = s.conservative_floor
-        self.num_critics, self.target_min_of = int(s.num_critics), int(s.target_min_of)
-        self.actor_q = s.actor_q
-        self.ibrl_act, self.ibrl_bootstrap = s.ibrl_act, s.ibrl_bootstrap
-        self.ibrl_beta = s.ibrl_beta
-        self.residual_scale = float(s.residual_scale)
-        self.eval_actor, self.eval_actor_tau = s.eval_actor, float(s.eval_actor_tau)
         self._act_counts = [0, 0]  # IBRL acting: BC's action chosen, steps
         self.first_actor_step: int | None = None  # the regularizer's schedule clock starts here
         self.track_step_size = False  # True: report the actor's parameter step (traces)
@@ -113,12 +100,12 @@ class DDPGAgent:
         # Frozen copy of the BC policy (soft Q-filter); set by load_bc.
         self.bc_encoder: nn.Module | None = None
         self.bc_actor: Actor | None = None
-        if self.residual_scale > 0:
+        if self.settings.residual_scale > 0:
             self._zero_offset()
         # The evaluated average of encoder + actor (eval_actor=ema); synced by load_bc.
         self.encoder_ema: nn.Module | None = None
         self.actor_ema: Actor | None = None
-        if self.eval_actor == "ema":
+        if self.settings.eval_actor == "ema":
             self._sync_ema()
         self.train(True)
 
@@ -159,12 +146,12 @@ class DDPGAgent:
             action = dist.mean
         else:
             action = dist.sample(clip=None)
-            if step < self.num_expl_steps:
+            if step < self.settings.num_expl_steps:
                 action.uniform_(-1.0, 1.0)
-        if self.residual_scale > 0:
+        if self.settings.residual_scale > 0:
             action = self._compose(action, obs_t)
-        if self.ibrl_act != "none" and policy == "agent":
-            mode = "hard" if eval_mode else self.ibrl_act
+        if self.settings.ibrl_act != "none" and policy == "agent":
+            mode = "hard" if eval_mode else self.settings.ibrl_act
             h_critic = h if not ema else self._encode(self.encoder, obs_t)
             action, chose_bc = self._ibrl_choice(h_critic, obs_t, action, mode, None)
             if not eval_mode:
@@ -177,7 +164,7 @@ class DDPGAgent:
         """The policies an eval plays: the agent's first; with IBRL acting the actor alone
         (``actor``); with the EMA eval actor the live weights (``live``). The others cost an
         eval each and change nothing in training (evals act without randomness)."""
-        extra: tuple[str, ...] = ("actor",) if self.ibrl_act != "none" else ()
+        extra: tuple[str, ...] = ("actor",) if self.settings.ibrl_act != "none" else ()
         extra += ("live",) if self.actor_ema is not None else ()
         return ("agent", *extra)
 
@@ -185,19 +172,21 @@ class DDPGAgent:
         """Acting metrics since the last call (IBRL: the share of steps that took BC's action)."""
         chosen, steps = self._act_counts
         self._act_counts = [0, 0]
-        if self.ibrl_act == "none" or steps == 0:
+        if self.settings.ibrl_act == "none" or steps == 0:
             return {}
         return {"ibrl/bc_chosen_act": chosen / steps}
 
     @property
     def needs_bc_policy(self) -> bool:
         """Whether acting or the TD target reads the frozen BC policy (IBRL, the residual)."""
-        return acts_through_bc(self.residual_scale, self.ibrl_act, self.ibrl_bootstrap)
+        s = self.settings
+        return acts_through_bc(s.residual_scale, s.ibrl_act, s.ibrl_bootstrap)
 
     @property
     def needs_mc_return(self) -> bool:
         """Whether :meth:`update` reads the batch's Monte-Carlo returns (Cal-QL's floor)."""
-        return self.conservative_weight > 0 and self.conservative_floor == "mc_return"
+        s = self.settings
+        return s.conservative_weight > 0 and s.conservative_floor == "mc_return"
 
     def _bc_action(self, obs: torch.Tensor) -> torch.Tensor:
         """The frozen BC policy's mean action ``(B, A)`` on (augmented) observations."""
@@ -211,11 +200,11 @@ class DDPGAgent:
     def _compose(self, offset: torch.Tensor, obs: torch.Tensor) -> torch.Tensor:
         """The executed action of actor output ``offset`` ``(B, A)``: itself, or with a
         residual FISH's ``clip(a_BC(obs) + s * offset)``."""
-        if self.residual_scale <= 0:
+        if self.settings.residual_scale <= 0:
             return offset
         with torch.no_grad():
             base = self._bc_action(obs)
-        return bc_proposals.residual_action(base, offset, self.residual_scale)
+        return bc_proposals.residual_action(base, offset, self.settings.residual_scale)
 
     def _target_heads(self, h, action, subset: list[int] | None) -> list[torch.Tensor]:
         heads = self.critic_target(h, action)
@@ -223,9 +212,9 @@ class DDPGAgent:
 
     def _target_subset(self) -> list[int] | None:
         """REDQ's random subset of the target heads for this update (None: all of them)."""
-        if self.target_min_of >= self.num_critics:
+        if self.settings.target_min_of >= self.settings.num_critics:
             return None
-        return torch.randperm(self.num_critics)[: self.target_min_of].tolist()
+        return torch.randperm(self.settings.num_critics)[: self.settings.target_min_of].tolist()
 
     def _ibrl_choice(
         self, h, obs, rl_action, mode: str, subset: list[int] | None
@@ -241,7 +230,7 @@ class DDPGAgent:
             ],
             dim=-1,
         )  # (B, 2)
-        index = bc_proposals.select(q, mode, self.ibrl_beta)
+        index = bc_proposals.select(q, mode, self.settings.ibrl_beta)
         chosen = bc_proposals.take(torch.stack([rl_action, bc_action]), index)
         return chosen, index == 1
 
@@ -296,7 +285,7 @@ class DDPGAgent:
         if init:
             self.encoder.load_state_dict(state["encoder"])
             self.actor.load_state_dict(state["actor"])
-            if self.residual_scale > 0:  # BC's features, offset 0: the executed action is BC's
+            if self.settings.residual_scale > 0:  # BC's features, offset 0: BC's executed action
                 self._zero_offset()
             if self.actor_ema is not None:
                 self._sync_ema()
@@ -323,7 +312,7 @@ class DDPGAgent:
             dst: list[torch.Tensor] = list(ema.parameters())
             src: list[torch.Tensor] = list(live.parameters())
             if dst:
-                torch._foreach_lerp_(dst, src, self.eval_actor_tau)
+                torch._foreach_lerp_(dst, src, self.settings.eval_actor_tau)
 
     # ------------------------------------------------------------------ RL (phase 2)
     def update(
@@ -380,12 +369,12 @@ class DDPGAgent:
         metrics: dict[str, torch.Tensor] = {}
         with torch.no_grad():
             std = self._stddev(step)
-            next_action = self.actor(h_next, std).sample(clip=self.stddev_clip)
+            next_action = self.actor(h_next, std).sample(clip=self.settings.stddev_clip)
             next_action = self._compose(next_action, next_obs)
             subset = self._target_subset()
-            if self.ibrl_bootstrap != "none":
+            if self.settings.ibrl_bootstrap != "none":
                 next_action, chose_bc = self._ibrl_choice(
-                    h_next, next_obs, next_action, self.ibrl_bootstrap, subset
+                    h_next, next_obs, next_action, self.settings.ibrl_bootstrap, subset
                 )
                 metrics["ibrl/bc_chosen_target"] = chose_bc.float().mean()
             target_qs = self._target_heads(h_next, next_action, subset)
@@ -393,12 +382,13 @@ class DDPGAgent:
         qs = self.critic(h, action)
         loss, critic_metrics = losses.critic_loss(qs, target)
         metrics.update(critic_metrics)
-        if self.conservative_weight > 0:
+        if self.settings.conservative_weight > 0:
             with torch.no_grad():
-                pi_action = self.actor(h.detach(), self._stddev(step)).sample(clip=self.stddev_clip)
+                dist = self.actor(h.detach(), self._stddev(step))
+                pi_action = dist.sample(clip=self.settings.stddev_clip)
                 pi_action = self._compose(pi_action, obs)
             gap = losses.conservative_penalty(self.critic(h, pi_action), qs, mc_return)
-            loss = loss + self.conservative_weight * gap
+            loss = loss + self.settings.conservative_weight * gap
             metrics["train/conservative_gap"] = gap.detach()
         if self.encoder_opt is not None:
             self.encoder_opt.zero_grad(set_to_none=True)
@@ -424,18 +414,18 @@ class DDPGAgent:
             self.first_actor_step = int(step)
         std = self._stddev(step)
         dist = self.actor(h, std)
-        action = self._compose(dist.sample(clip=self.stddev_clip), obs_aug)
+        action = self._compose(dist.sample(clip=self.settings.stddev_clip), obs_aug)
         before = self._actor_params() if self.track_step_size else None
         # The critic is only differentiated w.r.t. the action: no wasted weight gradients.
         _set_requires_grad(self.critic, False)
         try:
             qs = self.critic(h, action)
-            q = losses.reduce_q(qs, self.actor_q)
+            q = losses.reduce_q(qs, self.settings.actor_q)
             if self.regularizer.active:
                 loss, metrics = self._regularized_loss(h, obs_aug, expert, step, replay_action,
                                                        dist, qs, q)  # fmt: skip
             else:
-                loss, metrics = losses.actor_loss(q, None, normalize_q=self.normalize_q)
+                loss, metrics = losses.actor_loss(q, None, normalize_q=self.settings.normalize_q)
             self.actor_opt.zero_grad(set_to_none=True)
             loss.backward()
             self.actor_opt.step()
@@ -475,7 +465,7 @@ class DDPGAgent:
         q_bc = None
         if reg.needs_q_bc:
             with torch.no_grad():
-                q_bc = losses.reduce_q(self.critic(h, bc_action), self.actor_q)
+                q_bc = losses.reduce_q(self.critic(h, bc_action), self.settings.actor_q)
             extra["bc/q_gap"] = (q.detach() - q_bc).mean()
         spread = None
         if reg.uses_q_spread:
@@ -483,7 +473,7 @@ class DDPGAgent:
             extra["bc/q_spread"] = spread.mean()
         weight = reg.weight(q.detach(), q_bc, t, spread)
         q_coef, bc_coef = reg.coefficients(weight)
-        loss, metrics = losses.actor_loss(q, bc, q_coef, bc_coef, self.normalize_q)
+        loss, metrics = losses.actor_loss(q, bc, q_coef, bc_coef, self.settings.normalize_q)
         if pull is not None:  # constant weighting: outside lambda
             loss = loss + reg.settings.alpha * pull
             metrics["train/actor_loss"] = loss.detach()
@@ -531,7 +521,7 @@ class DDPGAgent:
     def soft_update_target(self) -> None:
         src: list[torch.Tensor] = list(self.critic.parameters())
         dst: list[torch.Tensor] = list(self.critic_target.parameters())
-        torch._foreach_lerp_(dst, src, self.critic_target_tau)
+        torch._foreach_lerp_(dst, src, self.settings.critic_target_tau)
 
     # ------------------------------------------------------------------ state
     def state_dict(self) -> dict:
