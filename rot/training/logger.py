@@ -1,9 +1,13 @@
 """CSV + TensorBoard logging with namespaced keys (``train/``, ``eval/``, ``ot/``, ``bc/``,
-``time/``) and one-line console summaries."""
+``time/``), one-line console summaries, the per-episode update averages and timers, and the
+update trace (``trace_updates``)."""
 
 from __future__ import annotations
 
+import contextlib
 import csv
+import time
+from collections import defaultdict
 from pathlib import Path
 
 
@@ -130,3 +134,70 @@ def progress(done: int, total: int, done_at_start: int, elapsed: float) -> str:
     eta = (total - done) / rate if rate > 0 else float("inf")
     pct = 100.0 * done / total if total > 0 else 100.0
     return f"{done}/{total} ({pct:.0f}%), ETA {duration(max(eta, 0.0))}"
+
+
+class UpdateTrace:
+    """Every metric of the first ``limit`` agent updates, one CSV row each (``trace_updates``):
+    the handoff diagnosis (lambda, BC loss, Q(pi) - Q(pi_BC), TD loss, the actor's step)."""
+
+    def __init__(self, path: Path, limit: int) -> None:
+        self.path, self.limit = Path(path), int(limit)
+        self.rows: list[dict[str, float]] = []
+        self.written = False
+
+    def add(self, step: int, frame: int, metrics: dict[str, float]) -> None:
+        if self.written:
+            return
+        if len(self.rows) < self.limit:
+            self.rows.append({"update": len(self.rows), "step": step, "frame": frame, **metrics})
+        if len(self.rows) == self.limit:
+            self.write()
+
+    def write(self) -> None:
+        if self.written or not self.rows:
+            return
+        keys: list[str] = []
+        for row in self.rows:  # critic warm-up rows lack the actor's keys
+            keys += [k for k in row if k not in keys]
+        with open(self.path, "w", newline="") as f:
+            writer = csv.DictWriter(f, fieldnames=keys, restval="")
+            writer.writeheader()
+            writer.writerows(self.rows)
+        self.written = True
+        self.rows = []
+
+
+class EpisodeStats:
+    """Per-episode averages of update metrics and cumulative time per stage (``time/*``)."""
+
+    def __init__(self) -> None:
+        self.update_sums: dict[str, float] = defaultdict(float)
+        self.update_counts: dict[str, int] = defaultdict(int)  # per key: warm-up has no actor keys
+        self.timers: dict[str, float] = defaultdict(float)
+        self.start = self.last_time = time.perf_counter()
+        self.last_frame = 0
+
+    @contextlib.contextmanager
+    def timed(self, name: str):
+        t0 = time.perf_counter()
+        try:
+            yield
+        finally:
+            self.timers[name] += time.perf_counter() - t0
+
+    def add_update(self, metrics: dict[str, float]) -> None:
+        for k, v in metrics.items():
+            self.update_sums[k] += v
+            self.update_counts[k] += 1
+
+    def flush(self, frame: int) -> dict[str, float]:
+        """Metrics since the last flush (update averages, frames/s) and cumulative timers."""
+        row = {k: v / self.update_counts[k] for k, v in self.update_sums.items()}
+        now = time.perf_counter()
+        row["time/fps"] = (frame - self.last_frame) / max(now - self.last_time, 1e-9)
+        row["time/total"] = now - self.start
+        row.update({f"time/{k}": v for k, v in self.timers.items()})
+        self.last_time, self.last_frame = now, frame
+        self.update_sums.clear()
+        self.update_counts.clear()
+        return row

@@ -2,11 +2,8 @@
 
 from __future__ import annotations
 
-import contextlib
-import csv
 import dataclasses
 import time
-from collections import defaultdict
 from pathlib import Path
 
 import numpy as np
@@ -22,7 +19,7 @@ from rot.rewarders.base import LearnedRewarder
 from rot.training import checkpoint, factory
 from rot.training.eval_episodes import evaluate
 from rot.training.eval_schedule import EarlyStop, EvalSchedule
-from rot.training.logger import Logger, progress, summary_line
+from rot.training.logger import EpisodeStats, Logger, UpdateTrace, progress, summary_line
 from rot.training.video import VideoRecorder
 from rot.utils import resolve_device, rng_state, set_rng_state, set_seed
 
@@ -240,7 +237,7 @@ class Trainer:
         cfg = self.cfg
         seed_steps = cfg.num_seed_frames // self.action_repeat
         critic_steps = seed_steps - cfg.critic_warmup_frames // self.action_repeat
-        self._stats = _EpisodeStats()
+        self._stats = EpisodeStats()
         self._start_frame = self.frame  # the progress line's rate counts this process's frames
         if self.step > 0 and self._finished():  # resumed a finished run
             try:
@@ -419,70 +416,3 @@ class Trainer:
         self.logger.close()
         self.train_env.close()
         self.eval_env.close()
-
-
-class UpdateTrace:
-    """Every metric of the first ``limit`` agent updates, one CSV row each (``trace_updates``):
-    the handoff diagnosis (lambda, BC loss, Q(pi) - Q(pi_BC), TD loss, the actor's step)."""
-
-    def __init__(self, path: Path, limit: int) -> None:
-        self.path, self.limit = Path(path), int(limit)
-        self.rows: list[dict[str, float]] = []
-        self.written = False
-
-    def add(self, step: int, frame: int, metrics: dict[str, float]) -> None:
-        if self.written:
-            return
-        if len(self.rows) < self.limit:
-            self.rows.append({"update": len(self.rows), "step": step, "frame": frame, **metrics})
-        if len(self.rows) == self.limit:
-            self.write()
-
-    def write(self) -> None:
-        if self.written or not self.rows:
-            return
-        keys: list[str] = []
-        for row in self.rows:  # critic warm-up rows lack the actor's keys
-            keys += [k for k in row if k not in keys]
-        with open(self.path, "w", newline="") as f:
-            writer = csv.DictWriter(f, fieldnames=keys, restval="")
-            writer.writeheader()
-            writer.writerows(self.rows)
-        self.written = True
-        self.rows = []
-
-
-class _EpisodeStats:
-    """Per-episode averages of update metrics and cumulative time per stage (``time/*``)."""
-
-    def __init__(self) -> None:
-        self.update_sums: dict[str, float] = defaultdict(float)
-        self.update_counts: dict[str, int] = defaultdict(int)  # per key: warm-up has no actor keys
-        self.timers: dict[str, float] = defaultdict(float)
-        self.start = self.last_time = time.perf_counter()
-        self.last_frame = 0
-
-    @contextlib.contextmanager
-    def timed(self, name: str):
-        t0 = time.perf_counter()
-        try:
-            yield
-        finally:
-            self.timers[name] += time.perf_counter() - t0
-
-    def add_update(self, metrics: dict[str, float]) -> None:
-        for k, v in metrics.items():
-            self.update_sums[k] += v
-            self.update_counts[k] += 1
-
-    def flush(self, frame: int) -> dict[str, float]:
-        """Metrics since the last flush (update averages, frames/s) and cumulative timers."""
-        row = {k: v / self.update_counts[k] for k, v in self.update_sums.items()}
-        now = time.perf_counter()
-        row["time/fps"] = (frame - self.last_frame) / max(now - self.last_time, 1e-9)
-        row["time/total"] = now - self.start
-        row.update({f"time/{k}": v for k, v in self.timers.items()})
-        self.last_time, self.last_frame = now, frame
-        self.update_sums.clear()
-        self.update_counts.clear()
-        return row
