@@ -38,13 +38,20 @@ SUITE_FACTS = {
     "fetch": (50, 1_500_000, 2),
     "particle": (60, 20_000, 1),
 }
+GYMNASIUM_FACTS = {  # task: (physics steps per episode, frame budget); action repeat 1
+    "hopper": (1000, 1_000_000),
+    "point_maze": (300, 500_000),
+    "gymnasium": (None, 1_000_000),  # any env id: the spec's episode length
+}
 
 
 @pytest.mark.parametrize("task", TASKS)
 def test_train_config_per_task(task):
     suite = _suite_of(task)
-    cfg = _compose("train_rot", [f"suite={suite}", f"task={task}"])
-    assert cfg.task.name == task and cfg.task.suite == cfg.suite.name == suite
+    any_env = ["task.env_id=Hopper-v5"] if task == "gymnasium" else []
+    cfg = _compose("train_rot", [f"suite={suite}", f"task={task}", *any_env])
+    assert cfg.task.name == ("Hopper-v5" if any_env else task)
+    assert cfg.task.suite == cfg.suite.name == suite
     # paper Table 1 defaults
     assert cfg.agent.lr == 1e-4 and cfg.agent.hidden_dim == 1024 and cfg.agent.feature_dim == 50
     assert cfg.agent.critic_target_tau == 0.01 and cfg.agent.stddev_schedule == 0.1
@@ -61,7 +68,10 @@ def test_train_config_per_task(task):
     assert cfg.regularizer.alpha == 0.03 and cfg.regularizer._target_.endswith("QFilter")
     linear = _compose("train_rot", [f"suite={suite}", f"task={task}", "method=fixed_schedule"])
     assert linear.regularizer.schedule == "linear(1.0,0.1,20000)"
-    frames, budget, repeat = SUITE_FACTS[suite]
+    if suite == "gymnasium":
+        frames, budget, repeat = (*GYMNASIUM_FACTS[task], 1)
+    else:
+        frames, budget, repeat = SUITE_FACTS[suite]
     if suite == "metaworld" and task not in PAPER_METAWORLD:  # from the scripted expert
         assert cfg.task.episode_frames in (125, 150, 175, 200, 250, 300, 400, 500)
     else:

@@ -13,7 +13,7 @@ from typing import Any, cast
 import numpy as np
 
 from rot.envs.base import SuiteEnv
-from rot.envs.render import FastRenderer, mujoco_state
+from rot.envs.render import FastRenderer, free_camera, mujoco_state
 from rot.errors import ConfigError
 
 TASKS = ("FetchReach-v4", "FetchPush-v4", "FetchPickAndPlace-v4")
@@ -59,7 +59,7 @@ class FetchEnv(SuiteEnv):
         space: Any = self._env.observation_space  # a Dict space
         self.features_dim = int(space["observation"].shape[0] + space["desired_goal"].shape[0])
         self.action_dim = int(self._env.action_space.shape[0])  # type: ignore[index]
-        self._renderer = FastRenderer(self._u.model, img_size, _free_camera(camera))
+        self._renderer = FastRenderer(self._u.model, img_size, free_camera(camera))
         self._obs: dict | None = None
 
     def _features(self, obs: dict) -> np.ndarray:
@@ -120,18 +120,6 @@ class FetchEnv(SuiteEnv):
     def close(self) -> None:
         self._renderer.close()
         self._env.close()
-
-
-def _free_camera(settings: dict):
-    import mujoco
-
-    cam = mujoco.MjvCamera()
-    cam.type = mujoco.mjtCamera.mjCAMERA_FREE
-    cam.distance = float(settings["distance"])
-    cam.azimuth = float(settings["azimuth"])
-    cam.elevation = float(settings["elevation"])
-    cam.lookat[:] = np.asarray(settings["lookat"], dtype=np.float64)
-    return cam
 
 
 def _move(grip: np.ndarray, target: np.ndarray, gripper: float, gain: float = 10.0) -> np.ndarray:

@@ -91,3 +91,16 @@ class FastRenderer:
             self._renderer.close()
             self._renderer = None
             self._data = None
+
+
+def free_camera(settings: dict):
+    """A free ``mujoco.MjvCamera`` from ``{distance, azimuth, elevation, lookat}``."""
+    import mujoco
+
+    cam = mujoco.MjvCamera()
+    cam.type = mujoco.mjtCamera.mjCAMERA_FREE
+    cam.distance = float(settings["distance"])
+    cam.azimuth = float(settings["azimuth"])
+    cam.elevation = float(settings["elevation"])
+    cam.lookat[:] = np.asarray(settings["lookat"], dtype=np.float64)
+    return cam

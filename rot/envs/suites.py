@@ -71,6 +71,10 @@ class Suite:
         """The raw task of ``task_cfg`` (the task's own keys) at ``seed``."""
         raise NotImplementedError
 
+    def episode_frames(self, task_cfg) -> int:
+        """Physics steps per episode: the task's ``episode_frames``."""
+        return int(task_cfg.episode_frames)
+
     def make_env(
         self,
         task_cfg,
@@ -96,7 +100,7 @@ class Suite:
             suite_env,
             obs_type=obs_type,
             action_repeat=s.action_repeat,
-            episode_frames=task_cfg.episode_frames,
+            episode_frames=self.episode_frames(task_cfg),
             frame_stack=s.frame_stack,
             record_pixels=record_pixels,
             img_size=s.img_size,
@@ -178,6 +182,41 @@ class Particle(Suite):
         )
 
 
+class Gymnasium(Suite):
+    """Any registered Gymnasium env (``rot/envs/gymnasium_suite.py``): a task's ``env_id``,
+    optional ``camera``, ``obs_keys`` and ``make_kwargs``; the episode length is the task's
+    ``episode_frames`` or, when null, the env spec's ``max_episode_steps``."""
+
+    name = "gymnasium"
+
+    def suite_env(self, task_cfg, seed, variation_seed):
+        from rot.envs.gymnasium_suite import GymnasiumEnv
+
+        camera = task_cfg.get("camera")
+        keys = task_cfg.get("obs_keys")
+        return GymnasiumEnv(
+            task_cfg.env_id,
+            seed=seed,
+            img_size=self.settings.img_size,
+            camera=dict(camera) if hasattr(camera, "items") else camera,
+            obs_keys=None if keys is None else list(keys),
+            make_kwargs=dict(task_cfg.get("make_kwargs") or {}),
+        )
+
+    def episode_frames(self, task_cfg) -> int:
+        from rot.envs.gymnasium_suite import episode_steps
+
+        frames = task_cfg.get("episode_frames")
+        if frames is None:
+            frames = episode_steps(task_cfg.env_id)
+        if frames is None:
+            raise ConfigError(
+                f"task.env_id={task_cfg.env_id}: its spec sets no max_episode_steps; "
+                "set task.episode_frames"
+            )
+        return int(frames)
+
+
 @dataclass
 class SuiteNode(SuiteSettings):
     """The Hydra schema of ``cfgs/suite/*.yaml``: the settings and the suite class (each YAML
@@ -186,5 +225,5 @@ class SuiteNode(SuiteSettings):
     _target_: str = MISSING
 
 
-SUITES = {cls.name: cls for cls in (MetaWorld, DMC, Fetch, Particle)}
+SUITES = {cls.name: cls for cls in (MetaWorld, DMC, Fetch, Particle, Gymnasium)}
 """The shipped suites by name (what ``suite=`` picks is the YAML; this is for messages)."""

@@ -1,0 +1,182 @@
+"""Any registered Gymnasium environment as a task (``suite=gymnasium task.env_id=<id>``).
+
+Features: a flat ``Box`` observation as it is; a ``Dict`` one flattened, by default as
+gymnasium-robotics goal envs need (``observation`` then ``desired_goal``, the achieved goal being
+part of the observation) and otherwise every key in sorted order; a task may name the keys
+(``task.obs_keys``). Actions: the agent's ``[-1, 1]`` mapped affinely onto the env's ``Box``
+bounds. Success: ``info["is_success"]``, else ``info["success"]``; an env with neither reports no
+success (its return is what a run is judged by: ``suite.has_success=false``). Pixels, for MuJoCo
+envs: the frame of the simulator state through :class:`~rot.envs.render.FastRenderer`, so demos
+record states and are re-rendered as the other suites' are; the camera is a named camera, an id
+or a free camera (``{distance, azimuth, elevation, lookat}``). An env that terminates (Hopper
+falling) holds its last observation with reward 0 until the episode's frames are up (an
+absorbing state: every episode has the same length, as in DMC and Meta-World); gymnasium's
+MuJoCo locomotion tasks also take ``terminate_when_unhealthy=false`` (``task.make_kwargs``).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from rot.envs.base import SuiteEnv
+from rot.envs.render import FastRenderer, free_camera, mujoco_state
+from rot.errors import ConfigError
+
+GOAL_KEYS = ("observation", "desired_goal")
+
+
+def make_gymnasium(env_id: str, **kwargs: Any):
+    """``gymnasium.make(env_id)`` with gymnasium-robotics' envs registered (when installed); an
+    unknown id is a :class:`ConfigError` naming it."""
+    import gymnasium as gym
+
+    try:
+        import gymnasium_robotics
+
+        gym.register_envs(gymnasium_robotics)
+    except ImportError:  # pragma: no cover - gymnasium-robotics is a dependency here
+        pass
+    try:
+        return gym.make(env_id, disable_env_checker=True, **kwargs)
+    except gym.error.Error as e:
+        raise ConfigError(f"task.env_id={env_id!r}: {e}") from None
+
+
+def episode_steps(env_id: str) -> int | None:
+    """The env spec's ``max_episode_steps`` (None: the spec sets none)."""
+    import gymnasium as gym
+
+    make_gymnasium(env_id).close()  # registers, and checks the id
+    return gym.spec(env_id).max_episode_steps
+
+
+def flatten_keys(space, obs_keys: list[str] | None) -> list[str] | None:
+    """The ``Dict`` keys whose values make the features, in order (None: a ``Box``)."""
+    from gymnasium import spaces
+
+    if isinstance(space, spaces.Box):
+        if obs_keys:
+            raise ConfigError(f"task.obs_keys={obs_keys} given, but the observations are a Box")
+        return None
+    if not isinstance(space, spaces.Dict):
+        raise ConfigError(f"observations of type {type(space).__name__}: a Box or a Dict of Boxes")
+    keys = list(obs_keys) if obs_keys else (
+        list(GOAL_KEYS) if set(GOAL_KEYS) <= set(space.spaces) else sorted(space.spaces)
+    )  # fmt: skip
+    missing = [k for k in keys if k not in space.spaces]
+    if missing:
+        raise ConfigError(
+            f"task.obs_keys: {missing} not in the observations {sorted(space.spaces)}"
+        )
+    for k in keys:
+        if not isinstance(space.spaces[k], spaces.Box):
+            raise ConfigError(f"observation {k!r} is a {type(space.spaces[k]).__name__}, not a Box")
+    return keys
+
+
+class GymnasiumEnv(SuiteEnv):
+    """One registered Gymnasium env.
+
+    Args:
+        env_id: its id (``Hopper-v5``, ``PointMaze_UMaze-v3``, ...).
+        seed: seeds the env's first reset; later resets continue its own RNG.
+        img_size: square frame size.
+        camera: a MuJoCo camera name or id, or a free camera dict; None: the model's default view.
+        obs_keys: a ``Dict`` observation's keys to concatenate (None: module docstring).
+        make_kwargs: passed to ``gymnasium.make``.
+    """
+
+    def __init__(
+        self,
+        env_id: str,
+        seed: int,
+        img_size: int = 84,
+        camera: str | int | dict | None = None,
+        obs_keys: list[str] | None = None,
+        make_kwargs: dict | None = None,
+    ) -> None:
+        from gymnasium import spaces
+
+        self._env = make_gymnasium(env_id, **(make_kwargs or {}))
+        self.env_id = env_id
+        self._u: Any = self._env.unwrapped
+        action_space = self._env.action_space
+        if not isinstance(action_space, spaces.Box) or len(action_space.shape) != 1:
+            raise ConfigError(f"{env_id}: actions must be a flat Box, got {action_space}")
+        self._low = np.asarray(action_space.low, np.float64)
+        self._high = np.asarray(action_space.high, np.float64)
+        if not (np.all(np.isfinite(self._low)) and np.all(np.isfinite(self._high))):
+            raise ConfigError(f"{env_id}: the action bounds must be finite, got {action_space}")
+        self._keys = flatten_keys(self._env.observation_space, obs_keys)
+        self._seed: int | None = seed
+        self.action_dim = int(action_space.shape[0])
+        self.features_dim = int(self._features(self._env.observation_space.sample()).shape[0])
+        self._renderer = None
+        if hasattr(self._u, "model") and hasattr(self._u, "data"):  # a MuJoCo env
+            view = -1 if camera is None else camera
+            view = free_camera(view) if isinstance(view, dict) else view
+            self._renderer = FastRenderer(self._u.model, img_size, view)
+        self._last: np.ndarray | None = None  # the features an absorbing state repeats
+        self._done = False
+
+    def _features(self, obs) -> np.ndarray:
+        if self._keys is None:
+            return np.asarray(obs, np.float32).ravel()
+        return np.concatenate([np.asarray(obs[k], np.float32).ravel() for k in self._keys])
+
+    def action(self, action: np.ndarray) -> np.ndarray:
+        """``[-1, 1]`` -> the env's bounds, ``(A,)`` in the action space's dtype."""
+        a = np.clip(np.asarray(action, np.float64), -1.0, 1.0)
+        scaled = self._low + (a + 1.0) * 0.5 * (self._high - self._low)
+        return scaled.astype(self._env.action_space.dtype)
+
+    def reset(self) -> np.ndarray:
+        obs, _ = self._env.reset(seed=self._seed)
+        self._seed = None
+        self._done = False
+        self._last = self._features(obs)
+        return self._last
+
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool]:
+        if self._done:  # absorbing: the last observation, no reward, no success
+            assert self._last is not None
+            return self._last, 0.0, False
+        obs, reward, terminated, _, info = self._env.step(self.action(action))
+        self._done = bool(terminated)
+        self._last = self._features(obs)
+        success = info.get("is_success", info.get("success", False))
+        return self._last, float(reward), bool(success)
+
+    def _need_renderer(self) -> FastRenderer:
+        if self._renderer is None:
+            raise ConfigError(
+                f"{self.env_id} is not a MuJoCo env: pixels and simulator-state demos need one; "
+                "use obs_type=features"
+            )
+        return self._renderer
+
+    def render(self) -> np.ndarray:
+        return self._need_renderer().render(self._u.data)
+
+    def get_state(self) -> np.ndarray:
+        self._need_renderer()
+        return mujoco_state(self._u.data)
+
+    def render_state(self, state: np.ndarray) -> np.ndarray:
+        return self._need_renderer().render_state(state)
+
+    def get_rng_state(self) -> dict:
+        return {"env_rng": self._u.np_random.bit_generator.state, "first_seed": self._seed}
+
+    def set_rng_state(self, state: dict) -> None:
+        if "env_rng" in state:
+            self._seed = state["first_seed"]
+            if self._seed is None:
+                self._u.np_random.bit_generator.state = state["env_rng"]
+
+    def close(self) -> None:
+        if self._renderer is not None:
+            self._renderer.close()
+        self._env.close()

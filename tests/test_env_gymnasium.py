@@ -1,0 +1,192 @@
+"""The generic Gymnasium suite (suite=gymnasium): two envs the project has no adapter for
+(gymnasium's Hopper-v5 and gymnasium-robotics' PointMaze), their specs, episode length, success,
+determinism, action bounds, the absorbing state after termination, Dict flattening, state
+re-rendering, the RNG state for resume, refusals in one line, and a tiny training run."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hydra import compose, initialize_config_dir
+from tiny import TINY
+
+from rot.envs import make_env
+from rot.envs.gymnasium_suite import GymnasiumEnv
+from rot.errors import ConfigError
+
+CFGS = str(Path(__file__).resolve().parents[1] / "cfgs")
+UMAZE = {"continuing_task": False}
+
+
+def _cfg(*overrides):
+    with initialize_config_dir(config_dir=CFGS, version_base="1.3"):
+        return compose("train_rot", ["suite=gymnasium", *overrides])
+
+
+def _env(task_overrides, obs_type="features", seed=0):
+    cfg = _cfg(*task_overrides)
+    return make_env(cfg.suite, cfg.task, obs_type, seed=seed)
+
+
+def _rollout(env, actions):
+    ts, feats, rewards, successes = env.reset(), [], [], []
+    feats.append(ts.observation)
+    for a in actions:
+        ts = env.step(a)
+        feats.append(ts.observation)
+        rewards.append(ts.reward)
+        successes.append(ts.success)
+        if ts.last:
+            break
+    return np.array(feats), np.array(rewards), np.array(successes), ts.last
+
+
+@pytest.mark.parametrize(
+    "task, dim, adim, steps",
+    [("task=hopper", 11, 3, 1000), ("task=point_maze", 6, 2, 300)],
+)
+def test_specs_episode_length_and_determinism(task, dim, adim, steps):
+    envs = [_env([task], seed=3) for _ in range(2)]
+    other = _env([task], seed=4)
+    try:
+        assert envs[0].obs_spec.shape == (dim,) and envs[0].action_shape == (adim,)
+        actions = np.random.default_rng(0).uniform(-1, 1, (steps + 5, adim)).astype(np.float32)
+        runs = [_rollout(env, actions) for env in envs]
+        assert runs[0][3] and len(runs[0][1]) == steps  # the episode ends at the task's length
+        np.testing.assert_array_equal(runs[0][0], runs[1][0])  # the same seed, the same episode
+        assert not np.array_equal(_rollout(other, actions)[0][0], runs[0][0][0])  # another start
+    finally:
+        for env in (*envs, other):
+            env.close()
+
+
+def test_the_episode_length_comes_from_the_spec_and_the_name_from_the_id():
+    cfg = _cfg("task=gymnasium", "task.env_id=InvertedPendulum-v5")
+    assert cfg.task.name == "InvertedPendulum-v5" and cfg.task.episode_frames is None
+    env = make_env(cfg.suite, cfg.task, "features", seed=0)
+    try:
+        assert env.obs_spec.shape == (4,) and env.action_shape == (1,)
+        assert env.episode_frames == 1000  # InvertedPendulum-v5's max_episode_steps
+    finally:
+        env.close()
+
+
+def test_success_is_read_from_info():
+    # a PD controller drives the point to the goal: info["is_success"] reaches the agent's success
+    env = GymnasiumEnv("PointMaze_UMaze-v3", seed=0, make_kwargs=UMAZE)
+    try:
+        feats = env.reset()
+        successes = []
+        for _ in range(300):
+            pos, vel, goal = feats[:2], feats[2:4], feats[4:6]
+            feats, _, success = env.step(np.clip(3.0 * (goal - pos) - 1.0 * vel, -1, 1))
+            successes.append(success)
+        assert any(successes) and not successes[0]
+        hopper = GymnasiumEnv("Hopper-v5", seed=0)  # no success in its info: never a success
+        hopper.reset()
+        assert not any(hopper.step(np.zeros(3))[2] for _ in range(20))
+        hopper.close()
+    finally:
+        env.close()
+
+
+def test_actions_map_onto_the_env_bounds():
+    env = GymnasiumEnv("Pendulum-v1", seed=0)  # not MuJoCo; torque in [-2, 2]
+    try:
+        np.testing.assert_allclose(env.action(np.array([-1.0])), [-2.0])
+        np.testing.assert_allclose(env.action(np.array([0.5])), [1.0])
+        np.testing.assert_allclose(env.action(np.array([3.0])), [2.0])  # clipped to [-1, 1] first
+        assert env.action(np.array([0.0])).dtype == np.float32
+    finally:
+        env.close()
+
+
+def test_a_terminated_env_holds_its_last_observation_with_no_reward():
+    env = GymnasiumEnv("InvertedPendulum-v5", seed=0)  # falls over, and terminates, quickly
+    try:
+        env.reset()
+        rewards, feats = [], []
+        for _ in range(200):
+            f, r, _ = env.step(np.ones(1))
+            feats.append(f)
+            rewards.append(r)
+        end = next(i for i in range(1, 200) if rewards[i] == 0.0)  # the step that terminates
+        assert 1 < end < 100 and all(r == 1.0 for r in rewards[:end])  # alive: 1 per step
+        assert all(r == 0.0 for r in rewards[end:])
+        assert not np.array_equal(feats[end], feats[end - 1])
+        np.testing.assert_array_equal(feats[-1], feats[end])  # then the absorbing state
+    finally:
+        env.close()
+
+
+def test_dict_observations_are_flattened_goal_first_or_by_name():
+    env = GymnasiumEnv("PointMaze_UMaze-v3", seed=0, make_kwargs=UMAZE)
+    named = GymnasiumEnv(
+        "PointMaze_UMaze-v3", seed=0, obs_keys=["desired_goal", "achieved_goal"], make_kwargs=UMAZE
+    )
+    try:
+        obs, _ = env._env.reset(seed=5)
+        np.testing.assert_array_equal(
+            env._features(obs),
+            np.concatenate([obs["observation"], obs["desired_goal"]]).astype(np.float32),
+        )
+        np.testing.assert_array_equal(
+            named._features(obs),
+            np.concatenate([obs["desired_goal"], obs["achieved_goal"]]).astype(np.float32),
+        )
+        assert named.features_dim == 4
+    finally:
+        env.close()
+        named.close()
+    with pytest.raises(ConfigError, match=r"task.obs_keys: \['goal'\] not in the observations"):
+        GymnasiumEnv("PointMaze_UMaze-v3", seed=0, obs_keys=["goal"])
+    with pytest.raises(ConfigError, match="observations are a Box"):
+        GymnasiumEnv("Hopper-v5", seed=0, obs_keys=["observation"])
+
+
+def test_refusals_are_one_clear_line():
+    with pytest.raises(ConfigError, match=r"^task.env_id='NoSuchEnv-v0': "):
+        GymnasiumEnv("NoSuchEnv-v0", seed=0)
+    with pytest.raises(ConfigError, match="actions must be a flat Box"):
+        GymnasiumEnv("CartPole-v1", seed=0)  # discrete actions
+    env = GymnasiumEnv("Pendulum-v1", seed=0)
+    try:
+        env.reset()
+        with pytest.raises(ConfigError, match="not a MuJoCo env: .*use obs_type=features"):
+            env.render()
+    finally:
+        env.close()
+
+
+def test_frames_are_drawn_from_the_state_and_the_rng_state_resumes():
+    env = _env(["task=hopper"], obs_type="pixels", seed=2)
+    try:
+        ts = env.reset()
+        assert ts.observation.shape == (9, 84, 84) and ts.observation.dtype == np.uint8
+        for _ in range(5):
+            env.step(np.full(3, 0.3, np.float32))
+        suite_env = env.suite_env
+        frame = suite_env.render()
+        assert frame.std() > 0  # something is drawn
+        np.testing.assert_array_equal(suite_env.render_state(suite_env.get_state()), frame)
+        state = suite_env.get_rng_state()
+        first = env.reset().observation
+        suite_env.set_rng_state(state)
+        np.testing.assert_array_equal(env.reset().observation, first)  # the same next start
+    finally:
+        env.close()
+
+
+def test_a_tiny_run_trains_on_a_gymnasium_env(tmp_path):
+    # DrQ-v2 on the env reward (no demos needed): the loop, the replay and the logs on the suite
+    from rot.training.trainer import Trainer
+
+    cfg = _cfg(
+        "task=hopper", "task.episode_frames=100", "method=drqv2", *TINY,
+        "num_seed_frames=200", "num_train_frames=400", "eval_every_frames=200",
+        "save_every_frames=100000",
+    )  # fmt: skip
+    trainer = Trainer(cfg, tmp_path / "run")
+    metrics = trainer.train()
+    assert np.isfinite(metrics["eval/episode_reward"]) and metrics["eval/episode_reward"] != 0
+    assert trainer.frame >= 400 and trainer.replay.size > 0
