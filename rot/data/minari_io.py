@@ -1,0 +1,193 @@
+"""Demos in and out of Minari, Farama's offline-RL dataset format (the optional ``minari`` extra:
+``pip install -e '.[minari]'``; nothing in the training path imports it).
+
+Out (:func:`export_minari`): our demos of a ``suite=gymnasium`` task as a Minari dataset that
+``minari.load_dataset`` opens: the features as the observations (a ``Box``: for a ``Dict`` env,
+the flattened features this project trains on), the actions on the env's bounds, the env reward,
+``infos["success"]`` ``(T,)`` and, where the demos hold them, ``infos["state"]`` ``(T+1, S)``
+(the simulator states pixels are re-rendered from), each episode's collection seed, and the
+task's env spec (with its ``make_kwargs``).
+
+In (:func:`import_minari`): a local dataset (an id under ``MINARI_DATASETS_PATH``, or a path)
+into our schema, checked against the task's env: its env id, its observation space (the env's own,
+flattened as the suite does, or our exported ``Box`` of the features) and its action space, else
+one :class:`~rot.data.demos.DemoError` line. Actions are mapped back to ``[-1, 1]``. Episodes
+must have the task's ``T`` steps: one that terminated earlier is padded with its absorbing state
+(the last observation, reward 0, zero action: what the suite's env does after a termination); a
+shorter one that was truncated is dropped; a longer one is cut to ``T``. Successes come from
+``infos["is_success"]`` or ``infos["success"]`` (else none); states from ``infos["state"]`` (else
+none: pixels cannot be rendered, ``obs_type=features`` only). Nothing is downloaded.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from rot.data.demos import DemoError, Demos
+from rot.envs.gymnasium_suite import GymnasiumEnv
+
+
+def _open(dataset: str | Path):
+    """A local dataset by path (its folder or its ``data`` folder) or by id."""
+    import minari
+
+    path = Path(dataset)
+    if path.exists():
+        data = path / "data" if (path / "data").is_dir() else path
+        return minari.MinariDataset(data)
+    try:
+        return minari.load_dataset(str(dataset), download=False)
+    except Exception as e:
+        root = os.environ.get("MINARI_DATASETS_PATH", "~/.minari/datasets")
+        raise DemoError(f"no local Minari dataset {dataset!r} (under {root}): {e}") from None
+
+
+def _unit_actions(actions: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
+    """Env actions -> ``[-1, 1]`` (the inverse of :meth:`GymnasiumEnv.action`)."""
+    return (2.0 * (actions - low) / (high - low) - 1.0).astype(np.float32)
+
+
+def import_minari(
+    dataset: str | Path, env: GymnasiumEnv, suite: str, task: str, steps: int
+) -> Demos:
+    """The episodes of ``dataset`` as demos of ``suite``/``task`` (module docstring).
+
+    Args:
+        dataset: a local dataset id or path.
+        env: the task's env (its spec, spaces and feature flattening are the reference).
+        suite, task: the names the demos get.
+        steps: ``T``, the task's agent steps per episode.
+    """
+    ds = _open(dataset)
+    where = f"Minari dataset {dataset}"
+    spec = ds.spec.env_spec
+    if spec is not None and spec.id != env.env_id:
+        raise DemoError(f"{where} is of env {spec.id}, the task's is {env.env_id}")
+    obs_space, act_space = ds.observation_space, ds.action_space
+    env_obs, env_act = env._env.observation_space, env._env.action_space
+    ours = getattr(obs_space, "shape", None) == (env.features_dim,)
+    if obs_space != env_obs and not ours:
+        raise DemoError(f"{where}: observation space {obs_space} differs from the env's {env_obs}")
+    if getattr(act_space, "shape", None) != env_act.shape:
+        raise DemoError(f"{where}: action space {act_space} differs from the env's {env_act}")
+    low, high = np.asarray(env_act.low, np.float64), np.asarray(env_act.high, np.float64)
+    metadata = ds.storage.get_episode_metadata(ds.episode_indices)
+    kept: dict[str, list] = {k: [] for k in ("features", "actions", "rewards", "successes")}
+    seeds, states, lengths = [], [], []
+    for episode, meta in zip(ds.iterate_episodes(), metadata, strict=True):
+        n = len(episode.actions)
+        lengths.append(n)
+        ended = bool(np.asarray(episode.terminations)[-1])
+        if n < steps and not ended:
+            continue  # truncated short: no absorbing state to pad with
+        obs = episode.observations
+        feats = (
+            np.asarray(obs, np.float32).reshape(n + 1, -1)
+            if ours
+            else np.stack([env._features(_at(obs, t)) for t in range(n + 1)])
+        )
+        infos = episode.infos or {}
+        success = infos.get("is_success", infos.get("success"))
+        success = np.zeros(n, bool) if success is None else np.asarray(success, bool)[-n:]
+        actions = _unit_actions(np.asarray(episode.actions, np.float64), low, high)
+        rewards = np.asarray(episode.rewards, np.float32)
+        state = infos.get("state")
+        pad = max(0, steps - n)
+        if pad:  # the absorbing state: the last observation, no reward, no action, no success
+            feats = np.concatenate([feats, np.repeat(feats[-1:], pad, 0)])
+            actions = np.concatenate([actions, np.zeros((pad, actions.shape[1]), np.float32)])
+            rewards = np.concatenate([rewards, np.zeros(pad, np.float32)])
+            success = np.concatenate([success, np.zeros(pad, bool)])
+            if state is not None:
+                state = np.concatenate([state, np.repeat(np.asarray(state)[-1:], pad, 0)])
+        kept["features"].append(feats[: steps + 1])
+        kept["actions"].append(actions[:steps])
+        kept["rewards"].append(rewards[:steps])
+        kept["successes"].append(success[:steps])
+        seeds.append(int(meta.get("seed") if meta.get("seed") is not None else meta["id"]))
+        states.append(None if state is None else np.asarray(state, np.float64)[: steps + 1])
+    if not seeds:
+        raise DemoError(
+            f"{where}: no episode has the task's {steps} steps (or terminated earlier); its "
+            f"lengths: {sorted(set(lengths))}"
+        )
+    has_states = all(s is not None for s in states)
+    return Demos(
+        suite=suite,
+        task=task,
+        **{k: np.stack(v) for k, v in kept.items()},
+        seeds=np.asarray(seeds, np.int64),
+        states=np.stack(states) if has_states else None,  # type: ignore[arg-type]
+    )
+
+
+def _at(obs: Any, t: int) -> Any:
+    """Step ``t`` of an episode's observations (an array, or a dict of arrays)."""
+    if isinstance(obs, dict):
+        return {k: _at(v, t) for k, v in obs.items()}
+    return obs[t]
+
+
+def export_minari(demos: Demos, dataset_id: str, env: GymnasiumEnv):
+    """Write ``demos`` as the Minari dataset ``dataset_id`` (module docstring); returns it."""
+    import gymnasium as gym
+    import minari
+    from minari.data_collector import EpisodeBuffer
+
+    act_space = env._env.action_space
+    low, high = np.asarray(act_space.low, np.float64), np.asarray(act_space.high, np.float64)
+    n, t = demos.actions.shape[:2]
+    buffers = []
+    for i in range(n):
+        infos: dict[str, np.ndarray] = {"success": demos.successes[i].astype(bool)}
+        if demos.states is not None:
+            infos["state"] = demos.states[i]
+        actions = low + (demos.actions[i].astype(np.float64) + 1.0) * 0.5 * (high - low)
+        buffers.append(
+            EpisodeBuffer(
+                id=i,
+                seed=int(demos.seeds[i]),
+                observations=demos.features[i].astype(np.float32),
+                actions=actions.astype(act_space.dtype),
+                rewards=list(demos.rewards[i].astype(np.float64)),
+                terminations=[False] * t,
+                truncations=[False] * (t - 1) + [True],
+                infos=infos,
+            )
+        )
+    spec = env._env.spec  # the env as the task makes it (its make_kwargs included)
+    features = gym.spaces.Box(-np.inf, np.inf, (demos.features.shape[-1],), np.float32)
+    return minari.create_dataset_from_buffers(
+        dataset_id,
+        buffers,
+        env=spec,
+        observation_space=features,
+        action_space=act_space,
+        algorithm_name="rot expert demos",
+        author="rot",
+        author_email="n/a",
+        code_permalink="https://github.com/ (the rot repository)",
+        description=f"{demos.suite}/{demos.task} expert demos exported by rot: observations are "
+        "the features rot trains on",
+        data_format="hdf5",
+    )
+
+
+def task_env(cfg) -> tuple[GymnasiumEnv, int]:
+    """The task's raw gymnasium env and its agent steps per episode ``T``, from a config with
+    ``suite`` (the gymnasium suite) and ``task``."""
+    from rot.envs import make_env
+    from rot.errors import ConfigError
+
+    if cfg.suite.name != "gymnasium":
+        raise ConfigError(
+            f"Minari datasets pair with gymnasium envs: suite=gymnasium, not {cfg.suite.name}"
+        )
+    env = make_env(cfg.suite, cfg.task, "features", seed=0)
+    suite_env = env.suite_env
+    assert isinstance(suite_env, GymnasiumEnv)
+    return suite_env, -(-env.episode_frames // env.action_repeat)

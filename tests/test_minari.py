@@ -1,0 +1,197 @@
+"""Demos in and out of Minari (rot/data/minari_io.py): our demos -> Minari -> our demos with
+identical arrays, read back with Minari's own API; a foreign dataset of Dict observations
+flattened as the suite does; refusals of mismatched envs and spaces in one line; BC then ROT on an
+imported dataset; and a training path that never imports Minari. Datasets are made here, under a
+temporary MINARI_DATASETS_PATH: nothing is downloaded."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hydra import compose, initialize_config_dir
+from tiny import TINY
+
+from rot.data.demos import DemoError, Demos, load_demos, save_demos
+from rot.envs.gymnasium_suite import GymnasiumEnv
+
+ROOT = Path(__file__).resolve().parents[1]
+CFGS = str(ROOT / "cfgs")
+UMAZE = {"continuing_task": False}
+
+
+@pytest.fixture(autouse=True)
+def _datasets(tmp_path, monkeypatch):
+    monkeypatch.setenv("MINARI_DATASETS_PATH", str(tmp_path / "minari"))
+
+
+def _demos(env: GymnasiumEnv, n=2, t=12, seed=0, states=True) -> Demos:
+    """Rollouts of random actions: their features, actions in [-1, 1], rewards, states."""
+    rng = np.random.default_rng(seed)
+    feats, acts, rews, succ, sts = [], [], [], [], []
+    for _ in range(n):
+        f, s = [env.reset()], [env.get_state()] if states else None
+        a = rng.uniform(-1, 1, (t, env.action_dim)).astype(np.float32)
+        r, ok = [], []
+        for x in a:
+            obs, reward, success = env.step(x)
+            f.append(obs)
+            r.append(reward)
+            ok.append(success)
+            if states:
+                s.append(env.get_state())
+        feats.append(f), acts.append(a), rews.append(r), succ.append(ok), sts.append(s)
+    return Demos(
+        suite="gymnasium", task="hopper", features=np.array(feats, np.float32),
+        actions=np.array(acts), rewards=np.array(rews, np.float32),
+        successes=np.array(succ, bool), seeds=np.arange(n, dtype=np.int64) + 7,
+        states=np.array(sts, np.float64) if states else None,
+    )  # fmt: skip
+
+
+def test_round_trip_gives_identical_arrays_and_minari_reads_it():
+    import minari
+
+    from rot.data.minari_io import export_minari, import_minari
+
+    env = GymnasiumEnv("Hopper-v5", seed=0, make_kwargs={"terminate_when_unhealthy": False})
+    try:
+        demos = _demos(env)
+        export_minari(demos, "rot/hopper-test-v0", env)
+        ds = minari.load_dataset("rot/hopper-test-v0")  # Minari's own API
+        assert ds.total_episodes == 2 and ds.spec.env_spec.id == "Hopper-v5"
+        assert ds.spec.env_spec.kwargs["terminate_when_unhealthy"] is False
+        episode = next(ds.iterate_episodes())
+        np.testing.assert_array_equal(episode.observations, demos.features[0])
+        np.testing.assert_array_equal(episode.infos["state"], demos.states[0])
+        back = import_minari("rot/hopper-test-v0", env, "gymnasium", "hopper", steps=12)
+    finally:
+        env.close()
+    for name in ("features", "actions", "rewards", "successes", "seeds", "states"):
+        np.testing.assert_array_equal(getattr(back, name), getattr(demos, name), err_msg=name)
+
+
+def test_actions_on_other_bounds_come_back_in_unit_range():
+    from rot.data.minari_io import export_minari, import_minari
+
+    env = GymnasiumEnv("InvertedPendulum-v5", seed=0)  # actions in [-3, 3]
+    try:
+        demos = _demos(env, t=3)
+        dataset = export_minari(demos, "rot/pendulum-test-v0", env)
+        episode = next(dataset.iterate_episodes())
+        np.testing.assert_allclose(episode.actions, 3.0 * demos.actions[0], rtol=1e-6)
+        back = import_minari("rot/pendulum-test-v0", env, "gymnasium", "pendulum", steps=3)
+        np.testing.assert_allclose(back.actions, demos.actions, atol=1e-6)
+    finally:
+        env.close()
+
+
+def _foreign_umaze(lengths, terminated):
+    """A dataset of PointMaze_UMaze episodes as another codebase writes it: the env's Dict
+    observations and actions, ``infos["success"]``, by Minari's buffers API."""
+    import gymnasium as gym
+    import minari
+    from minari.data_collector import EpisodeBuffer
+
+    env = gym.make("PointMaze_UMaze-v3", continuing_task=False)
+    buffers, raw = [], []
+    for i, (n, end) in enumerate(zip(lengths, terminated, strict=True)):
+        obs, _ = env.reset(seed=20 + i)
+        seq = [obs]
+        actions = np.random.default_rng(i).uniform(-1, 1, (n, 2)).astype(np.float32)
+        for a in actions:
+            seq.append(env.step(a)[0])
+        stacked = {k: np.stack([o[k] for o in seq]) for k in seq[0]}
+        raw.append(stacked)
+        buffers.append(EpisodeBuffer(
+            id=i, seed=20 + i, observations=stacked, actions=actions, rewards=[0.5] * n,
+            terminations=[False] * (n - 1) + [end], truncations=[False] * (n - 1) + [not end],
+            infos={"success": np.array([False] * (n - 1) + [end])},
+        ))  # fmt: skip
+    minari.create_dataset_from_buffers("other/umaze-v0", buffers, env="PointMaze_UMaze-v3")
+    env.close()
+    return raw
+
+
+def test_a_foreign_dict_dataset_is_flattened_as_the_suite_does_and_padded_when_it_ended():
+    from rot.data.minari_io import import_minari
+
+    raw = _foreign_umaze(lengths=[10, 6, 7], terminated=[False, True, False])
+    env = GymnasiumEnv("PointMaze_UMaze-v3", seed=0, make_kwargs=UMAZE)
+    try:
+        demos = import_minari("other/umaze-v0", env, "gymnasium", "point_maze", steps=10)
+    finally:
+        env.close()
+    # kept: the full one and the one that terminated (padded); dropped: the truncated 7-step one
+    assert len(demos) == 2 and list(demos.seeds) == [20, 21] and demos.states is None
+    expect = np.concatenate([raw[0]["observation"], raw[0]["desired_goal"]], 1)
+    np.testing.assert_array_equal(demos.features[0], expect.astype(np.float32))
+    padded = demos.features[1]
+    np.testing.assert_array_equal(padded[7:], np.repeat(padded[6:7], 4, 0))  # the absorbing state
+    assert list(demos.rewards[1]) == [0.5] * 6 + [0.0] * 4
+    assert demos.successes[1, 5] and not demos.successes[1, 6:].any()
+    assert np.all(demos.actions[1, 6:] == 0)
+
+
+def test_mismatched_datasets_are_refused_in_one_line():
+    from rot.data.minari_io import export_minari, import_minari
+
+    hopper = GymnasiumEnv("Hopper-v5", seed=0)
+    maze = GymnasiumEnv("PointMaze_UMaze-v3", seed=0, make_kwargs=UMAZE)
+    try:
+        export_minari(_demos(hopper, n=1, t=4), "rot/hopper-small-v0", hopper)
+        with pytest.raises(
+            DemoError, match=r"is of env Hopper-v5, the task's is PointMaze_UMaze-v3"
+        ):
+            import_minari("rot/hopper-small-v0", maze, "gymnasium", "point_maze", steps=4)
+        with pytest.raises(DemoError, match=r"no episode has the task's 9 steps .*lengths: \[4\]"):
+            import_minari("rot/hopper-small-v0", hopper, "gymnasium", "hopper", steps=9)
+        with pytest.raises(DemoError, match=r"no local Minari dataset 'rot/none-v0'"):
+            import_minari("rot/none-v0", hopper, "gymnasium", "hopper", steps=4)
+        walker = GymnasiumEnv("Walker2d-v5", seed=0)  # the same id check off: spaces decide
+        try:
+            walker.env_id = "Hopper-v5"
+            with pytest.raises(DemoError, match="observation space .* differs from the env's"):
+                import_minari("rot/hopper-small-v0", walker, "gymnasium", "hopper", steps=4)
+        finally:
+            walker.close()
+    finally:
+        hopper.close()
+        maze.close()
+
+
+def test_bc_then_rot_on_an_imported_dataset(tmp_path):
+    from rot.data.minari_io import export_minari, import_minari
+    from rot.training.bc import pretrain_bc
+    from rot.training.trainer import Trainer
+
+    env = GymnasiumEnv("Hopper-v5", seed=0, make_kwargs={"terminate_when_unhealthy": False})
+    try:
+        export_minari(_demos(env, n=2, t=50), "rot/hopper-e2e-v0", env)
+        demos = import_minari("rot/hopper-e2e-v0", env, "gymnasium", "hopper", steps=50)
+    finally:
+        env.close()
+    path = tmp_path / "demos.npz"
+    save_demos(path, demos)
+    assert load_demos(path).features.shape == (2, 51, 11)
+    common = ["suite=gymnasium", "task=hopper", "task.episode_frames=50", f"demo_path={path}",
+              f"weights_dir={tmp_path / 'w'}", "num_demos=2", *TINY]  # fmt: skip
+    with initialize_config_dir(config_dir=CFGS, version_base="1.3"):
+        bc = compose("pretrain_bc", [*common, "bc_steps=20", "eval_every_steps=20"])
+        run = ["num_seed_frames=100", "num_train_frames=200", "eval_every_frames=100"]
+        rot = compose("train_rot", [*common, *run, "save_every_frames=100000"])
+    pretrain_bc(bc, tmp_path / "bc")
+    metrics = Trainer(rot, tmp_path / "rot").train()
+    assert np.isfinite(metrics["eval/episode_reward"])
+    assert (tmp_path / "rot" / "train.csv").read_text().count("\n") >= 2  # rows were logged
+
+
+def test_the_training_path_never_imports_minari():
+    code = (
+        "import sys; import rot.training.trainer, rot.training.bc, rot.data.collect, "
+        "rot.envs.gymnasium_suite, rot.training.factory; "
+        "assert not any(m == 'minari' or m.startswith(('minari.', 'h5py')) for m in sys.modules), "
+        "[m for m in sys.modules if 'minari' in m or 'h5py' in m]"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True, cwd=ROOT, timeout=120)
