@@ -190,3 +190,34 @@ def test_a_tiny_run_trains_on_a_gymnasium_env(tmp_path):
     metrics = trainer.train()
     assert np.isfinite(metrics["eval/episode_reward"]) and metrics["eval/episode_reward"] != 0
     assert trainer.frame >= 400 and trainer.replay.size > 0
+
+
+def test_maze_path_by_hand():
+    from rot.envs.gymnasium_suite import maze_path
+
+    umaze = [[1, 1, 1, 1, 1], [1, 0, 0, 0, 1], [1, 1, 1, 0, 1], [1, 0, 0, 0, 1], [1, 1, 1, 1, 1]]
+    # from the bottom-left arm to the top-left one: around the U
+    assert maze_path(umaze, (3, 1), (1, 1)) == [
+        (3, 1), (3, 2), (3, 3), (2, 3), (1, 3), (1, 2), (1, 1)
+    ]  # fmt: skip
+    assert maze_path(umaze, (1, 2), (1, 2)) == [(1, 2)]
+    walled = [[0, 1, 0]]
+    assert maze_path(walled, (0, 0), (0, 2)) is None
+
+
+def test_the_scripted_maze_expert_reaches_the_goal_and_others_have_none():
+    env = GymnasiumEnv("PointMaze_UMaze-v3", seed=0, make_kwargs=UMAZE)
+    try:
+        reached = []
+        for _ in range(5):
+            env.reset()
+            reached.append(any(env.step(env.expert_action())[2] for _ in range(300)))
+        assert all(reached)
+    finally:
+        env.close()
+    hopper = GymnasiumEnv("Hopper-v5", seed=0)
+    try:
+        with pytest.raises(NotImplementedError, match="no scripted expert: train one"):
+            hopper.expert_action()
+    finally:
+        hopper.close()

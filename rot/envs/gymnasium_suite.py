@@ -119,6 +119,7 @@ class GymnasiumEnv(SuiteEnv):
             view = free_camera(view) if isinstance(view, dict) else view
             self._renderer = FastRenderer(self._u.model, img_size, view)
         self._last: np.ndarray | None = None  # the features an absorbing state repeats
+        self._obs: Any = None  # the env's last observation (the scripted expert reads it)
         self._done = False
 
     def _features(self, obs) -> np.ndarray:
@@ -136,6 +137,7 @@ class GymnasiumEnv(SuiteEnv):
         obs, _ = self._env.reset(seed=self._seed)
         self._seed = None
         self._done = False
+        self._obs = obs
         self._last = self._features(obs)
         return self._last
 
@@ -145,9 +147,24 @@ class GymnasiumEnv(SuiteEnv):
             return self._last, 0.0, False
         obs, reward, terminated, _, info = self._env.step(self.action(action))
         self._done = bool(terminated)
+        self._obs = obs
         self._last = self._features(obs)
         success = info.get("is_success", info.get("success", False))
         return self._last, float(reward), bool(success)
+
+    def expert_action(self) -> np.ndarray:
+        """A scripted expert where the env family has one: gymnasium-robotics' point mazes (a
+        shortest path over the maze's cells, :func:`maze_action`). Others: train an expert
+        (``scripts/train_expert.py``)."""
+        maze = getattr(self._u, "maze", None)
+        if maze is None or not self.env_id.startswith("PointMaze"):
+            raise NotImplementedError(
+                f"{self.env_id} has no scripted expert: train one (scripts/train_expert.py)"
+            )
+        if self._obs is None:
+            raise RuntimeError("expert_action before reset")
+        force = maze_action(maze, self._obs["observation"], self._obs["desired_goal"])
+        return _unit(force, self._low, self._high)
 
     def _need_renderer(self) -> FastRenderer:
         if self._renderer is None:
@@ -180,3 +197,46 @@ class GymnasiumEnv(SuiteEnv):
         if self._renderer is not None:
             self._renderer.close()
         self._env.close()
+
+
+def _unit(action: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
+    """Env actions -> the agent's ``[-1, 1]``."""
+    return np.clip(2.0 * (action - low) / (high - low) - 1.0, -1.0, 1.0).astype(np.float32)
+
+
+def maze_path(maze_map: list[list[int]], start: tuple[int, int], goal: tuple[int, int]):
+    """The shortest 4-connected path of free cells (``0``) from ``start`` to ``goal`` (row, col),
+    both included; None when there is none (breadth-first search)."""
+    from collections import deque
+
+    rows, cols = len(maze_map), len(maze_map[0])
+    previous: dict[tuple[int, int], tuple[int, int] | None] = {start: None}
+    queue = deque([start])
+    while queue:
+        cell = queue.popleft()
+        if cell == goal:
+            path = [cell]
+            while previous[path[-1]] is not None:
+                path.append(previous[path[-1]])  # type: ignore[arg-type]
+            return path[::-1]
+        r, c = cell
+        for nxt in ((r + 1, c), (r - 1, c), (r, c + 1), (r, c - 1)):
+            free = 0 <= nxt[0] < rows and 0 <= nxt[1] < cols and maze_map[nxt[0]][nxt[1]] != 1
+            if free and nxt not in previous:
+                previous[nxt] = cell
+                queue.append(nxt)
+    return None
+
+
+def maze_action(maze, observation: np.ndarray, goal: np.ndarray) -> np.ndarray:
+    """A point-mass controller for gymnasium-robotics' point mazes: toward the centre of the next
+    cell on the shortest path to the goal's cell, then to the goal, as a damped spring
+    ``10 (target - x) - 2 v`` in the env's force units, clipped to ``[-1, 1]``."""
+    pos, vel = np.asarray(observation[:2], np.float64), np.asarray(observation[2:4], np.float64)
+    here = tuple(int(v) for v in maze.cell_xy_to_rowcol(pos))
+    there = tuple(int(v) for v in maze.cell_xy_to_rowcol(np.asarray(goal, np.float64)))
+    path = maze_path(np.asarray(maze.maze_map).tolist(), here, there)
+    target = np.asarray(goal, np.float64)
+    if path is not None and len(path) > 1:
+        target = np.asarray(maze.cell_rowcol_to_xy(np.asarray(path[1])), np.float64)
+    return np.clip(10.0 * (target - pos) - 2.0 * vel, -1.0, 1.0)
