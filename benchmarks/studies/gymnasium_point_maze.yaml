@@ -1,0 +1,20 @@
+# Issue 29: ROT on a Gymnasium env the project has no adapter for, through the generic suite:
+# gymnasium-robotics' PointMaze_UMaze-v3 (features), 10 scripted demos (shipped), 3 seeds; the BC
+# start is each run's frame-0 eval (the sweep pretrains the BC checkpoints). Not run yet.
+name: gymnasium_point_maze
+code: b5b07f2              # the generic suite, the maze expert and its demos
+suite: gymnasium
+obs_type: features
+tasks: [point_maze]
+seeds: [1, 2, 3]
+frames: 100000
+common: [num_demos=10, device=cpu, agent.hidden_dim=256, use_tensorboard=false,
+         eval_every_frames=5000, dense_eval_every_frames=1000, dense_eval_frames=8000,
+         save_every_frames=10000, suite.has_success=true]
+arms:
+  rot: [method=rot]
+  ot: [method=ot]
+notes: >-
+  Planned (issue 29): the first study of the generic Gymnasium suite. Run with
+  `git worktree add ../wt_b5b07f2 b5b07f2 && python -m rot.launch.study run gymnasium_point_maze
+  --code ../wt_b5b07f2 --jobs 2`; suite.has_success=true: the maze reports info["is_success"].
