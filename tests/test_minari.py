@@ -195,3 +195,42 @@ def test_the_training_path_never_imports_minari():
         "[m for m in sys.modules if 'minari' in m or 'h5py' in m]"
     )
     subprocess.run([sys.executable, "-c", code], check=True, cwd=ROOT, timeout=120)
+
+
+def test_states_come_from_recorded_qpos_and_qvel():
+    # a D4RL-style Hopper dataset records qpos and qvel: they are our states, and render
+    import gymnasium as gym
+    import minari
+    from minari.data_collector import EpisodeBuffer
+
+    from rot.data.minari_io import import_minari
+
+    raw = gym.make("Hopper-v5", terminate_when_unhealthy=False)
+    obs, _ = raw.reset(seed=3)
+    seq, qpos, qvel = [obs], [raw.unwrapped.data.qpos.copy()], [raw.unwrapped.data.qvel.copy()]
+    actions = np.random.default_rng(0).uniform(-1, 1, (6, 3)).astype(np.float32)
+    for a in actions:
+        seq.append(raw.step(a)[0])
+        qpos.append(raw.unwrapped.data.qpos.copy())
+        qvel.append(raw.unwrapped.data.qvel.copy())
+    buffer = EpisodeBuffer(
+        id=0, seed=3, observations=np.array(seq), actions=actions, rewards=[1.0] * 6,
+        terminations=[False] * 6, truncations=[False] * 5 + [True],
+        infos={"qpos": np.array(qpos), "qvel": np.array(qvel)},
+    )  # fmt: skip
+    minari.create_dataset_from_buffers("other/hopper-v0", [buffer], env=raw.spec)
+    raw.close()
+    env = GymnasiumEnv("Hopper-v5", seed=3, make_kwargs={"terminate_when_unhealthy": False})
+    try:
+        demos = import_minari("other/hopper-v0", env, "gymnasium", "hopper", steps=6)
+        env.reset()
+        live = [env.get_state()]
+        frames = [env.render()]
+        for a in demos.actions[0]:
+            env.step(a)
+            live.append(env.get_state())
+            frames.append(env.render())
+        np.testing.assert_allclose(demos.states[0], np.array(live), atol=1e-12)
+        np.testing.assert_array_equal(env.render_state(demos.states[0][-1]), frames[-1])
+    finally:
+        env.close()

@@ -15,8 +15,9 @@ one :class:`~rot.data.demos.DemoError` line. Actions are mapped back to ``[-1, 1
 must have the task's ``T`` steps: one that terminated earlier is padded with its absorbing state
 (the last observation, reward 0, zero action: what the suite's env does after a termination); a
 shorter one that was truncated is dropped; a longer one is cut to ``T``. Successes come from
-``infos["is_success"]`` or ``infos["success"]`` (else none); states from ``infos["state"]`` (else
-none: pixels cannot be rendered, ``obs_type=features`` only). Nothing is downloaded.
+``infos["is_success"]`` or ``infos["success"]`` (else none); states from ``infos["state"]``, or
+from ``infos["qpos"]`` and ``infos["qvel"]`` of every observation (else none: pixels cannot be
+rendered, ``obs_type=features`` only). Nothing is downloaded.
 """
 
 from __future__ import annotations
@@ -95,7 +96,7 @@ def import_minari(
         success = np.zeros(n, bool) if success is None else np.asarray(success, bool)[-n:]
         actions = _unit_actions(np.asarray(episode.actions, np.float64), low, high)
         rewards = np.asarray(episode.rewards, np.float32)
-        state = infos.get("state")
+        state = _states(infos, env, n)
         pad = max(0, steps - n)
         if pad:  # the absorbing state: the last observation, no reward, no action, no success
             feats = np.concatenate([feats, np.repeat(feats[-1:], pad, 0)])
@@ -123,6 +124,23 @@ def import_minari(
         seeds=np.asarray(seeds, np.int64),
         states=np.stack(states) if has_states else None,  # type: ignore[arg-type]
     )
+
+
+def _states(infos: dict, env: GymnasiumEnv, n: int) -> np.ndarray | None:
+    """The episode's simulator states ``(n+1, S)``: ``infos["state"]`` (ours), or MuJoCo's
+    ``qpos`` and ``qvel`` where a dataset records them (D4RL's MuJoCo datasets do) and the model
+    has no actuator or mocap state beyond them; None otherwise."""
+    if "state" in infos:
+        return np.asarray(infos["state"], np.float64)
+    model = getattr(env._u, "model", None)
+    if model is None or "qpos" not in infos or "qvel" not in infos:
+        return None
+    if model.na or model.nmocap:  # the state vector has more than qpos and qvel
+        return None
+    qpos, qvel = np.asarray(infos["qpos"], np.float64), np.asarray(infos["qvel"], np.float64)
+    if len(qpos) != n + 1 or qpos.shape[1] != model.nq or qvel.shape[1] != model.nv:
+        return None  # per transition, or another model: not the states of these observations
+    return np.concatenate([qpos, qvel], axis=1)
 
 
 def _at(obs: Any, t: int) -> Any:
