@@ -1,14 +1,11 @@
 # Phase 1: BC pretraining of encoder + actor (paper Eq. 1).
 defaults:
+  - pretrain_bc_schema   # rot/run_settings.py: BCRunSettings (bc_steps, eval_every_steps, ...)
   - common
   - suite: metaworld
   - task: drawer_close
   - agent: ddpg
   - _self_
-
-bc_steps: 2000
-eval_every_steps: 1000
-log_every_steps: 100
 
 hydra:
   callbacks:

@@ -127,7 +127,9 @@ class Settings:
         unknown = sorted(set(overrides) - known)
         if unknown:
             raise ConfigError(f"unknown {cls.prefix} setting(s) {unknown}; known: {sorted(known)}")
-        return dataclasses.replace(base or cls(), **overrides)  # type: ignore[type-var]
+        if base is None:
+            return cls(**overrides)
+        return dataclasses.replace(base, **overrides)  # type: ignore[type-var]
 
 
 def setting(default: Any, doc: str, rule: Rule | None = None) -> Any:
@@ -136,9 +138,10 @@ def setting(default: Any, doc: str, rule: Rule | None = None) -> Any:
 
 
 def rules(cls: type, prefix: str) -> dict[str, Rule]:
-    """``{"<prefix>.<field>": rule}`` for the fields of settings class ``cls`` that have one."""
+    """``{"<prefix>.<field>": rule}`` for the fields of settings class ``cls`` that have one
+    (``{"<field>": rule}`` for an empty ``prefix``: a run's top-level keys)."""
     return {
-        f"{prefix}.{f.name}": f.metadata["rule"]
+        f"{prefix}.{f.name}" if prefix else f.name: f.metadata["rule"]
         for f in dataclasses.fields(cls)
         if f.metadata.get("rule") is not None
     }
@@ -152,7 +155,7 @@ def docs(cls: type) -> dict[str, str]:
 def check(settings: Any, prefix: str) -> None:
     """Raise :class:`ConfigError` on the first field of ``settings`` outside its rule."""
     for key, rule in rules(type(settings), prefix).items():
-        value = getattr(settings, key.rsplit(".", 1)[1])
+        value = getattr(settings, key.rsplit(".", 1)[-1])
         if value is None and getattr(rule, "nullable", False):
             continue
         problem = rule.problem(value)

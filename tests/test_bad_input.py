@@ -1,6 +1,7 @@
 """Bad input gets a clear error and nothing is lost (the README's table; demo-file cases are in
 test_demos.py, BC-checkpoint cases in test_scripts.py, NaN in an update in test_trainer.py)."""
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -113,7 +114,7 @@ def test_full_disk_keeps_the_last_good_checkpoint(tmp_path, monkeypatch):
         ("batch_size=0", "batch_size must be an integer >= 1, got 0"),
         ("discount=1.5", "discount must be a number > 0 and <= 1, got 1.5"),
         ("device=gpu", "device must be auto, cpu, cuda, cuda:<index> or mps, got 'gpu'"),
-        ("nstep=1.5", "nstep must be an integer >= 1, got 1.5"),
+        ("nstep=0", "nstep must be an integer >= 1, got 0"),
         ("critic_warmup_frames=300", "critic_warmup_frames must be <= num_seed_frames=252"),
         ("agent.lr=nan", "agent.lr must be a number > 0, got nan"),
         ("agent.stddev_schedule='linear(1,0.1,0)'", "agent.stddev_schedule must be a number or"),
@@ -142,7 +143,6 @@ def test_full_disk_keeps_the_last_good_checkpoint(tmp_path, monkeypatch):
         ("dense_eval_every_frames=-1", "dense_eval_every_frames must be an integer >= 0"),
         ("early_stop_evals=0", "early_stop_evals must be an integer >= 1, got 0"),
         ("early_stop_metric=success", "early_stop_metric must be an eval metric, eval/<name>"),
-        ("early_stop_threshold=high", "early_stop_threshold must be a number or null"),
         ("update_repeat=0", "update_repeat must be an integer >= 1, got 0"),
         ("agent.ibrl_act=greedy", "agent.ibrl_act must be one of .*, got 'greedy'"),
         ("agent.ibrl_bootstrap=max", "agent.ibrl_bootstrap must be one of .*, got 'max'"),
@@ -176,20 +176,51 @@ def test_every_script_config_is_checked(script, overrides, match):
     with initialize_config_dir(config_dir=CFGS, version_base="1.3"):
         cfg = compose(script, overrides)
     with pytest.raises(ConfigError, match=match):
-        check_config(cfg, nullable=("seed",))
+        check_config(cfg, script)
+
+
+@pytest.mark.parametrize(
+    "script,override,key",
+    [
+        ("train_rot", "nstep=1.5", "nstep"),
+        ("train_rot", "early_stop_threshold=high", "early_stop_threshold"),
+        ("train_rot", "load_bc=maybe", "load_bc"),
+        ("pretrain_bc", "bc_steps=many", "bc_steps"),
+        ("train_rot", "agent.hidden_dim=abc", "agent.hidden_dim"),
+    ],
+)
+def test_a_value_of_the_wrong_type_is_refused_when_composed(script, override, key):
+    # the scripts' schemas (rot/run_settings.py) and the agent's type every key: Hydra refuses
+    # the override itself, naming it and the key, before any of our code runs
+    with initialize_config_dir(config_dir=CFGS, version_base="1.3"):
+        with pytest.raises(ConfigCompositionException, match=re.escape(override)) as info:
+            compose(script, [override])
+    assert f"full_key: {key}" in str(info.value.__cause__)
+
+
+def test_a_key_no_schema_has_is_refused_when_composed():
+    # a misspelt top-level key, from the command line or a method preset, fails at composition
+    with initialize_config_dir(config_dir=CFGS, version_base="1.3"):
+        with pytest.raises(ConfigCompositionException, match="num_train_frame"):
+            compose("train_rot", ["num_train_frame=5"])
+        with pytest.raises(ConfigCompositionException, match="bc_step"):
+            compose("pretrain_bc", ["bc_step=5"])
 
 
 def test_every_default_config_passes_the_check():
     with initialize_config_dir(config_dir=CFGS, version_base="1.3"):
-        for script, overrides in [
-            ("train_rot", []),
-            ("pretrain_bc", []),
-            ("collect_demos", []),
-            ("train_expert", ["suite=dmc", "task=cartpole_swingup"]),
+        for script, name, overrides in [
+            ("train_rot", "train_rot", []),
+            ("pretrain_bc", "pretrain_bc", []),
+            ("collect_demos", "collect_demos", []),
+            ("train_rot", "train_expert", ["suite=dmc", "task=cartpole_swingup"]),
+            ("eval", "eval", ["checkpoint=x"]),  # its seed may be null: the checkpoint's
+            ("minari", "minari", ["dataset=x"]),
         ]:
-            check_config(compose(script, overrides))
+            check_config(compose(name, overrides), script)
         for method in sorted(p.stem for p in (Path(CFGS) / "method").glob("*.yaml")):
-            check_config(compose("train_rot", [f"method={method}"]))
-        check_config(compose("eval", ["checkpoint=x"]), nullable=("seed",))
-        with pytest.raises(ConfigError, match="seed must be an integer, got None"):
-            check_config(compose("eval", ["checkpoint=x"]))
+            check_config(compose("train_rot", [f"method={method}"]), "train_rot")
+        with pytest.raises(ConfigError, match=r"^checkpoint must be set \(checkpoint=...\)$"):
+            check_config(compose("eval"), "eval")
+        with pytest.raises(ConfigError, match="unknown script 'train'"):
+            check_config(compose("train_rot"), "train")

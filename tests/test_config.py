@@ -240,7 +240,7 @@ def test_regularizer_settings_are_checked_once_in_one_format():
     assert QFilter(base, margin=0.2).settings == QFilterSettings(alpha=0.5, margin=0.2)
     cfg = _compose("train_rot", ["regularizer.spread=-1"])  # the YAML's value, checked at start
     with pytest.raises(ConfigError, match=r"^regularizer.spread must be a number >= 0, got -1"):
-        check_config(cfg)
+        check_config(cfg, "train_rot")
 
 
 @pytest.mark.parametrize(
@@ -297,7 +297,7 @@ def test_rewarder_settings_are_checked_once_in_one_format():
     assert OTRewarder(context, base, mask_k=3).settings == OTSettings(epsilon=0.05, mask_k=3)
     cfg = _compose("train_rot", ["rewarder.precision=float16"])
     with pytest.raises(ConfigError, match=r"^rewarder.precision must be one of .*'float16'$"):
-        check_config(cfg)
+        check_config(cfg, "train_rot")
     with pytest.raises(ConfigError, match="scores against demos: the run loaded none"):
         OTRewarder(RewarderContext(None, nn.Identity(), ObsSpec.features(3), "cpu"))
 
@@ -320,3 +320,50 @@ def test_suite_settings_have_one_home_with_a_doc_and_a_bound(suite):
     ruled = set(rules(SuiteSettings, "suite"))
     assert ruled == {f"suite.{k}" for k in node} - {"suite.name"}  # the class checks the name
     assert cls(**node).settings == SuiteSettings(**node)
+
+
+@pytest.mark.parametrize(
+    "script,name,overrides,differ",
+    [
+        # each YAML keeps only its interpolations; train_expert is the one preset of run keys
+        ("train_rot", "train_rot", ["~method"], {"num_train_frames"}),
+        ("pretrain_bc", "pretrain_bc", [], set()),
+        ("collect_demos", "collect_demos", [], {"expert_path"}),
+        ("eval", "eval", ["checkpoint=x"], {"checkpoint"}),
+        ("minari", "minari", ["dataset=x"], {"dataset"}),
+        (
+            "train_rot",
+            "train_expert",
+            ["~method"],
+            {"num_train_frames", "num_seed_frames", "eval_every_frames", "num_eval_episodes"}
+            | {"expert_path"},
+        ),
+    ],
+)
+def test_run_settings_have_one_home_with_a_doc_and_a_bound(script, name, overrides, differ):
+    # a script's top-level keys are its settings class's fields (rot/run_settings.py), the
+    # schema its YAML starts from; the groups it composes are their own classes'
+    import dataclasses
+
+    from rot.config_check import run_settings
+    from rot.run_settings import NODES, SCRIPTS
+    from rot.settings import docs
+
+    cfg = _compose(name, overrides)
+    settings_class = SCRIPTS[script]
+    fields = {f.name for f in dataclasses.fields(settings_class)}
+    groups = {f.name for f in dataclasses.fields(NODES[script])} - fields
+    assert set(cfg.keys()) - {"hydra"} == fields | groups
+    assert all(len(doc) > 10 for doc in docs(settings_class).values())
+    settings = run_settings(cfg, script)
+    assert isinstance(settings, settings_class)
+    defaults = {
+        f.name: f.default
+        if f.default_factory is dataclasses.MISSING
+        else dataclasses.asdict(f.default_factory())
+        for f in dataclasses.fields(settings_class)
+    }
+    values = OmegaConf.to_container(cfg, resolve=True)
+    changed = {k for k in fields if values[k] != defaults[k]}
+    # batch_size, expert_batch_size and nstep are interpolations that resolve to the default here
+    assert changed == differ, changed

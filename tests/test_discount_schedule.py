@@ -262,7 +262,7 @@ def test_config_defaults_and_errors():
         ),
     ):
         with pytest.raises(ConfigError, match=message):
-            check_config(_compose(["discount_schedule=ads", bad]))
+            check_config(_compose(["discount_schedule=ads", bad]), "train_rot")
     with pytest.raises(ConfigError, match=r"unknown discount_schedule setting\(s\) \['aplha'\]"):
         ProgressDiscount(0.99, 10, aplha=0.5)
     with pytest.raises(Exception, match="cosine"):  # no such schedule: Hydra's own message

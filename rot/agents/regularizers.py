@@ -163,6 +163,7 @@ class QFilter(BCRegularizer):
 
     needs_q_bc = True
     settings_class = QFilterSettings
+    settings: QFilterSettings
 
     @property
     def uses_q_spread(self) -> bool:  # type: ignore[override]
@@ -184,6 +185,7 @@ class LinearSchedule(BCRegularizer):
     agent steps; with ``schedule_clock=first_update``, lambda is 1 at the first update)."""
 
     settings_class = LinearScheduleSettings
+    settings: LinearScheduleSettings
 
     def __init__(self, settings: LinearScheduleSettings | None = None, **overrides: Any) -> None:
         super().__init__(settings, **overrides)

@@ -52,7 +52,7 @@ def collect_demos(cfg: DictConfig, out: Path) -> Demos:
     use, ``rot/data/demo_frames.py``); ``cfg.record_pixels`` also stores the frames. At most
     ``cfg.max_attempts`` episodes are tried; then it fails clearly.
     """
-    check_config(cfg)
+    check_config(cfg, "collect_demos")
     kept: list = []
     kept_states: list[np.ndarray] = []
     failed = 0

@@ -233,8 +233,9 @@ def maze_action(maze, observation: np.ndarray, goal: np.ndarray) -> np.ndarray:
     cell on the shortest path to the goal's cell, then to the goal, as a damped spring
     ``10 (target - x) - 2 v`` in the env's force units, clipped to ``[-1, 1]``."""
     pos, vel = np.asarray(observation[:2], np.float64), np.asarray(observation[2:4], np.float64)
-    here = tuple(int(v) for v in maze.cell_xy_to_rowcol(pos))
-    there = tuple(int(v) for v in maze.cell_xy_to_rowcol(np.asarray(goal, np.float64)))
+    row, col = maze.cell_xy_to_rowcol(pos)
+    goal_row, goal_col = maze.cell_xy_to_rowcol(np.asarray(goal, np.float64))
+    here, there = (int(row), int(col)), (int(goal_row), int(goal_col))
     path = maze_path(np.asarray(maze.maze_map).tolist(), here, there)
     target = np.asarray(goal, np.float64)
     if path is not None and len(path) > 1:

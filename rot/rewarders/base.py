@@ -16,6 +16,7 @@ class takes from it what it needs.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 import torch
@@ -63,7 +64,7 @@ class Rewarder:
 
     uses_demos = True
     recomputes_rewards = False
-    settings_class: type[Settings] | None = None  # its config's keys (None: it has none)
+    settings_class: ClassVar[type[Settings] | None] = None  # its config's keys (None: none)
 
     @property
     def replay_scale(self) -> float:

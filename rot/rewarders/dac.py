@@ -115,6 +115,7 @@ class DACRewarder(TargetFeatureRewarder, LearnedRewarder):
 
     replay_scale = 1.0  # batches are rescored by transition_rewards (scale included)
     settings_class = DACSettings
+    settings: DACSettings
 
     def __init__(
         self, context: RewarderContext, settings: DACSettings | None = None, **overrides: Any

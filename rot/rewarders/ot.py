@@ -100,6 +100,7 @@ class ClosestDemoRewarder(DemoFeatureRewarder):
     """
 
     settings_class: ClassVar[type[MatchingSettings]] = MatchingSettings
+    settings: MatchingSettings
 
     def __init__(
         self, context: RewarderContext, settings: MatchingSettings | None = None, **overrides: Any
@@ -291,6 +292,7 @@ class OTRewarder(ClosestDemoRewarder):
     """
 
     settings_class = OTSettings
+    settings: OTSettings
 
     def __init__(
         self, context: RewarderContext, settings: OTSettings | None = None, **overrides: Any

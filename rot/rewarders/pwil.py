@@ -75,6 +75,7 @@ class PWILRewarder(DemoFeatureRewarder):
     """
 
     settings_class = PWILSettings
+    settings: PWILSettings
 
     def expert_atoms(self) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
         """Standardised expert atoms ``(N*T_e, d)`` (demo steps ``1 .. T_e`` of the cached

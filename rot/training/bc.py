@@ -21,7 +21,7 @@ def pretrain_bc(cfg: DictConfig, run_dir: str | Path) -> tuple[Path, dict[str, f
     Writes the checkpoint to ``cfg.bc_checkpoint`` or the default location
     ``weights/<suite>_<obs_type>/<task>/seed<k>/bc.pt``. Returns ``(path, last eval metrics)``.
     """
-    check_config(cfg)
+    check_config(cfg, "pretrain_bc")
     set_seed(cfg.seed)
     device = resolve_device(cfg.device)
     train_env, eval_env = factory.make_train_eval_envs(cfg, cfg.save_video)

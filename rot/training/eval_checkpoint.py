@@ -18,7 +18,7 @@ from rot.utils import resolve_device, set_seed
 def evaluate_checkpoint(cfg: DictConfig, out_dir: str | Path) -> dict[str, float]:
     """Load ``cfg.checkpoint`` with its own saved config, run ``cfg.num_eval_episodes`` episodes,
     write ``eval.json`` (and a video) to ``out_dir``."""
-    check_config(cfg, nullable=("seed",))
+    check_config(cfg, "eval")
     state = checkpoint.load(paths.resolve(cfg.checkpoint))
     run_cfg = OmegaConf.create(state["config"])
     seed = cfg.seed if cfg.seed is not None else run_cfg.seed + run_cfg.eval_seed_offset

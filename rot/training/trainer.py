@@ -55,7 +55,7 @@ class Trainer:
     ) -> None:
         self.cfg = cfg
         self.run_dir = Path(run_dir)
-        check_config(cfg)
+        check_config(cfg, "train_rot")
         resume = checkpoint.load(resume_from) if resume_from is not None else None
         set_seed(cfg.seed)
         self.device = resolve_device(cfg.device)

@@ -1,7 +1,7 @@
 # SLURM through submitit (docs/cluster.md):
 #   python scripts/train_rot.py -m hydra/launcher=slurm method=rot,ot seed=1,2,3
 # One job per run, as one job array. Each job's resources follow the sweep's obs_type from
-# `slurm` in cfgs/common.yaml (features: one core, no GPU; pixels: a GPU), so a sweep over
+# `slurm` (rot/run_settings.py: SlurmSettings; slurm.pixels.mem_gb=64 on the command line) (features: one core, no GPU; pixels: a GPU), so a sweep over
 # obs_type is refused: send one command per obs type. Cluster settings go on the command line
 # or here: hydra.launcher.partition=<p>, hydra.launcher.account=<a>, hydra.launcher.qos=<q>.
 # Without SLURM accounting, job states come from scontrol instead of sacct (rot/launch/slurm.py:
