@@ -367,3 +367,22 @@ def test_run_settings_have_one_home_with_a_doc_and_a_bound(script, name, overrid
     changed = {k for k in fields if values[k] != defaults[k]}
     # batch_size, expert_batch_size and nstep are interpolations that resolve to the default here
     assert changed == differ, changed
+
+
+def test_the_key_reference_is_generated_from_the_settings_classes():
+    # docs/keys.md is `python -m rot.launch.keys`'s output: a new field shows there once it is
+    # regenerated, and a stale file fails here
+    from rot.launch import keys
+
+    text = keys.render()
+    assert (Path(CFGS).parent / "docs" / "keys.md").read_text() == text, (
+        "docs/keys.md is stale: python -m rot.launch.keys > docs/keys.md"
+    )
+    assert "| `agent.residual_scale` | `0.0` | a number >= 0 and <= 2 | > 0: FISH" in text
+    assert "| `num_seed_frames` | `12000` | an integer >= 0 |" in text
+    assert "| `num_train_frames` | required |" in text
+    # each table lists what its class adds: TrainSettings repeats none of RunSettings' keys but
+    # the one whose default it changes
+    train = text.split("### train_rot and train_expert")[1].split("###")[0]
+    assert "| `num_eval_episodes` | `50` |" in train and "| `seed` |" not in train
+    assert keys.describe(None) == "" and keys.describe(keys.OneOf((True, False))) == "true or false"

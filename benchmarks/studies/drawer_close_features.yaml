@@ -1,5 +1,7 @@
 # RESULTS 1, 1b: BC alone vs ROT on drawer_close, features, 1 demo (drawer_close_features/NOTES.md);
-# ran by benchmarks/drawer_close_rot.sh 1 2 3 (one pretrain_bc then one train_rot per seed).
+# ran by benchmarks/drawer_close_rot.sh 1 2 3 (one pretrain_bc then one train_rot per seed; retired,
+# `git show dc75bcb:benchmarks/drawer_close_rot.sh`); rerun today: python -m rot.launch.study run
+# drawer_close_features.
 name: drawer_close_features
 code: null                 # no commit given
 suite: metaworld
