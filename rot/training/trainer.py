@@ -16,6 +16,7 @@ from rot.data.episode_store import EpisodeStore
 from rot.data.replay import ReplayBuffer
 from rot.errors import CheckpointError
 from rot.rewarders.base import LearnedRewarder
+from rot.run_settings import TrainSettings
 from rot.training import checkpoint, factory
 from rot.training.eval_episodes import evaluate
 from rot.training.eval_schedule import EarlyStop, EvalSchedule
@@ -43,7 +44,7 @@ class Counters:
 
 
 class Trainer:
-    """Builds every piece from ``cfg`` and runs ``cfg.num_train_frames`` frames.
+    """Builds every piece from ``cfg`` and runs its ``num_train_frames`` frames.
 
     Args:
         cfg: the resolved ``train_rot`` config.
@@ -55,11 +56,13 @@ class Trainer:
     ) -> None:
         self.cfg = cfg
         self.run_dir = Path(run_dir)
-        check_config(cfg, "train_rot")
+        s = check_config(cfg, "train_rot")
+        assert isinstance(s, TrainSettings)
+        self.settings = s  # the run's own keys, typed and checked (rot/run_settings.py)
         resume = checkpoint.load(resume_from) if resume_from is not None else None
-        set_seed(cfg.seed)
-        self.device = resolve_device(cfg.device)
-        self.train_env, self.eval_env = factory.make_train_eval_envs(cfg, cfg.save_video)
+        set_seed(s.seed)
+        self.device = resolve_device(s.device)
+        self.train_env, self.eval_env = factory.make_train_eval_envs(cfg, s.save_video)
         self._eval_rng = self.eval_env.suite_env.get_rng_state()
         # DrQ-v2 with the env reward (e.g. training a DMC expert) needs no demos at all.
         needs_demos = factory.needs_demos(cfg)
@@ -70,49 +73,51 @@ class Trainer:
         self.expert = None
         if self.demos is not None:
             self.expert = ExpertSampler(
-                self.demos, self.train_env.obs_spec, self.device, seed=cfg.seed
+                self.demos, self.train_env.obs_spec, self.device, seed=s.seed
             )
         self.rewarder = factory.make_rewarder(
             cfg, self.demos, self.agent, self.train_env.obs_spec, self.device
         )
         self.discount = factory.make_discount_schedule(cfg, self.rewarder)
         self.replay = ReplayBuffer(
-            capacity=cfg.replay_buffer_size,
+            capacity=s.replay_buffer_size,
             obs_spec=self.train_env.obs_spec,
             action_dim=self.train_env.action_shape[0],
-            nstep=cfg.nstep,
+            nstep=s.nstep,
             discount=self.discount.value,
             device=self.device,
-            seed=cfg.seed,
+            seed=s.seed,
         )
         self.store = (
-            EpisodeStore(self.run_dir / "episodes", cfg.replay_buffer_size)
-            if cfg.keep_episodes
+            EpisodeStore(self.run_dir / "episodes", s.replay_buffer_size)
+            if s.keep_episodes
             else None
         )
         self.action_repeat = cfg.suite.action_repeat
         self.counters = Counters()
         self.schedule = EvalSchedule(
-            every_frames=cfg.eval_every_frames,
-            dense_start=cfg.num_seed_frames,
-            dense_every=cfg.dense_eval_every_frames,
-            dense_frames=cfg.dense_eval_frames,
+            every_frames=s.eval_every_frames,
+            dense_start=s.num_seed_frames,
+            dense_every=s.dense_eval_every_frames,
+            dense_frames=s.dense_eval_frames,
         )
         self.early_stop = EarlyStop(
-            cfg.early_stop_metric, cfg.early_stop_threshold, cfg.early_stop_evals
+            s.early_stop_metric,
+            s.early_stop_threshold,
+            s.early_stop_evals,
         )
         self._last_eval: dict[str, float] = {}
         self._start_eval: dict[str, float] = {}  # the frame-0 eval: the BC start
         if resume is not None and resume_from is not None:
             self._restore(resume, Path(resume_from))
         purge = self.frame + 1 if resume is not None else None  # TensorBoard drops later events
-        self.logger = Logger(self.run_dir, use_tensorboard=cfg.use_tensorboard, purge_step=purge)
+        self.logger = Logger(self.run_dir, use_tensorboard=s.use_tensorboard, purge_step=purge)
         if resume is not None:
             self.logger.truncate(resume["counters"]["log_rows"])
-        self.video = VideoRecorder(self.run_dir / "videos") if cfg.save_video else None
+        self.video = VideoRecorder(self.run_dir / "videos") if s.save_video else None
         self._trace = None
-        if cfg.trace_updates > 0 and resume is None:  # the first updates of a fresh run only
-            self._trace = UpdateTrace(self.run_dir / "trace.csv", cfg.trace_updates)
+        if s.trace_updates > 0 and resume is None:  # the first updates of a fresh run only
+            self._trace = UpdateTrace(self.run_dir / "trace.csv", s.trace_updates)
             self.agent.track_step_size = True
 
     @property
@@ -143,7 +148,7 @@ class Trainer:
             played = evaluate(
                 self.agent,
                 self.eval_env,
-                num_episodes or self.cfg.num_eval_episodes,
+                num_episodes or self.settings.num_eval_episodes,
                 self.step,
                 self.cfg.suite.strict_success_steps,
                 self.video if policy == "agent" else None,
@@ -156,7 +161,7 @@ class Trainer:
                 played = {k.replace("eval/", f"eval/{policy}_"): v for k, v in played.items()}
             metrics.update(played)
         metrics["eval/episode"] = float(self.episode)
-        metrics["eval/num_episodes"] = float(num_episodes or self.cfg.num_eval_episodes)
+        metrics["eval/num_episodes"] = float(num_episodes or self.settings.num_eval_episodes)
         metrics["eval/dense"] = float(dense)
         self.counters.last_eval_frame = self.frame
         self._last_eval = metrics
@@ -234,9 +239,9 @@ class Trainer:
 
     def train(self) -> dict[str, float]:
         """Run to ``num_train_frames``; returns the last eval metrics."""
-        cfg = self.cfg
-        seed_steps = cfg.num_seed_frames // self.action_repeat
-        critic_steps = seed_steps - cfg.critic_warmup_frames // self.action_repeat
+        s = self.settings
+        seed_steps = s.num_seed_frames // self.action_repeat
+        critic_steps = seed_steps - s.critic_warmup_frames // self.action_repeat
         self._stats = EpisodeStats()
         self._start_frame = self.frame  # the progress line's rate counts this process's frames
         if self.step > 0 and self._finished():  # resumed a finished run
@@ -257,7 +262,7 @@ class Trainer:
                     dense = self.schedule.is_dense(self.counters.next_eval)
                     with self._stats.timed("eval"):
                         eval_metrics = self.eval(dense=dense)
-                    before = self.frame <= cfg.num_seed_frames  # the BC policy, unchanged
+                    before = self.frame <= s.num_seed_frames  # the BC policy, unchanged
                     was_stopped = self.early_stop.stopped
                     if self.early_stop.observe(self.frame, eval_metrics, dense, before):
                         if not was_stopped:
@@ -265,8 +270,8 @@ class Trainer:
                     self.counters.next_eval = self.schedule.next_after(self.counters.next_eval)
                 if ts.last:
                     self._end_episode(builder.build())
-                    if self.frame >= self.counters.next_save and cfg.save_every_frames > 0:
-                        self.counters.next_save = self.frame + cfg.save_every_frames
+                    if self.frame >= self.counters.next_save and s.save_every_frames > 0:
+                        self.counters.next_save = self.frame + s.save_every_frames
                         with self._stats.timed("save"):
                             self.save()
                     if self._finished():
@@ -275,9 +280,9 @@ class Trainer:
                     builder.start(ts)
                 with self._stats.timed("act"):
                     action = self.agent.act(ts.observation, self.step, eval_mode=False)
-                update_due = self.step % cfg.agent_update_every_steps == 0
+                update_due = self.step % s.agent_update_every_steps == 0
                 if self.step >= critic_steps and update_due and len(self.replay):
-                    for _ in range(cfg.update_repeat):  # the update-to-data ratio
+                    for _ in range(s.update_repeat):  # the update-to-data ratio
                         self._update(update_actor=self.step >= seed_steps)
                 with self._stats.timed("env"):
                     ts = self.train_env.step(action)
@@ -291,7 +296,7 @@ class Trainer:
         return eval_metrics
 
     def _finished(self) -> bool:
-        return self.frame >= self.cfg.num_train_frames or self.early_stop.stopped
+        return self.frame >= self.settings.num_train_frames or self.early_stop.stopped
 
     def _report_early_stop(self) -> None:
         stop = self.early_stop
@@ -307,7 +312,7 @@ class Trainer:
         return self.early_stop.target_frame
 
     def _final_eval_episodes(self) -> int:
-        return int(self.cfg.final_eval_episodes or self.cfg.num_eval_episodes)
+        return int(self.settings.final_eval_episodes or self.settings.num_eval_episodes)
 
     def _final_eval_done(self) -> bool:
         """Whether the last eval can stand as the final one: at this frame, of at least
@@ -327,13 +332,16 @@ class Trainer:
                 rewarder.transition_rewards if isinstance(rewarder, LearnedRewarder) else None
             )
             batch = self.replay.sample(
-                self.cfg.batch_size, reward_fn, rewarder.replay_scale, self.agent.needs_mc_return
+                self.settings.batch_size,
+                reward_fn,
+                rewarder.replay_scale,
+                self.agent.needs_mc_return,
             )
             expert = None
             if bc_term or learned_reward:
                 if self.expert is None:
                     raise ValueError("the BC term and a learned reward need the demos")
-                expert = self.expert.sample(self.cfg.expert_batch_size)
+                expert = self.expert.sample(self.settings.expert_batch_size)
         metrics: dict[str, float] = {}
         if learned_reward:  # e.g. DAC's discriminator: one step per agent update
             assert isinstance(rewarder, LearnedRewarder) and expert is not None
@@ -405,10 +413,10 @@ class Trainer:
                 "time/fps",
             ]
             elapsed = time.perf_counter() - self._stats.start
-            total = int(self.cfg.num_train_frames)
+            total = int(self.settings.num_train_frames)
             done = progress(self.frame, total, self._start_frame, elapsed)
             print(f"{summary_line('train', self.frame, row, keys)} | frame {done}", flush=True)
-            self.counters.next_log += self.cfg.log_every_frames
+            self.counters.next_log += self.settings.log_every_frames
 
     def close(self) -> None:
         if self._trace is not None:
