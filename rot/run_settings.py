@@ -23,8 +23,7 @@ from typing import Any, ClassVar
 from omegaconf import MISSING
 
 from rot.envs.base import OBS_TYPES
-from rot.errors import ConfigError
-from rot.settings import Number, OneOf, Pattern, Settings, integer, setting
+from rot.settings import Number, OneOf, Pattern, Settings, check_at_most, integer, setting
 
 _BOOL = OneOf((True, False))
 DEVICE = Pattern(
@@ -204,11 +203,7 @@ class TrainSettings(RunSettings):
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        if self.critic_warmup_frames > self.num_seed_frames:
-            raise ConfigError(
-                f"critic_warmup_frames must be <= num_seed_frames={self.num_seed_frames}, "
-                f"got {self.critic_warmup_frames}"
-            )
+        check_at_most(self, "critic_warmup_frames", "num_seed_frames")
 
 
 @dataclass

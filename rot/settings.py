@@ -161,3 +161,12 @@ def check(settings: Any, prefix: str) -> None:
         problem = rule.problem(value)
         if problem is not None:
             raise ConfigError(f"{key} must be {problem}, got {value!r}")
+
+
+def check_at_most(settings: Any, key: str, bound: str) -> None:
+    """Raise :class:`ConfigError` unless field ``key`` of ``settings`` is <= field ``bound``
+    (``agent.target_min_of must be <= agent.num_critics=2, got 3``)."""
+    value, limit = getattr(settings, key), getattr(settings, bound)
+    if value > limit:
+        prefix = f"{settings.prefix}." if settings.prefix else ""
+        raise ConfigError(f"{prefix}{key} must be <= {prefix}{bound}={limit}, got {value}")

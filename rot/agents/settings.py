@@ -15,13 +15,13 @@ from typing import Any, ClassVar
 
 from rot.agents.bc_proposals import SELECTIONS
 from rot.agents.losses import Q_REDUCTIONS
-from rot.errors import ConfigError
 from rot.settings import (
     NON_NEGATIVE,
     Number,
     OneOf,
     Schedule,
     Settings,
+    check_at_most,
     integer,
     positive,
     setting,
@@ -127,11 +127,7 @@ class AgentSettings(Settings):
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        if self.target_min_of > self.num_critics:
-            raise ConfigError(
-                f"agent.target_min_of must be <= agent.num_critics={self.num_critics}, "
-                f"got {self.target_min_of}"
-            )
+        check_at_most(self, "target_min_of", "num_critics")
 
 
 @dataclass
