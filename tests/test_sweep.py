@@ -30,6 +30,9 @@ def test_job_grid_and_the_overrides_bc_pretraining_takes():
         "~save_video",
     ]
     assert pretrain_overrides(job, base) == ["seed=3", "agent.hidden_dim=64", "bc_steps=7"]
+    # keys whose pretrain_bc default is null are BC's too: its demos and where it writes
+    job = ["demo_path=d.npz", "bc_checkpoint=w/bc.pt", "final_eval_episodes=5", "load_bc=true"]
+    assert pretrain_overrides(job, base) == job[:3]
 
 
 def _sweep(tmp_path, *extra):

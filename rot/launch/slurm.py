@@ -126,8 +126,8 @@ class SlurmSweep(Callback):
             # Hydra turns a callback's exceptions into warnings; SystemExit stops the sweep.
             raise SystemExit(
                 f"error: this SLURM sweep mixes obs_type={','.join(sorted(obs_types))}, but its "
-                f"jobs share one set of resources (slurm.<obs_type> in cfgs/common.yaml): send "
-                f"one sweep per obs_type"
+                f"jobs share one set of resources (slurm.<obs_type>, rot/run_settings.py: "
+                f"SlurmSettings): send one sweep per obs_type"
             )
         use_scontrol_states_without_accounting()
 

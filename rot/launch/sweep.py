@@ -18,6 +18,8 @@ from omegaconf import DictConfig, OmegaConf
 
 from rot.launch.multirun import job_overrides
 
+_ABSENT = object()
+
 
 def pretrain_overrides(job: list[str], pretrain_cfg: DictConfig) -> list[str]:
     """The job's overrides that ``pretrain_bc`` also has (task, seed, agent, demos, device, ...);
@@ -29,8 +31,11 @@ def pretrain_overrides(job: list[str], pretrain_cfg: DictConfig) -> list[str]:
             continue
         key, value = item.split("=", 1)
         key = key.lstrip("+")
-        if key.startswith("hydra") or OmegaConf.select(pretrain_cfg, key) is None:
-            continue
+        if (
+            key.startswith("hydra")
+            or OmegaConf.select(pretrain_cfg, key, default=_ABSENT) is _ABSENT
+        ):
+            continue  # a key pretrain_bc has with a null default (demo_path=...) is kept
         keep.append(f"{key}={value}")
     return keep
 

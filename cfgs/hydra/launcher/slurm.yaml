@@ -1,8 +1,9 @@
 # SLURM through submitit (docs/cluster.md):
 #   python scripts/train_rot.py -m hydra/launcher=slurm method=rot,ot seed=1,2,3
-# One job per run, as one job array. Each job's resources follow the sweep's obs_type from
-# `slurm` (rot/run_settings.py: SlurmSettings; slurm.pixels.mem_gb=64 on the command line) (features: one core, no GPU; pixels: a GPU), so a sweep over
-# obs_type is refused: send one command per obs type. Cluster settings go on the command line
+# One job per run, as one job array. Each job's resources follow the sweep's obs_type from the
+# `slurm` keys (rot/run_settings.py: SlurmSettings; features: one core, no GPU; pixels: a GPU;
+# slurm.pixels.mem_gb=64 on the command line), so a sweep over obs_type is refused: send one
+# command per obs type. Cluster settings go on the command line
 # or here: hydra.launcher.partition=<p>, hydra.launcher.account=<a>, hydra.launcher.qos=<q>.
 # Without SLURM accounting, job states come from scontrol instead of sacct (rot/launch/slurm.py:
 # the SlurmSweep callback of train_rot.yaml and pretrain_bc.yaml).
