@@ -11,7 +11,8 @@ names groups after the run directories (``hammer_rot_margin0.05_s1`` -> ``rot_ma
 only runs whose last eval is at frame >= N (a sweep still running), ``--done`` those that
 reached their own ``num_train_frames`` or stopped early (``rot/training/eval_schedule.py``);
 ``--keep <earlier evals.csv>`` keeps that file's runs that the run directories no longer hold
-(``runs/`` lost between sessions).
+(``runs/`` lost between sessions); ``--min-runs N`` keeps only the groups with N runs (a study
+still running: its complete arms).
 """
 
 from __future__ import annotations
@@ -44,6 +45,12 @@ def main() -> None:
         "--keep", type=Path, default=None, help="an earlier tidy CSV: its runs not found here"
     )
     parser.add_argument(
+        "--min-runs",
+        type=int,
+        default=None,
+        help="keep only the groups with at least this many runs (a study's complete arms)",
+    )
+    parser.add_argument(
         "--split",
         nargs="+",
         default=[],
@@ -67,7 +74,32 @@ def main() -> None:
         prefix, other = rest.split(":", 1)
         split[group] = (prefix, other)
     n = tidy.write_tidy(dirs, args.out, group_by, label, rename, args.keep, split)
+    if args.min_runs is not None:
+        kept, dropped = keep_complete_groups(args.out, args.min_runs)
+        n = kept
+        if dropped:
+            print(f"dropped groups with fewer than {args.min_runs} runs: {dropped}")
     print(f"{n} runs -> {args.out}")
+
+
+def keep_complete_groups(path: Path, min_runs: int) -> tuple[int, dict[str, int]]:
+    """Rewrite the tidy CSV at ``path`` without the groups that have fewer than ``min_runs``
+    (task, seed) runs; returns (runs kept, {dropped group: its runs})."""
+    import csv
+    from collections import defaultdict
+
+    with open(path, newline="") as f:
+        reader = csv.DictReader(f)
+        fields, rows = reader.fieldnames, list(reader)
+    runs: dict[str, set] = defaultdict(set)
+    for row in rows:
+        runs[row["group"]].add((row["task"], row["seed"]))
+    dropped = {g: len(r) for g, r in sorted(runs.items()) if len(r) < min_runs}
+    with open(path, "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=fields or [])
+        writer.writeheader()
+        writer.writerows(row for row in rows if row["group"] not in dropped)
+    return sum(len(r) for g, r in runs.items() if g not in dropped), dropped
 
 
 def _last_frame(run_dir: Path) -> int:

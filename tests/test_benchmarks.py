@@ -110,3 +110,23 @@ def test_paper_table_driver_runs_resumes_and_keeps(tmp_path):
         "group,method,suite,task,seed,frame\nrot_paper,rot_paper,metaworld,drawer_close,1,0\n"
     )
     assert "kept drawer_close_rot_paper_s1" in drive(KEEP=str(keep))
+
+
+def test_tidy_keeps_only_the_complete_groups_when_asked(tmp_path):
+    # a study still running commits its complete arms only (levers_pilot's evals.csv)
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(
+        "tidy_results", ROOT / "benchmarks" / "tidy_results.py"
+    )
+    tidy_results = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(tidy_results)
+    path = tmp_path / "evals.csv"
+    rows = ["group,task,seed,frame,success_rate"]
+    rows += [f"rot,{t},{s},{f},0.5" for t in ("a", "b") for s in (1, 2) for f in (0, 10)]
+    rows += [f"new,a,{s},{f},0.7" for s in (1, 2) for f in (0, 10)]  # 2 of its 4 runs
+    path.write_text("\n".join(rows) + "\n")
+    assert tidy_results.keep_complete_groups(path, 4) == (4, {"new": 2})
+    lines = path.read_text().splitlines()
+    assert lines[0] == rows[0] and lines[1:] == rows[1:9]
+    assert tidy_results.keep_complete_groups(path, 4) == (4, {})  # nothing more to drop
