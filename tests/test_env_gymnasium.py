@@ -69,6 +69,19 @@ def test_the_episode_length_comes_from_the_spec_and_the_name_from_the_id():
         assert env.episode_frames == 1000  # InvertedPendulum-v5's max_episode_steps
     finally:
         env.close()
+    # make_kwargs can shorten the time limit: the episode follows it, and may not outlast it
+    short = _cfg("task=gymnasium", "task.env_id=InvertedPendulum-v5",
+                 "+task.make_kwargs.max_episode_steps=200")  # fmt: skip
+    env = make_env(short.suite, short.task, "features", seed=0)
+    try:
+        assert env.episode_frames == 200
+    finally:
+        env.close()
+    long = _cfg("task=hopper", "+task.make_kwargs.max_episode_steps=500")
+    with pytest.raises(
+        ConfigError, match=r"episode_frames must be <= the env's max_episode_steps=500"
+    ):
+        make_env(long.suite, long.task, "features", seed=0)
 
 
 def test_success_is_read_from_info():
@@ -82,6 +95,8 @@ def test_success_is_read_from_info():
             feats, _, success = env.step(np.clip(3.0 * (goal - pos) - 1.0 * vel, -1, 1))
             successes.append(success)
         assert any(successes) and not successes[0]
+        # the goal ends the episode (continuing_task false): the absorbing state keeps its success
+        assert all(successes[successes.index(True) :])
         hopper = GymnasiumEnv("Hopper-v5", seed=0)  # no success in its info: never a success
         hopper.reset()
         assert not any(hopper.step(np.zeros(3))[2] for _ in range(20))
@@ -168,7 +183,17 @@ def test_frames_are_drawn_from_the_state_and_the_rng_state_resumes():
         suite_env = env.suite_env
         frame = suite_env.render()
         assert frame.std() > 0  # something is drawn
-        np.testing.assert_array_equal(suite_env.render_state(suite_env.get_state()), frame)
+        # a fresh env (another seed, another start) draws the same frame from the saved state:
+        # what re-rendering a demo's pixels relies on
+        other = _env(["task=hopper"], obs_type="pixels", seed=9)
+        try:
+            other.reset()
+            assert not np.array_equal(other.suite_env.render(), frame)
+            np.testing.assert_array_equal(
+                other.suite_env.render_state(suite_env.get_state()), frame
+            )
+        finally:
+            other.close()
         state = suite_env.get_rng_state()
         first = env.reset().observation
         suite_env.set_rng_state(state)

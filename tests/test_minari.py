@@ -90,11 +90,12 @@ def test_actions_on_other_bounds_come_back_in_unit_range():
 def _foreign_umaze(lengths, terminated):
     """A dataset of PointMaze_UMaze episodes as another codebase writes it: the env's Dict
     observations and actions, ``infos["success"]``, by Minari's buffers API."""
-    import gymnasium as gym
     import minari
     from minari.data_collector import EpisodeBuffer
 
-    env = gym.make("PointMaze_UMaze-v3", continuing_task=False)
+    from rot.envs.gymnasium_suite import make_gymnasium  # registers gymnasium-robotics' envs
+
+    env = make_gymnasium("PointMaze_UMaze-v3", continuing_task=False)
     buffers, raw = [], []
     for i, (n, end) in enumerate(zip(lengths, terminated, strict=True)):
         obs, _ = env.reset(seed=20 + i)
@@ -130,7 +131,8 @@ def test_a_foreign_dict_dataset_is_flattened_as_the_suite_does_and_padded_when_i
     padded = demos.features[1]
     np.testing.assert_array_equal(padded[7:], np.repeat(padded[6:7], 4, 0))  # the absorbing state
     assert list(demos.rewards[1]) == [0.5] * 6 + [0.0] * 4
-    assert demos.successes[1, 5] and not demos.successes[1, 6:].any()
+    # the absorbing state keeps the success the episode ended with, as the suite's env does
+    assert not demos.successes[1, :5].any() and demos.successes[1, 5:].all()
     assert np.all(demos.actions[1, 6:] == 0)
 
 
@@ -149,6 +151,10 @@ def test_mismatched_datasets_are_refused_in_one_line():
             import_minari("rot/hopper-small-v0", hopper, "gymnasium", "hopper", steps=9)
         with pytest.raises(DemoError, match=r"no local Minari dataset 'rot/none-v0'"):
             import_minari("rot/none-v0", hopper, "gymnasium", "hopper", steps=4)
+        with pytest.raises(DemoError, match=r"a local Minari dataset 'rot/hopper-small-v0' exists"):
+            export_minari(_demos(hopper, n=1, t=4), "rot/hopper-small-v0", hopper)
+        with pytest.raises(DemoError, match=r"is not a Minari dataset"):
+            import_minari(ROOT / "cfgs", hopper, "gymnasium", "hopper", steps=4)
         walker = GymnasiumEnv("Walker2d-v5", seed=0)  # the same id check off: spaces decide
         try:
             walker.env_id = "Hopper-v5"
@@ -159,6 +165,51 @@ def test_mismatched_datasets_are_refused_in_one_line():
     finally:
         hopper.close()
         maze.close()
+
+
+def test_a_dataset_on_other_action_bounds_or_a_foreign_flattening_is_refused():
+    # actions recorded under a rescaling wrapper would be mapped with the wrong bounds; a Dict
+    # env's observations flattened by another tool have an order nothing here can check
+    import gymnasium as gym
+    import minari
+    from minari.data_collector import EpisodeBuffer
+
+    from rot.data.minari_io import import_minari
+
+    maze = GymnasiumEnv("PointMaze_UMaze-v3", seed=0, make_kwargs=UMAZE)
+    try:
+        spec = maze._env.spec
+        obs = np.zeros((5, maze.features_dim), np.float32)
+        buffer = EpisodeBuffer(
+            id=0, seed=0, observations=obs, actions=np.zeros((4, 2), np.float32),
+            rewards=[0.0] * 4, terminations=[False] * 4, truncations=[False] * 3 + [True],
+            infos={},
+        )  # fmt: skip
+        flat = gym.spaces.Box(-np.inf, np.inf, (maze.features_dim,), np.float32)
+        minari.create_dataset_from_buffers(
+            "other/flat-v0", [buffer], env=spec, observation_space=flat,
+            action_space=maze._env.action_space, description="flattened elsewhere",
+        )  # fmt: skip
+        with pytest.raises(DemoError, match="observation space .* differs from the env's"):
+            import_minari("other/flat-v0", maze, "gymnasium", "point_maze", steps=4)
+        wide = gym.spaces.Box(-2.0, 2.0, (2,), np.float32)  # the env's are [-1, 1]
+        minari.create_dataset_from_buffers(
+            "other/wide-v0", [_with_dict_obs(buffer, maze)], env=spec,
+            observation_space=maze._env.observation_space, action_space=wide,
+        )  # fmt: skip
+        with pytest.raises(DemoError, match="action space .* differs from the env's"):
+            import_minari("other/wide-v0", maze, "gymnasium", "point_maze", steps=4)
+    finally:
+        maze.close()
+
+
+def _with_dict_obs(buffer, env):
+    """``buffer`` with the env's own Dict observations (5 of its first reset's)."""
+    import dataclasses
+
+    obs, _ = env._env.reset(seed=0)
+    stacked = {k: np.repeat(np.asarray(v)[None], 5, 0) for k, v in obs.items()}
+    return dataclasses.replace(buffer, observations=stacked)
 
 
 def test_bc_then_rot_on_an_imported_dataset(tmp_path):
@@ -234,3 +285,13 @@ def test_states_come_from_recorded_qpos_and_qvel():
         np.testing.assert_array_equal(env.render_state(demos.states[0][-1]), frames[-1])
     finally:
         env.close()
+
+
+def test_a_minari_task_needs_one_agent_step_per_env_step():
+    from rot.data.minari_io import task_env
+    from rot.errors import ConfigError
+
+    with initialize_config_dir(config_dir=CFGS, version_base="1.3"):
+        cfg = compose("minari", ["dataset=x", "suite.action_repeat=2"])
+    with pytest.raises(ConfigError, match=r"^suite.action_repeat must be 1 for a Minari dataset"):
+        task_env(cfg)

@@ -10,10 +10,12 @@ task's env spec (with its ``make_kwargs``).
 
 In (:func:`import_minari`): a local dataset (an id under ``MINARI_DATASETS_PATH``, or a path)
 into our schema, checked against the task's env: its env id, its observation space (the env's own,
-flattened as the suite does, or our exported ``Box`` of the features) and its action space, else
-one :class:`~rot.data.demos.DemoError` line. Actions are mapped back to ``[-1, 1]``. Episodes
+flattened as the suite does; a ``Box`` of the features for a ``Box`` env, or for a ``Dict`` env only
+from our own export, whose description names the keys) and its action space, bounds included,
+else one :class:`~rot.data.demos.DemoError` line. Actions are mapped back to ``[-1, 1]``. Episodes
 must have the task's ``T`` steps: one that terminated earlier is padded with its absorbing state
-(the last observation, reward 0, zero action: what the suite's env does after a termination); a
+(the last observation, reward 0, zero action, the success it ended with: what the suite's env
+does after a termination); a
 shorter one that was truncated is dropped; a longer one is cut to ``T``. Successes come from
 ``infos["is_success"]`` or ``infos["success"]`` (else none); states from ``infos["state"]``, or
 from ``infos["qpos"]`` and ``infos["qvel"]`` of every observation (else none: pixels cannot be
@@ -32,19 +34,42 @@ from rot.data.demos import DemoError, Demos
 from rot.envs.gymnasium_suite import GymnasiumEnv
 
 
+def _minari():
+    """The ``minari`` module, or one :class:`~rot.errors.ConfigError` line saying how to get it."""
+    try:
+        import minari
+    except ImportError:
+        from rot.errors import ConfigError
+
+        raise ConfigError(
+            "Minari is not installed: pip install -e '.[minari]' (the optional extra)"
+        ) from None
+    return minari
+
+
 def _open(dataset: str | Path):
     """A local dataset by path (its folder or its ``data`` folder) or by id."""
-    import minari
-
+    minari = _minari()
     path = Path(dataset)
     if path.exists():
         data = path / "data" if (path / "data").is_dir() else path
-        return minari.MinariDataset(data)
+        try:
+            return minari.MinariDataset(data)
+        except Exception as e:
+            raise DemoError(f"{path} is not a Minari dataset: {e}") from None
     try:
         return minari.load_dataset(str(dataset), download=False)
     except Exception as e:
         root = os.environ.get("MINARI_DATASETS_PATH", "~/.minari/datasets")
         raise DemoError(f"no local Minari dataset {dataset!r} (under {root}): {e}") from None
+
+
+_EXPORTED = "expert demos exported by rot: observations are the features rot trains on ({keys})"
+"""Our exports' description: it names the Dict keys the features concatenate (None: a Box)."""
+
+
+def _description(ds) -> str | None:
+    return ds.storage.metadata.get("description")
 
 
 def _unit_actions(actions: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
@@ -70,10 +95,19 @@ def import_minari(
         raise DemoError(f"{where} is of env {spec.id}, the task's is {env.env_id}")
     obs_space, act_space = ds.observation_space, ds.action_space
     env_obs, env_act = env._env.observation_space, env._env.action_space
-    ours = getattr(obs_space, "shape", None) == (env.features_dim,)
+    # a Box of the features: for a Box env, its observations; for a Dict env, the flattened
+    # features only from our own export, which names its keys (another tool's order is unknown)
+    ours = (
+        obs_space != env_obs
+        and getattr(obs_space, "shape", None) == (env.features_dim,)
+        and (env._keys is None or _description(ds) == _EXPORTED.format(keys=env._keys))
+    )
     if obs_space != env_obs and not ours:
         raise DemoError(f"{where}: observation space {obs_space} differs from the env's {env_obs}")
-    if getattr(act_space, "shape", None) != env_act.shape:
+    same_bounds = getattr(act_space, "shape", None) == env_act.shape and all(
+        np.array_equal(getattr(act_space, b), getattr(env_act, b)) for b in ("low", "high")
+    )
+    if not same_bounds:  # actions on other bounds (a rescaling wrapper) would be mis-mapped
         raise DemoError(f"{where}: action space {act_space} differs from the env's {env_act}")
     low, high = np.asarray(env_act.low, np.float64), np.asarray(env_act.high, np.float64)
     metadata = ds.storage.get_episode_metadata(ds.episode_indices)
@@ -98,13 +132,16 @@ def import_minari(
         rewards = np.asarray(episode.rewards, np.float32)
         state = _states(infos, env, n)
         pad = max(0, steps - n)
-        if pad:  # the absorbing state: the last observation, no reward, no action, no success
+        if pad:  # the absorbing state: the last observation, no reward, no action, and the
+            # success the episode ended with (the suite's env holds it too)
             feats = np.concatenate([feats, np.repeat(feats[-1:], pad, 0)])
             actions = np.concatenate([actions, np.zeros((pad, actions.shape[1]), np.float32)])
             rewards = np.concatenate([rewards, np.zeros(pad, np.float32)])
-            success = np.concatenate([success, np.zeros(pad, bool)])
+            success = np.concatenate([success, np.full(pad, bool(n and success[-1]))])
             if state is not None:
                 state = np.concatenate([state, np.repeat(np.asarray(state)[-1:], pad, 0)])
+        if meta.get("seed") is None and env._keys is not None:
+            state = None  # a goal env's goal is set by its reset seed, not in the state
         kept["features"].append(feats[: steps + 1])
         kept["actions"].append(actions[:steps])
         kept["rewards"].append(rewards[:steps])
@@ -153,8 +190,15 @@ def _at(obs: Any, t: int) -> Any:
 def export_minari(demos: Demos, dataset_id: str, env: GymnasiumEnv):
     """Write ``demos`` as the Minari dataset ``dataset_id`` (module docstring); returns it."""
     import gymnasium as gym
-    import minari
+
+    minari = _minari()
     from minari.data_collector import EpisodeBuffer
+
+    if dataset_id in minari.list_local_datasets():
+        raise DemoError(
+            f"a local Minari dataset {dataset_id!r} exists already: pick another id, or "
+            f"remove it (minari delete {dataset_id})"
+        )
 
     act_space = env._env.action_space
     low, high = np.asarray(act_space.low, np.float64), np.asarray(act_space.high, np.float64)
@@ -189,8 +233,7 @@ def export_minari(demos: Demos, dataset_id: str, env: GymnasiumEnv):
         author="rot",
         author_email="n/a",
         code_permalink="https://github.com/ (the rot repository)",
-        description=f"{demos.suite}/{demos.task} expert demos exported by rot: observations are "
-        "the features rot trains on",
+        description=_EXPORTED.format(keys=env._keys),
         data_format="hdf5",
     )
 
@@ -204,6 +247,11 @@ def task_env(cfg) -> tuple[GymnasiumEnv, int]:
     if cfg.suite.name != "gymnasium":
         raise ConfigError(
             f"Minari datasets pair with gymnasium envs: suite=gymnasium, not {cfg.suite.name}"
+        )
+    if cfg.suite.action_repeat != 1:
+        raise ConfigError(
+            "suite.action_repeat must be 1 for a Minari dataset (one agent step per recorded "
+            f"env step), got {cfg.suite.action_repeat}"
         )
     env = make_env(cfg.suite, cfg.task, "features", seed=0)
     suite_env = env.suite_env

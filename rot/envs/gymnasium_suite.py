@@ -44,12 +44,14 @@ def make_gymnasium(env_id: str, **kwargs: Any):
         raise ConfigError(f"task.env_id={env_id!r}: {e}") from None
 
 
-def episode_steps(env_id: str) -> int | None:
-    """The env spec's ``max_episode_steps`` (None: the spec sets none)."""
-    import gymnasium as gym
-
-    make_gymnasium(env_id).close()  # registers, and checks the id
-    return gym.spec(env_id).max_episode_steps
+def episode_steps(env_id: str, **make_kwargs: Any) -> int | None:
+    """The ``max_episode_steps`` of the env as ``make_kwargs`` make it (its spec's, or theirs;
+    None: neither sets one)."""
+    env = make_gymnasium(env_id, **make_kwargs)  # registers, and checks the id
+    try:
+        return env.spec.max_episode_steps if env.spec is not None else None
+    finally:
+        env.close()
 
 
 def flatten_keys(space, obs_keys: list[str] | None) -> list[str] | None:
@@ -121,6 +123,7 @@ class GymnasiumEnv(SuiteEnv):
         self._last: np.ndarray | None = None  # the features an absorbing state repeats
         self._obs: Any = None  # the env's last observation (the scripted expert reads it)
         self._done = False
+        self._ended_success = False  # the absorbing state's success (a goal reached stays so)
 
     def _features(self, obs) -> np.ndarray:
         if self._keys is None:
@@ -137,20 +140,22 @@ class GymnasiumEnv(SuiteEnv):
         obs, _ = self._env.reset(seed=self._seed)
         self._seed = None
         self._done = False
+        self._ended_success = False
         self._obs = obs
         self._last = self._features(obs)
         return self._last
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool]:
-        if self._done:  # absorbing: the last observation, no reward, no success
+        if self._done:  # absorbing: the last observation, no reward, the success it ended with
             assert self._last is not None
-            return self._last, 0.0, False
+            return self._last, 0.0, self._ended_success
         obs, reward, terminated, _, info = self._env.step(self.action(action))
         self._done = bool(terminated)
         self._obs = obs
         self._last = self._features(obs)
-        success = info.get("is_success", info.get("success", False))
-        return self._last, float(reward), bool(success)
+        success = bool(info.get("is_success", info.get("success", False)))
+        self._ended_success = success
+        return self._last, float(reward), success
 
     def expert_action(self) -> np.ndarray:
         """A scripted expert where the env family has one: gymnasium-robotics' point mazes (a

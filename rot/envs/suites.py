@@ -206,13 +206,19 @@ class Gymnasium(Suite):
     def episode_frames(self, task_cfg) -> int:
         from rot.envs.gymnasium_suite import episode_steps
 
+        limit = episode_steps(task_cfg.env_id, **dict(task_cfg.get("make_kwargs") or {}))
         frames = task_cfg.get("episode_frames")
         if frames is None:
-            frames = episode_steps(task_cfg.env_id)
+            frames = limit
         if frames is None:
             raise ConfigError(
                 f"task.env_id={task_cfg.env_id}: its spec sets no max_episode_steps; "
                 "set task.episode_frames"
+            )
+        if limit is not None and frames > limit:
+            raise ConfigError(
+                f"task.episode_frames must be <= the env's max_episode_steps={limit} (its time "
+                f"limit ends the episode first), got {frames}"
             )
         return int(frames)
 
