@@ -10,6 +10,10 @@ The rule, as code (:func:`pick`):
 3. candidates: the eligible arms with the two highest last-3 IQMs;
 4. ties (to 2 decimals) go to the cheaper arm (``--cost arm=ms`` per update; unknown: last).
 
+No candidate is named while the CSV is partial: every arm of ``--arms`` must be in it with
+``--runs`` runs (the pilot commits its finished runs as they come, so ``runs/`` can be lost
+between sessions; :func:`partial`).
+
 With ``--ema GROUP_EMA`` also the EMA eval actor's effect on the same runs (``tidy_results.py
 --split rot=live_:rot_ema``): the jitter (mean |change| between consecutive regular evals after
 the first update) and the lag (mean EMA - live over those evals) of each.
@@ -72,6 +76,13 @@ def pick(table: dict[str, dict[str, float]], baseline: str, cost: dict[str, floa
     return sorted(eligible, key=key)[:2]
 
 
+def partial(table: dict[str, dict[str, float]], arms: list[str], runs: int) -> list[str]:
+    """The arms of ``arms`` missing from ``table`` or with fewer than ``runs`` runs, as
+    ``"arm (k of runs)"``; empty when the pilot is complete."""
+    have = {a: int(s["runs"]) for a, s in table.items()}
+    return [f"{a} ({have.get(a, 0)} of {runs})" for a in arms if have.get(a, 0) < runs]
+
+
 def ema_effect(runs, live: str, ema: str) -> str:
     """Jitter and lag of the EMA actor against the live one, on the same runs."""
     by = {(r.method, r.task, r.seed): r for r in runs}
@@ -105,6 +116,8 @@ def main() -> None:
     parser.add_argument("--cost", nargs="+", default=[], help="arm=ms per update, for ties")
     parser.add_argument("--ema", default=None, help="the EMA group of the baseline's runs")
     parser.add_argument("--reps", type=int, default=2000)
+    parser.add_argument("--arms", nargs="+", default=[], help="every arm of the pilot")
+    parser.add_argument("--runs", type=int, default=9, help="runs per arm when complete")
     args = parser.parse_args()
     runs = tidy.load_runs([args.path])
     ema_runs = [r for r in runs if r.method == args.ema]
@@ -117,8 +130,12 @@ def main() -> None:
             f"| {arm} | {s['runs']:.0f} | {s['worst_drop']:.2f} | {s['median_drop']:.2f} | "
             f"{s['last3']:.2f} [{s['last3_low']:.2f}, {s['last3_high']:.2f}] | {s['final']:.2f} |"
         )
-    chosen = pick(table, args.baseline, cost)
-    print(f"\ncandidates by the rule: {', '.join(chosen) if chosen else 'none'}")
+    missing = partial(table, sorted(set(args.arms) | set(table)), args.runs)
+    if missing:
+        print(f"\npartial, no candidate named: {', '.join(missing)}")
+    else:
+        chosen = pick(table, args.baseline, cost)
+        print(f"\ncandidates by the rule: {', '.join(chosen) if chosen else 'none'}")
     if ema_runs:
         print(ema_effect(runs, args.baseline, args.ema))
 

@@ -78,6 +78,16 @@ def test_candidate_rule_by_hand():
     assert pick(table, "rot", {"a": 9.0, "b": 3.0}) == ["b", "a"]  # 0.70 = 0.70: cheaper first
 
 
+def test_candidate_rule_waits_for_every_arm():
+    """A partial pilot CSV (an arm short of its runs, or absent) names no candidate."""
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from pick_candidates import partial
+
+    table = {"rot": {"runs": 9.0}, "a": {"runs": 9.0}, "b": {"runs": 4.0}}
+    assert partial(table, ["rot", "a", "b", "c"], 9) == ["b (4 of 9)", "c (0 of 9)"]
+    assert partial(table, ["rot", "a"], 9) == []
+
+
 @pytest.mark.slow
 def test_paper_table_driver_runs_resumes_and_keeps(tmp_path):
     """benchmarks/paper_table.sh end to end at a tiny size: BC, the run, a rerun that finds it
