@@ -72,6 +72,51 @@ def test_round_trip_gives_identical_arrays_and_minari_reads_it():
         np.testing.assert_array_equal(getattr(back, name), getattr(demos, name), err_msg=name)
 
 
+def test_an_episode_that_terminated_ends_there_and_comes_back_padded():
+    """Hopper with its early termination: the absorbing tail the suite pads with is left out of the
+    export (the episode ends terminated, the others truncated at T), and comes back on import with
+    zero actions (the env ignored the ones recorded there); everything else is identical."""
+    import minari
+
+    from rot.data.minari_io import absorbing_from, export_minari, import_minari
+
+    env = GymnasiumEnv("Hopper-v5", seed=0)  # terminate_when_unhealthy: the default, true
+    try:
+        demos = _demos(env, n=2, t=80)
+        ends = [absorbing_from(demos.features[i], demos.rewards[i], demos.states[i]) for i in (0, 1)]
+        assert all(k is not None and 1 < k < 80 for k in ends), ends  # random actions fall
+        export_minari(demos, "rot/hopper-falls-v0", env)
+        for episode, k in zip(minari.load_dataset("rot/hopper-falls-v0").iterate_episodes(), ends):
+            assert len(episode.actions) == k and len(episode.observations) == k + 1
+            assert episode.terminations[-1] and not episode.truncations.any()
+            assert not episode.terminations[:-1].any()
+        back = import_minari("rot/hopper-falls-v0", env, "gymnasium", "hopper", steps=80)
+    finally:
+        env.close()
+    for name in ("features", "rewards", "successes", "seeds", "states"):
+        np.testing.assert_array_equal(getattr(back, name), getattr(demos, name), err_msg=name)
+    for i, k in enumerate(ends):
+        np.testing.assert_allclose(back.actions[i, :k], demos.actions[i, :k], atol=1e-6)
+        assert not back.actions[i, k:].any()
+
+
+def test_absorbing_from_by_hand():
+    f = np.array([[0.0], [1.0], [2.0], [2.0], [2.0]], np.float32)  # T = 4
+    assert absorbing_from_(f, np.array([1.0, 1.0, 0.0, 0.0])) == 2
+    assert absorbing_from_(f, np.array([1.0, 1.0, 0.5, 0.0])) == 3  # a reward: not absorbing
+    assert absorbing_from_(f, np.array([1.0, 1.0, 1.0, 1.0])) is None
+    states = np.array([[0.0], [1.0], [2.0], [2.5], [2.5]])  # the state still moved at step 2
+    assert absorbing_from_(f, np.array([1.0, 1.0, 0.0, 0.0]), states) == 3
+    # a still episode with no reward: one real step (that terminated), then the tail
+    assert absorbing_from_(np.zeros((3, 1), np.float32), np.zeros(2)) == 1
+
+
+def absorbing_from_(*args):
+    from rot.data.minari_io import absorbing_from
+
+    return absorbing_from(*args)
+
+
 def test_actions_on_other_bounds_come_back_in_unit_range():
     from rot.data.minari_io import export_minari, import_minari
 

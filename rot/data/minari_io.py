@@ -6,7 +6,11 @@ Out (:func:`export_minari`): our demos of a ``suite=gymnasium`` task as a Minari
 the flattened features this project trains on), the actions on the env's bounds, the env reward,
 ``infos["success"]`` ``(T,)`` and, where the demos hold them, ``infos["state"]`` ``(T+1, S)``
 (the simulator states pixels are re-rendered from), each episode's collection seed, and the
-task's env spec (with its ``make_kwargs``).
+task's env spec (with its ``make_kwargs``). An episode that terminated early ends there, with
+``terminations[-1]`` true: its absorbing tail (:func:`absorbing_from`: the observation, and the
+state where there is one, repeated bit for bit with reward 0 to the end) is left out; the others
+run the task's ``T`` steps and end truncated. Importing the export pads the tail back, with zero
+actions (the env ignored the actions recorded there).
 
 In (:func:`import_minari`): a local dataset (an id under ``MINARI_DATASETS_PATH``, or a path)
 into our schema, checked against the task's env: its env id, its observation space (the env's own,
@@ -187,6 +191,26 @@ def _at(obs: Any, t: int) -> Any:
     return obs[t]
 
 
+def absorbing_from(
+    features: np.ndarray, rewards: np.ndarray, states: np.ndarray | None = None
+) -> int | None:
+    """The step ``k`` (``1 <= k < T``) from which an episode is the suite's absorbing state, or
+    None: ``features[k:]`` ``(T+1-k, d)`` all equal ``features[k]`` bit for bit, ``rewards[k:]``
+    ``(T-k,)`` all 0, and, given ``states`` ``(T+1, S)``, ``states[k:]`` all equal ``states[k]``.
+    That is what :class:`GymnasiumEnv` returns after a termination at step ``k``; a live
+    simulation does not repeat its state exactly with no reward."""
+    t = len(rewards)
+    k = t
+    while (
+        k > 1
+        and rewards[k - 1] == 0
+        and np.array_equal(features[k - 1], features[k])
+        and (states is None or np.array_equal(states[k - 1], states[k]))
+    ):
+        k -= 1
+    return k if k < t else None
+
+
 def export_minari(demos: Demos, dataset_id: str, env: GymnasiumEnv):
     """Write ``demos`` as the Minari dataset ``dataset_id`` (module docstring); returns it."""
     import gymnasium as gym
@@ -205,19 +229,23 @@ def export_minari(demos: Demos, dataset_id: str, env: GymnasiumEnv):
     n, t = demos.actions.shape[:2]
     buffers = []
     for i in range(n):
-        infos: dict[str, np.ndarray] = {"success": demos.successes[i].astype(bool)}
-        if demos.states is not None:
-            infos["state"] = demos.states[i]
-        actions = low + (demos.actions[i].astype(np.float64) + 1.0) * 0.5 * (high - low)
+        states = None if demos.states is None else demos.states[i]
+        k = absorbing_from(demos.features[i], demos.rewards[i], states)
+        ended = k is not None
+        k = t if k is None else k  # the steps the env ran
+        infos: dict[str, np.ndarray] = {"success": demos.successes[i, :k].astype(bool)}
+        if states is not None:
+            infos["state"] = states[: k + 1]
+        actions = low + (demos.actions[i, :k].astype(np.float64) + 1.0) * 0.5 * (high - low)
         buffers.append(
             EpisodeBuffer(
                 id=i,
                 seed=int(demos.seeds[i]),
-                observations=demos.features[i].astype(np.float32),
+                observations=demos.features[i, : k + 1].astype(np.float32),
                 actions=actions.astype(act_space.dtype),
-                rewards=list(demos.rewards[i].astype(np.float64)),
-                terminations=[False] * t,
-                truncations=[False] * (t - 1) + [True],
+                rewards=list(demos.rewards[i, :k].astype(np.float64)),
+                terminations=[False] * (k - 1) + [ended],
+                truncations=[False] * (k - 1) + [not ended],
                 infos=infos,
             )
         )
