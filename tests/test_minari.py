@@ -83,10 +83,11 @@ def test_an_episode_that_terminated_ends_there_and_comes_back_padded():
     env = GymnasiumEnv("Hopper-v5", seed=0)  # terminate_when_unhealthy: the default, true
     try:
         demos = _demos(env, n=2, t=80)
-        ends = [absorbing_from(demos.features[i], demos.rewards[i], demos.states[i]) for i in (0, 1)]
+        ends = [absorbing_from(f, r, st) for f, r, st in zip(*demos_arrays(demos), strict=True)]
         assert all(k is not None and 1 < k < 80 for k in ends), ends  # random actions fall
         export_minari(demos, "rot/hopper-falls-v0", env)
-        for episode, k in zip(minari.load_dataset("rot/hopper-falls-v0").iterate_episodes(), ends):
+        episodes = minari.load_dataset("rot/hopper-falls-v0").iterate_episodes()
+        for episode, k in zip(episodes, ends, strict=True):
             assert len(episode.actions) == k and len(episode.observations) == k + 1
             assert episode.terminations[-1] and not episode.truncations.any()
             assert not episode.terminations[:-1].any()
@@ -109,6 +110,10 @@ def test_absorbing_from_by_hand():
     assert absorbing_from_(f, np.array([1.0, 1.0, 0.0, 0.0]), states) == 3
     # a still episode with no reward: one real step (that terminated), then the tail
     assert absorbing_from_(np.zeros((3, 1), np.float32), np.zeros(2)) == 1
+
+
+def demos_arrays(demos: Demos):
+    return demos.features, demos.rewards, demos.states
 
 
 def absorbing_from_(*args):
