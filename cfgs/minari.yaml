@@ -7,6 +7,7 @@ defaults:
   - minari_schema
   - suite: gymnasium
   - task: hopper
+  - override hydra/job_logging: stdout   # no <script>.log in the working directory
   - _self_
 
 hydra:

@@ -258,6 +258,9 @@ class MinariSettings(Settings):
     dataset: str = setting(MISSING, "import: a local dataset id or path; export: the new id")
     demo_dir: str = setting("expert_demos", _DEMO_DIR)
     demo_path: str | None = setting(None, _DEMO_PATH + " (import writes it, export reads it)")
+    overwrite: bool = setting(
+        False, "import: replace a demo file that exists (else refused)", _BOOL
+    )
     debug: bool = setting(False, _DEBUG, _BOOL)
 
     prefix: ClassVar[str] = ""

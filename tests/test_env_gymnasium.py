@@ -85,7 +85,8 @@ def test_the_episode_length_comes_from_the_spec_and_the_name_from_the_id():
 
 
 def test_success_is_read_from_info():
-    # a PD controller drives the point to the goal: info["is_success"] reaches the agent's success
+    # a PD controller drives the point to the goal: info["success"] (PointMaze's key) reaches the
+    # agent's success; FetchReach's info["is_success"] (gymnasium-robotics' goal envs) too
     env = GymnasiumEnv("PointMaze_UMaze-v3", seed=0, make_kwargs=UMAZE)
     try:
         feats = env.reset()
@@ -97,6 +98,16 @@ def test_success_is_read_from_info():
         assert any(successes) and not successes[0]
         # the goal ends the episode (continuing_task false): the absorbing state keeps its success
         assert all(successes[successes.index(True) :])
+        reach = GymnasiumEnv("FetchReach-v4", seed=0)
+        try:
+            feats, reached = reach.reset(), []
+            for _ in range(30):  # the gripper (features 0-2) toward the goal (the last 3)
+                move = np.clip(10.0 * (feats[-3:] - feats[:3]), -1, 1)
+                feats, _, success = reach.step(np.append(move, 0.0))  # gripper: no change
+                reached.append(success)
+            assert reached[-1] and not reached[0]
+        finally:
+            reach.close()
         hopper = GymnasiumEnv("Hopper-v5", seed=0)  # no success in its info: never a success
         hopper.reset()
         assert not any(hopper.step(np.zeros(3))[2] for _ in range(20))
@@ -164,6 +175,8 @@ def test_refusals_are_one_clear_line():
         GymnasiumEnv("NoSuchEnv-v0", seed=0)
     with pytest.raises(ConfigError, match="actions must be a flat Box"):
         GymnasiumEnv("CartPole-v1", seed=0)  # discrete actions
+    with pytest.raises(ConfigError, match=r"^task.make_kwargs=\{'wings': 2\} for Hopper-v5: "):
+        GymnasiumEnv("Hopper-v5", seed=0, make_kwargs={"wings": 2})
     env = GymnasiumEnv("Pendulum-v1", seed=0)
     try:
         env.reset()

@@ -137,18 +137,20 @@ def test_actions_on_other_bounds_come_back_in_unit_range():
         env.close()
 
 
-def _foreign_umaze(lengths, terminated):
+def _foreign_umaze(lengths, terminated, seeds=None, name="other/umaze-v0", **make_kwargs):
     """A dataset of PointMaze_UMaze episodes as another codebase writes it: the env's Dict
-    observations and actions, ``infos["success"]``, by Minari's buffers API."""
+    observations and actions, ``infos["success"]``, by Minari's buffers API; the env made with
+    ``make_kwargs`` (default: the task's, ``continuing_task=False``) and its spec recorded."""
     import minari
     from minari.data_collector import EpisodeBuffer
 
     from rot.envs.gymnasium_suite import make_gymnasium  # registers gymnasium-robotics' envs
 
-    env = make_gymnasium("PointMaze_UMaze-v3", continuing_task=False)
+    env = make_gymnasium("PointMaze_UMaze-v3", **(make_kwargs or UMAZE))
+    seeds = seeds or [20 + i for i in range(len(lengths))]
     buffers, raw = [], []
     for i, (n, end) in enumerate(zip(lengths, terminated, strict=True)):
-        obs, _ = env.reset(seed=20 + i)
+        obs, _ = env.reset(seed=seeds[i] % 2**32)
         seq = [obs]
         actions = np.random.default_rng(i).uniform(-1, 1, (n, 2)).astype(np.float32)
         for a in actions:
@@ -156,11 +158,11 @@ def _foreign_umaze(lengths, terminated):
         stacked = {k: np.stack([o[k] for o in seq]) for k in seq[0]}
         raw.append(stacked)
         buffers.append(EpisodeBuffer(
-            id=i, seed=20 + i, observations=stacked, actions=actions, rewards=[0.5] * n,
+            id=i, seed=seeds[i], observations=stacked, actions=actions, rewards=[0.5] * n,
             terminations=[False] * (n - 1) + [end], truncations=[False] * (n - 1) + [not end],
             infos={"success": np.array([False] * (n - 1) + [end])},
         ))  # fmt: skip
-    minari.create_dataset_from_buffers("other/umaze-v0", buffers, env="PointMaze_UMaze-v3")
+    minari.create_dataset_from_buffers(name, buffers, env=env.spec)
     env.close()
     return raw
 
@@ -205,15 +207,64 @@ def test_mismatched_datasets_are_refused_in_one_line():
             export_minari(_demos(hopper, n=1, t=4), "rot/hopper-small-v0", hopper)
         with pytest.raises(DemoError, match=r"is not a Minari dataset"):
             import_minari(ROOT / "cfgs", hopper, "gymnasium", "hopper", steps=4)
-        walker = GymnasiumEnv("Walker2d-v5", seed=0)  # the same id check off: spaces decide
-        try:
-            walker.env_id = "Hopper-v5"
-            with pytest.raises(DemoError, match="observation space .* differs from the env's"):
-                import_minari("rot/hopper-small-v0", walker, "gymnasium", "hopper", steps=4)
+        falls = GymnasiumEnv("Hopper-v5", seed=0, make_kwargs={"terminate_when_unhealthy": True})
+        try:  # the same id, another env behind it: its make kwargs are compared
+            with pytest.raises(
+                DemoError,
+                match=r"made with Hopper-v5 kwargs \{\}, the task's are "
+                r"\{'terminate_when_unhealthy': True\} \(task.make_kwargs\)$",
+            ):
+                import_minari("rot/hopper-small-v0", falls, "gymnasium", "hopper", steps=4)
         finally:
-            walker.close()
+            falls.close()
     finally:
         hopper.close()
+        maze.close()
+
+
+def test_a_dataset_of_the_same_env_id_with_other_kwargs_or_spaces_is_refused():
+    import gymnasium as gym
+    import minari
+    from minari.data_collector import EpisodeBuffer
+
+    from rot.data.minari_io import import_minari
+
+    _foreign_umaze([4], [False], name="other/continuing-v0", continuing_task=True)
+    maze = GymnasiumEnv("PointMaze_UMaze-v3", seed=0, make_kwargs=UMAZE)
+    hopper = GymnasiumEnv("Hopper-v5", seed=0)
+    try:  # a continuing maze (the goal does not end the episode): not the task's env
+        kwargs = r"kwargs .*'continuing_task': True.*'continuing_task': False"
+        with pytest.raises(DemoError, match=kwargs):
+            import_minari("other/continuing-v0", maze, "gymnasium", "point_maze", steps=4)
+        wide = gym.spaces.Box(-np.inf, np.inf, (12,), np.float64)  # Hopper's are 11 wide
+        buffer = EpisodeBuffer(
+            id=0, seed=0, observations=np.zeros((5, 12)), actions=np.zeros((4, 3), np.float32),
+            rewards=[0.0] * 4, terminations=[False] * 4, truncations=[False] * 3 + [True],
+        )  # fmt: skip
+        minari.create_dataset_from_buffers(
+            "other/hopper-wide-v0", [buffer], env=hopper._env.spec, observation_space=wide,
+            action_space=hopper._env.action_space,
+        )  # fmt: skip
+        with pytest.raises(DemoError, match="observation space .* differs from the env's"):
+            import_minari("other/hopper-wide-v0", hopper, "gymnasium", "hopper", steps=4)
+    finally:
+        maze.close()
+        hopper.close()
+
+
+def test_seeds_beyond_int64_and_states_of_the_wrong_length():
+    # Minari's DataCollector draws 64-bit seeds: those our demos cannot hold count as none (the
+    # episode's index instead, and a goal env's states dropped: its goal came from that seed)
+    from rot.data.minari_io import _states, import_minari
+
+    _foreign_umaze([5, 5], [False, False], seeds=[2**63 + 5, 3])
+    maze = GymnasiumEnv("PointMaze_UMaze-v3", seed=0, make_kwargs=UMAZE)
+    try:
+        demos = import_minari("other/umaze-v0", maze, "gymnasium", "point_maze", steps=5)
+        assert list(demos.seeds) == [0, 3] and demos.states is None
+        with pytest.raises(DemoError, match=r"holds 3 states for an episode of 4 steps \(want 5\)"):
+            _states({"state": np.zeros((3, 7))}, maze, 4)
+    finally:
         maze.close()
 
 
@@ -345,3 +396,33 @@ def test_a_minari_task_needs_one_agent_step_per_env_step():
         cfg = compose("minari", ["dataset=x", "suite.action_repeat=2"])
     with pytest.raises(ConfigError, match=r"^suite.action_repeat must be 1 for a Minari dataset"):
         task_env(cfg)
+
+
+def test_an_env_of_the_users_own_module_by_module_and_id(tmp_path, monkeypatch):
+    # an env no installed package registers: task.env_id=<module>:<id> imports the module first
+    # (gymnasium.make's form); the dataset's spec holds the plain id, which is what is compared
+    import minari
+    from minari.data_collector import EpisodeBuffer
+
+    from rot.data.minari_io import import_minari
+
+    (tmp_path / "my_envs.py").write_text(
+        "import gymnasium\n"
+        "gymnasium.register('MyPendulum-v0', 'gymnasium.envs.classic_control.pendulum:PendulumEnv',"
+        " max_episode_steps=6)\n"
+    )
+    monkeypatch.syspath_prepend(str(tmp_path))
+    env = GymnasiumEnv("my_envs:MyPendulum-v0", seed=0)
+    try:
+        assert env._env.spec.id == "MyPendulum-v0"
+        obs = np.zeros((7, 3), np.float32)
+        buffer = EpisodeBuffer(
+            id=0, seed=1, observations=obs, actions=np.full((6, 1), 4.0, np.float32),
+            rewards=[-1.0] * 6, terminations=[False] * 6, truncations=[False] * 5 + [True],
+        )  # fmt: skip
+        minari.create_dataset_from_buffers("mine/pendulum-v0", [buffer], env=env._env.spec)
+        demos = import_minari("mine/pendulum-v0", env, "gymnasium", "my_pendulum", steps=6)
+    finally:
+        env.close()
+    assert demos.features.shape == (1, 7, 3) and demos.states is None  # not MuJoCo: features
+    assert np.all(demos.actions == 1.0)  # 4 is beyond Pendulum's 2: clipped, as the env clips it

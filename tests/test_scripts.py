@@ -181,6 +181,24 @@ def test_a_user_error_is_one_line_and_a_non_zero_exit(tmp_path, script, override
     assert "Traceback" in proc.stderr or "HYDRA_FULL_ERROR" in proc.stderr
 
 
+@pytest.mark.parametrize(
+    "script,overrides,message",
+    [
+        ("train_rot.py", ["suite=gymnasium", "task=gymnasium"], "task.env_id has no value: "
+         "give it on the command line (task.env_id=...)"),
+        ("import_minari.py", ["suite=gymnasium", "task=hopper"], "dataset has no value"),
+        ("import_minari.py", ["dataset=x", "suite=gymnasium", "task=point_maze"],
+         f"{ROOT}/expert_demos/gymnasium/point_maze/demos.npz exists: overwrite=true replaces it"),
+    ],
+)  # fmt: skip
+def test_a_missing_value_or_a_shipped_file_is_one_line(tmp_path, script, overrides, message):
+    if script == "train_rot.py":
+        overrides = [*overrides, *TINY, f"hydra.run.dir={tmp_path / 'r'}"]
+    proc = run(script, *overrides, ok=False)
+    assert proc.returncode == 1 and "Traceback" not in proc.stderr, proc.stderr[-2000:]
+    assert proc.stderr.strip().splitlines()[-2].startswith(f"error: {message}")
+
+
 @pytest.mark.skipif(__import__("torch").cuda.is_available(), reason="this machine has CUDA")
 def test_device_cuda_without_cuda_is_one_line(tmp_path):
     proc = run("train_rot.py", *TINY, "device=cuda", f"hydra.run.dir={tmp_path / 'r'}", ok=False)

@@ -17,7 +17,7 @@ arms:
 notes: >-
   Planned (issue 29): the first study of the generic Gymnasium suite. Run with
   `git worktree add ../wt_1fcabaa 1fcabaa && python -m rot.launch.study run gymnasium_point_maze
-  --code ../wt_1fcabaa --jobs 2`; suite.has_success=true: the maze reports info["is_success"].
+  --code ../wt_1fcabaa --jobs 2`; suite.has_success=true: the maze reports info["success"].
   Before any run, a look at the BC start (not a result: HEAD 4a317eb, seed 1, 10 demos, hidden
   256, 2000 BC steps, 20 eval episodes): success 0.70 at step 1000, 0.60 at step 2000, so there is
   room above it.

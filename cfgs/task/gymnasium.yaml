@@ -1,6 +1,6 @@
 # Any registered Gymnasium env: suite=gymnasium task=gymnasium task.env_id=<id> (rot/envs/suites.py:
 # Gymnasium). Its name (the demos' and weights' folder) is its id.
-name: ${task.env_id}
+name: ${oc.select:task.env_id,gymnasium}   # the id (gymnasium while it is not given yet)
 suite: gymnasium
 env_id: ???               # e.g. Hopper-v5, HalfCheetah-v5, PointMaze_UMaze-v3
 episode_frames: null      # null: the env spec's max_episode_steps

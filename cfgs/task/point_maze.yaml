@@ -1,5 +1,5 @@
 # gymnasium-robotics' PointMaze_UMaze-v3: a goal env (Dict observations: observation + desired_goal),
-# success from info["is_success"], 300 steps, a free camera over the maze.
+# success from info["success"], 300 steps, a free camera over the maze.
 name: point_maze
 suite: gymnasium
 env_id: PointMaze_UMaze-v3

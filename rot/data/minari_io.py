@@ -4,7 +4,8 @@
 Out (:func:`export_minari`): our demos of a ``suite=gymnasium`` task as a Minari dataset that
 ``minari.load_dataset`` opens: the features as the observations (a ``Box``: for a ``Dict`` env,
 the flattened features this project trains on), the actions on the env's bounds, the env reward,
-``infos["success"]`` ``(T,)`` and, where the demos hold them, ``infos["state"]`` ``(T+1, S)``
+``infos["success"]`` and, where the demos hold them, ``infos["state"]`` ``(S,)`` per observation
+(``T+1``: the reset's first, as Minari's ``DataCollector`` records infos)
 (the simulator states pixels are re-rendered from), each episode's collection seed, and the
 task's env spec (with its ``make_kwargs``). An episode that terminated early ends there, with
 ``terminations[-1]`` true: its absorbing tail (:func:`absorbing_from`: the observation, and the
@@ -77,8 +78,27 @@ def _description(ds) -> str | None:
 
 
 def _unit_actions(actions: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
-    """Env actions -> ``[-1, 1]`` (the inverse of :meth:`GymnasiumEnv.action`)."""
-    return (2.0 * (actions - low) / (high - low) - 1.0).astype(np.float32)
+    """Env actions -> ``[-1, 1]`` (the inverse of :meth:`GymnasiumEnv.action`; an action out of
+    the bounds is clipped, as the env's own mapping clips it)."""
+    return np.clip(2.0 * (actions - low) / (high - low) - 1.0, -1.0, 1.0).astype(np.float32)
+
+
+def _make_kwargs(spec) -> dict:
+    """An env spec's ``gymnasium.make`` kwargs as JSON values (a dataset's spec went through
+    JSON), without ``render_mode`` (how frames are drawn, not the env)."""
+    import json
+
+    kwargs = {k: v for k, v in (spec.kwargs or {}).items() if k != "render_mode"}
+    return json.loads(json.dumps(kwargs, default=str))
+
+
+def _seed(meta: dict) -> int | None:
+    """An episode's reset seed, where it has one our demos can hold (an int64: Minari's
+    ``DataCollector`` draws 64-bit seeds, half of them above it; those count as none)."""
+    seed = meta.get("seed")
+    if seed is None or not -(2**63) <= int(seed) < 2**63:
+        return None
+    return int(seed)
 
 
 def import_minari(
@@ -94,17 +114,24 @@ def import_minari(
     """
     ds = _open(dataset)
     where = f"Minari dataset {dataset}"
-    spec = ds.spec.env_spec
-    if spec is not None and spec.id != env.env_id:
-        raise DemoError(f"{where} is of env {spec.id}, the task's is {env.env_id}")
+    spec, task_spec = ds.spec.env_spec, env._env.spec
+    if spec is not None and task_spec is not None:
+        if spec.id != task_spec.id:  # the registered id (a task's `module:id` imports module)
+            raise DemoError(f"{where} is of env {spec.id}, the task's is {task_spec.id}")
+        theirs, ours_kw = _make_kwargs(spec), _make_kwargs(task_spec)
+        if theirs != ours_kw:  # another env behind the id (Hopper's termination, a maze's goal)
+            raise DemoError(
+                f"{where} was made with {spec.id} kwargs {theirs}, the task's are {ours_kw} "
+                "(task.make_kwargs)"
+            )
     obs_space, act_space = ds.observation_space, ds.action_space
     env_obs, env_act = env._env.observation_space, env._env.action_space
-    # a Box of the features: for a Box env, its observations; for a Dict env, the flattened
-    # features only from our own export, which names its keys (another tool's order is unknown)
+    # the env's own space, or a Box of the features only from our own export, whose description
+    # names its keys (another tool's flattening, bounds or dtype are unknown)
     ours = (
         obs_space != env_obs
         and getattr(obs_space, "shape", None) == (env.features_dim,)
-        and (env._keys is None or _description(ds) == _EXPORTED.format(keys=env._keys))
+        and _description(ds) == _EXPORTED.format(keys=env._keys)
     )
     if obs_space != env_obs and not ours:
         raise DemoError(f"{where}: observation space {obs_space} differs from the env's {env_obs}")
@@ -144,13 +171,14 @@ def import_minari(
             success = np.concatenate([success, np.full(pad, bool(n and success[-1]))])
             if state is not None:
                 state = np.concatenate([state, np.repeat(np.asarray(state)[-1:], pad, 0)])
-        if meta.get("seed") is None and env._keys is not None:
+        seed = _seed(meta)
+        if seed is None and env._keys is not None:
             state = None  # a goal env's goal is set by its reset seed, not in the state
         kept["features"].append(feats[: steps + 1])
         kept["actions"].append(actions[:steps])
         kept["rewards"].append(rewards[:steps])
         kept["successes"].append(success[:steps])
-        seeds.append(int(meta.get("seed") if meta.get("seed") is not None else meta["id"]))
+        seeds.append(seed if seed is not None else int(meta["id"]))
         states.append(None if state is None else np.asarray(state, np.float64)[: steps + 1])
     if not seeds:
         raise DemoError(
@@ -172,7 +200,13 @@ def _states(infos: dict, env: GymnasiumEnv, n: int) -> np.ndarray | None:
     ``qpos`` and ``qvel`` where a dataset records them (D4RL's MuJoCo datasets do) and the model
     has no actuator or mocap state beyond them; None otherwise."""
     if "state" in infos:
-        return np.asarray(infos["state"], np.float64)
+        state = np.asarray(infos["state"], np.float64)
+        if len(state) != n + 1:
+            raise DemoError(
+                f"infos['state'] holds {len(state)} states for an episode of {n} steps "
+                f"(want {n + 1})"
+            )
+        return state
     model = getattr(env._u, "model", None)
     if model is None or "qpos" not in infos or "qvel" not in infos:
         return None
@@ -233,7 +267,9 @@ def export_minari(demos: Demos, dataset_id: str, env: GymnasiumEnv):
         k = absorbing_from(demos.features[i], demos.rewards[i], states)
         ended = k is not None
         k = t if k is None else k  # the steps the env ran
-        infos: dict[str, np.ndarray] = {"success": demos.successes[i, :k].astype(bool)}
+        # infos per observation, the reset's first (as Minari's DataCollector records them)
+        success = np.concatenate([[False], demos.successes[i, :k]]).astype(bool)
+        infos: dict[str, np.ndarray] = {"success": success}
         if states is not None:
             infos["state"] = states[: k + 1]
         actions = low + (demos.actions[i, :k].astype(np.float64) + 1.0) * 0.5 * (high - low)

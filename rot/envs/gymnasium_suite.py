@@ -1,4 +1,6 @@
-"""Any registered Gymnasium environment as a task (``suite=gymnasium task.env_id=<id>``).
+"""Any registered Gymnasium environment as a task (``suite=gymnasium task.env_id=<id>``; an env
+that no installed package registers: ``task.env_id=<module>:<id>``, which imports ``module``
+first, as ``gymnasium.make`` does).
 
 Features: a flat ``Box`` observation as it is; a ``Dict`` one flattened, by default as
 gymnasium-robotics goal envs need (``observation`` then ``desired_goal``, the achieved goal being
@@ -42,6 +44,8 @@ def make_gymnasium(env_id: str, **kwargs: Any):
         return gym.make(env_id, disable_env_checker=True, **kwargs)
     except gym.error.Error as e:
         raise ConfigError(f"task.env_id={env_id!r}: {e}") from None
+    except TypeError as e:  # a keyword the env's constructor does not take
+        raise ConfigError(f"task.make_kwargs={kwargs} for {env_id}: {e}") from None
 
 
 def episode_steps(env_id: str, **make_kwargs: Any) -> int | None:
