@@ -1,10 +1,13 @@
 """The generic Gymnasium suite (suite=gymnasium): two envs the project has no adapter for
 (gymnasium's Hopper-v5 and gymnasium-robotics' PointMaze), their specs, episode length, success,
 determinism, action bounds, the absorbing state after termination, Dict flattening, state
-re-rendering, the RNG state for resume, refusals in one line, and a tiny training run."""
+re-rendering, the frames of an env that renders itself, the RNG state for resume, refusals in one
+line, and a tiny training run."""
 
+import importlib.util
 from pathlib import Path
 
+import gymnasium as gym
 import numpy as np
 import pytest
 from hydra import compose, initialize_config_dir
@@ -177,13 +180,81 @@ def test_refusals_are_one_clear_line():
         GymnasiumEnv("CartPole-v1", seed=0)  # discrete actions
     with pytest.raises(ConfigError, match=r"^task.make_kwargs=\{'wings': 2\} for Hopper-v5: "):
         GymnasiumEnv("Hopper-v5", seed=0, make_kwargs={"wings": 2})
-    env = GymnasiumEnv("Pendulum-v1", seed=0)
+    env = GymnasiumEnv("Pendulum-v1", seed=0)  # rgb_array frames, by pygame (not installed here)
     try:
         env.reset()
-        with pytest.raises(ConfigError, match="not a MuJoCo env: .*use obs_type=features"):
-            env.render()
+        assert not env.has_state
+        with pytest.raises(ConfigError, match="not a MuJoCo env: it has no simulator state"):
+            env.get_state()
+        if importlib.util.find_spec("pygame") is None:
+            with pytest.raises(ConfigError, match="^Pendulum-v1 cannot render: .*pygame"):
+                env.render()
     finally:
         env.close()
+
+
+class _Dot(gym.Env):
+    """A point on a line that renders itself (``rgb_array``, 40 x 60): the frame's column
+    ``10 + 20 x`` is white. Not MuJoCo."""
+
+    metadata = {"render_modes": ["rgb_array"]}
+
+    def __init__(self, render_mode=None, frames=True):
+        self.observation_space = gym.spaces.Box(-1.0, 1.0, (1,), np.float32)
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (1,), np.float32)
+        self.render_mode = render_mode
+        if not frames:
+            self.metadata = {"render_modes": []}
+        self.x = 0.0
+
+    def reset(self, seed=None, options=None):
+        super().reset(seed=seed)
+        self.x = 0.0
+        return np.array([self.x], np.float32), {}
+
+    def step(self, action):
+        self.x = float(np.clip(self.x + 0.5 * action[0], -0.5, 2.0))
+        return np.array([self.x], np.float32), -abs(1 - self.x), False, False, {}
+
+    def render(self):
+        assert self.render_mode == "rgb_array"
+        frame = np.zeros((40, 60, 3), np.uint8)
+        frame[:, int(10 + 20 * self.x)] = 255
+        return frame
+
+
+def test_an_env_that_renders_itself_gives_pixels_at_the_suite_size():
+    gym.register("RotDot-v0", entry_point=_Dot, max_episode_steps=4)
+    gym.register("RotBlindDot-v0", entry_point=lambda **k: _Dot(frames=False, **k))
+    env = GymnasiumEnv("RotDot-v0", seed=0, img_size=30)
+    try:
+        env.reset()
+        first = env.render()
+        assert first.shape == (3, 30, 30) and first.dtype == np.uint8 and not env.has_state
+        env.step(np.array([1.0]))  # x 0 -> 0.5: the white column moves right
+        moved = env.render()
+        assert np.argmax(moved[0].sum(0)) > np.argmax(first[0].sum(0))
+    finally:
+        env.close()
+    # through the suite: stacked pixel observations; demo collection keeps frames, no states
+    from rot.data.collect import _rollout as collect_rollout
+
+    pixels = _env(["task=gymnasium", "task.env_id=RotDot-v0"], obs_type="pixels")
+    try:
+        ts = pixels.reset()
+        assert ts.observation.shape == (9, 84, 84) and ts.observation.dtype == np.uint8
+        episode, states = collect_rollout(pixels, lambda f: np.ones(1, np.float32))
+        assert states is None and episode.pixels.shape == (5, 3, 84, 84)
+    finally:
+        pixels.close()
+    blind = GymnasiumEnv("RotBlindDot-v0", seed=0)
+    try:
+        with pytest.raises(
+            ConfigError, match="renders no rgb_array frames .*use obs_type=features"
+        ):
+            blind.render()
+    finally:
+        blind.close()
 
 
 def test_frames_are_drawn_from_the_state_and_the_rng_state_resumes():

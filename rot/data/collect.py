@@ -49,12 +49,13 @@ def collect_demos(cfg: DictConfig, out: Path) -> Demos:
 
     Episode ``i`` uses env seed ``cfg.seed + i`` (so the file is reproducible and each demo's seed
     is stored). The simulator state of every step is stored (pixels are rendered from it on
-    use, ``rot/data/demo_frames.py``); ``cfg.record_pixels`` also stores the frames. At most
+    use, ``rot/data/demo_frames.py``), where the env has one; ``cfg.record_pixels`` also stores
+    the frames (an env without a state needs them for pixel runs). At most
     ``cfg.max_attempts`` episodes are tried; then it fails clearly.
     """
     check_config(cfg, "collect_demos")
     kept: list = []
-    kept_states: list[np.ndarray] = []
+    kept_states: list[np.ndarray | None] = []
     failed = 0
     seeds: list[int] = []
     trained = None  # the loaded expert, when not scripted
@@ -104,7 +105,7 @@ def collect_demos(cfg: DictConfig, out: Path) -> Demos:
         rewards=np.stack([e.env_rewards for e in kept]),
         successes=np.stack([e.successes for e in kept]),
         seeds=np.asarray(seeds, dtype=np.int64),
-        states=np.stack(kept_states),
+        states=None if kept_states[0] is None else np.stack(kept_states),  # type: ignore[arg-type]
         pixels=np.stack([e.pixels for e in kept]) if cfg.record_pixels else None,
     )
     save_demos(out, demos)
@@ -153,16 +154,18 @@ def _replayed(actions: np.ndarray, where: str):
     return policy
 
 
-def _rollout(env: Env, policy) -> tuple[Episode, np.ndarray]:
+def _rollout(env: Env, policy) -> tuple[Episode, np.ndarray | None]:
     """One episode of ``policy(features) -> action``, and the simulator state ``(T+1, S)`` of
-    every step (what its frames are rendered from later)."""
+    every step (what its frames are rendered from later; None for an env without one)."""
     builder = EpisodeBuilder()
     ts = env.reset()
     builder.start(ts)
-    states = [env.suite_env.get_state()]
+    record = env.suite_env.has_state
+    states = [env.suite_env.get_state()] if record else []
     while not ts.last:
         action = policy(ts.features)
         ts = env.step(action)
         builder.add(action, ts)
-        states.append(env.suite_env.get_state())
-    return builder.build(), np.stack(states)
+        if record:
+            states.append(env.suite_env.get_state())
+    return builder.build(), np.stack(states) if record else None

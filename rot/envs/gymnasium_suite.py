@@ -10,7 +10,11 @@ bounds. Success: ``info["is_success"]``, else ``info["success"]``; an env with n
 success (its return is what a run is judged by: ``suite.has_success=false``). Pixels, for MuJoCo
 envs: the frame of the simulator state through :class:`~rot.envs.render.FastRenderer`, so demos
 record states and are re-rendered as the other suites' are; the camera is a named camera, an id
-or a free camera (``{distance, azimuth, elevation, lookat}``). An env that terminates (Hopper
+or a free camera (``{distance, azimuth, elevation, lookat}``). Other envs that render
+``rgb_array`` frames (classic control, Box2D: their rendering needs pygame) are made with
+``render_mode="rgb_array"``, their frames resized to the suite's size (OpenCV's area filter);
+they have no simulator state, so their demos record the frames (``record_pixels=true``) for
+pixel runs. An env that terminates (Hopper
 falling) holds its last observation with reward 0 until the episode's frames are up (an
 absorbing state: every episode has the same length, as in DMC and Meta-World); gymnasium's
 MuJoCo locomotion tasks also take ``terminate_when_unhealthy=false`` (``task.make_kwargs``).
@@ -120,10 +124,17 @@ class GymnasiumEnv(SuiteEnv):
         self.action_dim = int(action_space.shape[0])
         self.features_dim = int(self._features(self._env.observation_space.sample()).shape[0])
         self._renderer = None
+        self._img_size = img_size
+        self._rgb_array = False  # frames from the env's own render(): not a MuJoCo env
         if hasattr(self._u, "model") and hasattr(self._u, "data"):  # a MuJoCo env
             view = -1 if camera is None else camera
             view = free_camera(view) if isinstance(view, dict) else view
             self._renderer = FastRenderer(self._u.model, img_size, view)
+        elif "rgb_array" in self._env.metadata.get("render_modes", []):
+            self._env.close()
+            self._env = make_gymnasium(env_id, render_mode="rgb_array", **(make_kwargs or {}))
+            self._u = self._env.unwrapped
+            self._rgb_array = True
         self._last: np.ndarray | None = None  # the features an absorbing state repeats
         self._obs: Any = None  # the env's last observation (the scripted expert reads it)
         self._done = False
@@ -175,16 +186,45 @@ class GymnasiumEnv(SuiteEnv):
         force = maze_action(maze, self._obs["observation"], self._obs["desired_goal"])
         return _unit(force, self._low, self._high)
 
+    @property
+    def has_state(self) -> bool:
+        """Whether :meth:`get_state` records a simulator state (MuJoCo envs)."""
+        return self._renderer is not None
+
     def _need_renderer(self) -> FastRenderer:
         if self._renderer is None:
             raise ConfigError(
-                f"{self.env_id} is not a MuJoCo env: pixels and simulator-state demos need one; "
-                "use obs_type=features"
+                f"{self.env_id} is not a MuJoCo env: it has no simulator state to record or "
+                "render (its demos record frames instead: record_pixels=true)"
             )
         return self._renderer
 
     def render(self) -> np.ndarray:
-        return self._need_renderer().render(self._u.data)
+        if self._rgb_array:
+            return self._env_frame()
+        if self._renderer is None:
+            raise ConfigError(
+                f"{self.env_id} renders no rgb_array frames (not MuJoCo, and its render modes are "
+                f"{self._env.metadata.get('render_modes', [])}): use obs_type=features"
+            )
+        return self._renderer.render(self._u.data)
+
+    def _env_frame(self) -> np.ndarray:
+        """The env's own ``rgb_array`` frame at the suite's size, ``(3, H, W)`` uint8."""
+        import cv2
+        from gymnasium.error import DependencyNotInstalled
+
+        try:
+            frame = np.asarray(self._env.render())
+        except DependencyNotInstalled as e:
+            raise ConfigError(f"{self.env_id} cannot render: {e}") from None
+        if frame.ndim != 3 or frame.shape[-1] != 3:
+            raise ConfigError(
+                f"{self.env_id} rendered a frame of shape {frame.shape}, not (H, W, 3)"
+            )
+        size = (self._img_size, self._img_size)
+        frame = cv2.resize(frame.astype(np.uint8), size, interpolation=cv2.INTER_AREA)
+        return np.ascontiguousarray(frame.transpose(2, 0, 1))
 
     def get_state(self) -> np.ndarray:
         self._need_renderer()
