@@ -137,6 +137,8 @@ def replay_states(demos: Demos, suite_cfg: DictConfig, task_cfg: DictConfig) -> 
                 f"{where}: replaying its actions does not reproduce its features (max "
                 f"difference {gap:.3g}); recollect instead"
             )
+        if states is None:
+            raise DemoError(f"{where}: the env has no simulator state to replay")
         out.append(states)
     return np.stack(out)
 

@@ -43,8 +43,10 @@ class SuiteEnv(abc.ABC):
         """A scripted expert's action for the current state (suites that have one)."""
         raise NotImplementedError(f"{type(self).__name__} has no scripted expert")
 
-    has_state: bool = True
-    """Whether :meth:`get_state` records a simulator state (demo collection stores it)."""
+    @property
+    def has_state(self) -> bool:
+        """Whether :meth:`get_state` records a simulator state (demo collection stores it)."""
+        return True
 
     def get_state(self) -> np.ndarray:
         """The simulator state ``(S,)`` float64 that the current frame is drawn from (demo files
