@@ -12,7 +12,7 @@ The rule, as code (:func:`pick`):
 
 No candidate is named while the CSV is partial: every arm of ``--arms`` must be in it with
 ``--runs`` runs (the pilot commits its finished runs as they come, so ``runs/`` can be lost
-between sessions; :func:`partial`).
+between sessions; :func:`partial`). The table holds the complete arms only.
 
 With ``--ema GROUP_EMA`` also the EMA eval actor's effect on the same runs (``tidy_results.py
 --split rot=live_:rot_ema``): the jitter (mean |change| between consecutive regular evals after
@@ -76,6 +76,14 @@ def pick(table: dict[str, dict[str, float]], baseline: str, cost: dict[str, floa
     return sorted(eligible, key=key)[:2]
 
 
+def run_counts(runs) -> dict[str, int]:
+    """Runs per arm: its distinct (task, seed) pairs."""
+    pairs: dict[str, set] = defaultdict(set)
+    for r in runs:
+        pairs[r.method].add((r.task, r.seed))
+    return {a: len(p) for a, p in pairs.items()}
+
+
 def partial(table: dict[str, dict[str, float]], arms: list[str], runs: int) -> list[str]:
     """The arms of ``arms`` missing from ``table`` or with fewer than ``runs`` runs, as
     ``"arm (k of runs)"``; empty when the pilot is complete."""
@@ -121,7 +129,12 @@ def main() -> None:
     args = parser.parse_args()
     runs = tidy.load_runs([args.path])
     ema_runs = [r for r in runs if r.method == args.ema]
-    table = arm_stats([r for r in runs if r.method != args.ema], args.reps)
+    arm_runs = [r for r in runs if r.method != args.ema]
+    counts = run_counts(arm_runs)
+    complete = {a for a, n in counts.items() if n >= args.runs}
+    # only complete arms are scored: the bootstrap scores the tasks every arm has, so one partial
+    # arm would narrow every arm's scores to its tasks
+    table = arm_stats([r for r in arm_runs if r.method in complete], args.reps) if complete else {}
     cost = {k: float(v) for k, v in (c.split("=") for c in args.cost)}
     print("| arm | runs | worst drop | median drop | last-3 IQM [95% CI] | final IQM |")
     print("|---|---|---|---|---|---|")
@@ -130,7 +143,8 @@ def main() -> None:
             f"| {arm} | {s['runs']:.0f} | {s['worst_drop']:.2f} | {s['median_drop']:.2f} | "
             f"{s['last3']:.2f} [{s['last3_low']:.2f}, {s['last3_high']:.2f}] | {s['final']:.2f} |"
         )
-    missing = partial(table, sorted(set(args.arms) | set(table)), args.runs)
+    have = {a: {"runs": float(n)} for a, n in counts.items()}
+    missing = partial(have, sorted(set(args.arms) | set(counts)), args.runs)
     if missing:
         print(f"\npartial, no candidate named: {', '.join(missing)}")
     else:

@@ -5,6 +5,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -81,8 +82,15 @@ def test_candidate_rule_by_hand():
 def test_candidate_rule_waits_for_every_arm():
     """A partial pilot CSV (an arm short of its runs, or absent) names no candidate."""
     sys.path.insert(0, str(ROOT / "benchmarks"))
-    from pick_candidates import partial
+    from pick_candidates import partial, run_counts
 
+    from rot.analysis.plotting import Run
+
+    def run(arm, task, seed):
+        return Run(Path(arm), arm, task, seed, np.zeros(1), np.zeros(1), {})
+
+    runs = [run("a", t, s) for t in ("x", "y") for s in (1, 2)] + [run("b", "x", 1)] * 2
+    assert run_counts(runs) == {"a": 4, "b": 1}  # a run is a (task, seed) pair
     table = {"rot": {"runs": 9.0}, "a": {"runs": 9.0}, "b": {"runs": 4.0}}
     assert partial(table, ["rot", "a", "b", "c"], 9) == ["b (4 of 9)", "c (0 of 9)"]
     assert partial(table, ["rot", "a"], 9) == []
