@@ -36,6 +36,11 @@ def main() -> None:
     parser.add_argument("--at-frame", type=int, default=None, help="score the last eval <= this")
     parser.add_argument("--profile", default=None, help="also write performance profiles here")
     parser.add_argument("--reps", type=int, default=2000, help="bootstrap resamples")
+    parser.add_argument(
+        "--every-task",
+        action="store_true",
+        help="leave the methods without runs on every task out of the table (partial arms)",
+    )
     args = parser.parse_args()
     group_by = [k for k in args.group_by.split(",") if k] or None
 
@@ -62,7 +67,11 @@ def main() -> None:
             except ValueError as e:
                 print(f"(no strict-success column: {e})")
         print()
-        print(ranking.summary_markdown(runs, strict, args.reference, args.at_frame, args.reps))
+        print(
+            ranking.summary_markdown(
+                runs, strict, args.reference, args.at_frame, args.reps, args.every_task
+            )
+        )
         if args.profile:
             ranking.plot_profiles(runs, args.profile, args.metric, args.reps)
             print(f"performance profiles: {args.profile}")

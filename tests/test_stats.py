@@ -95,6 +95,15 @@ def test_ranking_table_on_synthetic_runs(tmp_path):
     np.testing.assert_allclose(iqm, [0.5, 0.5, 0.1, 0.4])
     with pytest.raises(ValueError, match="reference 'none' is not among"):
         ranking.summary_markdown(runs, reference="none", reps=50)
+    # a method still running, on t1 only: every method is scored on t1 alone, or, with
+    # every_task, it is left out of the tables and named
+    _write_run(tmp_path, "n_t1_1", "t1", 1, [0.5, 0.9, 0.9, 0.9], "new")
+    more = [plotting.load_run(p) for p in plotting.find_runs([tmp_path])]
+    assert ranking.summary_markdown(more, reps=50).startswith("Tasks: t1.")  # the default
+    table = ranking.summary_markdown(more, reference="bad", reps=200, every_task=True)
+    assert table.startswith("Tasks: t1, t2.") and "| good | 3 x 2 |" in table
+    assert "| new |" not in table
+    assert table.endswith("Partial, not in the tables (not on every task yet): new (1 runs: t1)")
 
 
 def test_group_by_config_keys(tmp_path):

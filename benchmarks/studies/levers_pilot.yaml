@@ -24,4 +24,5 @@ arms:
   utd2: [method=rot, update_repeat=2]
   ibrl_soft: [method=rot, agent.ibrl_act=soft, agent.ibrl_bootstrap=soft]
 split: {rot: [live_, rot_ema]}
-report: [--reference, rot]   # curves.png: the dense evals show the handoff dip of every arm
+report: [--reference, rot, --every-task]   # curves.png: the dense evals show the handoff dip
+# of every arm; --every-task: an arm still running is named, not scored on its tasks only

@@ -118,8 +118,17 @@ def summary_markdown(
     reference: str | None = None,
     at_frame: int | None = None,
     reps: int = 2000,
+    every_task: bool = False,
 ) -> str:
-    """The ranking table (one row per method) and the per-task table, as markdown."""
+    """The ranking table (one row per method) and the per-task table, as markdown, on the tasks
+    every method has. ``every_task``: a method without runs on every task (an arm of a study
+    still running) is left out of both and named below them, so it does not narrow the others'
+    tasks to its own."""
+    partial: dict[str, tuple[int, list[str]]] = {}
+    if every_task:
+        runs, partial = on_every_task(runs)
+    if strict_runs:
+        strict_runs = [r for r in strict_runs if r.method not in partial]
     tasks, scores = score_matrices(runs, at_frame)
     _, finals = score_matrices(runs, at_frame, "final")
     iqms, final_iqms = stats.iqm_with_ci(scores, reps), stats.iqm_with_ci(finals, reps)
@@ -190,7 +199,27 @@ def summary_markdown(
                 f"| {task} | {method} | {len(col)} | {bc} | {col.mean():.2f} ± {col.std():.2f} | "
                 f"{fin.mean():.2f} ± {fin.std():.2f} | {drop} |"
             )
+    if partial:
+        lines += ["", "Partial, not in the tables (not on every task yet): " + "; ".join(
+            f"{m} ({n} runs: {', '.join(ts)})" for m, (n, ts) in sorted(partial.items())
+        )]  # fmt: skip
     return "\n".join(lines)
+
+
+def on_every_task(runs: list[Run]) -> tuple[list[Run], dict[str, tuple[int, list[str]]]]:
+    """The online runs of the methods that have runs on every task any method has, and the
+    others as ``{method: (runs, [its tasks])}`` (all of them kept when no method has every
+    task)."""
+    tasks_of: dict[str, set[str]] = defaultdict(set)
+    count: dict[str, int] = defaultdict(int)
+    for r in online_runs(runs):
+        tasks_of[r.method].add(r.task)
+        count[r.method] += 1
+    every = set().union(*tasks_of.values()) if tasks_of else set()
+    partial = {m: (count[m], sorted(t)) for m, t in tasks_of.items() if t != every}
+    if len(partial) == len(tasks_of):
+        return runs, {}
+    return [r for r in runs if r.method not in partial], partial
 
 
 def iqm_curves(runs: list[Run], reps: int = 1000) -> dict[str, tuple[np.ndarray, ...]]:
