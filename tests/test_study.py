@@ -91,6 +91,30 @@ def test_missing_runs_and_their_multiruns_by_hand(tmp_path):
         assert item in cmd, item
 
 
+def test_blocks_run_every_arm_of_a_task_and_seed_together_and_tidy_whole_blocks(tmp_path):
+    study = Study.from_dict({**BASE, "seeds": [1, 2, 3], "blocks": 2})
+    assert [r.name for r in study.runs()][:6] == [
+        "drawer_close_rot_s1", "drawer_close_rot_s2", "drawer_close_ibrl_s1",
+        "drawer_close_ibrl_s2", "drawer_close_rot_s3", "drawer_close_ibrl_s3",
+    ]  # fmt: skip
+    assert batches(study, study.runs())[:4] == [
+        ("rot", ["drawer_close"], [1, 2]),
+        ("ibrl", ["drawer_close"], [1, 2]),
+        ("rot", ["drawer_close"], [3]),
+        ("ibrl", ["drawer_close"], [3]),
+    ]
+    todo = [r for r in study.runs() if r != RunSpec("rot", "drawer_close", 1)]
+    assert batches(study, todo)[:2] == [
+        ("rot", ["drawer_close"], [2]),
+        ("ibrl", ["drawer_close"], [1, 2]),
+    ]
+    runs = {("rot", "hammer", 1), ("ibrl", "hammer", 1), ("rot", "hammer", 2)}
+    assert study.whole_blocks(runs) == {("rot", "hammer", 1), ("ibrl", "hammer", 1)}
+    for bad in (0, "2", True):
+        with pytest.raises(ConfigError, match="'blocks' must be an integer >= 1"):
+            Study.from_dict({**BASE, "blocks": bad})
+
+
 def test_every_study_file_loads_and_names_task_configs():
     """Every benchmarks/studies YAML: it loads, is named after its file, and names task configs
     that exist; a converted study (``report:``) has its results folder with an evals.csv."""

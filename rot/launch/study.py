@@ -17,7 +17,14 @@
     split: {rot: [live_, rot_ema]}   # optional: tidy's second eval policy of a group
     weights: runs/bench/paper_table/weights   # optional: the BC checkpoints' folder
     report: [--reference, rot, --profile, profiles.png]   # optional: scripts/plot.py's options
+    blocks: 2                # optional: run and tidy in (task, seed) blocks of this many seeds
     notes: "..."             # optional: what the keys cannot say (phases, reused runs, ...)
+
+With ``blocks: k``, every arm of a (task, seed) runs in the same session, from the same BC
+checkpoint (BC pretraining is not bit-identical across CPUs, and ``runs/`` may not outlive a
+session): ``run`` goes task by task, ``k`` seeds at a time, every arm of those before the next, and
+``tidy`` writes a (task, seed) only once every arm of it has finished (a block cut short is
+rerun whole).
 
 ``python -m rot.launch.study run <name>`` runs what ``benchmarks/results/<name>/evals.csv`` does
 not hold
@@ -54,7 +61,7 @@ from rot.paths import REPO_ROOT
 STUDIES = REPO_ROOT / "benchmarks" / "studies"
 RESULTS = REPO_ROOT / "benchmarks" / "results"
 KEYS = {"name", "code", "suite", "obs_type", "tasks", "seeds", "frames", "common", "per_task",
-        "arms", "split", "weights", "report", "notes"}  # fmt: skip
+        "arms", "split", "weights", "report", "blocks", "notes"}  # fmt: skip
 PLOT = REPO_ROOT / "scripts" / "plot.py"
 STUDY_PATHS = ("--out", "--profile")  # plot.py's options naming files: in the study folder
 
@@ -89,6 +96,7 @@ class Study:
     split: dict[str, tuple[str, str]] = field(default_factory=dict)
     weights: str | None = None
     report: list[str] | None = None  # scripts/plot.py's options; None: the ranking table
+    blocks: int | None = None  # seeds per (task, seed) block (module docstring); None: by arm
 
     @classmethod
     def from_dict(cls, raw: dict, where: str = "study") -> Study:
@@ -125,6 +133,11 @@ class Study:
                 )
             report = [str(o) for o in report]
             _study_paths(report, where)  # checks the file options
+        blocks = raw.get("blocks")
+        if blocks is not None and (
+            not isinstance(blocks, int) or isinstance(blocks, bool) or blocks < 1
+        ):
+            raise ConfigError(f"{where}: 'blocks' must be an integer >= 1, got {blocks!r}")
         return cls(
             name=str(raw["name"]),
             suite=str(raw["suite"]),
@@ -139,6 +152,7 @@ class Study:
             split=split,
             weights=raw.get("weights"),
             report=report,
+            blocks=blocks,
         )
 
     @classmethod
@@ -156,8 +170,26 @@ class Study:
             return cls.from_dict(yaml.safe_load(f) or {}, str(path))
 
     def runs(self) -> list[RunSpec]:
-        """Every run, arm by arm (the order they are run in)."""
-        return [RunSpec(a, t, s) for a in self.arms for t in self.tasks for s in self.seeds]
+        """Every run, in the order they are run in: arm by arm, or with ``blocks`` task by
+        task, a block of seeds at a time, every arm of it."""
+        if self.blocks is None:
+            return [RunSpec(a, t, s) for a in self.arms for t in self.tasks for s in self.seeds]
+        chunks = [self.seeds[i : i + self.blocks] for i in range(0, len(self.seeds), self.blocks)]
+        return [
+            RunSpec(a, t, s)
+            for t in self.tasks
+            for chunk in chunks
+            for a in self.arms
+            for s in chunk
+        ]
+
+    def whole_blocks(self, runs: set[tuple[str, str, int]]) -> set[tuple[str, str, int]]:
+        """The ``(arm, task, seed)`` of ``runs`` whose (task, seed) has every arm in ``runs``."""
+        arms = set(self.arms)
+        have: dict[tuple[str, int], set[str]] = defaultdict(set)
+        for arm, task, seed in runs:
+            have[(task, seed)].add(arm)
+        return {(a, t, s) for a, t, s in runs if arms <= have[(t, s)]}
 
 
 def done_runs(evals_csv: Path) -> set[tuple[str, str, int]]:
@@ -177,7 +209,22 @@ def missing(study: Study, evals_csv: Path) -> list[RunSpec]:
 def batches(study: Study, runs: list[RunSpec]) -> list[tuple[str, list[str], list[int]]]:
     """``(arm, tasks, seeds)`` multiruns covering ``runs``, in their order: one grid per arm and
     task budget (frames and per-task keys), tasks missing the same seeds together (fewer, larger
-    multiruns keep the parallel jobs busy)."""
+    multiruns keep the parallel jobs busy); with ``blocks``, one per arm and block (a task's
+    seeds of one block), block after block."""
+    if study.blocks is not None:
+        out: list[tuple[str, list[str], list[int]]] = []
+        for r in runs:  # runs() order: task, block, arm, seed
+            chunk = study.seeds.index(r.seed) // study.blocks
+            if (
+                out
+                and out[-1][0] == r.arm
+                and out[-1][1] == [r.task]
+                and (study.seeds.index(out[-1][2][0]) // study.blocks == chunk)
+            ):
+                out[-1][2].append(r.seed)
+            else:
+                out.append((r.arm, [r.task], [r.seed]))
+        return out
     by_task: dict[tuple[str, str], list[int]] = defaultdict(list)
     for r in runs:
         by_task[(r.arm, r.task)].append(r.seed)
@@ -265,11 +312,16 @@ def tidy(study: Study, out: Path, results: Path = RESULTS) -> int:
     already there whose directories are gone. Returns how many runs the file holds."""
     from rot.analysis import tidy as tidy_mod
 
-    names = {r.name for r in study.runs()}
+    specs = {r.name: r for r in study.runs()}
     sweep = out / "sweep"
-    dirs = [d for d in sorted(sweep.iterdir()) if d.name in names] if sweep.is_dir() else []
+    dirs = [d for d in sorted(sweep.iterdir()) if d.name in specs] if sweep.is_dir() else []
     dirs = [d for d in dirs if (d / "eval.csv").is_file() and finished(d)]
     target = results / study.name / "evals.csv"
+    if study.blocks is not None:  # only whole (task, seed) blocks, with the committed runs
+        done = {(specs[d.name].arm, specs[d.name].task, specs[d.name].seed) for d in dirs}
+        whole = study.whole_blocks(done | done_runs(target))
+        dirs = [d for d in dirs if (specs[d.name].arm, specs[d.name].task, specs[d.name].seed)
+                in whole]  # fmt: skip
     keep = target if target.is_file() else None
     if not dirs and keep is None:
         raise ConfigError(f"study {study.name}: no finished runs under {sweep} and no {target}")
