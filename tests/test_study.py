@@ -249,9 +249,9 @@ def test_a_tiny_study_runs_resumes_tidies_and_reports(tmp_path):
     )
     out = tmp_path / "out"
 
-    def study(*args):
-        cmd = [sys.executable, "-m", "rot.launch.study", *args, str(study_file), "--out", str(out),
-               "--results", str(results)]  # fmt: skip
+    def study(command, *options):
+        cmd = [sys.executable, "-m", "rot.launch.study", command, str(study_file), *options,
+               "--out", str(out), "--results", str(results)]  # fmt: skip
         proc = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, timeout=900)
         assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-3000:]
         return proc.stdout + proc.stderr
@@ -271,3 +271,12 @@ def test_a_tiny_study_runs_resumes_tidies_and_reports(tmp_path):
     study("report")
     table = (results / "tiny_study" / "table.md").read_text()
     assert table.startswith("# tiny_study: 6 runs\n") and "last-3 IQM" in table
+    # blocks: a (task, seed) whose arms did not all finish is not tidied (rerun whole)
+    raw = yaml.safe_load(study_file.read_text())
+    study_file.write_text(yaml.safe_dump({**raw, "blocks": 1}))
+    (out / "sweep" / "drawer_close_ema_s2" / "eval.csv").unlink()  # as if cut short
+    (results / "tiny_study" / "evals.csv").unlink()
+    assert "2 runs ->" in study("tidy")  # seed 1's block: rot and ema; seed 2's is not whole
+    with (results / "tiny_study" / "evals.csv").open() as f:
+        seeds = {(r["group"], r["seed"]) for r in csv.DictReader(f)}
+    assert seeds == {("rot", "1"), ("ema", "1"), ("ema_live", "1")}
