@@ -4,6 +4,7 @@ flattened as the suite does; refusals of mismatched envs and spaces in one line;
 imported dataset; and a training path that never imports Minari. Datasets are made here, under a
 temporary MINARI_DATASETS_PATH: nothing is downloaded."""
 
+import csv
 import subprocess
 import sys
 from pathlib import Path
@@ -334,9 +335,17 @@ def test_bc_then_rot_on_an_imported_dataset(tmp_path):
         run = ["num_seed_frames=100", "num_train_frames=200", "eval_every_frames=100"]
         rot = compose("train_rot", [*common, *run, "save_every_frames=100000"])
     pretrain_bc(bc, tmp_path / "bc")
-    metrics = Trainer(rot, tmp_path / "rot").train()
+    trainer = Trainer(rot, tmp_path / "rot")
+    # ROT starts from the BC checkpoint trained on the imported demos, and its OT reward is
+    # computed against those demos
+    assert trainer.bc_path is not None and trainer.bc_path.is_file()
+    np.testing.assert_array_equal(trainer.demos.features, demos.features)
+    metrics = trainer.train()
     assert np.isfinite(metrics["eval/episode_reward"])
-    assert (tmp_path / "rot" / "train.csv").read_text().count("\n") >= 2  # rows were logged
+    with (tmp_path / "rot" / "train.csv").open() as f:
+        rows = list(csv.DictReader(f))
+    ot = [float(r["ot/return"]) for r in rows if r.get("ot/return")]
+    assert ot and all(np.isfinite(ot)) and any(v != 0.0 for v in ot)  # episodes got OT rewards
 
 
 def test_the_training_path_never_imports_minari():
