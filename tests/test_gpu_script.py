@@ -10,12 +10,15 @@ import sys
 import zipfile
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[1]
 SCRIPT = ROOT / "benchmarks" / "gpu.sh"
 STEPS = ["device", "tests", "ot_rewarder", "update_step", "end_to_end", "bc_pixels",
          "rot_pixels", "curve"]  # fmt: skip
 
 
+@pytest.mark.slow  # 115 s on the Zen 2 box: make test-slow (and benchmarks/gpu.sh itself)
 def test_dry_run_runs_every_step(tmp_path):
     out = tmp_path / "out"
     env = {**os.environ, "GPU_DRY_RUN": "1", "PY": sys.executable, "OUT": str(out),

@@ -51,7 +51,9 @@ def _rows(path):
         return list(csv.DictReader(f))
 
 
-@pytest.mark.parametrize("obs_type", ["features", "pixels"])
+@pytest.mark.parametrize(
+    "obs_type", ["features", pytest.param("pixels", marks=pytest.mark.slow)]  # pixels: 90 s
+)
 def test_bc_then_rot_then_eval(tmp_path, demo_file, obs_type):
     weights = tmp_path / "weights"
     common = [

@@ -76,6 +76,7 @@ def _wait(predicate, timeout, what):
 
 
 @pytest.mark.slurm
+@pytest.mark.slow  # 132 s on the Zen 2 box: make test-slow
 def test_bc_then_rot_sweep_on_slurm_with_a_cancelled_job_resumed(cluster, tmp_path):
     env = cluster
     weights = tmp_path / "weights"
