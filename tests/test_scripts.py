@@ -52,7 +52,8 @@ def _rows(path):
 
 
 @pytest.mark.parametrize(
-    "obs_type", ["features", pytest.param("pixels", marks=pytest.mark.slow)]  # pixels: 90 s
+    "obs_type",
+    ["features", pytest.param("pixels", marks=pytest.mark.slow)],  # pixels: 90 s
 )
 def test_bc_then_rot_then_eval(tmp_path, demo_file, obs_type):
     weights = tmp_path / "weights"
