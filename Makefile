@@ -26,7 +26,8 @@ train: venv
 
 # Test files are spread over TEST_JOBS processes (pytest-xdist, a file's tests in one process, each
 # process and its subprocesses on one thread): 7.97 min on a fresh clone of the 2-core CI machine
-# (2026-12-17, quiet); --durations shows what keeps it under 10 min.
+# (2026-12-17, Zen 4, quiet); 10.5 min on the slower Zen 2 box (2026-12-18, quiet, with the 3
+# longest tests moved to test-slow); --durations shows what keeps it near 10 min.
 test: venv
 	$(PY) -m pytest -q -n $(TEST_JOBS) --dist loadfile --durations=15
 
