@@ -84,11 +84,10 @@ def run_counts(runs) -> dict[str, int]:
     return {a: len(p) for a, p in pairs.items()}
 
 
-def partial(table: dict[str, dict[str, float]], arms: list[str], runs: int) -> list[str]:
-    """The arms of ``arms`` missing from ``table`` or with fewer than ``runs`` runs, as
+def partial(counts: dict[str, int], arms: list[str], runs: int) -> list[str]:
+    """The arms of ``arms`` with fewer than ``runs`` runs in ``counts`` (:func:`run_counts`), as
     ``"arm (k of runs)"``; empty when the pilot is complete."""
-    have = {a: int(s["runs"]) for a, s in table.items()}
-    return [f"{a} ({have.get(a, 0)} of {runs})" for a in arms if have.get(a, 0) < runs]
+    return [f"{a} ({counts.get(a, 0)} of {runs})" for a in arms if counts.get(a, 0) < runs]
 
 
 def ema_effect(runs, live: str, ema: str) -> str:
@@ -143,8 +142,7 @@ def main() -> None:
             f"| {arm} | {s['runs']:.0f} | {s['worst_drop']:.2f} | {s['median_drop']:.2f} | "
             f"{s['last3']:.2f} [{s['last3_low']:.2f}, {s['last3_high']:.2f}] | {s['final']:.2f} |"
         )
-    have = {a: {"runs": float(n)} for a, n in counts.items()}
-    missing = partial(have, sorted(set(args.arms) | set(counts)), args.runs)
+    missing = partial(counts, sorted(set(args.arms) | set(counts)), args.runs)
     if missing:
         print(f"\npartial, no candidate named: {', '.join(missing)}")
     else:

@@ -91,7 +91,7 @@ def test_candidate_rule_waits_for_every_arm():
 
     runs = [run("a", t, s) for t in ("x", "y") for s in (1, 2)] + [run("b", "x", 1)] * 2
     assert run_counts(runs) == {"a": 4, "b": 1}  # a run is a (task, seed) pair
-    table = {"rot": {"runs": 9.0}, "a": {"runs": 9.0}, "b": {"runs": 4.0}}
+    table = {"rot": 9, "a": 9, "b": 4}
     assert partial(table, ["rot", "a", "b", "c"], 9) == ["b (4 of 9)", "c (0 of 9)"]
     assert partial(table, ["rot", "a"], 9) == []
 
