@@ -199,16 +199,20 @@ def test_success_any_step_or_at_the_end():
     assert succeeded(np.array([False, False, True]), at_end=True)
 
 
+# DMC episodes cut to 200 physics steps (100 agent steps): 4 episodes, 100 updates, 2 evals
+SHORT_DMC = ["task.episode_frames=200"]
+
+
 @pytest.mark.parametrize(
-    "suite,task,obs_type,method,frames",
+    "suite,task,obs_type,method,frames,extra",
     [
-        ("dmc", "cartpole_swingup", "features", "drqv2", 2000),  # no demos needed
-        ("dmc", "cartpole_swingup", "pixels", "drqv2", 2000),
-        ("fetch", "fetch_reach", "features", "ot", 300),  # shipped demos
-        ("particle", "particle_around", "features", "ot", 360),
+        ("dmc", "cartpole_swingup", "features", "drqv2", 800, SHORT_DMC),  # no demos needed
+        ("dmc", "cartpole_swingup", "pixels", "drqv2", 800, SHORT_DMC),
+        ("fetch", "fetch_reach", "features", "ot", 300, []),  # shipped demos
+        ("particle", "particle_around", "features", "ot", 360, []),
     ],
 )
-def test_train_rot_runs_on_each_suite(suite, task, obs_type, method, frames, tmp_path):
+def test_train_rot_runs_on_each_suite(suite, task, obs_type, method, frames, extra, tmp_path):
     from rot.training.trainer import Trainer
 
     with initialize_config_dir(config_dir=CFGS, version_base="1.3"):
@@ -224,6 +228,7 @@ def test_train_rot_runs_on_each_suite(suite, task, obs_type, method, frames, tmp
                 f"num_train_frames={frames}",
                 f"eval_every_frames={frames}",
                 f"save_every_frames={frames}",
+                *extra,
             ],
         )
     metrics = Trainer(cfg, tmp_path / "run").train()

@@ -328,11 +328,11 @@ def bc_weights(tmp_path_factory):
         ("features", ["rewarder=pwil"]),
         ("features", ["rewarder=pwil", "regularizer=none"]),
         ("features", ["rewarder=otr", "rewarder.mask_k=10"]),
-        ("pixels", ["rewarder=temporal_ot", "rewarder.squash=exp"]),
+        # one pixel run for TemporalOT's squash and ADS together (a pixel run is ~35 s)
+        ("pixels", ["rewarder=temporal_ot", "rewarder.squash=exp", "discount_schedule=ads"]),
         ("pixels", ["rewarder=pwil"]),
         ("features", ["discount_schedule=ads"]),
         ("features", ["discount_schedule=ads", "regularizer=none"]),
-        ("pixels", ["rewarder=temporal_ot", "discount_schedule=ads"]),
     ],
 )
 def test_successor_rewards_train_end_to_end(obs_type, overrides, bc_weights, tmp_path):
