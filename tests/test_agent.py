@@ -42,15 +42,27 @@ def test_update_contract_and_frozen_bc(obs_type):
     assert all(p.requires_grad for p in agent.critic.parameters())
 
 
-def test_critic_warmup_update_moves_only_the_critic():
-    agent = _agent(regularizer=LinearSchedule())
+@pytest.mark.parametrize("obs_type", ["features", "pixels"])
+def test_critic_warmup_update_moves_only_the_critic(obs_type):
+    """The warm-up keeps the policy: on pixels the encoder (the actor's input) stays put too."""
+    agent = _agent(obs_type, regularizer=LinearSchedule())
     actor = copy.deepcopy(agent.actor.state_dict())
+    encoder = copy.deepcopy(agent.encoder.state_dict())
     critic = copy.deepcopy(agent.critic.state_dict())
-    metrics = agent.update(_batch(agent), None, 0, update_actor=False)
+    b = _batch(agent)
+    obs = b.obs[0].numpy()
+    before = agent.act(obs, 0, eval_mode=True)
+    metrics = agent.update(b, None, 0, update_actor=False)
     assert "train/critic_loss" in metrics and "train/actor_loss" not in metrics
     assert "bc/lambda" not in metrics
     assert all(torch.equal(actor[k], v) for k, v in agent.actor.state_dict().items())
+    assert all(torch.equal(encoder[k], v) for k, v in agent.encoder.state_dict().items())
     assert any(not torch.equal(critic[k], v) for k, v in agent.critic.state_dict().items())
+    np.testing.assert_array_equal(agent.act(obs, 0, eval_mode=True), before)
+    # after the warm-up, a full update trains the encoder again (pixels)
+    agent.update(b, _expert(agent), 1)
+    moved = any(not torch.equal(encoder[k], v) for k, v in agent.encoder.state_dict().items())
+    assert moved is (obs_type == "pixels")
 
 
 def test_actor_loss_leaves_critic_without_gradients():

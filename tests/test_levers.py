@@ -12,7 +12,6 @@ from tiny import random_batch, random_expert, tiny_agent
 
 from rot.agents import DDPGAgent
 from rot.agents import bc_proposals as bp
-from rot.data.replay import discounted_return_to_go
 from rot.errors import ConfigError
 
 _agent = tiny_agent
@@ -114,6 +113,11 @@ def test_residual_action_by_hand():
     offset = torch.tensor([[1.0, -1.0], [-0.5, 0.25]])
     out = bp.residual_action(base, offset, 0.1)
     torch.testing.assert_close(out, torch.tensor([[0.6, -1.0], [-0.05, 0.225]]))
+    # straight-through clip: -0.95 - 0.1 = -1.05 is clipped, yet its offset still gets d/d(offset)
+    # = scale (a plain clamp would give 0 there, and the offset could never come back)
+    offset = offset.clone().requires_grad_(True)
+    bp.residual_action(base, offset, 0.1).sum().backward()
+    torch.testing.assert_close(offset.grad, torch.full((2, 2), 0.1))
 
 
 @pytest.mark.parametrize("obs_type", ["features", "pixels"])
@@ -184,6 +188,15 @@ def test_actor_reads_the_mean_of_the_ensemble_with_actor_q_mean():
 
 
 # ------------------------------------------------------------------ Cal-QL floor
+def discounted_return_to_go(rewards: np.ndarray, gamma: float) -> np.ndarray:
+    """The reference: ``(T,)`` rewards -> ``G_t = sum_{k=t}^{T-1} gamma^(k-t) r_k``, backwards."""
+    out, running = np.zeros(len(rewards)), 0.0
+    for t in range(len(rewards) - 1, -1, -1):
+        running = float(rewards[t]) + gamma * running
+        out[t] = running
+    return out.astype(np.float32)
+
+
 def test_return_to_go_by_hand_and_in_batches():
     torch.testing.assert_close(
         torch.from_numpy(discounted_return_to_go(np.array([1.0, 2.0, 3.0]), 0.5)),
@@ -206,6 +219,19 @@ def test_return_to_go_by_hand_and_in_batches():
     rtg = discounted_return_to_go(ep.rewards, 0.5)  # slot t holds o_t: G_t
     torch.testing.assert_close(batch.mc_return[:, 0], torch.from_numpy(2 * rtg[replay.pos[idx]]))
     assert replay.sample(4).mc_return is None
+    # the current discount, as the n-step returns (a schedule, or a resume that re-adds the
+    # episodes before it sets the discount): nothing is frozen at add time
+    replay.set_discount(0.9)
+    rtg = discounted_return_to_go(ep.rewards, 0.9)
+    torch.testing.assert_close(replay.return_to_go(idx), rtg[replay.pos[idx]])
+    # a wrapped ring: the episode's slots run past the end of the buffer
+    wrapped = ReplayBuffer(8, spec, 1, nstep=3, discount=0.5)
+    wrapped.add_episode(ep)  # slots 0-4
+    wrapped.add_episode(ep)  # slots 5, 6, 7, 0, 1
+    starts = np.array([5, 6, 7, 0])
+    np.testing.assert_allclose(
+        wrapped.return_to_go(starts), discounted_return_to_go(ep.rewards, 0.5), rtol=1e-6
+    )
 
 
 def test_calibrated_penalty_reads_the_batch_returns():

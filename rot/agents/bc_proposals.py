@@ -13,7 +13,8 @@ well as) pulling the actor toward it with a loss term (``rot/agents/regularizers
 - **FISH** (Haldar et al., RSS 2023, "Teach a Robot to FISH", Sec. 3.2): the actor outputs an
   offset, the executed action is ``a = clip(a_BC(s) + s * offset(s), -1, 1)`` with ``offset`` in
   ``[-1, 1]`` (the actor's tanh mean plus its clipped exploration noise) and a small scale ``s``
-  (FISH: 0.1-0.2 of the action range). The critic scores the executed action.
+  (FISH: 0.1-0.2 of the action range). The critic scores the executed action. The clip is
+  straight-through (:func:`residual_action`).
 """
 
 from __future__ import annotations
@@ -50,5 +51,9 @@ def take(proposals: torch.Tensor, index: torch.Tensor) -> torch.Tensor:
 def residual_action(base: torch.Tensor, offset: torch.Tensor, scale: float) -> torch.Tensor:
     """FISH's executed action ``clip(base + scale * offset, -1, 1)``; all ``(B, A)``.
 
-    The clip passes gradients straight through inside ``[-1, 1]`` only (``torch.clamp``)."""
-    return torch.clamp(base + scale * offset, -1.0, 1.0)
+    The clip is straight-through, as the actor's own clipped sample is
+    (``TruncatedNormal._clamp``): the value is clipped, the gradient is that of
+    ``base + scale * offset`` everywhere. A plain ``torch.clamp`` gives the offset no Q gradient
+    wherever the sum leaves ``[-1, 1]``, and BC means near the bounds are common."""
+    raw = base + scale * offset
+    return raw - raw.detach() + torch.clamp(raw, -1.0, 1.0).detach()

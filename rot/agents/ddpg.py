@@ -319,13 +319,16 @@ class DDPGAgent:
         self, batch: Batch, expert: ExpertBatch | None, step: int, update_actor: bool = True
     ) -> dict[str, float]:
         """One critic step and (if ``update_actor``) one actor step on a replay batch (and an
-        expert batch for BC). ``update_actor=False`` is the critic warm-up: the policy stays put.
+        expert batch for BC). ``update_actor=False`` is the critic warm-up: the policy stays put,
+        so on pixels the encoder (the actor's input as well as the critic's) does too.
 
         Returns float metrics (one host sync for all of them).
         """
         obs = self.aug(batch.obs.float())
         next_obs = self.aug(batch.next_obs.float())
         h = self._encode(self.encoder, obs)
+        if not update_actor:  # no gradient reaches the encoder: its optimizer step skips it
+            h = h.detach()
         with torch.no_grad():
             h_next = self._encode(self.encoder, next_obs)
         mc_return = batch.mc_return if self.needs_mc_return else None

@@ -51,16 +51,6 @@ class ExpertBatch:
 RewardFn = Callable[[torch.Tensor, torch.Tensor, torch.Tensor], torch.Tensor]
 
 
-def discounted_return_to_go(rewards: np.ndarray, gamma: float) -> np.ndarray:
-    """``(T,)`` rewards -> ``(T,)`` float32 ``G_t = sum_{k=t}^{T-1} gamma^(k-t) r_k``."""
-    out = np.zeros(len(rewards), dtype=np.float64)
-    running = 0.0
-    for t in range(len(rewards) - 1, -1, -1):
-        running = float(rewards[t]) + gamma * running
-        out[t] = running
-    return out.astype(np.float32)
-
-
 class ReplayBuffer:
     """Ring buffer of episode slots.
 
@@ -96,8 +86,6 @@ class ReplayBuffer:
         self.obs: np.ndarray = np.empty((self.capacity, *self.obs_shape), dtype=obs_spec.dtype)
         self.action = np.zeros((self.capacity, action_dim), dtype=np.float32)
         self.reward = np.zeros(self.capacity, dtype=np.float32)
-        # sum_{k >= t} gamma^(k-t) r_k to the episode's end, unscaled, with the discount at add time
-        self.return_to_go = np.zeros(self.capacity, dtype=np.float32)
         self.not_done = np.ones(self.capacity, dtype=np.float32)  # 0 where o_{t+1} is terminal
         self.pos = np.zeros(self.capacity, dtype=np.int64)  # t within its episode
         self.remaining = np.zeros(self.capacity, dtype=np.int64)  # T - t (0: last observation)
@@ -132,7 +120,6 @@ class ReplayBuffer:
         self.obs[slots] = obs
         self.action[slots[:-1]] = episode.actions
         self.reward[slots[:-1]] = episode.rewards
-        self.return_to_go[slots[:-1]] = discounted_return_to_go(episode.rewards, self.gamma)
         self.not_done[slots] = 1.0
         if terminal:
             self.not_done[slots[-2]] = 0.0
@@ -227,8 +214,8 @@ class ReplayBuffer:
         if mc_return:
             if transition_reward is not None:
                 raise ValueError("Monte-Carlo returns need stored rewards, not a learned reward")
-            rtg = self.return_to_go[idx] * np.float32(reward_scale)
-            mc = torch.from_numpy(rtg.astype(np.float32)).unsqueeze(1).to(dev)
+            rtg = self.return_to_go(idx) * np.float32(reward_scale)
+            mc = torch.from_numpy(rtg).unsqueeze(1).to(dev)
         return Batch(
             obs=torch.from_numpy(self._stack(idx)).to(dev, non_blocking=True),
             action=torch.from_numpy(self.action[idx]).to(dev, non_blocking=True),
@@ -237,6 +224,17 @@ class ReplayBuffer:
             next_obs=torch.from_numpy(self._stack(next_idx)).to(dev, non_blocking=True),
             mc_return=mc,
         )
+
+    def return_to_go(self, idx: np.ndarray) -> np.ndarray:
+        """``(B,)`` float32 ``G_t = sum_{k=t}^{T-1} gamma^(k-t) r_k`` from slots ``idx`` to their
+        episodes' ends, with the current discount (as the n-step returns: a discount schedule,
+        or a resume that re-adds the episodes before it sets the discount, changes no stored
+        value). Unscaled stored rewards; ``O(B * longest remaining episode)``."""
+        left = self.remaining[idx]
+        k = np.arange(int(left.max()) if len(idx) else 0)
+        slots = (idx[:, None] + k) % self.capacity
+        weights = np.where(k < left[:, None], self.gamma ** k.astype(np.float64), 0.0)
+        return (self.reward[slots] * weights).sum(1).astype(np.float32)
 
     def rebuild_from(self, store: EpisodeStore) -> None:
         """Refill the ring from the episode files ``store`` keeps, each in the slots it had
