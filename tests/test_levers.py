@@ -32,22 +32,27 @@ _expert = random_expert
 
 
 class _ConstantHeads(torch.nn.Module):
-    """A critic whose head ``i`` values every (s, a) at ``values[i]``, plus ``bonus`` where
-    the action's first coordinate equals ``marked`` (to tell two proposals apart)."""
+    """A critic whose head ``i`` values every (s, a) at ``values[i]``, plus ``bonus`` (one for
+    every head, or one per head) where the action's first coordinate equals ``marked`` (to tell
+    two proposals apart)."""
 
     def __init__(self, values, marked=None, bonus=0.0):
         super().__init__()
-        self.values, self.marked, self.bonus = values, marked, bonus
+        self.values, self.marked = values, marked
+        self.bonus = list(bonus) if isinstance(bonus, list | tuple) else [bonus] * len(values)
         self.seen: list[torch.Tensor] = []
         self.w = torch.nn.Parameter(torch.zeros(()))  # 0: only so that losses have a gradient
 
     def forward(self, h, action):
         self.seen.append(action.detach().clone())
-        extra = torch.zeros(len(action), 1)
+        mark = torch.zeros(len(action), 1)
         if self.marked is not None:
-            extra = self.bonus * torch.isclose(action[:, :1], self.marked[:, :1]).float()
+            mark = torch.isclose(action[:, :1], self.marked[:, :1]).float()
         grad = self.w + 0.0 * action.sum(-1, keepdim=True)
-        return tuple(torch.full((len(action), 1), float(v)) + extra + grad for v in self.values)
+        return tuple(
+            torch.full((len(action), 1), float(v)) + bonus * mark + grad
+            for v, bonus in zip(self.values, self.bonus, strict=True)
+        )
 
 
 # ------------------------------------------------------------------ IBRL
@@ -92,6 +97,60 @@ def test_ibrl_acts_with_the_proposal_the_target_critics_value_higher():
     np.testing.assert_allclose(agent.act(obs, 0, eval_mode=True), actor[0].numpy())
     assert agent.eval_policies == ("agent", "actor")
     assert _agent().eval_policies == ("agent",)
+
+
+def _actor_and_bc_actions(agent, obs):
+    obs_t = torch.as_tensor(obs).unsqueeze(0)
+    with torch.no_grad():
+        return agent.actor.mean(obs_t), agent.bc_actor.mean(obs_t)
+
+
+def test_ibrl_acting_compares_the_minimum_over_the_heads():
+    """Heads that disagree: BC's action valued (10, -1), the actor's (0, 0). The minimum takes
+    the actor's; a mean (4.5) or a max (10) would take BC's."""
+    agent = _with_bc(_agent(ibrl_act="hard"), init=False)
+    obs = np.random.default_rng(2).standard_normal(6).astype(np.float32)
+    actor, bc = _actor_and_bc_actions(agent, obs)
+    agent.critic_target = _ConstantHeads([0.0, 0.0], marked=bc, bonus=[10.0, -1.0])
+    np.testing.assert_allclose(agent.act(obs, 0, eval_mode=True), actor[0].numpy())
+    agent.critic_target = _ConstantHeads([0.0, 0.0], marked=bc, bonus=[10.0, 1.0])  # min 1 > 0
+    np.testing.assert_allclose(agent.act(obs, 0, eval_mode=True), bc[0].numpy())
+
+
+def test_soft_ibrl_acting_draws_bc_at_its_softmax_probability_and_evals_greedily():
+    # min over the heads: BC's 0 + log 3, the actor's 0; beta 1: P(BC) = 3 / (1 + 3) = 0.75
+    agent = _with_bc(
+        _agent(ibrl_act="soft", ibrl_beta=1.0, stddev_schedule=0.0, num_expl_steps=0), init=False
+    )
+    obs = np.random.default_rng(3).standard_normal(6).astype(np.float32)
+    actor, bc = _actor_and_bc_actions(agent, obs)
+    agent.critic_target = _ConstantHeads([0.0, 0.0], marked=bc, bonus=[math.log(3), 5.0])
+    torch.manual_seed(0)
+    draws = [agent.act(obs, 10, eval_mode=False) for _ in range(1000)]
+    took_bc = np.mean([np.allclose(a, bc[0].numpy()) for a in draws])
+    assert abs(took_bc - 0.75) < 0.05  # 3.6 binomial standard deviations
+    assert agent.pop_act_metrics()["ibrl/bc_chosen_act"] == pytest.approx(took_bc)
+    assert all(np.allclose(a, bc[0].numpy()) or np.allclose(a, actor[0].numpy()) for a in draws)
+    for _ in range(20):  # the eval policy is the hard choice: always BC's here
+        np.testing.assert_allclose(agent.act(obs, 10, eval_mode=True), bc[0].numpy())
+
+
+def test_ibrl_bootstrap_proposes_the_online_actors_next_action():
+    """DrQ-v2 has no target actor: the TD target's RL proposal is the online actor's (std 0: its
+    mean), and BC's is taken only where the target critics value it higher."""
+    agent = _with_bc(_agent(ibrl_bootstrap="hard", stddev_schedule=0.0), init=False)
+    b = _batch(agent)
+    with torch.no_grad():
+        bc_next, actor_next = agent.bc_actor.mean(b.next_obs), agent.actor.mean(b.next_obs)
+    agent.critic_target = _ConstantHeads([2.0, 3.0], marked=bc_next, bonus=-1.0)  # the actor's
+    m = agent.update_critic(b.obs, b.action, b.reward, b.discount, b.next_obs, 0)
+    assert m["ibrl/bc_chosen_target"].item() == 0.0
+    proposals = agent.critic_target.seen  # the RL proposal, BC's, then the chosen one
+    torch.testing.assert_close(proposals[0], actor_next)
+    torch.testing.assert_close(proposals[1], bc_next)
+    torch.testing.assert_close(proposals[-1], actor_next)
+    expect = (b.reward + b.discount * 2.0).mean()
+    assert m["train/critic_target_q"].item() == pytest.approx(expect.item(), rel=1e-6)
 
 
 def test_ibrl_bootstrap_takes_the_better_next_action_in_the_target():
@@ -159,6 +218,27 @@ def test_residual_critic_input_is_bc_plus_scaled_offset_by_hand():
         base = agent.bc_actor.mean(obs)
     offset = torch.tanh(torch.tensor([0.5, -2.0])).expand(4, 2)
     torch.testing.assert_close(spy.seen[0], torch.clamp(base + 0.1 * offset, -1, 1))
+
+
+def test_residual_composes_the_td_targets_and_the_penaltys_actions():
+    """The critic scores executed actions everywhere: the TD target's next action and the
+    conservative penalty's policy action are BC's plus the scaled offset too."""
+    agent = _with_bc(
+        _agent(residual_scale=0.1, stddev_schedule=0.0, regularizer=None, conservative_weight=1.0)
+    )
+    with torch.no_grad():  # a known offset: the last layer's bias, weights 0
+        agent.actor.policy[-1].bias.copy_(torch.tensor([0.5, -2.0]))
+    agent.critic, agent.critic_target = _ConstantHeads([0.0, 0.0]), _ConstantHeads([0.0, 0.0])
+    agent.critic_opt = torch.optim.SGD([agent.critic.w], lr=0.0)
+    b = _batch(agent)
+    agent.update_critic(b.obs, b.action, b.reward, b.discount, b.next_obs, 0)
+    offset = torch.tanh(torch.tensor([0.5, -2.0])).expand(len(b.obs), 2)
+    with torch.no_grad():
+        next_expect = bp.residual_action(agent.bc_actor.mean(b.next_obs), offset, 0.1)
+        pi_expect = bp.residual_action(agent.bc_actor.mean(b.obs), offset, 0.1)
+    torch.testing.assert_close(agent.critic_target.seen[0], next_expect)
+    torch.testing.assert_close(agent.critic.seen[0], b.action)  # the replay's, as stored
+    torch.testing.assert_close(agent.critic.seen[1], pi_expect)
 
 
 # ------------------------------------------------------------------ ensemble
@@ -250,6 +330,42 @@ def test_calibrated_penalty_reads_the_batch_returns():
         _agent(conservative_weight=1.0, conservative_floor="mc_return").update(
             b._replace(mc_return=None), None, 0, update_actor=False
         )
+
+
+@pytest.mark.parametrize("floor", ["none", "mc_return"])
+def test_conservative_penalty_enters_the_critic_step_times_its_weight(floor):
+    """One SGD step (lr 1) on a critic that is ``v_i + w`` everywhere: the weight-c penalty adds
+    ``-c * d gap / dw`` to ``w``. CQL's gap ``Q(a_pi) - Q(a_data)`` has no gradient in ``w``;
+    Cal-QL's ``max(Q(a_pi), G) - Q(a_data)`` has ``-1`` per head where ``G > Q = 0``."""
+    b = _batch(_agent(conservative_weight=1.0, conservative_floor="mc_return"))
+    assert (b.mc_return > 0).any() and (b.mc_return < 0).any()
+
+    def w_after(weight, floor):
+        agent = _agent(conservative_weight=weight, conservative_floor=floor, regularizer=None)
+        agent.critic, agent.critic_target = _ConstantHeads([0.0, 0.0]), _ConstantHeads([1.0, 2.0])
+        agent.critic_opt = torch.optim.SGD([agent.critic.w], lr=1.0)
+        agent.update_critic(b.obs, b.action, b.reward, b.discount, b.next_obs, 0,
+                            mc_return=b.mc_return)  # fmt: skip
+        return agent.critic.w.item()
+
+    td_only = w_after(0.0, "none")
+    expect = 0.0 if floor == "none" else 2 * 0.5 * (b.mc_return > 0).float().mean().item()
+    assert w_after(0.5, floor) - td_only == pytest.approx(expect, abs=1e-6)
+
+
+# ------------------------------------------------------------------ EMA eval actor
+def test_ema_encoder_follows_the_live_encoder_on_pixels():
+    tau = 0.1
+    agent = _with_bc(_agent("pixels", eval_actor="ema", eval_actor_tau=tau))
+    start = {k: v.clone() for k, v in agent.encoder.state_dict().items()}
+    ema = dict(start)
+    for step in range(2):
+        agent.update(_batch(agent), _expert(agent), step)
+        live = agent.encoder.state_dict()
+        ema = {k: (1 - tau) * ema[k] + tau * live[k] for k in ema}
+    assert any(not torch.equal(start[k], v) for k, v in agent.encoder.state_dict().items())
+    for k, v in agent.encoder_ema.state_dict().items():
+        torch.testing.assert_close(v, ema[k], rtol=1e-5, atol=1e-6)
 
 
 # ------------------------------------------------------------------ EMA eval actor

@@ -390,7 +390,8 @@ class DDPGAgent:
                 dist = self.actor(h.detach(), self._stddev(step))
                 pi_action = dist.sample(clip=self.settings.stddev_clip)
                 pi_action = self._compose(pi_action, obs)
-            gap = losses.conservative_penalty(self.critic(h, pi_action), qs, mc_return)
+            floor = mc_return if self.needs_mc_return else None  # CQL-like: no floor
+            gap = losses.conservative_penalty(self.critic(h, pi_action), qs, floor)
             loss = loss + self.settings.conservative_weight * gap
             metrics["train/conservative_gap"] = gap.detach()
         if self.encoder_opt is not None:
