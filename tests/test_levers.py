@@ -267,6 +267,16 @@ def test_actor_reads_the_mean_of_the_ensemble_with_actor_q_mean():
     assert m["train/actor_q"].item() == pytest.approx(3.0)
 
 
+def test_q_filter_spread_of_an_ensemble_is_max_minus_min():
+    from rot.agents.regularizers import QFilter
+
+    agent = _with_bc(_agent(num_critics=3, regularizer=QFilter(spread=1.0)))
+    agent.critic = _ConstantHeads([1.0, 2.0, 6.0])  # |Q1 - Q2| would be 1
+    obs = torch.randn(4, 6)
+    m = agent.update_actor(obs, obs, _expert(agent, 4), 0)
+    assert m["bc/q_spread"].item() == pytest.approx(5.0)
+
+
 # ------------------------------------------------------------------ Cal-QL floor
 def discounted_return_to_go(rewards: np.ndarray, gamma: float) -> np.ndarray:
     """The reference: ``(T,)`` rewards -> ``G_t = sum_{k=t}^{T-1} gamma^(k-t) r_k``, backwards."""

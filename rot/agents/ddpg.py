@@ -473,7 +473,8 @@ class DDPGAgent:
             extra["bc/q_gap"] = (q.detach() - q_bc).mean()
         spread = None
         if reg.uses_q_spread:
-            spread = (qs[0] - qs[1]).abs().detach()
+            stacked = torch.stack(list(qs)).detach()  # (E, B, 1): |Q1 - Q2| for E = 2
+            spread = stacked.amax(0) - stacked.amin(0)
             extra["bc/q_spread"] = spread.mean()
         weight = reg.weight(q.detach(), q_bc, t, spread)
         q_coef, bc_coef = reg.coefficients(weight)

@@ -73,11 +73,14 @@ class RegularizerSettings(Settings):
 
 @dataclass
 class QFilterSettings(RegularizerSettings):
-    """The soft Q-filter's margin ``m(s) = margin + spread * |Q1 - Q2|`` (0, 0: paper Eq. 3)."""
+    """The soft Q-filter's margin ``m(s) = margin + spread * |Q1 - Q2|`` (0, 0: paper Eq. 3;
+    with an ensemble, ``max_i Q_i - min_i Q_i`` in place of ``|Q1 - Q2|``)."""
 
     margin: float = setting(0.0, "the Q-filter's constant margin", NON_NEGATIVE)
     spread: float = setting(
-        0.0, "the margin's multiple of the twin critics' |Q1 - Q2|", NON_NEGATIVE
+        0.0,
+        "the margin's multiple of the critics' spread |Q1 - Q2| (an ensemble: max - min)",
+        NON_NEGATIVE,
     )
 
 
@@ -158,7 +161,7 @@ class QFilter(BCRegularizer):
     """ROT's soft Q-filter (paper Eq. 3): lambda is the fraction of replay states where the
     frozen BC policy's action scores higher than the actor's, by a margin
     ``m(s) = margin + spread * |Q1(s, pi(s)) - Q2(s, pi(s))|`` (0, 0: Eq. 3; the twin critics'
-    disagreement is large where they have seen no data).
+    disagreement is large where they have seen no data; an ensemble's is ``max_i - min_i``).
     """
 
     needs_q_bc = True
