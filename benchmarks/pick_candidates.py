@@ -8,7 +8,8 @@ The rule, as code (:func:`pick`):
 2. fewer than 2 eligible: fill with the arms whose worst drop is below the baseline's, in
    increasing order of worst drop, while their last-3 IQM >= the baseline's - 0.05;
 3. candidates: the eligible arms with the two highest last-3 IQMs;
-4. ties (to 2 decimals) go to the cheaper arm (``--cost arm=ms`` per update; unknown: last).
+4. ties (to 2 decimals), in step 2's order and in step 3's, go to the cheaper arm
+   (``--cost arm=c``: RESULTS 10.4's GFLOP per update; an arm without one: last).
 
 No candidate is named while the CSV is partial: every arm of ``--arms`` must be in it with
 ``--runs`` runs (the pilot commits its finished runs as they come, so ``runs/`` can be lost
@@ -60,9 +61,9 @@ def pick(table: dict[str, dict[str, float]], baseline: str, cost: dict[str, floa
     eligible = [a for a in arms if table[a]["worst_drop"] <= WORST_DROP]
     if len(eligible) < 2:
         base = table[baseline]
-        fill = sorted(
+        fill = sorted(  # rule 4 here too: a drop equal to 2 decimals goes to the cheaper arm
             (a for a in arms if a not in eligible and table[a]["worst_drop"] < base["worst_drop"]),
-            key=lambda a: table[a]["worst_drop"],
+            key=lambda a: (round(table[a]["worst_drop"], 2), cost.get(a, np.inf)),
         )
         for a in fill:
             if len(eligible) >= 2:
@@ -120,7 +121,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("path", help="the pilot's tidy evals.csv")
     parser.add_argument("--baseline", default="rot")
-    parser.add_argument("--cost", nargs="+", default=[], help="arm=ms per update, for ties")
+    parser.add_argument(
+        "--cost", nargs="+", default=[], help="arm=GFLOP per update (10.4), for ties"
+    )
     parser.add_argument("--ema", default=None, help="the EMA group of the baseline's runs")
     parser.add_argument("--reps", type=int, default=2000)
     parser.add_argument("--arms", nargs="+", default=[], help="every arm of the pilot")

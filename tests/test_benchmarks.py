@@ -77,6 +77,10 @@ def test_candidate_rule_by_hand():
     assert pick(table, "rot", {}) == []
     table = t(rot=(0.5, 0.6), a=(0.0, 0.701), b=(0.0, 0.699), c=(0.0, 0.6))
     assert pick(table, "rot", {"a": 9.0, "b": 3.0}) == ["b", "a"]  # 0.70 = 0.70: cheaper first
+    # a tie on the fill's worst drop (0.66 = 0.66) goes to the cheaper arm, not the better one
+    table = t(rot=(0.72, 0.61), ln=(0.64, 0.72), ens=(0.66, 0.73), utd=(0.66, 0.59))
+    assert pick(table, "rot", {"ens": 3.19, "utd": 1.82}) == ["ln", "utd"]
+    assert pick(table, "rot", {"ens": 1.0, "utd": 1.82}) == ["ens", "ln"]
 
 
 def test_candidate_rule_waits_for_every_arm():

@@ -16,6 +16,8 @@ common: [num_demos=1, device=cpu, agent.hidden_dim=256, use_tensorboard=false,
          save_every_frames=10000]
 weights: runs/bench/paper_table/weights   # the same BC config as the pilot's and the table's
 blocks: 2   # every arm of a (task, seed) in one session, from one BC checkpoint (RESULTS 10.3)
-arms:
+arms:   # rot, rot_paper, and the pilot's candidates by RESULTS 10.3's rule (named 2026-12-18)
   rot: [method=rot]
   rot_paper: [method=rot_paper]
+  layernorm: [method=rot, agent.critic_layer_norm=true]
+  utd2: [method=rot, update_repeat=2]
