@@ -280,3 +280,36 @@ def test_a_tiny_study_runs_resumes_tidies_and_reports(tmp_path):
     with (results / "tiny_study" / "evals.csv").open() as f:
         seeds = {(r["group"], r["seed"]) for r in csv.DictReader(f)}
     assert seeds == {("rot", "1"), ("ema", "1"), ("ema_live", "1")}
+
+
+def test_local_run_puts_lone_seed_batches_side_by_side(tmp_path, monkeypatch):
+    """With ``jobs=2``, a block's lone seed runs two arms at once; a two-seed batch takes both
+    slots, so it starts only once the batch before it has ended. A failed batch is counted."""
+    from rot.launch import study as study_mod
+
+    study = Study.from_dict({**BASE, "tasks": ["drawer_close"], "seeds": [1, 2, 3], "blocks": 2})
+    log = tmp_path / "log"
+
+    def fake_command(study, arm, tasks, seeds, out, code, launcher):
+        tag = f"{arm}{''.join(map(str, seeds))}"
+        script = (
+            "import sys, time\n"
+            f"open({str(log)!r}, 'a').write(f'{tag} start {{time.monotonic()}}\\n')\n"
+            "time.sleep(0.6)\n"
+            f"open({str(log)!r}, 'a').write(f'{tag} end {{time.monotonic()}}\\n')\n"
+            f"sys.exit({int(tag == 'ibrl3')})\n"
+        )
+        return [sys.executable, "-c", script]
+
+    monkeypatch.setattr(study_mod, "multirun_command", fake_command)
+    failed = study_mod.run(study, tmp_path, tmp_path, [], results=tmp_path / "r", jobs=2)
+    assert failed == 1
+    t = {}
+    for line in log.read_text().split("\n")[:-1]:
+        tag, what, when = line.split()
+        t[(tag, what)] = float(when)
+    assert t[("rot12", "end")] <= t[("ibrl12", "start")]  # two slots each: one after another
+    assert t[("ibrl12", "end")] <= min(t[("rot3", "start")], t[("ibrl3", "start")])
+    assert max(t[("rot3", "start")], t[("ibrl3", "start")]) < min(
+        t[("rot3", "end")], t[("ibrl3", "end")]
+    )  # the lone seeds overlap

@@ -2,11 +2,13 @@
 
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 from hydra import compose, initialize_config_dir
 from tiny import TINY
 
+from rot.launch import sweep
 from rot.launch.sweep import job_overrides, pretrain_overrides
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -67,3 +69,26 @@ def test_sweep_stops_before_any_job_then_pretrains_missing_bc(tmp_path):
     assert (tmp_path / "sweep" / "bc" / "0_bc_drawer_close_features_s7" / "eval.csv").is_file()
     for job in ("0_rot_drawer_close_s7", "1_ot_drawer_close_s7"):
         assert (tmp_path / "sweep" / job / "eval.csv").is_file()
+
+
+def test_sweeps_at_once_pretrain_a_checkpoint_once(tmp_path, monkeypatch):
+    """Another process holds the checkpoint's lock, then writes it: ``pretrain_here`` waits for
+    the lock and skips that checkpoint, and pretrains the one nobody made."""
+    made, other = tmp_path / "w" / "a" / "bc.pt", tmp_path / "w" / "b" / "bc.pt"
+    made.parent.mkdir(parents=True)
+    holder = subprocess.Popen(
+        [sys.executable, "-c",
+         "import fcntl, sys, time\n"
+         f"f = open({str(made) + '.lock'!r}, 'a'); fcntl.flock(f, fcntl.LOCK_EX)\n"
+         "print('locked', flush=True); time.sleep(1.0)\n"
+         f"open({str(made)!r}, 'w').write('x')\n"],
+        stdout=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    assert holder.stdout.readline().strip() == "locked"
+    calls = []
+    monkeypatch.setattr(sweep, "pretrain_job", lambda o, d, e: calls.append(e))
+    start = time.monotonic()
+    sweep.pretrain_here([(["seed=1"], "d1", str(made)), (["seed=2"], "d2", str(other))])
+    assert time.monotonic() - start > 0.5  # it waited for the holder
+    assert holder.wait(timeout=10) == 0
+    assert calls == [str(other)]

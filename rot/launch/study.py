@@ -27,19 +27,18 @@ session): ``run`` goes task by task, ``k`` seeds at a time, every arm of those b
 rerun whole).
 
 ``python -m rot.launch.study run <name>`` runs what ``benchmarks/results/<name>/evals.csv`` does
-not hold
-done yet, arm by arm, as Hydra multiruns of ``scripts/train_rot.py`` (``hydra/launcher=local``
-with ``--jobs`` or ``--launcher slurm``; the sweep callback pretrains the missing BC checkpoints,
-``rot/launch/sweep.py``); rerun it to continue (killed runs resume from their checkpoints).
-``missing``
-lists those runs, ``tidy`` writes the finished ones into ``evals.csv`` (keeping the ones already
-there), ``report`` writes ``table.md`` from it: with ``report:``, ``scripts/plot.py`` with those
-options (run in ``benchmarks/results``: ``<name>/evals.csv --out <name>/curves.png <options>``,
-its stdout the table, ``--out`` / ``--profile`` paths relative to the study folder), without it
-the ranking table (``rot.analysis.ranking``). ``report --all`` reports every study that has a
-``report:``
-key and an ``evals.csv``; ``--to DIR`` writes the table and figures under ``DIR/<name>/``
-instead (to compare with the committed ones). Run directories:
+not hold yet, arm by arm, as Hydra multiruns of ``scripts/train_rot.py`` (``hydra/launcher=local``
+with ``--jobs``, or ``--launcher slurm``; the sweep callback pretrains the missing BC checkpoints,
+``rot/launch/sweep.py``). Locally, multiruns smaller than ``--jobs`` run side by side, so a lone
+seed does not leave a core idle. Rerun it to continue: killed runs resume from their checkpoints.
+
+``missing`` lists those runs; ``tidy`` writes the finished ones into ``evals.csv``, keeping the
+ones already there; ``report`` writes ``table.md`` from it: with ``report:``, ``scripts/plot.py``
+with those options (run in ``benchmarks/results``: ``<name>/evals.csv --out <name>/curves.png
+<options>``, its stdout the table, ``--out`` / ``--profile`` paths relative to the study folder),
+without it the ranking table (``rot.analysis.ranking``). ``report --all`` reports every study that
+has a ``report:`` key and an ``evals.csv``; ``--to DIR`` writes the table and figures under
+``DIR/<name>/`` instead (to compare with the committed ones). Run directories:
 ``<out>/sweep/<task>_<arm>_s<seed>`` (``--out``, default ``runs/bench/<name>``).
 """
 
@@ -51,6 +50,7 @@ import os
 import shlex
 import subprocess
 import sys
+import time
 from collections import defaultdict
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -266,25 +266,49 @@ def run(
     launcher: list[str],
     dry_run: bool = False,
     results: Path = RESULTS,
+    jobs: int = 1,
 ) -> int:
-    """Run the missing runs, batch by batch; returns how many batches failed."""
+    """Run the missing runs, batch by batch; returns how many batches failed.
+
+    With ``jobs`` > 1 (the local launcher), batches smaller than ``jobs`` run side by side, in
+    order, so that ``jobs`` runs are going at once: a block's lone seed runs two arms at a time
+    with ``jobs=2``. They share BC checkpoints safely (``sweep.checkpoint_lock``)."""
     todo = missing(study, results / study.name / "evals.csv")
     total = len(study.runs())
     print(f"[study {study.name}] {total - len(todo)} of {total} runs done; {len(todo)} to run",
           flush=True)  # fmt: skip
     env = {**os.environ, "PYTHONPATH": str(code), "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
     failed, started = 0, total - len(todo)
+    going: list[tuple[subprocess.Popen, str, int, int]] = []  # process, what, slots, runs
+
+    def free() -> int:
+        return jobs - sum(slots for _, _, slots, _ in going)
+
+    def reap(room: int) -> None:  # wait until ``room`` slots are free
+        nonlocal failed, started
+        while going and free() < room:
+            for item in [g for g in going if g[0].poll() is not None]:
+                going.remove(item)
+                proc, what, _, n = item
+                if proc.returncode != 0:
+                    failed += 1
+                    print(f"[study {study.name}] FAILED: {what}", flush=True)
+                started += n
+                print(f"[study {study.name}] {started} of {total} runs through", flush=True)
+            if going and free() < room:
+                time.sleep(1.0)
+
     for arm, tasks, seeds in batches(study, todo):
         cmd = multirun_command(study, arm, tasks, seeds, out, code, launcher)
         what = f"{arm} {','.join(tasks)} seeds {seeds}"
+        n = len(seeds) * len(tasks)
+        slots = max(1, min(n, jobs))
+        reap(slots)
         print(f"[study {study.name}] {what}: {shlex.join(cmd)}", flush=True)
         if dry_run:
             continue
-        if subprocess.run(cmd, env=env, cwd=REPO_ROOT).returncode != 0:
-            failed += 1
-            print(f"[study {study.name}] FAILED: {what}", flush=True)
-        started += len(seeds) * len(tasks)
-        print(f"[study {study.name}] {started} of {total} runs through", flush=True)
+        going.append((subprocess.Popen(cmd, env=env, cwd=REPO_ROOT), what, slots, n))
+    reap(jobs)  # every slot free: all done
     return failed
 
 
@@ -477,7 +501,9 @@ def main(argv: list[str] | None = None) -> int:
                 "slurm": ["hydra/launcher=slurm"],
                 "basic": [],
             }[args.launcher]
-            return 1 if run(study, out, code, launcher, args.dry_run, args.results) else 0
+            jobs = args.jobs if args.launcher == "local" else 1  # SLURM: one batch at a time
+            failed = run(study, out, code, launcher, args.dry_run, args.results, jobs)
+            return 1 if failed else 0
         elif args.command == "tidy":
             n = tidy(study, out, args.results)
             print(f"{n} runs -> {args.results / study.name / 'evals.csv'}")

@@ -6,10 +6,15 @@ this check, parallel or SLURM jobs would each fail (or worse, race to pretrain t
 ``pretrain_missing_bc=true`` pretrains the missing checkpoints first into ``<sweep dir>/bc/``:
 one after another on this machine, or, when the sweep goes to SLURM (``hydra/launcher=slurm``),
 as one SLURM job array with the sweep's resources, waited for before the sweep's jobs are sent.
+On this machine, two sweeps started at once that need the same checkpoint do not both pretrain
+it: each holds a lock file beside it while it checks and pretrains, and the second finds it made.
 """
 
 from __future__ import annotations
 
+import contextlib
+import fcntl
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -93,8 +98,31 @@ class BCCheckpoints(Callback):
             columns = [list(col) for col in zip(*runs, strict=True)]
             run_jobs(config.hydra.launcher, root / ".submitit" / "%j", pretrain_job, *columns)
         else:
-            for run in runs:
-                pretrain_job(*run)
+            pretrain_here(runs)
+
+
+def pretrain_here(runs: list[tuple[list[str], str, str]]) -> None:
+    """Pretrain ``(overrides, run_dir, checkpoint)`` one after another on this machine, each
+    under its checkpoint's lock; one another sweep made meanwhile is skipped."""
+    for overrides, run_dir, bc_path in runs:
+        with checkpoint_lock(Path(bc_path)):
+            if Path(bc_path).is_file():
+                print(f"[sweep] {bc_path} was pretrained meanwhile by another sweep", flush=True)
+                continue
+            pretrain_job(overrides, run_dir, bc_path)
+
+
+@contextlib.contextmanager
+def checkpoint_lock(path: Path) -> Iterator[None]:
+    """Hold an exclusive lock on ``<path>.lock`` (waiting for it): sweeps that run at once on
+    this machine pretrain one checkpoint once. The lock file stays; it holds nothing."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path.with_name(path.name + ".lock"), "a") as f:
+        fcntl.flock(f, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(f, fcntl.LOCK_UN)
 
 
 def _run_name(overrides: list[str]) -> str:
