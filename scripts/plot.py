@@ -32,7 +32,12 @@ def main() -> None:
         help="comma-separated dotted config keys that name a run's group instead of its method "
         "(e.g. rewarder.scale_rule,regularizer.policy_reg; 'method' is the preset)",
     )
-    parser.add_argument("--reference", default=None, help="P(method > reference) in the table")
+    parser.add_argument(
+        "--reference",
+        action="append",
+        default=None,
+        help="P(method > reference) in the table (repeat it for more columns)",
+    )
     parser.add_argument("--at-frame", type=int, default=None, help="score the last eval <= this")
     parser.add_argument("--profile", default=None, help="also write performance profiles here")
     parser.add_argument("--reps", type=int, default=2000, help="bootstrap resamples")
@@ -41,7 +46,30 @@ def main() -> None:
         action="store_true",
         help="leave the methods without runs on every task out of the table (partial arms)",
     )
+    parser.add_argument(
+        "--task-set",
+        action="append",
+        default=[],
+        metavar="NAME=TASK,TASK,...",
+        help="one more ranking table on these tasks (repeatable)",
+    )
+    parser.add_argument(
+        "--above-start",
+        action="store_true",
+        help="a column: the runs whose last-3 score ends above their BC start",
+    )
+    parser.add_argument(
+        "--per-task-ci",
+        action="store_true",
+        help="the per-task table with IQMs, CIs over seeds and P(improvement), as the ranking's",
+    )
     args = parser.parse_args()
+    task_sets = {}
+    for item in args.task_set:
+        name, sep, tasks = item.partition("=")
+        if not sep or not name or not tasks:
+            parser.error(f"--task-set takes NAME=TASK,TASK,..., got {item!r}")
+        task_sets[name] = [t for t in tasks.split(",") if t]
     group_by = [k for k in args.group_by.split(",") if k] or None
 
     runs = tidy.load_runs(args.paths, args.metric, group_by)
@@ -69,7 +97,15 @@ def main() -> None:
         print()
         print(
             ranking.summary_markdown(
-                runs, strict, args.reference, args.at_frame, args.reps, args.every_task
+                runs,
+                strict,
+                args.reference,
+                args.at_frame,
+                args.reps,
+                args.every_task,
+                task_sets,
+                args.above_start,
+                args.per_task_ci,
             )
         )
         if args.profile:

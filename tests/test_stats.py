@@ -106,6 +106,46 @@ def test_ranking_table_on_synthetic_runs(tmp_path):
     assert table.endswith("Partial, not in the tables (not on every task yet): new (1 runs: t1)")
 
 
+def test_ranking_with_two_references_task_sets_and_above_start(tmp_path):
+    """The matrix's report: a P column per reference, one more table per task set, the runs
+    ending above their BC start, and the per-task table with CIs. "good" ends above its start
+    on t1 only (t2 starts higher, at 0.8)."""
+    for task, start in (("t1", 0.5), ("t2", 0.8)):
+        for seed in (1, 2, 3):
+            vals = [start, 0.5, 0.6, 1.0] if task == "t1" else [start, 0.5, 0.6, 0.7]
+            _write_run(tmp_path, f"g_{task}_{seed}", task, seed, vals, "good")
+            _write_run(tmp_path, f"b_{task}_{seed}", task, seed, [start, 0.5, 0.1, 0.4], "bad")
+    runs = [plotting.load_run(p) for p in plotting.find_runs([tmp_path])]
+    table = ranking.summary_markdown(
+        runs, reference=["bad", "good"], reps=200, with_above=True, per_task_ci=True,
+        task_sets={"one": ["t1"], "half": ["t2", "t9"]},
+    )  # fmt: skip
+    lines = table.split("\n")
+    head = lines[2]
+    assert head.endswith(
+        "| handoff drop: median / worst | last-3 above BC start | P(method > bad) [95% CI] | "
+        "P(method > good) [95% CI] |"
+    )
+    assert lines[3] == "|" + "---|" * 9
+    good = next(x for x in lines if x.startswith("| good | 3 x 2 |"))
+    # last-3 of good: 0.70 on t1 (> 0.5), 0.60 on t2 (< 0.8): 3 of 6 runs above their start
+    assert good.endswith("| 3/6 | 1.00 [1.00, 1.00] | - |")
+    bad = next(x for x in lines if x.startswith("| bad | 3 x 2 |"))
+    assert bad.endswith("| 0/6 | - | 0.00 [0.00, 0.00] |")
+    one = table.split("Task set one: 1 of its 1 tasks have runs (t1).")[1]
+    assert "| good | 3 x 1 | 0.50 | 0.70 [0.70, 0.70] |" in one.split("Task set half")[0]
+    assert "Task set half: 1 of its 2 tasks have runs (t2)." in table
+    assert "| task | method | runs (seeds x tasks) |" in table
+    # t2's good: drop = 0.8 - 0.6 at frame 15000 (frame 10000 is before the first update)
+    assert (
+        "| t2 | good | 3 x 1 | 0.80 | 0.60 [0.60, 0.60] | 0.70 [0.70, 0.70] | 0.20 / 0.20 | 0/3 | "
+        "1.00 [1.00, 1.00] | - |"
+    ) in table
+    # the means table (the default) has the column too
+    plain = ranking.summary_markdown(runs, reps=50, with_above=True)
+    assert "| t1 | good | 3 | 0.50 | 0.70 ± 0.00 | 1.00 ± 0.00 | -0.10 / -0.10 | 3/3 |" in plain
+
+
 def test_group_by_config_keys(tmp_path):
     for rule in ("first_episode", "null_reference"):
         extra = {"rewarder": {"scale_rule": rule}}

@@ -112,23 +112,26 @@ def _flat(per_task: dict[str, list[float]]) -> np.ndarray:
     return np.array([v for v in values if np.isfinite(v)])
 
 
-def summary_markdown(
+def above_start(runs: list[Run], at_frame: int | None = None) -> dict[str, dict[str, list[bool]]]:
+    """``{method: {task: [last-3 score > BC start, per run]}}`` (runs with a frame-0 eval)."""
+    out: dict[str, dict[str, list[bool]]] = defaultdict(lambda: defaultdict(list))
+    for r in online_runs(runs):
+        if r.frames[0] == 0:
+            out[r.method][r.task].append(bool(last3_value(r, at_frame) > r.values[0]))
+    return out
+
+
+def _method_rows(
     runs: list[Run],
-    strict_runs: list[Run] | None = None,
-    reference: str | None = None,
-    at_frame: int | None = None,
-    reps: int = 2000,
-    every_task: bool = False,
-) -> str:
-    """The ranking table (one row per method) and the per-task table, as markdown, on the tasks
-    every method has. ``every_task``: a method without runs on every task (an arm of a study
-    still running) is left out of both and named below them, so it does not narrow the others'
-    tasks to its own."""
-    partial: dict[str, tuple[int, list[str]]] = {}
-    if every_task:
-        runs, partial = on_every_task(runs)
-    if strict_runs:
-        strict_runs = [r for r in strict_runs if r.method not in partial]
+    strict_runs: list[Run] | None,
+    references: list[str],
+    at_frame: int | None,
+    reps: int,
+    with_above: bool,
+    prefix: str = "",
+) -> tuple[list[str], list[str], dict[str, np.ndarray], dict[str, np.ndarray]]:
+    """``(tasks, rows, last-3 scores, final scores)`` of the ranking table on ``runs``: one row
+    per method (each starting with ``prefix``), its columns as :func:`summary_header`'s."""
     tasks, scores = score_matrices(runs, at_frame)
     _, finals = score_matrices(runs, at_frame, "final")
     iqms, final_iqms = stats.iqm_with_ci(scores, reps), stats.iqm_with_ci(finals, reps)
@@ -137,68 +140,145 @@ def summary_markdown(
         _, strict_scores = score_matrices(strict_runs, at_frame)
         strict = stats.iqm_with_ci(strict_scores, reps)
     drops, starts = handoff_drops(runs), bc_starts(runs)
-    if reference is not None and reference not in scores:
-        raise ValueError(f"reference {reference!r} is not among the methods {sorted(scores)}")
-    when = "" if at_frame is None else f", evals <= frame {at_frame}"
-    head = (
-        f"| method | runs (seeds x tasks) | BC start (IQM) | last-3 IQM [95% CI]{when} | "
-        "final IQM [95% CI] |"
-    )
-    sep = "|---|---|---|---|---|"
-    if strict is not None:
-        head += " strict IQM [95% CI] |"
-        sep += "---|"
-    head += " handoff drop: median / worst |"
-    sep += "---|"
-    if reference is not None:
-        head += f" P(method > {reference}) [95% CI] |"
-        sep += "---|"
-    lines = [
-        f"Tasks: {', '.join(tasks)}. IQM over every (seed, task) run of its last-3 score (the "
-        f"mean of its last {LAST_K} evals >= {LAST_K_GAP} frames apart; P and strict on it) "
-        f"and of its final eval; CIs: stratified bootstrap ({reps} resamples); handoff drop: "
-        "max over evals after the first update of (BC start - eval).",
-        "",
-        head,
-        sep,
-    ]
+    above = above_start(runs, at_frame) if with_above else {}
+    for reference in references:
+        if reference not in scores:
+            raise ValueError(f"reference {reference!r} is not among the methods {sorted(scores)}")
+    rows = []
     for method in sorted(scores):
         s = scores[method]
         start = _flat(starts[method])
         d = _flat(drops[method])
         row = (
-            f"| {method} | {s.shape[0]} x {s.shape[1]} | "
+            f"| {prefix}{method} | {s.shape[0]} x {s.shape[1]} | "
             f"{stats.iqm(start[:, None]) if len(start) else float('nan'):.2f} | "
             f"{_fmt_ci(*iqms[method])} | {_fmt_ci(*final_iqms[method])} |"
         )
         if strict is not None:
             row += f" {_fmt_ci(*strict[method])} |" if method in strict else " - |"
         row += f" {np.median(d):.2f} / {d.max():.2f} |" if len(d) else " - |"
-        if reference is not None:
+        if with_above:
+            ups = [u for t in tasks for u in above[method][t]]
+            row += f" {sum(ups)}/{len(ups)} |" if ups else " - |"
+        for reference in references:
             if method == reference:
                 row += " - |"
             else:
-                row += (
-                    f" {_fmt_ci(*stats.probability_of_improvement(s, scores[reference], reps))} |"
-                )
-        lines.append(row)
-    lines += [
+                p = stats.probability_of_improvement(s, scores[reference], reps)
+                row += f" {_fmt_ci(*p)} |"
+        rows.append(row)
+    return tasks, rows, scores, finals
+
+
+def summary_header(
+    references: list[str], when: str, with_strict: bool, with_above: bool, first: str = ""
+) -> list[str]:
+    """The ranking table's header and separator lines (``first``: leading columns)."""
+    head = (
+        f"| {first}method | runs (seeds x tasks) | BC start (IQM) | last-3 IQM [95% CI]{when} | "
+        "final IQM [95% CI] |"
+    )
+    cols = 5 + first.count("|")
+    if with_strict:
+        head += " strict IQM [95% CI] |"
+        cols += 1
+    head += " handoff drop: median / worst |"
+    cols += 1
+    if with_above:
+        head += " last-3 above BC start |"
+        cols += 1
+    for reference in references:
+        head += f" P(method > {reference}) [95% CI] |"
+        cols += 1
+    return [head, "|" + "---|" * cols]
+
+
+def summary_markdown(
+    runs: list[Run],
+    strict_runs: list[Run] | None = None,
+    reference: str | list[str] | None = None,
+    at_frame: int | None = None,
+    reps: int = 2000,
+    every_task: bool = False,
+    task_sets: dict[str, list[str]] | None = None,
+    with_above: bool = False,
+    per_task_ci: bool = False,
+) -> str:
+    """The ranking table (one row per method) and the per-task table, as markdown, on the tasks
+    every method has.
+
+    Args:
+        reference: the method(s) of the probability-of-improvement columns.
+        every_task: a method without runs on every task (an arm of a study still running) is
+            left out of the tables and named below them, so it does not narrow the others' tasks
+            to its own.
+        task_sets: ``{name: tasks}``: one more ranking table per set, on its tasks that have runs.
+        with_above: a column with the share of runs whose last-3 score ends above its BC start.
+        per_task_ci: the per-task table as the ranking table's columns per task (IQMs with CIs
+            over seeds, P(improvement)), instead of means and standard deviations.
+    """
+    references = [reference] if isinstance(reference, str) else list(reference or [])
+    partial: dict[str, tuple[int, list[str]]] = {}
+    if every_task:
+        runs, partial = on_every_task(runs)
+    if strict_runs:
+        strict_runs = [r for r in strict_runs if r.method not in partial]
+    when = "" if at_frame is None else f", evals <= frame {at_frame}"
+
+    def table(sub: list[Run], first: str = "", prefix: str = "") -> tuple:
+        sub_strict = None
+        if strict_runs:
+            names = {r.task for r in sub}
+            sub_strict = [r for r in strict_runs if r.task in names]
+        tasks, rows, scores, finals = _method_rows(
+            sub, sub_strict, references, at_frame, reps, with_above, prefix
+        )
+        header = summary_header(references, when, bool(sub_strict), with_above, first)
+        return tasks, [*header, *rows], scores, finals
+
+    tasks, lines_, scores, finals = table(runs)
+    lines = [
+        f"Tasks: {', '.join(tasks)}. IQM over every (seed, task) run of its last-3 score (the "
+        f"mean of its last {LAST_K} evals >= {LAST_K_GAP} frames apart; P and strict on it) "
+        f"and of its final eval; CIs: stratified bootstrap ({reps} resamples); handoff drop: "
+        "max over evals after the first update of (BC start - eval).",
         "",
-        "| task | method | seeds | BC start (mean) | last-3 (mean ± std) | final (mean ± std) | "
-        "handoff drop: median / worst |",
-        "|---|---|---|---|---|---|---|",
+        *lines_,
     ]
-    for j, task in enumerate(tasks):
-        for method in sorted(scores):
-            col, fin = scores[method][:, j], finals[method][:, j]
-            st = np.array(starts[method][task])
-            d = np.array([v for v in drops[method][task] if np.isfinite(v)])
-            drop = f"{np.median(d):.2f} / {d.max():.2f}" if len(d) else "-"
-            bc = f"{st.mean():.2f}" if len(st) else "-"
-            lines.append(
-                f"| {task} | {method} | {len(col)} | {bc} | {col.mean():.2f} ± {col.std():.2f} | "
-                f"{fin.mean():.2f} ± {fin.std():.2f} | {drop} |"
-            )
+    for name, members in (task_sets or {}).items():
+        sub = [r for r in runs if r.task in members and r.task in tasks]
+        have = sorted({r.task for r in sub})
+        lines += ["", f"Task set {name}: {len(have)} of its {len(members)} tasks have runs "
+                  f"({', '.join(have) or 'none yet'})."]  # fmt: skip
+        if sub:
+            lines += ["", *table(sub)[1]]
+    lines.append("")
+    if per_task_ci:
+        for j, task in enumerate(tasks):
+            rows = table([r for r in runs if r.task == task], "task | ", f"{task} | ")[1]
+            lines += rows if j == 0 else rows[2:]
+    else:
+        head = "| task | method | seeds | BC start (mean) | last-3 (mean ± std) | "
+        head += "final (mean ± std) | handoff drop: median / worst |"
+        lines += [head + (" last-3 above BC start |" if with_above else ""),
+                  "|---|---|---|---|---|---|---|" + ("---|" if with_above else "")]  # fmt: skip
+        drops, starts = handoff_drops(runs), bc_starts(runs)
+        above = above_start(runs, at_frame) if with_above else {}
+        for j, task in enumerate(tasks):
+            for method in sorted(scores):
+                col, fin = scores[method][:, j], finals[method][:, j]
+                st = np.array(starts[method][task])
+                d = np.array([v for v in drops[method][task] if np.isfinite(v)])
+                drop = f"{np.median(d):.2f} / {d.max():.2f}" if len(d) else "-"
+                bc = f"{st.mean():.2f}" if len(st) else "-"
+                line = (
+                    f"| {task} | {method} | {len(col)} | {bc} | {col.mean():.2f} ± "
+                    f"{col.std():.2f} | {fin.mean():.2f} ± {fin.std():.2f} | {drop} |"
+                )
+                if with_above:
+                    ups = above[method][task]
+                    line += f" {sum(ups)}/{len(ups)} |" if ups else " - |"
+                lines.append(line)
     if partial:
         lines += ["", "Partial, not in the tables (not on every task yet): " + "; ".join(
             f"{m} ({n} runs: {', '.join(ts)})" for m, (n, ts) in sorted(partial.items())
