@@ -152,3 +152,54 @@ def test_tidy_keeps_only_the_complete_groups_when_asked(tmp_path):
     lines = path.read_text().splitlines()
     assert lines[0] == rows[0] and lines[1:] == rows[1:9]
     assert tidy_results.keep_complete_groups(path, 4) == (4, {})  # nothing more to drop
+
+
+def test_default_rule_by_hand():
+    """RESULTS 10.5's rule: P(c > rot)'s CI above 0.5 and a paired drop at most 0.02 above
+    rot's; the best last-3 IQM of those that pass, a tie to the cheaper arm; else rot."""
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from pick_default import passes, pick
+
+    def row(p_low, drop, last3):
+        return {"p_low": p_low, "drop_diff": drop, "last3": last3}
+
+    base = {"rot": {"last3": 0.6}}
+    assert passes(row(0.51, 0.02, 0.7)) and not passes(row(0.50, 0.0, 0.7))
+    assert not passes(row(0.9, 0.021, 0.9))  # learns more, drops more: fails rule 2
+    table = {**base, "ln": row(0.55, 0.0, 0.70), "utd": row(0.6, -0.1, 0.75)}
+    assert pick(table, "rot", {}) == "utd"
+    table = {**base, "ln": row(0.55, 0.0, 0.701), "utd": row(0.6, -0.1, 0.699)}
+    assert pick(table, "rot", {"ln": 0.91, "utd": 1.82}) == "ln"  # 0.70 = 0.70: cheaper
+    table = {**base, "ln": row(0.45, 0.0, 0.9), "utd": row(0.6, 0.05, 0.9)}
+    assert pick(table, "rot", {}) == "rot"
+
+
+def test_default_rule_waits_for_paired_complete_arms(tmp_path):
+    """The matrix's numbers on synthetic runs: a candidate that ends higher on every pair and
+    drops less passes; an arm short of its runs, or on other pairs, decides nothing."""
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from pick_default import candidate_stats, incomplete, passes
+
+    from rot.analysis.plotting import Run
+
+    frames = np.array([0, 13000, 15000, 20000, 25000, 30000])
+
+    def run(arm, task, seed, values):
+        cfg = {"num_seed_frames": 12000}
+        return Run(Path(arm), arm, task, seed, frames, np.array(values, float), cfg)
+
+    runs = []
+    for task in ("t1", "t2"):
+        for seed in (1, 2, 3):
+            runs.append(run("rot", task, seed, [0.5, 0.2, 0.4, 0.5, 0.5, 0.6]))
+            runs.append(run("good", task, seed, [0.5, 0.45, 0.6, 0.8, 0.8, 0.9]))
+    table = candidate_stats(runs, "rot", ["good"], reps=200)
+    g = table["good"]
+    assert g["p"] == pytest.approx(1.0) and g["p_low"] == pytest.approx(1.0)
+    assert g["drop_diff"] == pytest.approx(0.05 - 0.3)  # drops 0.05 and 0.3 per pair
+    assert g["last3"] == pytest.approx((0.8 + 0.8 + 0.9) / 3) and passes(g)
+    assert incomplete(runs, ["rot", "good"], 6) == []
+    assert incomplete(runs, ["rot", "good"], 7) == ["rot (6 of 7)", "good (6 of 7)"]
+    moved = runs[:-1] + [run("good", "t3", 1, [0.5] * 6)]
+    assert incomplete(moved, ["rot", "good"], 6) == ["rot (6 of 6, unpaired runs)",
+                                                     "good (6 of 6, unpaired runs)"]  # fmt: skip
