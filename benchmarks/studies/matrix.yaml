@@ -21,3 +21,6 @@ arms:   # rot, rot_paper, and the pilot's candidates by RESULTS 10.3's rule (nam
   rot_paper: [method=rot_paper]
   layernorm: [method=rot, agent.critic_layer_norm=true]
   utd2: [method=rot, update_repeat=2]
+report: [--reference, rot, --reference, rot_paper, --above-start, --per-task-ci, --every-task,
+         "--task-set=shipped=drawer_close,hammer,door_open,bin_picking,door_unlock,drawer_open,button_press_topdown",
+         "--task-set=drawn=assembly,coffee_push,faucet_close,plate_slide,window_open"]
