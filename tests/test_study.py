@@ -284,7 +284,9 @@ def test_a_tiny_study_runs_resumes_tidies_and_reports(tmp_path):
 
 def test_local_run_puts_lone_seed_batches_side_by_side(tmp_path, monkeypatch):
     """With ``jobs=2``, a block's lone seed runs two arms at once; a two-seed batch takes both
-    slots, so it starts only once the batch before it has ended. A failed batch is counted."""
+    slots, so it starts only once the batch before it has ended. A batch starts beside another
+    only once the other's run directories exist (its BC pretraining is over). A failed batch is
+    counted."""
     from rot.launch import study as study_mod
 
     study = Study.from_dict({**BASE, "tasks": ["drawer_close"], "seeds": [1, 2, 3], "blocks": 2})
@@ -292,10 +294,14 @@ def test_local_run_puts_lone_seed_batches_side_by_side(tmp_path, monkeypatch):
 
     def fake_command(study, arm, tasks, seeds, out, code, launcher):
         tag = f"{arm}{''.join(map(str, seeds))}"
+        dirs = [str(out / "sweep" / f"{tasks[0]}_{arm}_s{s}") for s in seeds]
         script = (
-            "import sys, time\n"
+            "import os, sys, time\n"
+            f"open({str(log)!r}, 'a').write(f'{tag} begin {{time.monotonic()}}\\n')\n"
+            "time.sleep(0.4)\n"  # the sweep callback pretraining BC
+            f"for d in {dirs!r}: os.makedirs(d)\n"
             f"open({str(log)!r}, 'a').write(f'{tag} start {{time.monotonic()}}\\n')\n"
-            "time.sleep(0.6)\n"
+            "time.sleep(0.8)\n"
             f"open({str(log)!r}, 'a').write(f'{tag} end {{time.monotonic()}}\\n')\n"
             f"sys.exit({int(tag == 'ibrl3')})\n"
         )
@@ -308,8 +314,7 @@ def test_local_run_puts_lone_seed_batches_side_by_side(tmp_path, monkeypatch):
     for line in log.read_text().split("\n")[:-1]:
         tag, what, when = line.split()
         t[(tag, what)] = float(when)
-    assert t[("rot12", "end")] <= t[("ibrl12", "start")]  # two slots each: one after another
-    assert t[("ibrl12", "end")] <= min(t[("rot3", "start")], t[("ibrl3", "start")])
-    assert max(t[("rot3", "start")], t[("ibrl3", "start")]) < min(
-        t[("rot3", "end")], t[("ibrl3", "end")]
-    )  # the lone seeds overlap
+    assert t[("rot12", "end")] <= t[("ibrl12", "begin")]  # two slots each: one after another
+    assert t[("ibrl12", "end")] <= t[("rot3", "begin")]
+    assert t[("rot3", "start")] <= t[("ibrl3", "begin")]  # after rot3's BC, not during it
+    assert t[("ibrl3", "begin")] < t[("rot3", "end")]  # the lone seeds overlap

@@ -272,24 +272,27 @@ def run(
 
     With ``jobs`` > 1 (the local launcher), batches smaller than ``jobs`` run side by side, in
     order, so that ``jobs`` runs are going at once: a block's lone seed runs two arms at a time
-    with ``jobs=2``. They share BC checkpoints safely (``sweep.checkpoint_lock``)."""
+    with ``jobs=2``. A batch starts beside others only once their jobs have started (their run
+    directories exist): the sweep callback has then pretrained the BC checkpoints they share, so
+    two sweeps never pretrain one, whatever the code of ``--code`` (its own lock,
+    ``sweep.checkpoint_lock``, may be older than this runner)."""
     todo = missing(study, results / study.name / "evals.csv")
     total = len(study.runs())
     print(f"[study {study.name}] {total - len(todo)} of {total} runs done; {len(todo)} to run",
           flush=True)  # fmt: skip
     env = {**os.environ, "PYTHONPATH": str(code), "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
     failed, started = 0, total - len(todo)
-    going: list[tuple[subprocess.Popen, str, int, int]] = []  # process, what, slots, runs
+    going: list[tuple[subprocess.Popen, str, int, int, list[Path]]] = []  # + its run dirs
 
     def free() -> int:
-        return jobs - sum(slots for _, _, slots, _ in going)
+        return jobs - sum(g[2] for g in going)
 
     def reap(room: int) -> None:  # wait until ``room`` slots are free
         nonlocal failed, started
         while going and free() < room:
             for item in [g for g in going if g[0].poll() is not None]:
                 going.remove(item)
-                proc, what, _, n = item
+                proc, what, _, n, _ = item
                 if proc.returncode != 0:
                     failed += 1
                     print(f"[study {study.name}] FAILED: {what}", flush=True)
@@ -304,10 +307,13 @@ def run(
         n = len(seeds) * len(tasks)
         slots = max(1, min(n, jobs))
         reap(slots)
+        while any(g[0].poll() is None and not all(d.is_dir() for d in g[4]) for g in going):
+            time.sleep(1.0)  # the batches going are still pretraining their BC checkpoints
         print(f"[study {study.name}] {what}: {shlex.join(cmd)}", flush=True)
         if dry_run:
             continue
-        going.append((subprocess.Popen(cmd, env=env, cwd=REPO_ROOT), what, slots, n))
+        dirs = [out / "sweep" / RunSpec(arm, t, s).name for t in tasks for s in seeds]
+        going.append((subprocess.Popen(cmd, env=env, cwd=REPO_ROOT), what, slots, n, dirs))
     reap(jobs)  # every slot free: all done
     return failed
 
