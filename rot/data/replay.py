@@ -234,7 +234,7 @@ class ReplayBuffer:
         k = np.arange(int(left.max()) if len(idx) else 0)
         slots = (idx[:, None] + k) % self.capacity
         weights = np.where(k < left[:, None], self.gamma ** k.astype(np.float64), 0.0)
-        return (self.reward[slots] * weights).sum(1).astype(np.float32)
+        return self._stored_returns(slots, weights)
 
     def rebuild_from(self, store: EpisodeStore) -> None:
         """Refill the ring from the episode files ``store`` keeps, each in the slots it had
