@@ -318,3 +318,52 @@ def test_local_run_puts_lone_seed_batches_side_by_side(tmp_path, monkeypatch):
     assert t[("ibrl12", "end")] <= t[("rot3", "begin")]
     assert t[("rot3", "start")] <= t[("ibrl3", "begin")]  # after rot3's BC, not during it
     assert t[("ibrl3", "begin")] < t[("rot3", "end")]  # the lone seeds overlap
+
+
+def _finished_run_dir(run_dir: Path, frames: int, last_frame: int) -> None:
+    """A run directory as train_rot.py leaves it: its config and eval log."""
+    (run_dir / ".hydra").mkdir(parents=True)
+    (run_dir / ".hydra" / "config.yaml").write_text(
+        f"task: {{name: drawer_close}}\nseed: 1\nnum_train_frames: {frames}\n"
+    )
+    (run_dir / "eval.csv").write_text(f"frame,success_rate\n0,0.5\n{last_frame},0.75\n")
+
+
+def test_run_skips_finished_untidied_runs_and_stops_starting_at_until(tmp_path, monkeypatch):
+    """A run that finished under ``out/sweep`` but is not in ``evals.csv`` is not started again;
+    one cut short is. With ``until`` in the past, no batch starts at all."""
+    from rot.launch import study as study_mod
+
+    study = Study.from_dict({**BASE, "tasks": ["drawer_close"], "seeds": [1], "frames": 1000})
+    sweep = tmp_path / "out" / "sweep"
+    _finished_run_dir(sweep / "drawer_close_rot_s1", 1000, 1000)  # finished
+    _finished_run_dir(sweep / "drawer_close_ibrl_s1", 1000, 500)  # killed halfway
+    started: list[str] = []
+
+    def fake_command(study, arm, tasks, seeds, out, code, launcher):
+        started.append(arm)
+        return [sys.executable, "-c", "pass"]
+
+    monkeypatch.setattr(study_mod, "multirun_command", fake_command)
+    out, results = tmp_path / "out", tmp_path / "r"
+    assert study_mod.run(study, out, tmp_path, [], results=results, jobs=2) == 0
+    assert started == ["ibrl"]
+    started.clear()
+    past = study_mod.time.time() - 1.0
+    assert study_mod.run(study, out, tmp_path, [], results=results, jobs=2, until=past) == 0
+    assert started == []
+
+
+def test_until_is_the_next_time_the_clock_shows_it():
+    import datetime as dt
+
+    from rot.launch.study import parse_until
+
+    now = dt.datetime(2026, 12, 18, 17, 30).timestamp()
+    assert parse_until("18:40", now) == dt.datetime(2026, 12, 18, 18, 40).timestamp()
+    assert parse_until("08:05", now) == dt.datetime(2026, 12, 19, 8, 5).timestamp()  # tomorrow
+    iso = "2026-12-20T06:00"
+    assert parse_until(iso, now) == dt.datetime(2026, 12, 20, 6, 0).timestamp()
+    for bad in ("25:00", "soon", "18h40"):
+        with pytest.raises(ConfigError, match="--until takes HH:MM"):
+            parse_until(bad, now)

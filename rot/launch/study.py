@@ -23,14 +23,17 @@
 With ``blocks: k``, every arm of a (task, seed) runs in the same session, from the same BC
 checkpoint (BC pretraining is not bit-identical across CPUs, and ``runs/`` may not outlive a
 session): ``run`` goes task by task, ``k`` seeds at a time, every arm of those before the next, and
-``tidy`` writes a (task, seed) only once every arm of it has finished (a block cut short is
-rerun whole).
+``tidy`` writes a (task, seed) only once every arm of it has finished (a block cut short goes on
+from its finished runs while ``runs/`` lasts, and is rerun whole if it does not).
 
 ``python -m rot.launch.study run <name>`` runs what ``benchmarks/results/<name>/evals.csv`` does
 not hold yet, arm by arm, as Hydra multiruns of ``scripts/train_rot.py`` (``hydra/launcher=local``
 with ``--jobs``, or ``--launcher slurm``; the sweep callback pretrains the missing BC checkpoints,
 ``rot/launch/sweep.py``). Locally, multiruns smaller than ``--jobs`` run side by side, so a lone
-seed does not leave a core idle. Rerun it to continue: killed runs resume from their checkpoints.
+seed does not leave a core idle. Rerun it to continue: killed runs resume from their checkpoints,
+and runs that finished but are not tidied yet are not started again. ``--until HH:MM`` starts no
+batch after that time (the ones going finish): a session or allocation that ends at a known time
+stops between runs, not in them.
 
 ``missing`` lists those runs; ``tidy`` writes the finished ones into ``evals.csv``, keeping the
 ones already there; ``report`` writes ``table.md`` from it: with ``report:``, ``scripts/plot.py``
@@ -267,8 +270,12 @@ def run(
     dry_run: bool = False,
     results: Path = RESULTS,
     jobs: int = 1,
+    until: float | None = None,
 ) -> int:
     """Run the missing runs, batch by batch; returns how many batches failed.
+
+    Runs that finished under ``out/sweep`` but are not in ``evals.csv`` yet (not tidied) are not
+    started again. With ``until`` (a ``time.time()``), no batch starts after it.
 
     With ``jobs`` > 1 (the local launcher), batches smaller than ``jobs`` run side by side, in
     order, so that ``jobs`` runs are going at once: a block's lone seed runs two arms at a time
@@ -278,8 +285,11 @@ def run(
     ``sweep.checkpoint_lock``, may be older than this runner)."""
     todo = missing(study, results / study.name / "evals.csv")
     total = len(study.runs())
-    print(f"[study {study.name}] {total - len(todo)} of {total} runs done; {len(todo)} to run",
-          flush=True)  # fmt: skip
+    untidied = [r for r in todo if finished_dir(out / "sweep" / r.name)]
+    todo = [r for r in todo if r not in untidied]
+    more = f" ({len(untidied)} of them finished, not tidied yet)" if untidied else ""
+    print(f"[study {study.name}] {total - len(todo)} of {total} runs done{more}; {len(todo)} to "
+          f"run", flush=True)  # fmt: skip
     env = {**os.environ, "PYTHONPATH": str(code), "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
     failed, started = 0, total - len(todo)
     going: list[tuple[subprocess.Popen, str, int, int, list[Path]]] = []  # + its run dirs
@@ -302,6 +312,12 @@ def run(
                 time.sleep(1.0)
 
     for arm, tasks, seeds in batches(study, todo):
+        if until is not None and time.time() >= until:
+            left = total - started - sum(g[3] for g in going)
+            print(f"[study {study.name}] --until {time.strftime('%H:%M', time.localtime(until))} "
+                  f"reached: no more batches start ({left} runs left; run again to continue)",
+                  flush=True)  # fmt: skip
+            break
         cmd = multirun_command(study, arm, tasks, seeds, out, code, launcher)
         what = f"{arm} {','.join(tasks)} seeds {seeds}"
         n = len(seeds) * len(tasks)
@@ -316,6 +332,31 @@ def run(
         going.append((subprocess.Popen(cmd, env=env, cwd=REPO_ROOT), what, slots, n, dirs))
     reap(jobs)  # every slot free: all done
     return failed
+
+
+def finished_dir(run_dir: Path) -> bool:
+    """Whether ``run_dir`` holds a finished run (:func:`finished`); False where it holds no
+    eval log."""
+    return (run_dir / "eval.csv").is_file() and finished(run_dir)
+
+
+def parse_until(text: str, now: float | None = None) -> float:
+    """``--until``: ``HH:MM`` (the next time the clock shows it, today or tomorrow) or an ISO
+    date and time, as a ``time.time()``."""
+    import datetime as dt
+
+    now_dt = dt.datetime.fromtimestamp(time.time() if now is None else now)
+    try:
+        if len(text) <= 5 and ":" in text:
+            hour, minute = (int(x) for x in text.split(":"))
+            when = now_dt.replace(hour=hour, minute=minute, second=0, microsecond=0)
+            if when <= now_dt:
+                when += dt.timedelta(days=1)
+        else:
+            when = dt.datetime.fromisoformat(text)
+    except ValueError:
+        raise ConfigError(f"--until takes HH:MM or an ISO date and time, got {text!r}") from None
+    return when.timestamp()
 
 
 def finished(run_dir: Path) -> bool:
@@ -484,6 +525,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--launcher", default="local", choices=["local", "slurm", "basic"])
     parser.add_argument("--results", type=Path, default=RESULTS, help="the studies' results")
     parser.add_argument("--dry-run", action="store_true", help="print the commands only")
+    parser.add_argument(
+        "--until", default=None, help="run: start no batch after HH:MM (or an ISO date and time)"
+    )
     args = parser.parse_args(argv)
     if args.all == (args.study is not None) or (args.all and args.command != "report"):
         parser.error("name one study, or report --all")
@@ -496,7 +540,9 @@ def main(argv: list[str] | None = None) -> int:
             todo = missing(study, args.results / study.name / "evals.csv")
             for r in todo:
                 print(r.name)
-            print(f"{len(todo)} of {len(study.runs())} runs missing", file=sys.stderr)
+            untidied = sum(finished_dir(out / "sweep" / r.name) for r in todo)
+            more = f" ({untidied} of them finished, not tidied yet)" if untidied else ""
+            print(f"{len(todo)} of {len(study.runs())} runs missing{more}", file=sys.stderr)
         elif args.command == "run":
             code = (args.code or REPO_ROOT).resolve()
             if study.code and args.code is None:
@@ -508,7 +554,8 @@ def main(argv: list[str] | None = None) -> int:
                 "basic": [],
             }[args.launcher]
             jobs = args.jobs if args.launcher == "local" else 1  # SLURM: one batch at a time
-            failed = run(study, out, code, launcher, args.dry_run, args.results, jobs)
+            until = parse_until(args.until) if args.until else None
+            failed = run(study, out, code, launcher, args.dry_run, args.results, jobs, until)
             return 1 if failed else 0
         elif args.command == "tidy":
             n = tidy(study, out, args.results)
