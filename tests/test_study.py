@@ -331,13 +331,15 @@ def _finished_run_dir(run_dir: Path, frames: int, last_frame: int) -> None:
 
 def test_run_skips_finished_untidied_runs_and_stops_starting_at_until(tmp_path, monkeypatch):
     """A run that finished under ``out/sweep`` but is not in ``evals.csv`` is not started again;
-    one cut short is. With ``until`` in the past, no batch starts at all."""
+    one cut short is, and so is one that finished with another ``num_train_frames``. With
+    ``until`` in the past, no batch starts at all."""
     from rot.launch import study as study_mod
 
-    study = Study.from_dict({**BASE, "tasks": ["drawer_close"], "seeds": [1], "frames": 1000})
+    study = Study.from_dict({**BASE, "tasks": ["drawer_close"], "seeds": [1, 2], "frames": 1000})
     sweep = tmp_path / "out" / "sweep"
     _finished_run_dir(sweep / "drawer_close_rot_s1", 1000, 1000)  # finished
     _finished_run_dir(sweep / "drawer_close_ibrl_s1", 1000, 500)  # killed halfway
+    _finished_run_dir(sweep / "drawer_close_rot_s2", 500, 500)  # finished, for another budget
     started: list[str] = []
 
     def fake_command(study, arm, tasks, seeds, out, code, launcher):
@@ -347,7 +349,7 @@ def test_run_skips_finished_untidied_runs_and_stops_starting_at_until(tmp_path, 
     monkeypatch.setattr(study_mod, "multirun_command", fake_command)
     out, results = tmp_path / "out", tmp_path / "r"
     assert study_mod.run(study, out, tmp_path, [], results=results, jobs=2) == 0
-    assert started == ["ibrl"]
+    assert started == ["rot", "ibrl"]  # rot seed 2 and ibrl seeds 1-2: rot seed 1 is done
     started.clear()
     past = study_mod.time.time() - 1.0
     assert study_mod.run(study, out, tmp_path, [], results=results, jobs=2, until=past) == 0
@@ -367,3 +369,22 @@ def test_until_is_the_next_time_the_clock_shows_it():
     for bad in ("25:00", "soon", "18h40"):
         with pytest.raises(ConfigError, match="--until takes HH:MM"):
             parse_until(bad, now)
+
+
+def test_a_runs_budget_is_the_last_num_train_frames_override():
+    from rot.launch.study import budget
+
+    study = Study.from_dict(
+        {
+            **BASE,
+            "frames": {"drawer_close": 1000, "hammer": 2000},
+            "common": ["num_train_frames=3000"],
+            "per_task": {"hammer": ["num_train_frames=4000"]},
+            "arms": {"rot": ["method=rot"], "long": ["method=rot", "num_train_frames=5000"]},
+        }
+    )
+    assert budget(study, RunSpec("rot", "drawer_close", 1)) == 3000
+    assert budget(study, RunSpec("rot", "hammer", 1)) == 4000
+    assert budget(study, RunSpec("long", "hammer", 1)) == 5000
+    plain = Study.from_dict(BASE)
+    assert budget(plain, RunSpec("rot", "hammer", 2)) == 504

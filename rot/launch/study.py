@@ -285,7 +285,7 @@ def run(
     ``sweep.checkpoint_lock``, may be older than this runner)."""
     todo = missing(study, results / study.name / "evals.csv")
     total = len(study.runs())
-    untidied = [r for r in todo if finished_dir(out / "sweep" / r.name)]
+    untidied = [r for r in todo if finished_dir(out / "sweep" / r.name, budget(study, r))]
     todo = [r for r in todo if r not in untidied]
     more = f" ({len(untidied)} of them finished, not tidied yet)" if untidied else ""
     print(f"[study {study.name}] {total - len(todo)} of {total} runs done{more}; {len(todo)} to "
@@ -334,10 +334,27 @@ def run(
     return failed
 
 
-def finished_dir(run_dir: Path) -> bool:
-    """Whether ``run_dir`` holds a finished run (:func:`finished`); False where it holds no
-    eval log."""
-    return (run_dir / "eval.csv").is_file() and finished(run_dir)
+def budget(study: Study, spec: RunSpec) -> int:
+    """The ``num_train_frames`` a run of ``spec`` is given: the study's ``frames``, unless its
+    ``common``, ``per_task`` or arm overrides set it (the last one wins, as in Hydra)."""
+    frames = study.frames[spec.task]
+    for o in [*study.common, *study.per_task.get(spec.task, []), *study.arms[spec.arm]]:
+        if o.startswith("num_train_frames="):
+            frames = int(o.split("=", 1)[1])
+    return frames
+
+
+def finished_dir(run_dir: Path, frames: int | None = None) -> bool:
+    """Whether ``run_dir`` holds a finished run (:func:`finished`), with ``frames`` as its
+    ``num_train_frames`` where given (a run made for another budget is not this study's); False
+    where it holds no eval log."""
+    if not (run_dir / "eval.csv").is_file() or not finished(run_dir):
+        return False
+    if frames is None:
+        return True
+    from rot.analysis.plotting import load_run
+
+    return int(load_run(run_dir).config["num_train_frames"]) == frames
 
 
 def parse_until(text: str, now: float | None = None) -> float:
@@ -540,7 +557,7 @@ def main(argv: list[str] | None = None) -> int:
             todo = missing(study, args.results / study.name / "evals.csv")
             for r in todo:
                 print(r.name)
-            untidied = sum(finished_dir(out / "sweep" / r.name) for r in todo)
+            untidied = sum(finished_dir(out / "sweep" / r.name, budget(study, r)) for r in todo)
             more = f" ({untidied} of them finished, not tidied yet)" if untidied else ""
             print(f"{len(todo)} of {len(study.runs())} runs missing{more}", file=sys.stderr)
         elif args.command == "run":
