@@ -330,3 +330,108 @@ def test_the_scripted_maze_expert_reaches_the_goal_and_others_have_none():
             hopper.expert_action()
     finally:
         hopper.close()
+
+
+def test_a_goal_envs_achieved_goal_is_added_where_the_observation_leaves_it_out():
+    from rot.envs.gymnasium_suite import holds
+
+    assert holds(np.array([3.0, 1.0, 2.0, 5.0]), np.array([1.0, 2.0]))
+    assert not holds(np.array([3.0, 1.0, 5.0, 2.0]), np.array([1.0, 2.0]))  # not contiguous
+    assert not holds(np.array([1.0]), np.array([1.0, 2.0]))
+    # PointMaze's observation starts with the position, its achieved goal: not repeated
+    maze = GymnasiumEnv("PointMaze_UMaze-v3", seed=0, make_kwargs=UMAZE)
+    # AntMaze's observation leaves out the ant's x, y (its achieved goal): added
+    ant = GymnasiumEnv("AntMaze_UMaze-v5", seed=3)
+    try:
+        assert maze._keys == ["observation", "desired_goal"]
+        assert ant._keys == ["observation", "achieved_goal", "desired_goal"]
+        obs, _ = ant._env.reset(seed=4)
+        np.testing.assert_array_equal(
+            ant._features(obs),
+            np.concatenate([obs[k] for k in ant._keys]).astype(np.float32),
+        )
+        space = ant._env.observation_space
+        assert ant.features_dim == sum(space[k].shape[0] for k in ant._keys)
+        # the check's reset does not change the episodes: the first one is the seed's
+        first = ant.reset()
+        again = GymnasiumEnv("AntMaze_UMaze-v5", seed=3)
+        try:
+            expect, _ = again._env.reset(seed=3)
+            np.testing.assert_array_equal(first, again._features(expect))
+        finally:
+            again.close()
+    finally:
+        maze.close()
+        ant.close()
+
+
+class _Quits(gym.Env):
+    """Truncates itself after 3 steps (no TimeLimit wrapper); stepped after that it raises."""
+
+    def __init__(self):
+        self.observation_space = gym.spaces.Box(-10.0, 10.0, (1,), np.float32)
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (1,), np.float32)
+        self.t = 0
+
+    def reset(self, seed=None, options=None):
+        super().reset(seed=seed)
+        self.t = 0
+        return np.zeros(1, np.float32), {}
+
+    def step(self, action):
+        assert self.t < 3, "stepped after its own truncation"
+        self.t += 1
+        return np.full(1, self.t, np.float32), 1.0, False, self.t == 3, {}
+
+
+def test_an_env_that_truncates_itself_holds_its_last_observation():
+    gym.register("RotQuits-v0", entry_point=_Quits)
+    env = GymnasiumEnv("RotQuits-v0", seed=0)
+    try:
+        env.reset()
+        steps = [env.step(np.zeros(1)) for _ in range(6)]
+        assert [float(f[0]) for f, _, _ in steps] == [1.0, 2.0, 3.0, 3.0, 3.0, 3.0]
+        assert [r for _, r, _ in steps] == [1.0, 1.0, 1.0, 0.0, 0.0, 0.0]
+    finally:
+        env.close()
+
+
+def test_fetch_frames_draw_each_episodes_goal_as_its_own_render_does():
+    """After each reset the ``target0`` site sits where gymnasium-robotics' own
+    ``_render_callback`` (what its ``render()`` calls) puts it in a twin env, for the generic
+    suite and the Fetch suite, and the live simulation is not touched (no ``mj_forward``)."""
+    import mujoco
+
+    from rot.envs.fetch import FetchEnv
+    from rot.envs.render import place_goal_site
+
+    camera = {"distance": 1.0, "azimuth": 150.0, "elevation": -25.0, "lookat": [1.3, 0.75, 0.45]}
+    pairs = [
+        (GymnasiumEnv("FetchReach-v4", seed=0), GymnasiumEnv("FetchReach-v4", seed=0)),
+        tuple(FetchEnv("FetchPush-v4", seed=0, goal=[1.3, 0.75, 0.42], camera=camera)
+              for _ in range(2)),
+    ]  # fmt: skip
+    try:
+        for ours, twin in pairs:
+            site = mujoco.mj_name2id(ours._u.model, mujoco.mjtObj.mjOBJ_SITE, "target0")
+            placed = []
+            for _ in range(3):
+                ours.reset()
+                data = ours._u.data
+                before = [data.qpos.copy(), data.qvel.copy(), data.xpos.copy(), data.qacc.copy()]
+                place_goal_site(ours._u)  # again: it writes the model's site, nothing live
+                after = [data.qpos, data.qvel, data.xpos, data.qacc]
+                assert all(np.array_equal(a, b) for a, b in zip(before, after, strict=True))
+                twin._env.reset(seed=twin._seed)
+                twin._seed = None
+                twin._u._render_callback()
+                np.testing.assert_allclose(
+                    ours._u.model.site_pos[site], twin._u.model.site_pos[site], atol=1e-12
+                )
+                placed.append(ours._u.model.site_pos[site].copy())
+            if isinstance(ours, GymnasiumEnv):  # random goals: the site moves
+                assert not np.allclose(placed[0], placed[1])
+    finally:
+        for pair in pairs:
+            for env in pair:
+                env.close()

@@ -138,10 +138,15 @@ def test_actions_on_other_bounds_come_back_in_unit_range():
         env.close()
 
 
-def _foreign_umaze(lengths, terminated, seeds=None, name="other/umaze-v0", **make_kwargs):
+def _foreign_umaze(
+    lengths, terminated, seeds=None, name="other/umaze-v0", qpos=False, reset_seeds=None,
+    **make_kwargs,
+):  # fmt: skip
     """A dataset of PointMaze_UMaze episodes as another codebase writes it: the env's Dict
     observations and actions, ``infos["success"]``, by Minari's buffers API; the env made with
-    ``make_kwargs`` (default: the task's, ``continuing_task=False``) and its spec recorded."""
+    ``make_kwargs`` (default: the task's, ``continuing_task=False``) and its spec recorded. With
+    ``qpos``, also ``infos["qpos"]`` and ``infos["qvel"]`` per observation (as D4RL's);
+    ``reset_seeds``: the seeds the episodes were reset with, when not the ``seeds`` recorded."""
     import minari
     from minari.data_collector import EpisodeBuffer
 
@@ -151,17 +156,22 @@ def _foreign_umaze(lengths, terminated, seeds=None, name="other/umaze-v0", **mak
     seeds = seeds or [20 + i for i in range(len(lengths))]
     buffers, raw = [], []
     for i, (n, end) in enumerate(zip(lengths, terminated, strict=True)):
-        obs, _ = env.reset(seed=seeds[i] % 2**32)
-        seq = [obs]
+        obs, _ = env.reset(seed=(reset_seeds or seeds)[i])
+        seq, qs, vs = [obs], [env.unwrapped.data.qpos.copy()], [env.unwrapped.data.qvel.copy()]
         actions = np.random.default_rng(i).uniform(-1, 1, (n, 2)).astype(np.float32)
         for a in actions:
             seq.append(env.step(a)[0])
+            qs.append(env.unwrapped.data.qpos.copy())
+            vs.append(env.unwrapped.data.qvel.copy())
         stacked = {k: np.stack([o[k] for o in seq]) for k in seq[0]}
         raw.append(stacked)
+        infos = {"success": np.array([False] * (n - 1) + [end])}
+        if qpos:
+            infos.update(qpos=np.stack(qs), qvel=np.stack(vs))
         buffers.append(EpisodeBuffer(
             id=i, seed=seeds[i], observations=stacked, actions=actions, rewards=[0.5] * n,
             terminations=[False] * (n - 1) + [end], truncations=[False] * (n - 1) + [not end],
-            infos={"success": np.array([False] * (n - 1) + [end])},
+            infos=infos,
         ))  # fmt: skip
     minari.create_dataset_from_buffers(name, buffers, env=env.spec)
     env.close()
@@ -253,20 +263,71 @@ def test_a_dataset_of_the_same_env_id_with_other_kwargs_or_spaces_is_refused():
         hopper.close()
 
 
-def test_seeds_beyond_int64_and_states_of_the_wrong_length():
-    # Minari's DataCollector draws 64-bit seeds: those our demos cannot hold count as none (the
-    # episode's index instead, and a goal env's states dropped: its goal came from that seed)
-    from rot.data.minari_io import _states, import_minari
+def _notes(capsys) -> list[str]:
+    """The import's ``note:`` lines on stderr since the last call (not the libraries' warnings)."""
+    return [line for line in capsys.readouterr().err.splitlines() if line.startswith("note: ")]
 
-    _foreign_umaze([5, 5], [False, False], seeds=[2**63 + 5, 3])
+
+def test_64_bit_seeds_reproduce_their_episode_and_a_goal_env_keeps_states_only_so(capsys):
+    # Minari's DataCollector draws unsigned 64-bit seeds: one from 2**63 on is held as its int64
+    # two's complement, the env resets with it as it was, and the export writes it back as it was
+    import minari
+
+    from rot.data.minari_io import _states, export_minari, import_minari
+
+    big = 2**63 + 5
+    _foreign_umaze([5, 5], [False, False], seeds=[big, 3], qpos=True)
     maze = GymnasiumEnv("PointMaze_UMaze-v3", seed=0, make_kwargs=UMAZE)
     try:
         demos = import_minari("other/umaze-v0", maze, "gymnasium", "point_maze", steps=5)
-        assert list(demos.seeds) == [0, 3] and demos.states is None
+        assert list(demos.seeds) == [big - 2**64, 3] and demos.states is not None
+        assert _notes(capsys) == []
+        again = GymnasiumEnv("PointMaze_UMaze-v3", seed=int(demos.seeds[0]), make_kwargs=UMAZE)
+        try:  # a reset of the held seed gives the episode's start, and its goal
+            np.testing.assert_array_equal(again.reset(), demos.features[0, 0])
+        finally:
+            again.close()
+        export_minari(demos, "rot/umaze-back-v0", maze)
+        meta = minari.load_dataset("rot/umaze-back-v0").storage.get_episode_metadata([0, 1])
+        assert [int(m["seed"]) for m in meta] == [big, 3]
+        # an episode that its recorded seed does not reproduce (another goal), or without a
+        # seed: its goal cannot be drawn, so no episode keeps states, said in one line
+        _foreign_umaze([5, 5], [False] * 2, seeds=[7, 8], name="other/umaze-moved-v0",
+                       qpos=True, reset_seeds=[7, 9])  # fmt: skip
+        moved = import_minari("other/umaze-moved-v0", maze, "gymnasium", "point_maze", steps=5)
+        assert moved.states is None
+        notes = _notes(capsys)
+        assert len(notes) == 1 and "1 start elsewhere when reset with their seed" in notes[0]
+        assert "obs_type=features only" in notes[0]
         with pytest.raises(DemoError, match=r"holds 3 states for an episode of 4 steps \(want 5\)"):
             _states({"state": np.zeros((3, 7))}, maze, 4)
     finally:
         maze.close()
+
+
+def test_a_dataset_without_an_env_spec_is_checked_by_its_spaces_and_says_so(capsys):
+    import minari
+    from minari.data_collector import EpisodeBuffer
+
+    from rot.data.minari_io import import_minari
+
+    hopper = GymnasiumEnv("Hopper-v5", seed=0)
+    try:
+        space = hopper._env.observation_space
+        buffer = EpisodeBuffer(
+            id=0, seed=0, observations=np.zeros((5, 11)), actions=np.zeros((4, 3), np.float32),
+            rewards=[0.0] * 4, terminations=[False] * 4, truncations=[False] * 3 + [True],
+        )  # fmt: skip
+        minari.create_dataset_from_buffers(
+            "other/no-spec-v0", [buffer], env=None, observation_space=space,
+            action_space=hopper._env.action_space,
+        )  # fmt: skip
+        demos = import_minari("other/no-spec-v0", hopper, "gymnasium", "hopper", steps=4)
+        assert len(demos) == 1
+        notes = _notes(capsys)
+        assert len(notes) == 1 and "records no env spec: only its spaces are checked" in notes[0]
+    finally:
+        hopper.close()
 
 
 def test_a_dataset_on_other_action_bounds_or_a_foreign_flattening_is_refused():

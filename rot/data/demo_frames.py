@@ -28,10 +28,10 @@ from omegaconf import DictConfig
 from rot.data.demos import DemoError, Demos
 from rot.utils import plain_dict
 
-RENDER_VERSION = 1  # bump when the renderer changes what a state looks like
+RENDER_VERSION = 2  # bump when the renderer changes what a state looks like (2: Fetch's goal)
 # Task keys that do not change a frame (a new value must not re-render).
 _NOT_VISUAL = ("num_train_frames", "stddev_schedule_drq")
-_PACKAGES = ("mujoco", "dm-control", "metaworld", "gymnasium-robotics")
+_PACKAGES = ("mujoco", "dm-control", "metaworld", "gymnasium", "gymnasium-robotics")
 
 
 def cache_dir() -> Path:

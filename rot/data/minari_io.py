@@ -24,12 +24,17 @@ does after a termination); a
 shorter one that was truncated is dropped; a longer one is cut to ``T``. Successes come from
 ``infos["is_success"]`` or ``infos["success"]`` (else none); states from ``infos["state"]``, or
 from ``infos["qpos"]`` and ``infos["qvel"]`` of every observation (else none: pixels cannot be
-rendered, ``obs_type=features`` only). Nothing is downloaded.
+rendered, ``obs_type=features`` only). A goal env keeps its states only where a reset of every
+episode's seed gives that episode's first observation (the goal is drawn from the reset, not from
+the state). Seeds from ``2**63`` on are held as int64 (:func:`_seed`). What an import drops, and a
+dataset without an env spec (only its spaces checked), is said in one ``note:`` line on stderr.
+Nothing is downloaded.
 """
 
 from __future__ import annotations
 
 import os
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -93,12 +98,20 @@ def _make_kwargs(spec) -> dict:
 
 
 def _seed(meta: dict) -> int | None:
-    """An episode's reset seed, where it has one our demos can hold (an int64: Minari's
-    ``DataCollector`` draws 64-bit seeds, half of them above it; those count as none)."""
+    """An episode's reset seed as our demos hold it, an int64: Minari's ``DataCollector`` draws
+    unsigned 64-bit seeds, and those from ``2**63`` on are held as ``seed - 2**64`` (two's
+    complement; :class:`GymnasiumEnv` and :func:`export_minari` take them back). None: no seed,
+    or one outside 64 bits."""
     seed = meta.get("seed")
-    if seed is None or not -(2**63) <= int(seed) < 2**63:
+    if seed is None or not -(2**63) <= int(seed) < 2**64:
         return None
-    return int(seed)
+    seed = int(seed)
+    return seed - 2**64 if seed >= 2**63 else seed
+
+
+def _note(where: str, what: str) -> None:
+    """One line on stderr: what an import kept or dropped, and why."""
+    print(f"note: {where}: {what}", file=sys.stderr, flush=True)
 
 
 def import_minari(
@@ -115,6 +128,8 @@ def import_minari(
     ds = _open(dataset)
     where = f"Minari dataset {dataset}"
     spec, task_spec = ds.spec.env_spec, env._env.spec
+    if spec is None:
+        _note(where, "it records no env spec: only its spaces are checked against the task's env")
     if spec is not None and task_spec is not None:
         if spec.id != task_spec.id:  # the registered id (a task's `module:id` imports module)
             raise DemoError(f"{where} is of env {spec.id}, the task's is {task_spec.id}")
@@ -144,6 +159,7 @@ def import_minari(
     metadata = ds.storage.get_episode_metadata(ds.episode_indices)
     kept: dict[str, list] = {k: [] for k in ("features", "actions", "rewards", "successes")}
     seeds, states, lengths = [], [], []
+    unseeded, other_start = 0, 0  # goal-env episodes whose goal a reset cannot give back
     for episode, meta in zip(ds.iterate_episodes(), metadata, strict=True):
         n = len(episode.actions)
         lengths.append(n)
@@ -172,8 +188,14 @@ def import_minari(
             if state is not None:
                 state = np.concatenate([state, np.repeat(np.asarray(state)[-1:], pad, 0)])
         seed = _seed(meta)
-        if seed is None and env._keys is not None:
-            state = None  # a goal env's goal is set by its reset seed, not in the state
+        if state is not None and env._keys is not None:  # a goal env: the goal is not in the
+            # state, the frames draw the goal of a reset of the seed: it must give this start
+            if seed is None:
+                state, unseeded = None, unseeded + 1
+            else:
+                first, _ = env._env.reset(seed=seed % 2**64)
+                if not np.allclose(env._features(first), feats[0], rtol=1e-5, atol=1e-6):
+                    state, other_start = None, other_start + 1
         kept["features"].append(feats[: steps + 1])
         kept["actions"].append(actions[:steps])
         kept["rewards"].append(rewards[:steps])
@@ -186,6 +208,14 @@ def import_minari(
             f"lengths: {sorted(set(lengths))}"
         )
     has_states = all(s is not None for s in states)
+    if not has_states and any(s is not None for s in states):
+        why = []
+        if unseeded:
+            why.append(f"{unseeded} have no reset seed")
+        if other_start:
+            why.append(f"{other_start} start elsewhere when reset with their seed (another goal)")
+        why.append(f"{sum(s is None for s in states)} of {len(states)} hold no states in all")
+        _note(where, f"pixels cannot be rendered ({'; '.join(why)}): obs_type=features only")
     return Demos(
         suite=suite,
         task=task,
@@ -276,7 +306,7 @@ def export_minari(demos: Demos, dataset_id: str, env: GymnasiumEnv):
         buffers.append(
             EpisodeBuffer(
                 id=i,
-                seed=int(demos.seeds[i]),
+                seed=int(demos.seeds[i]) % 2**64,  # a negative one is a 64-bit seed
                 observations=demos.features[i, : k + 1].astype(np.float32),
                 actions=actions.astype(act_space.dtype),
                 rewards=list(demos.rewards[i, :k].astype(np.float64)),

@@ -13,7 +13,7 @@ from typing import Any, cast
 import numpy as np
 
 from rot.envs.base import SuiteEnv
-from rot.envs.render import FastRenderer, free_camera, mujoco_state
+from rot.envs.render import FastRenderer, free_camera, mujoco_state, place_goal_site
 from rot.errors import ConfigError
 
 TASKS = ("FetchReach-v4", "FetchPush-v4", "FetchPickAndPlace-v4")
@@ -68,6 +68,7 @@ class FetchEnv(SuiteEnv):
     def reset(self) -> np.ndarray:
         obs, _ = self._env.reset(seed=self._seed)
         self._seed = None  # later resets continue the env's own RNG
+        place_goal_site(self._u)  # frames show this episode's goal
         for _ in range(self.start_jitter_steps):
             move = self._rng.uniform(-1.0, 1.0, self.action_dim).astype(np.float32)
             move[-1] = 0.0  # gripper fingers untouched

@@ -3,8 +3,10 @@ that no installed package registers: ``task.env_id=<module>:<id>``, which import
 first, as ``gymnasium.make`` does).
 
 Features: a flat ``Box`` observation as it is; a ``Dict`` one flattened, by default as
-gymnasium-robotics goal envs need (``observation`` then ``desired_goal``, the achieved goal being
-part of the observation) and otherwise every key in sorted order; a task may name the keys
+gymnasium-robotics goal envs need: ``observation`` then ``desired_goal`` where the observation
+holds the achieved goal (Fetch, PointMaze), ``observation``, ``achieved_goal``, ``desired_goal``
+where it does not (AntMaze, whose observation leaves out the ant's position; checked on a reset of
+the env's seed), and otherwise every key in sorted order; a task may name the keys
 (``task.obs_keys``). Actions: the agent's ``[-1, 1]`` mapped affinely onto the env's ``Box``
 bounds. Success: ``info["is_success"]``, else ``info["success"]``; an env with neither reports no
 success (its return is what a run is judged by: ``suite.has_success=false``). Pixels, for MuJoCo
@@ -14,8 +16,9 @@ or a free camera (``{distance, azimuth, elevation, lookat}``). Other envs that r
 ``rgb_array`` frames (classic control, Box2D: their rendering needs pygame) are made with
 ``render_mode="rgb_array"``, their frames resized to the suite's size (OpenCV's area filter);
 they have no simulator state, so their demos record the frames (``record_pixels=true``) for
-pixel runs. An env that terminates (Hopper
-falling) holds its last observation with reward 0 until the episode's frames are up (an
+pixel runs. Fetch's goal is drawn (its ``target0`` site, placed at each reset as its own
+``render()`` does). An env that terminates (Hopper falling), or truncates before the episode's
+frames are up, holds its last observation with reward 0 until they are (an
 absorbing state: every episode has the same length, as in DMC and Meta-World); gymnasium's
 MuJoCo locomotion tasks also take ``terminate_when_unhealthy=false`` (``task.make_kwargs``).
 """
@@ -27,10 +30,18 @@ from typing import Any
 import numpy as np
 
 from rot.envs.base import SuiteEnv
-from rot.envs.render import FastRenderer, free_camera, mujoco_state
+from rot.envs.render import FastRenderer, free_camera, mujoco_state, place_goal_site
 from rot.errors import ConfigError
 
 GOAL_KEYS = ("observation", "desired_goal")
+ACHIEVED = "achieved_goal"
+
+
+def holds(observation: np.ndarray, part: np.ndarray) -> bool:
+    """Whether ``part`` ``(k,)`` is a contiguous slice of ``observation`` ``(m,)``, bit for bit (a
+    goal env's achieved goal copied into its observation)."""
+    o, p = np.asarray(observation).ravel(), np.asarray(part).ravel()
+    return any(np.array_equal(o[i : i + len(p)], p) for i in range(len(o) - len(p) + 1))
 
 
 def make_gymnasium(env_id: str, **kwargs: Any):
@@ -62,8 +73,10 @@ def episode_steps(env_id: str, **make_kwargs: Any) -> int | None:
         env.close()
 
 
-def flatten_keys(space, obs_keys: list[str] | None) -> list[str] | None:
-    """The ``Dict`` keys whose values make the features, in order (None: a ``Box``)."""
+def flatten_keys(space, obs_keys: list[str] | None, first_obs=None) -> list[str] | None:
+    """The ``Dict`` keys whose values make the features, in order (None: a ``Box``);
+    ``first_obs``, an observation of the env, tells whether a goal env's ``observation`` holds its
+    achieved goal (module docstring)."""
     from gymnasium import spaces
 
     if isinstance(space, spaces.Box):
@@ -75,6 +88,14 @@ def flatten_keys(space, obs_keys: list[str] | None) -> list[str] | None:
     keys = list(obs_keys) if obs_keys else (
         list(GOAL_KEYS) if set(GOAL_KEYS) <= set(space.spaces) else sorted(space.spaces)
     )  # fmt: skip
+    if (
+        not obs_keys
+        and keys == list(GOAL_KEYS)
+        and ACHIEVED in space.spaces
+        and first_obs is not None
+        and not holds(first_obs["observation"], first_obs[ACHIEVED])
+    ):
+        keys = ["observation", ACHIEVED, "desired_goal"]
     missing = [k for k in keys if k not in space.spaces]
     if missing:
         raise ConfigError(
@@ -119,8 +140,12 @@ class GymnasiumEnv(SuiteEnv):
         self._high = np.asarray(action_space.high, np.float64)
         if not (np.all(np.isfinite(self._low)) and np.all(np.isfinite(self._high))):
             raise ConfigError(f"{env_id}: the action bounds must be finite, got {action_space}")
-        self._keys = flatten_keys(self._env.observation_space, obs_keys)
-        self._seed: int | None = seed
+        self._seed: int | None = seed % 2**64  # negative: a 64-bit seed as int64 (Minari's)
+        space = self._env.observation_space
+        first = None
+        if not obs_keys and isinstance(space, spaces.Dict) and ACHIEVED in space.spaces:
+            first, _ = self._env.reset(seed=self._seed)  # the first reset repeats it
+        self._keys = flatten_keys(space, obs_keys, first)
         self.action_dim = int(action_space.shape[0])
         self.features_dim = int(self._features(self._env.observation_space.sample()).shape[0])
         self._renderer = None
@@ -154,6 +179,8 @@ class GymnasiumEnv(SuiteEnv):
     def reset(self) -> np.ndarray:
         obs, _ = self._env.reset(seed=self._seed)
         self._seed = None
+        if self._renderer is not None:
+            place_goal_site(self._u)
         self._done = False
         self._ended_success = False
         self._obs = obs
@@ -164,8 +191,8 @@ class GymnasiumEnv(SuiteEnv):
         if self._done:  # absorbing: the last observation, no reward, the success it ended with
             assert self._last is not None
             return self._last, 0.0, self._ended_success
-        obs, reward, terminated, _, info = self._env.step(self.action(action))
-        self._done = bool(terminated)
+        obs, reward, terminated, truncated, info = self._env.step(self.action(action))
+        self._done = bool(terminated or truncated)  # the env's own end: no step after it
         self._obs = obs
         self._last = self._features(obs)
         success = bool(info.get("is_success", info.get("success", False)))

@@ -35,6 +35,28 @@ def set_mujoco_state(model, data, state: np.ndarray) -> None:
         start += size
 
 
+def place_goal_site(u: Any) -> None:
+    """Draw a gymnasium-robotics Fetch env's goal: move its ``target0`` site to ``u.goal``, as its
+    ``_render_callback`` does inside ``render()`` (which :class:`FastRenderer` bypasses), but
+    without that callback's ``mj_forward`` on the live data (module docstring). Call it after each
+    reset (the goal is drawn there). Envs without a ``goal`` or a ``target0`` site: unchanged."""
+    import mujoco
+
+    goal = getattr(u, "goal", None)
+    if goal is None or not hasattr(u, "model"):
+        return
+    site = mujoco.mj_name2id(u.model, mujoco.mjtObj.mjOBJ_SITE, "target0")
+    if site < 0:
+        return
+    # the callback's sites_offset[0], site_xpos[0] - site_pos[0], from site 0's body (whose pose
+    # no site move changes: the same value however often this runs before the next mj_forward)
+    model, data = u.model, u.data
+    body = model.site_bodyid[0]
+    xmat = data.xmat[body].reshape(3, 3)
+    offset = data.xpos[body] + xmat @ model.site_pos[0] - model.site_pos[0]
+    model.site_pos[site] = np.asarray(goal, np.float64) - offset
+
+
 class FastRenderer:
     """A reused ``mujoco.Renderer`` with the expensive effects switched off.
 
