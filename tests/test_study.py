@@ -356,6 +356,28 @@ def test_run_skips_finished_untidied_runs_and_stops_starting_at_until(tmp_path, 
     assert started == []
 
 
+def test_until_that_passes_while_a_batch_waits_for_its_slots_stops_it(tmp_path, monkeypatch):
+    """``until`` is checked once a batch's slots are free, not before it waits for them: with one
+    slot, a batch that was waiting on the first one when ``until`` passed does not start."""
+    from rot.launch import study as study_mod
+
+    study = Study.from_dict({**BASE, "tasks": ["drawer_close"], "seeds": [1], "frames": 1000})
+    started: list[str] = []
+
+    def fake_command(study, arm, tasks, seeds, out, code, launcher):
+        started.append(arm)
+        for s in seeds:  # its run directory, as the sweep makes it once BC is pretrained
+            (out / "sweep" / f"{tasks[0]}_{arm}_s{s}").mkdir(parents=True)
+        return [sys.executable, "-c", "import time; time.sleep(1.0)"]
+
+    monkeypatch.setattr(study_mod, "multirun_command", fake_command)
+    until = study_mod.time.time() + 0.3
+    out, results = tmp_path / "out", tmp_path / "r"
+    assert study_mod.run(study, out, tmp_path, [], results=results, jobs=1, until=until) == 0
+    assert len(started) == 1  # the second batch waited past ``until`` and did not start
+    assert study_mod.time.time() >= until + 0.5  # the first one was let finish
+
+
 def test_until_is_the_next_time_the_clock_shows_it():
     import datetime as dt
 

@@ -285,7 +285,7 @@ def run(
     ``sweep.checkpoint_lock``, may be older than this runner)."""
     todo = missing(study, results / study.name / "evals.csv")
     total = len(study.runs())
-    untidied = [r for r in todo if finished_dir(out / "sweep" / r.name, budget(study, r))]
+    untidied = [r for r in todo if finished(out / "sweep" / r.name, budget(study, r))]
     todo = [r for r in todo if r not in untidied]
     more = f" ({len(untidied)} of them finished, not tidied yet)" if untidied else ""
     print(f"[study {study.name}] {total - len(todo)} of {total} runs done{more}; {len(todo)} to "
@@ -312,7 +312,12 @@ def run(
                 time.sleep(1.0)
 
     for arm, tasks, seeds in batches(study, todo):
-        if until is not None and time.time() >= until:
+        n = len(seeds) * len(tasks)
+        slots = max(1, min(n, jobs))
+        reap(slots)
+        while any(g[0].poll() is None and not all(d.is_dir() for d in g[4]) for g in going):
+            time.sleep(1.0)  # the batches going are still pretraining their BC checkpoints
+        if until is not None and time.time() >= until:  # checked once the slots are free
             left = total - started - sum(g[3] for g in going)
             print(f"[study {study.name}] --until {time.strftime('%H:%M', time.localtime(until))} "
                   f"reached: no more batches start ({left} runs left; run again to continue)",
@@ -320,11 +325,6 @@ def run(
             break
         cmd = multirun_command(study, arm, tasks, seeds, out, code, launcher)
         what = f"{arm} {','.join(tasks)} seeds {seeds}"
-        n = len(seeds) * len(tasks)
-        slots = max(1, min(n, jobs))
-        reap(slots)
-        while any(g[0].poll() is None and not all(d.is_dir() for d in g[4]) for g in going):
-            time.sleep(1.0)  # the batches going are still pretraining their BC checkpoints
         print(f"[study {study.name}] {what}: {shlex.join(cmd)}", flush=True)
         if dry_run:
             continue
@@ -342,19 +342,6 @@ def budget(study: Study, spec: RunSpec) -> int:
         if o.startswith("num_train_frames="):
             frames = int(o.split("=", 1)[1])
     return frames
-
-
-def finished_dir(run_dir: Path, frames: int | None = None) -> bool:
-    """Whether ``run_dir`` holds a finished run (:func:`finished`), with ``frames`` as its
-    ``num_train_frames`` where given (a run made for another budget is not this study's); False
-    where it holds no eval log."""
-    if not (run_dir / "eval.csv").is_file() or not finished(run_dir):
-        return False
-    if frames is None:
-        return True
-    from rot.analysis.plotting import load_run
-
-    return int(load_run(run_dir).config["num_train_frames"]) == frames
 
 
 def parse_until(text: str, now: float | None = None) -> float:
@@ -376,14 +363,20 @@ def parse_until(text: str, now: float | None = None) -> float:
     return when.timestamp()
 
 
-def finished(run_dir: Path) -> bool:
-    """A run that reached its ``num_train_frames`` or stopped early (its curve meets its early
-    stop's rule: the trainer stops as soon as it does)."""
+def finished(run_dir: Path, frames: int | None = None) -> bool:
+    """Whether ``run_dir`` holds a run that reached its ``num_train_frames`` or stopped early (its
+    curve meets its early stop's rule: the trainer stops as soon as it does). With ``frames``, the
+    run must also have been given that ``num_train_frames`` (a run made for another budget is not
+    this study's). False where the directory holds no eval log."""
     from rot.analysis.plotting import load_run
     from rot.training.eval_schedule import first_sustained
 
+    if not (run_dir / "eval.csv").is_file():
+        return False
     r = load_run(run_dir)
     cfg = r.config
+    if frames is not None and int(cfg["num_train_frames"]) != frames:
+        return False
     if int(r.frames[-1]) >= int(cfg["num_train_frames"]):
         return True
     threshold = cfg.get("early_stop_threshold")
@@ -403,7 +396,7 @@ def tidy(study: Study, out: Path, results: Path = RESULTS) -> int:
     specs = {r.name: r for r in study.runs()}
     sweep = out / "sweep"
     dirs = [d for d in sorted(sweep.iterdir()) if d.name in specs] if sweep.is_dir() else []
-    dirs = [d for d in dirs if (d / "eval.csv").is_file() and finished(d)]
+    dirs = [d for d in dirs if finished(d)]
     target = results / study.name / "evals.csv"
     if study.blocks is not None:  # only whole (task, seed) blocks, with the committed runs
         done = {(specs[d.name].arm, specs[d.name].task, specs[d.name].seed) for d in dirs}
@@ -557,7 +550,7 @@ def main(argv: list[str] | None = None) -> int:
             todo = missing(study, args.results / study.name / "evals.csv")
             for r in todo:
                 print(r.name)
-            untidied = sum(finished_dir(out / "sweep" / r.name, budget(study, r)) for r in todo)
+            untidied = sum(finished(out / "sweep" / r.name, budget(study, r)) for r in todo)
             more = f" ({untidied} of them finished, not tidied yet)" if untidied else ""
             print(f"{len(todo)} of {len(study.runs())} runs missing{more}", file=sys.stderr)
         elif args.command == "run":
