@@ -135,6 +135,16 @@ def test_tidy_keeps_the_runs_an_earlier_file_holds(tmp_path):
     with open(out) as f:
         assert len(list(csv.DictReader(f))) == 3 * len(FRAMES)
     assert tidy.write_tidy([second], out, keep=out) == 3  # in place: the file is its own keep
+    before = out.read_bytes()
+
+    def killed(self, rows):  # a kill while the rows are written
+        raise KeyboardInterrupt
+
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(csv.DictWriter, "writerows", killed)
+        with pytest.raises(KeyboardInterrupt):
+            tidy.write_tidy([first], out, keep=out)
+    assert out.read_bytes() == before  # the file is whole: the new one is written aside first
     bad = tmp_path / "bad.csv"
     bad.write_text("group,method,suite,task,seed,first_update_frame,frame,episode_reward\n")
     with pytest.raises(ValueError, match="columns"):

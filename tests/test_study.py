@@ -261,7 +261,7 @@ def test_a_tiny_study_runs_resumes_tidies_and_reports(tmp_path):
     assert "0 of 4 runs done; 4 to run" in log and "4 of 4 runs through" in log
     for name in ("drawer_close_rot_s1", "drawer_close_ema_s2"):
         assert (out / "sweep" / name / "eval.csv").is_file()
-    assert "4 runs ->" in study("tidy")
+    assert "6 runs ->" in study("tidy")  # the ema directories give two runs each (split)
     with (results / "tiny_study" / "evals.csv").open() as f:
         groups = {(r["group"], r["seed"]) for r in csv.DictReader(f)}
     assert groups == {(g, s) for g in ("rot", "ema", "ema_live") for s in ("1", "2")}
@@ -276,7 +276,7 @@ def test_a_tiny_study_runs_resumes_tidies_and_reports(tmp_path):
     study_file.write_text(yaml.safe_dump({**raw, "blocks": 1}))
     (out / "sweep" / "drawer_close_ema_s2" / "eval.csv").unlink()  # as if cut short
     (results / "tiny_study" / "evals.csv").unlink()
-    assert "2 runs ->" in study("tidy")  # seed 1's block: rot and ema; seed 2's is not whole
+    assert "3 runs ->" in study("tidy")  # seed 1's block: rot and ema; seed 2's is not whole
     with (results / "tiny_study" / "evals.csv").open() as f:
         seeds = {(r["group"], r["seed"]) for r in csv.DictReader(f)}
     assert seeds == {("rot", "1"), ("ema", "1"), ("ema_live", "1")}
@@ -324,7 +324,8 @@ def _finished_run_dir(run_dir: Path, frames: int, last_frame: int) -> None:
     """A run directory as train_rot.py leaves it: its config and eval log."""
     (run_dir / ".hydra").mkdir(parents=True)
     (run_dir / ".hydra" / "config.yaml").write_text(
-        f"task: {{name: drawer_close}}\nseed: 1\nnum_train_frames: {frames}\n"
+        f"task: {{name: drawer_close}}\nsuite: {{name: metaworld}}\nseed: 1\n"
+        f"num_train_frames: {frames}\nnum_seed_frames: 250\n"
     )
     (run_dir / "eval.csv").write_text(f"frame,success_rate\n0,0.5\n{last_frame},0.75\n")
 
@@ -350,6 +351,9 @@ def test_run_skips_finished_untidied_runs_and_stops_starting_at_until(tmp_path, 
     out, results = tmp_path / "out", tmp_path / "r"
     assert study_mod.run(study, out, tmp_path, [], results=results, jobs=2) == 0
     assert started == ["rot", "ibrl"]  # rot seed 2 and ibrl seeds 1-2: rot seed 1 is done
+    # the other budget's run is set aside, whole, so that rot seed 2 does not resume it
+    assert not (sweep / "drawer_close_rot_s2").exists()
+    assert (sweep / "_set_aside" / "drawer_close_rot_s2_f500" / "eval.csv").is_file()
     started.clear()
     past = study_mod.time.time() - 1.0
     assert study_mod.run(study, out, tmp_path, [], results=results, jobs=2, until=past) == 0
@@ -376,6 +380,86 @@ def test_until_that_passes_while_a_batch_waits_for_its_slots_stops_it(tmp_path, 
     assert study_mod.run(study, out, tmp_path, [], results=results, jobs=1, until=until) == 0
     assert len(started) == 1  # the second batch waited past ``until`` and did not start
     assert study_mod.time.time() >= until + 0.5  # the first one was let finish
+
+
+def test_until_splits_batches_to_the_slots_so_it_is_seen_between_runs(tmp_path, monkeypatch):
+    """With ``until``, a multirun larger than ``jobs`` is cut into ones of ``jobs`` runs, one task
+    each, so a run that would start inside a multirun after ``until`` does not."""
+    from rot.launch import study as study_mod
+
+    study = Study.from_dict({**BASE, "seeds": [1, 2, 3], "frames": 1000,
+                             "arms": {"rot": ["method=rot"]}})  # fmt: skip
+    started: list[tuple[list[str], list[int]]] = []
+
+    def fake_command(study, arm, tasks, seeds, out, code, launcher):
+        started.append((tasks, seeds))
+        for t in tasks:
+            for s in seeds:
+                (out / "sweep" / f"{t}_{arm}_s{s}").mkdir(parents=True)
+        return [sys.executable, "-c", "import time; time.sleep(2.0)"]
+
+    monkeypatch.setattr(study_mod, "multirun_command", fake_command)
+    out, results = tmp_path / "out", tmp_path / "r"
+    assert batches(study, study.runs()) == [("rot", ["drawer_close", "hammer"], [1, 2, 3])]
+    until = study_mod.time.time() + 3.0  # the second part starts at ~2 s, the third at ~4 s
+    assert study_mod.run(study, out, tmp_path, [], results=results, jobs=2, until=until) == 0
+    assert started == [(["drawer_close"], [1, 2]), (["drawer_close"], [3])]
+
+
+def test_tidy_takes_only_runs_at_the_studys_budget_and_code(tmp_path):
+    """``tidy`` leaves out a finished run made for another ``num_train_frames``, and refuses a
+    sweep folder that records another commit than the study's ``code``."""
+    from rot.launch import study as study_mod
+
+    study = Study.from_dict({**BASE, "tasks": ["drawer_close"], "seeds": [1], "frames": 1000,
+                             "code": "abc1234"})  # fmt: skip
+    sweep = tmp_path / "out" / "sweep"
+    _finished_run_dir(sweep / "drawer_close_rot_s1", 1000, 1000)
+    _finished_run_dir(sweep / "drawer_close_ibrl_s1", 100000, 100000)  # another budget
+    results = tmp_path / "r"
+    assert study_mod.tidy(study, tmp_path / "out", results) == 1
+    with (results / "s" / "evals.csv").open() as f:
+        assert {r["group"] for r in csv.DictReader(f)} == {"rot"}
+    (sweep / "code_commit").write_text("abc1234" + "0" * 33 + "\n")  # the study's: fine
+    assert study_mod.tidy(study, tmp_path / "out", results) == 1
+    (sweep / "code_commit").write_text("def5678" + "0" * 33 + "\n")
+    with pytest.raises(ConfigError, match="holds runs of code def5678, not abc1234"):
+        study_mod.tidy(study, tmp_path / "out", results)
+
+
+def test_run_refuses_a_checkout_or_sweep_of_another_commit(tmp_path):
+    """``check_code``: a study with ``code:`` runs only a clean checkout of that commit;
+    ``check_sweep_commit``: a sweep folder records its code's commit and refuses another."""
+    from rot.launch.study import check_code, check_sweep_commit
+
+    repo = tmp_path / "code"
+    repo.mkdir()
+
+    def git(*args):
+        subprocess.run(["git", "-C", str(repo), *args], check=True, capture_output=True)
+
+    git("init", "-q")
+    (repo / "f.txt").write_text("one\n")
+    git("add", "f.txt")
+    git("-c", "user.name=t", "-c", "user.email=t@t", "commit", "-qm", "one")
+    head = subprocess.run(["git", "-C", str(repo), "rev-parse", "HEAD"], capture_output=True,
+                          text=True, check=True).stdout.strip()  # fmt: skip
+    pinned = Study.from_dict({**BASE, "code": head[:7]})
+    assert check_code(pinned, repo, pinned=True) == head
+    assert check_code(Study.from_dict(BASE), repo, pinned=False) == head  # no code: key
+    with pytest.raises(ConfigError, match=f"its code is 0000000, --code {repo} is at {head[:7]}"):
+        check_code(Study.from_dict({**BASE, "code": "0000000"}), repo, pinned=True)
+    (repo / "f.txt").write_text("two\n")
+    with pytest.raises(ConfigError, match="uncommitted changes"):
+        check_code(pinned, repo, pinned=True)
+    with pytest.raises(ConfigError, match="not a git checkout"):
+        check_code(pinned, tmp_path / "elsewhere", pinned=True)
+    sweep = tmp_path / "sweep"
+    check_sweep_commit(sweep, head, write=True)
+    assert (sweep / "code_commit").read_text() == head + "\n"
+    check_sweep_commit(sweep, head[:7])  # the same commit, short
+    with pytest.raises(ConfigError, match=f"holds runs of code {head[:7]}, not 1111111"):
+        check_sweep_commit(sweep, "1111111" + "0" * 33)
 
 
 def test_until_is_the_next_time_the_clock_shows_it():

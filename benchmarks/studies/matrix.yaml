@@ -15,7 +15,7 @@ common: [num_demos=1, device=cpu, agent.hidden_dim=256, use_tensorboard=false,
          eval_every_frames=5000, dense_eval_every_frames=1000, dense_eval_frames=8000,
          save_every_frames=10000]
 weights: runs/bench/paper_table/weights   # the same BC config as the pilot's and the table's
-blocks: 2   # every arm of a (task, seed) in one session, from one BC checkpoint (RESULTS 10.3)
+blocks: 2   # every arm of a (task, seed) from one BC checkpoint (RESULTS 10.3)
 arms:   # rot, rot_paper, and the pilot's candidates by RESULTS 10.3's rule (named 2026-12-18)
   rot: [method=rot]
   rot_paper: [method=rot_paper]

@@ -14,6 +14,7 @@ Columns: ``group`` (the method, or the ``--group-by`` label), ``method`` (the pr
 from __future__ import annotations
 
 import csv
+import os
 import re
 from collections import defaultdict
 from collections.abc import Callable, Sequence
@@ -58,7 +59,7 @@ def write_tidy(
     actor alone beside IBRL's hybrid); the second policy's columns become ``group`` and the
     logged headline becomes ``other group`` (two groups from one run: the same training).
 
-    Returns the number of runs written."""
+    Returns the number of runs the file holds, one per (group, suite, task, seed)."""
     rename = rename or {}
     dirs = find_runs(paths)
     rows: list[dict] = []
@@ -89,7 +90,6 @@ def write_tidy(
     if not with_dense:  # the studies made before the dense evals keep their columns
         rows = [{k: v for k, v in r.items() if k != "dense"} for r in rows]
     columns = [*KEYS, *(["dense"] if with_dense else []), *[m for m in METRICS if m in metrics]]
-    kept: set[tuple[str, ...]] = set()
     if keep is not None:
         with Path(keep).open() as f:
             reader = csv.DictReader(f)
@@ -99,13 +99,14 @@ def write_tidy(
         columns = list(reader.fieldnames or columns)
         new = {_run_key(r) for r in rows}
         earlier = [r for r in earlier if _run_key(r) not in new]
-        kept = {_run_key(r) for r in earlier}
         rows = earlier + rows
-    with out.open("w", newline="") as f:
+    part = out.with_name(out.name + ".part")  # a kill while writing leaves the old file whole
+    with part.open("w", newline="") as f:
         writer = csv.DictWriter(f, columns, restval="")
         writer.writeheader()
         writer.writerows(rows)
-    return len(dirs) + len(kept)
+    os.replace(part, out)
+    return len({_run_key(r) for r in rows})
 
 
 def _rows(first: Run, plain: Run, group: str, per_metric: dict, rename: dict) -> list[dict]:

@@ -20,20 +20,25 @@
     blocks: 2                # optional: run and tidy in (task, seed) blocks of this many seeds
     notes: "..."             # optional: what the keys cannot say (phases, reused runs, ...)
 
-With ``blocks: k``, every arm of a (task, seed) runs in the same session, from the same BC
-checkpoint (BC pretraining is not bit-identical across CPUs, and ``runs/`` may not outlive a
-session): ``run`` goes task by task, ``k`` seeds at a time, every arm of those before the next, and
-``tidy`` writes a (task, seed) only once every arm of it has finished (a block cut short goes on
-from its finished runs while ``runs/`` lasts, and is rerun whole if it does not).
+With ``blocks: k``, every arm of a (task, seed) starts from the same BC checkpoint (BC pretraining
+is not bit-identical across CPUs, and ``runs/`` may not outlive a session): ``run`` goes task by
+task, ``k`` seeds at a time, every arm of those before the next, and ``tidy`` writes a (task,
+seed) only once every arm of it has finished (a block cut short goes on from its finished runs and
+their BC checkpoint while ``runs/`` lasts, in a later session too, and is rerun whole if it does
+not).
 
 ``python -m rot.launch.study run <name>`` runs what ``benchmarks/results/<name>/evals.csv`` does
 not hold yet, arm by arm, as Hydra multiruns of ``scripts/train_rot.py`` (``hydra/launcher=local``
 with ``--jobs``, or ``--launcher slurm``; the sweep callback pretrains the missing BC checkpoints,
 ``rot/launch/sweep.py``). Locally, multiruns smaller than ``--jobs`` run side by side, so a lone
 seed does not leave a core idle. Rerun it to continue: killed runs resume from their checkpoints,
-and runs that finished but are not tidied yet are not started again. ``--until HH:MM`` starts no
-batch after that time (the ones going finish): a session or allocation that ends at a known time
-stops between runs, not in them.
+and runs that finished but are not tidied yet are not started again. A run directory made for
+another ``num_train_frames`` is set aside (``<out>/sweep/_set_aside/``), never resumed. With
+``code:``, ``run`` refuses a ``--code`` checkout at another commit or with uncommitted changes, and
+the sweep folder records the commit (``code_commit``): ``run`` and ``tidy`` refuse runs of another
+one. ``--until HH:MM`` starts no batch after that time (the ones going finish; batches are then
+no larger than ``--jobs``): a session or allocation that ends at a known time stops between runs,
+not in them (with SLURM, between batches).
 
 ``missing`` lists those runs; ``tidy`` writes the finished ones into ``evals.csv``, keeping the
 ones already there; ``report`` writes ``table.md`` from it: with ``report:``, ``scripts/plot.py``
@@ -271,11 +276,15 @@ def run(
     results: Path = RESULTS,
     jobs: int = 1,
     until: float | None = None,
+    commit: str | None = None,
 ) -> int:
     """Run the missing runs, batch by batch; returns how many batches failed.
 
     Runs that finished under ``out/sweep`` but are not in ``evals.csv`` yet (not tidied) are not
-    started again. With ``until`` (a ``time.time()``), no batch starts after it.
+    started again; a run directory made for another ``num_train_frames`` is set aside
+    (:func:`set_aside`), so that it is not resumed. ``commit``: the code's commit, checked against
+    and written to ``out/sweep/code_commit`` (:func:`check_sweep_commit`). With ``until`` (a
+    ``time.time()``), no batch starts after it, and no batch has more runs than ``jobs``.
 
     With ``jobs`` > 1 (the local launcher), batches smaller than ``jobs`` run side by side, in
     order, so that ``jobs`` runs are going at once: a block's lone seed runs two arms at a time
@@ -283,8 +292,12 @@ def run(
     directories exist): the sweep callback has then pretrained the BC checkpoints they share, so
     two sweeps never pretrain one, whatever the code of ``--code`` (its own lock,
     ``sweep.checkpoint_lock``, may be older than this runner)."""
+    if commit is not None and not dry_run:
+        check_sweep_commit(out / "sweep", commit, write=True)
     todo = missing(study, results / study.name / "evals.csv")
     total = len(study.runs())
+    for r in todo:
+        set_aside(out / "sweep" / r.name, budget(study, r), dry_run)
     untidied = [r for r in todo if finished(out / "sweep" / r.name, budget(study, r))]
     todo = [r for r in todo if r not in untidied]
     more = f" ({len(untidied)} of them finished, not tidied yet)" if untidied else ""
@@ -309,14 +322,18 @@ def run(
                 started += n
                 print(f"[study {study.name}] {started} of {total} runs through", flush=True)
             if going and free() < room:
-                time.sleep(1.0)
+                time.sleep(0.2)
 
-    for arm, tasks, seeds in batches(study, todo):
+    plan = batches(study, todo)
+    if until is not None:  # --until is seen between batches: none larger than the slots
+        plan = [(arm, [t], seeds[i : i + jobs]) for arm, tasks, seeds in plan for t in tasks
+                for i in range(0, len(seeds), jobs)]  # fmt: skip
+    for arm, tasks, seeds in plan:
         n = len(seeds) * len(tasks)
         slots = max(1, min(n, jobs))
         reap(slots)
         while any(g[0].poll() is None and not all(d.is_dir() for d in g[4]) for g in going):
-            time.sleep(1.0)  # the batches going are still pretraining their BC checkpoints
+            time.sleep(0.2)  # the batches going are still pretraining their BC checkpoints
         if until is not None and time.time() >= until:  # checked once the slots are free
             left = total - started - sum(g[3] for g in going)
             print(f"[study {study.name}] --until {time.strftime('%H:%M', time.localtime(until))} "
@@ -342,6 +359,90 @@ def budget(study: Study, spec: RunSpec) -> int:
         if o.startswith("num_train_frames="):
             frames = int(o.split("=", 1)[1])
     return frames
+
+
+def run_frames(run_dir: Path) -> int | None:
+    """The ``num_train_frames`` of the run in ``run_dir`` (its ``.hydra/config.yaml``), or None
+    where there is none."""
+    import yaml
+
+    path = run_dir / ".hydra" / "config.yaml"
+    if not path.is_file():
+        return None
+    with path.open() as f:
+        frames = (yaml.safe_load(f) or {}).get("num_train_frames")
+    return None if frames is None else int(frames)
+
+
+def set_aside(run_dir: Path, frames: int, dry_run: bool = False) -> Path | None:
+    """Move ``run_dir`` to ``<its folder>/_set_aside/<name>_f<its frames>`` when it holds a run
+    made for another ``num_train_frames`` than ``frames``: the study's run would otherwise resume
+    it (``resume=auto``) and end on its curve. Nothing is deleted. Returns the new place, or None
+    where the directory stays."""
+    theirs = run_frames(run_dir)
+    if theirs is None or theirs == frames:
+        return None
+    dest = run_dir.parent / "_set_aside" / f"{run_dir.name}_f{theirs}"
+    k = 1
+    while dest.exists():
+        k += 1
+        dest = dest.with_name(f"{run_dir.name}_f{theirs}_{k}")
+    print(f"note: {run_dir} was made for num_train_frames={theirs}, not {frames}: "
+          f"{'it would be moved' if dry_run else 'moved'} to {dest}", flush=True)  # fmt: skip
+    if not dry_run:
+        dest.parent.mkdir(parents=True, exist_ok=True)
+        run_dir.rename(dest)
+    return dest
+
+
+def git_commit(code: Path) -> tuple[str | None, bool]:
+    """``(HEAD's full commit or None where code is not a git checkout, whether its tracked files
+    have uncommitted changes)``."""
+
+    def git(*args: str) -> subprocess.CompletedProcess:
+        return subprocess.run(["git", "-C", str(code), *args], capture_output=True, text=True)
+
+    head = git("rev-parse", "HEAD")
+    if head.returncode != 0:
+        return None, False
+    dirty = git("status", "--porcelain", "--untracked-files=no").stdout.strip() != ""
+    return head.stdout.strip(), dirty
+
+
+def check_code(study: Study, code: Path, pinned: bool) -> str | None:
+    """The commit the study's runs use, from the ``code`` checkout (``pinned``: given by
+    ``--code``). A study with ``code:`` refuses a checkout at another commit or with uncommitted
+    changes to tracked files; one without takes the checkout's commit (None outside git)."""
+    commit, dirty = git_commit(code)
+    if study.code is None:
+        return commit
+    how = f"pass --code <a worktree of it>: git worktree add ../wt_{study.code} {study.code}"
+    if commit is None:
+        raise ConfigError(f"study {study.name}: its code is {study.code}, and {code} is not a git "
+                          f"checkout, so its commit is unknown; {how}")  # fmt: skip
+    if not commit.startswith(study.code):
+        where = f"--code {code}" if pinned else "this checkout"
+        raise ConfigError(f"study {study.name}: its code is {study.code}, {where} is at "
+                          f"{commit[:7]}; {how}")  # fmt: skip
+    if dirty:
+        raise ConfigError(f"study {study.name}: {code} (at {study.code}) has uncommitted changes "
+                          f"to tracked files: its runs would not be {study.code}'s")  # fmt: skip
+    return commit
+
+
+def check_sweep_commit(sweep: Path, commit: str, write: bool = False) -> None:
+    """Refuse, with one line, a sweep folder whose ``code_commit`` names another commit than
+    ``commit`` (full, or a prefix of the recorded one); ``write``: record ``commit`` where the
+    folder has none yet."""
+    marker = sweep / "code_commit"
+    if marker.is_file():
+        theirs = marker.read_text().strip()
+        if not (theirs.startswith(commit) or commit.startswith(theirs)):
+            raise ConfigError(f"{sweep} holds runs of code {theirs[:7]}, not {commit[:7]}: "
+                              f"pass another --out, or move it away")  # fmt: skip
+    elif write:
+        sweep.mkdir(parents=True, exist_ok=True)
+        marker.write_text(commit + "\n")
 
 
 def parse_until(text: str, now: float | None = None) -> float:
@@ -389,14 +490,18 @@ def finished(run_dir: Path, frames: int | None = None) -> bool:
 
 
 def tidy(study: Study, out: Path, results: Path = RESULTS) -> int:
-    """Write the finished runs into ``benchmarks/results/<name>/evals.csv``, keeping the runs
-    already there whose directories are gone. Returns how many runs the file holds."""
+    """Write the finished runs (at the study's budget, of its ``code:`` where the sweep folder
+    records one) into ``benchmarks/results/<name>/evals.csv``, keeping the runs already there
+    whose directories are gone. Returns how many runs the file holds (a group's, task's and
+    seed's rows are one run: a ``split`` directory gives two)."""
     from rot.analysis import tidy as tidy_mod
 
     specs = {r.name: r for r in study.runs()}
     sweep = out / "sweep"
+    if study.code is not None:
+        check_sweep_commit(sweep, study.code)
     dirs = [d for d in sorted(sweep.iterdir()) if d.name in specs] if sweep.is_dir() else []
-    dirs = [d for d in dirs if finished(d)]
+    dirs = [d for d in dirs if finished(d, budget(study, specs[d.name]))]
     target = results / study.name / "evals.csv"
     if study.blocks is not None:  # only whole (task, seed) blocks, with the committed runs
         done = {(specs[d.name].arm, specs[d.name].task, specs[d.name].seed) for d in dirs}
@@ -555,9 +660,7 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{len(todo)} of {len(study.runs())} runs missing{more}", file=sys.stderr)
         elif args.command == "run":
             code = (args.code or REPO_ROOT).resolve()
-            if study.code and args.code is None:
-                note = f"its code is {study.code}; running this checkout (--code DIR pins it)"
-                print(f"[study {study.name}] note: {note}", flush=True)
+            commit = check_code(study, code, pinned=args.code is not None)
             launcher = {  # basic: Hydra's own, one job after another
                 "local": ["hydra/launcher=local", f"hydra.launcher.n_jobs={args.jobs}"],
                 "slurm": ["hydra/launcher=slurm"],
@@ -565,7 +668,9 @@ def main(argv: list[str] | None = None) -> int:
             }[args.launcher]
             jobs = args.jobs if args.launcher == "local" else 1  # SLURM: one batch at a time
             until = parse_until(args.until) if args.until else None
-            failed = run(study, out, code, launcher, args.dry_run, args.results, jobs, until)
+            failed = run(
+                study, out, code, launcher, args.dry_run, args.results, jobs, until, commit
+            )
             return 1 if failed else 0
         elif args.command == "tidy":
             n = tidy(study, out, args.results)
