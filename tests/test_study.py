@@ -285,12 +285,17 @@ def test_a_tiny_study_runs_resumes_tidies_and_reports(tmp_path):
 def test_local_run_puts_lone_seed_batches_side_by_side(tmp_path, monkeypatch):
     """With ``jobs=2``, a block's lone seed runs two arms at once; a two-seed batch takes both
     slots, so it starts only once the batch before it has ended. A batch starts beside another
-    only once the other's run directories exist (its BC pretraining is over). A failed batch is
-    counted."""
+    only once the other's jobs have started (its BC pretraining is over): a run directory left
+    from an earlier session does not count. A failed batch is counted."""
+    import os
+
     from rot.launch import study as study_mod
 
     study = Study.from_dict({**BASE, "tasks": ["drawer_close"], "seeds": [1, 2, 3], "blocks": 2})
     log = tmp_path / "log"
+    old = tmp_path / "sweep" / "drawer_close_rot_s3"  # a killed run of an earlier session
+    _finished_run_dir(old, 504, 126)
+    os.utime(old / ".hydra" / "config.yaml", (1e9, 1e9))
 
     def fake_command(study, arm, tasks, seeds, out, code, launcher):
         tag = f"{arm}{''.join(map(str, seeds))}"
@@ -299,7 +304,8 @@ def test_local_run_puts_lone_seed_batches_side_by_side(tmp_path, monkeypatch):
             "import os, sys, time\n"
             f"open({str(log)!r}, 'a').write(f'{tag} begin {{time.monotonic()}}\\n')\n"
             "time.sleep(0.4)\n"  # the sweep callback pretraining BC
-            f"for d in {dirs!r}: os.makedirs(d)\n"
+            f"for d in {dirs!r}: os.makedirs(d + '/.hydra', exist_ok=True); "
+            "open(d + '/.hydra/config.yaml', 'w').write('num_train_frames: 504')\n"
             f"open({str(log)!r}, 'a').write(f'{tag} start {{time.monotonic()}}\\n')\n"
             "time.sleep(0.8)\n"
             f"open({str(log)!r}, 'a').write(f'{tag} end {{time.monotonic()}}\\n')\n"

@@ -288,10 +288,11 @@ def run(
 
     With ``jobs`` > 1 (the local launcher), batches smaller than ``jobs`` run side by side, in
     order, so that ``jobs`` runs are going at once: a block's lone seed runs two arms at a time
-    with ``jobs=2``. A batch starts beside others only once their jobs have started (their run
-    directories exist): the sweep callback has then pretrained the BC checkpoints they share, so
-    two sweeps never pretrain one, whatever the code of ``--code`` (its own lock,
-    ``sweep.checkpoint_lock``, may be older than this runner)."""
+    with ``jobs=2``. A batch starts beside others only once their jobs have started (Hydra has
+    written their run directories' ``.hydra/config.yaml`` since they were launched: a directory
+    left from an earlier session does not count): the sweep callback has then pretrained the BC
+    checkpoints they share, so two sweeps never pretrain one, whatever the code of ``--code`` (its
+    own lock, ``sweep.checkpoint_lock``, may be older than this runner)."""
     if commit is not None and not dry_run:
         check_sweep_commit(out / "sweep", commit, write=True)
     todo = missing(study, results / study.name / "evals.csv")
@@ -305,7 +306,7 @@ def run(
           f"run", flush=True)  # fmt: skip
     env = {**os.environ, "PYTHONPATH": str(code), "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
     failed, started = 0, total - len(todo)
-    going: list[tuple[subprocess.Popen, str, int, int, list[Path]]] = []  # + its run dirs
+    going: list[tuple[subprocess.Popen, str, int, int, list[Path], float]] = []  # + dirs, start
 
     def free() -> int:
         return jobs - sum(g[2] for g in going)
@@ -315,7 +316,7 @@ def run(
         while going and free() < room:
             for item in [g for g in going if g[0].poll() is not None]:
                 going.remove(item)
-                proc, what, _, n, _ = item
+                proc, what, _, n, _, _ = item
                 if proc.returncode != 0:
                     failed += 1
                     print(f"[study {study.name}] FAILED: {what}", flush=True)
@@ -332,7 +333,7 @@ def run(
         n = len(seeds) * len(tasks)
         slots = max(1, min(n, jobs))
         reap(slots)
-        while any(g[0].poll() is None and not all(d.is_dir() for d in g[4]) for g in going):
+        while any(g[0].poll() is None and not all(launched(d, g[5]) for d in g[4]) for g in going):
             time.sleep(0.2)  # the batches going are still pretraining their BC checkpoints
         if until is not None and time.time() >= until:  # checked once the slots are free
             left = total - started - sum(g[3] for g in going)
@@ -346,9 +347,19 @@ def run(
         if dry_run:
             continue
         dirs = [out / "sweep" / RunSpec(arm, t, s).name for t in tasks for s in seeds]
-        going.append((subprocess.Popen(cmd, env=env, cwd=REPO_ROOT), what, slots, n, dirs))
+        t0 = time.time()
+        going.append((subprocess.Popen(cmd, env=env, cwd=REPO_ROOT), what, slots, n, dirs, t0))
     reap(jobs)  # every slot free: all done
     return failed
+
+
+def launched(run_dir: Path, since: float) -> bool:
+    """Whether Hydra has started the job of ``run_dir`` since ``since`` (a ``time.time()``): it
+    writes the job's ``.hydra/config.yaml`` when the job starts, after the sweep callback."""
+    try:
+        return (run_dir / ".hydra" / "config.yaml").stat().st_mtime >= since - 1.0
+    except FileNotFoundError:
+        return False
 
 
 def budget(study: Study, spec: RunSpec) -> int:
