@@ -468,6 +468,34 @@ def test_run_refuses_a_checkout_or_sweep_of_another_commit(tmp_path):
         check_sweep_commit(sweep, "1111111" + "0" * 33)
 
 
+def test_a_run_killed_before_its_final_eval_is_not_finished(tmp_path):
+    """The eval at a run's budget falls inside an episode; the trainer then ends the episode and
+    logs its final eval (here T = 63 steps, action repeat 2: 126 frames an episode, so 50022).
+    A run killed in between is not finished, nor one whose last eval has fewer episodes than
+    ``final_eval_episodes``."""
+    from rot.launch.study import finished
+
+    def run_dir(name, last_frame, episodes=50, final=None):
+        d = tmp_path / name
+        (d / ".hydra").mkdir(parents=True)
+        (d / ".hydra" / "config.yaml").write_text(
+            "task: {name: hammer}\nsuite: {name: metaworld, action_repeat: 2}\nseed: 1\n"
+            f"num_train_frames: 50000\nnum_eval_episodes: 50\n"
+            f"final_eval_episodes: {final or 'null'}\n"
+        )
+        rows = ["frame,success_rate,episode_length,num_episodes", "0,0.5,63.0,50.0",
+                "50000,0.75,63.0,50.0"]  # fmt: skip
+        if last_frame != 50000:
+            rows.append(f"{last_frame},0.8,63.0,{episodes}.0")
+        (d / "eval.csv").write_text("\n".join(rows) + "\n")
+        return d
+
+    assert finished(run_dir("done", 50022), 50000)
+    assert not finished(run_dir("killed", 50000))  # its budget's eval, not the final one
+    assert not finished(run_dir("fewer", 50022, episodes=50, final=100))
+    assert finished(run_dir("more", 50022, episodes=100, final=100))
+
+
 def test_until_is_the_next_time_the_clock_shows_it():
     import datetime as dt
 

@@ -477,9 +477,10 @@ def parse_until(text: str, now: float | None = None) -> float:
 
 def finished(run_dir: Path, frames: int | None = None) -> bool:
     """Whether ``run_dir`` holds a run that reached its ``num_train_frames`` or stopped early (its
-    curve meets its early stop's rule: the trainer stops as soon as it does). With ``frames``, the
-    run must also have been given that ``num_train_frames`` (a run made for another budget is not
-    this study's). False where the directory holds no eval log."""
+    curve meets its early stop's rule: the trainer stops as soon as it does), and that logged its
+    final eval (:func:`ends_on_final_eval`). With ``frames``, the run must also have been given
+    that ``num_train_frames`` (a run made for another budget is not this study's). False where the
+    directory holds no eval log."""
     from rot.analysis.plotting import load_run
     from rot.training.eval_schedule import first_sustained
 
@@ -488,6 +489,8 @@ def finished(run_dir: Path, frames: int | None = None) -> bool:
     r = load_run(run_dir)
     cfg = r.config
     if frames is not None and int(cfg["num_train_frames"]) != frames:
+        return False
+    if not ends_on_final_eval(run_dir / "eval.csv", cfg):
         return False
     if int(r.frames[-1]) >= int(cfg["num_train_frames"]):
         return True
@@ -498,6 +501,27 @@ def finished(run_dir: Path, frames: int | None = None) -> bool:
         r.frames, r.values, threshold, int(cfg["early_stop_evals"]), r.dense, cfg["num_seed_frames"]
     )
     return hit is not None
+
+
+def ends_on_final_eval(eval_csv: Path, cfg: dict) -> bool:
+    """Whether the last row of ``eval_csv`` can be the trainer's final eval: a run ends at the end
+    of a training episode (every episode has the task's ``T`` steps) on an eval of at least
+    ``final_eval_episodes``. A run killed between the eval at its budget (or the one that stopped
+    it early), which falls inside an episode, and that final eval fails this. Logs without the
+    ``episode_length`` and ``num_episodes`` columns, or a config without the suite's
+    ``action_repeat``, are not checked (True)."""
+    with eval_csv.open() as f:
+        rows = list(csv.DictReader(f))
+    if not rows:
+        return False
+    last = rows[-1]
+    repeat = (cfg.get("suite") or {}).get("action_repeat")
+    if not last.get("episode_length") or not last.get("num_episodes") or repeat is None:
+        return True
+    episode_frames = round(float(last["episode_length"])) * int(repeat)
+    episodes = cfg.get("final_eval_episodes") or cfg.get("num_eval_episodes") or 0
+    at_episode_end = round(float(last["frame"])) % episode_frames == 0
+    return at_episode_end and float(last["num_episodes"]) >= float(episodes)
 
 
 def tidy(study: Study, out: Path, results: Path = RESULTS) -> int:
