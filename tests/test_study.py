@@ -452,7 +452,7 @@ def test_run_refuses_a_checkout_or_sweep_of_another_commit(tmp_path):
                           text=True, check=True).stdout.strip()  # fmt: skip
     pinned = Study.from_dict({**BASE, "code": head[:7]})
     assert check_code(pinned, repo, pinned=True) == head
-    assert check_code(Study.from_dict(BASE), repo, pinned=False) == head  # no code: key
+    assert check_code(Study.from_dict(BASE), repo, pinned=False) is None  # no code: key
     with pytest.raises(ConfigError, match=f"its code is 0000000, --code {repo} is at {head[:7]}"):
         check_code(Study.from_dict({**BASE, "code": "0000000"}), repo, pinned=True)
     (repo / "f.txt").write_text("two\n")

@@ -293,8 +293,8 @@ def run(
     left from an earlier session does not count): the sweep callback has then pretrained the BC
     checkpoints they share, so two sweeps never pretrain one, whatever the code of ``--code`` (its
     own lock, ``sweep.checkpoint_lock``, may be older than this runner)."""
-    if commit is not None and not dry_run:
-        check_sweep_commit(out / "sweep", commit, write=True)
+    if commit is not None:
+        check_sweep_commit(out / "sweep", commit, write=not dry_run)
     todo = missing(study, results / study.name / "evals.csv")
     total = len(study.runs())
     for r in todo:
@@ -421,12 +421,13 @@ def git_commit(code: Path) -> tuple[str | None, bool]:
 
 
 def check_code(study: Study, code: Path, pinned: bool) -> str | None:
-    """The commit the study's runs use, from the ``code`` checkout (``pinned``: given by
-    ``--code``). A study with ``code:`` refuses a checkout at another commit or with uncommitted
-    changes to tracked files; one without takes the checkout's commit (None outside git)."""
-    commit, dirty = git_commit(code)
+    """The commit of a study with ``code:``, from the ``code`` checkout (``pinned``: given by
+    ``--code``); it refuses a checkout at another commit or with uncommitted changes to tracked
+    files. None for a study without ``code:``: it runs whatever the checkout holds, and its sweep
+    folder records no commit (the checkout may move on between two ``run``)."""
     if study.code is None:
-        return commit
+        return None
+    commit, dirty = git_commit(code)
     how = f"pass --code <a worktree of it>: git worktree add ../wt_{study.code} {study.code}"
     if commit is None:
         raise ConfigError(f"study {study.name}: its code is {study.code}, and {code} is not a git "
