@@ -388,6 +388,29 @@ def test_until_that_passes_while_a_batch_waits_for_its_slots_stops_it(tmp_path, 
     assert study_mod.time.time() >= until + 0.5  # the first one was let finish
 
 
+def test_run_gives_each_job_its_threads(tmp_path, monkeypatch):
+    """``threads`` reaches each job as ``OMP_NUM_THREADS`` and ``MKL_NUM_THREADS`` (one by
+    default); fewer than one is refused with one line."""
+    from rot.launch import study as study_mod
+
+    study = Study.from_dict({**BASE, "tasks": ["drawer_close"], "seeds": [1], "frames": 1000,
+                             "arms": {"rot": ["method=rot"]}})  # fmt: skip
+    seen = tmp_path / "threads"
+
+    def fake_command(study, arm, tasks, seeds, out, code, launcher):
+        env = "os.environ['OMP_NUM_THREADS'] + os.environ['MKL_NUM_THREADS']"
+        script = f"import os; open({str(seen)!r}, 'a').write({env} + ' ')"
+        return [sys.executable, "-c", script]
+
+    monkeypatch.setattr(study_mod, "multirun_command", fake_command)
+    results = tmp_path / "r"
+    assert study_mod.run(study, tmp_path / "a", tmp_path, [], results=results) == 0
+    assert study_mod.run(study, tmp_path / "b", tmp_path, [], results=results, threads=2) == 0
+    assert seen.read_text() == "11 22 "
+    with pytest.raises(UserError, match="threads must be >= 1, got 0"):
+        study_mod.run(study, tmp_path / "c", tmp_path, [], results=results, threads=0)
+
+
 def test_until_splits_batches_to_the_slots_so_it_is_seen_between_runs(tmp_path, monkeypatch):
     """With ``until``, a multirun larger than ``jobs`` is cut into ones of ``jobs`` runs, one task
     each, so a run that would start inside a multirun after ``until`` does not."""

@@ -277,6 +277,7 @@ def run(
     jobs: int = 1,
     until: float | None = None,
     commit: str | None = None,
+    threads: int = 1,
 ) -> int:
     """Run the missing runs, batch by batch; returns how many batches failed.
 
@@ -292,7 +293,12 @@ def run(
     written their run directories' ``.hydra/config.yaml`` since they were launched: a directory
     left from an earlier session does not count): the sweep callback has then pretrained the BC
     checkpoints they share, so two sweeps never pretrain one, whatever the code of ``--code`` (its
-    own lock, ``sweep.checkpoint_lock``, may be older than this runner)."""
+    own lock, ``sweep.checkpoint_lock``, may be older than this runner).
+
+    ``threads``: torch's threads per job (``OMP_NUM_THREADS``). One by default, so that ``jobs``
+    single-thread runs share the cores; ``--jobs 1 --threads 2`` gives a long run both of them."""
+    if threads < 1:
+        raise UserError(f"threads must be >= 1, got {threads}")
     if commit is not None:
         check_sweep_commit(out / "sweep", commit, write=not dry_run)
     todo = missing(study, results / study.name / "evals.csv")
@@ -304,7 +310,8 @@ def run(
     more = f" ({len(untidied)} of them finished, not tidied yet)" if untidied else ""
     print(f"[study {study.name}] {total - len(todo)} of {total} runs done{more}; {len(todo)} to "
           f"run", flush=True)  # fmt: skip
-    env = {**os.environ, "PYTHONPATH": str(code), "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+    env = {**os.environ, "PYTHONPATH": str(code), "OMP_NUM_THREADS": str(threads),
+           "MKL_NUM_THREADS": str(threads)}  # fmt: skip
     failed, started = 0, total - len(todo)
     going: list[tuple[subprocess.Popen, str, int, int, list[Path], float]] = []  # + dirs, start
 
@@ -673,6 +680,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, default=None, help="default: runs/bench/<name>")
     parser.add_argument("--code", type=Path, default=None, help="a checkout (worktree) to run")
     parser.add_argument("--jobs", type=int, default=2, help="local parallel jobs")
+    parser.add_argument("--threads", type=int, default=1, help="run: torch threads per job")
     parser.add_argument("--launcher", default="local", choices=["local", "slurm", "basic"])
     parser.add_argument("--results", type=Path, default=RESULTS, help="the studies' results")
     parser.add_argument("--dry-run", action="store_true", help="print the commands only")
@@ -704,9 +712,8 @@ def main(argv: list[str] | None = None) -> int:
             }[args.launcher]
             jobs = args.jobs if args.launcher == "local" else 1  # SLURM: one batch at a time
             until = parse_until(args.until) if args.until else None
-            failed = run(
-                study, out, code, launcher, args.dry_run, args.results, jobs, until, commit
-            )
+            failed = run(study, out, code, launcher, args.dry_run, args.results, jobs, until,
+                         commit, args.threads)  # fmt: skip
             return 1 if failed else 0
         elif args.command == "tidy":
             n = tidy(study, out, args.results)
