@@ -207,7 +207,7 @@ SHORT_DMC = ["task.episode_frames=200"]
     "suite,task,obs_type,method,frames,extra",
     [
         ("dmc", "cartpole_swingup", "features", "drqv2", 800, SHORT_DMC),  # no demos needed
-        ("dmc", "cartpole_swingup", "pixels", "drqv2", 800, SHORT_DMC),
+        ("dmc", "cartpole_swingup", "pixels", "drqv2", 800, [*SHORT_DMC, "suite.img_size=42"]),
         ("fetch", "fetch_reach", "features", "ot", 300, []),  # shipped demos
         ("particle", "particle_around", "features", "ot", 360, []),
     ],

@@ -6,7 +6,7 @@ import pytest
 import torch
 from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
-from tiny import TINY
+from tiny import SMALL_PIXELS, TINY
 
 from rot.training import checkpoint, factory
 from rot.training.bc import pretrain_bc
@@ -210,7 +210,7 @@ def test_dac_runs_on_pixels(tmp_path):
         [
             *TINY,
             "method=dac",
-            "obs_type=pixels",
+            *SMALL_PIXELS,
             "num_seed_frames=252",
             "num_train_frames=504",
             "eval_every_frames=504",

@@ -10,7 +10,7 @@ import ot as pot
 import pytest
 import torch
 from hydra import compose, initialize_config_dir
-from tiny import TINY, feature_episode
+from tiny import SMALL_PIXELS, TINY, feature_episode
 
 from rot import ot
 from rot.errors import ConfigError
@@ -310,7 +310,7 @@ def bc_weights(tmp_path_factory):
             "pretrain_bc",
             [
                 *TINY,
-                f"obs_type={obs_type}",
+                *(SMALL_PIXELS if obs_type == "pixels" else ["obs_type=features"]),
                 "bc_steps=5",
                 "eval_every_steps=5",
                 f"weights_dir={root}",
@@ -328,7 +328,7 @@ def bc_weights(tmp_path_factory):
         ("features", ["rewarder=pwil"]),
         ("features", ["rewarder=pwil", "regularizer=none"]),
         ("features", ["rewarder=otr", "rewarder.mask_k=10"]),
-        # one pixel run for TemporalOT's squash and ADS together (a pixel run is ~35 s)
+        # one pixel run for TemporalOT's squash and ADS together (a pixel run is ~20 s)
         ("pixels", ["rewarder=temporal_ot", "rewarder.squash=exp", "discount_schedule=ads"]),
         ("pixels", ["rewarder=pwil"]),
         ("features", ["discount_schedule=ads"]),
@@ -343,7 +343,7 @@ def test_successor_rewards_train_end_to_end(obs_type, overrides, bc_weights, tmp
         [
             *TINY,
             "method=rot",
-            f"obs_type={obs_type}",
+            *(SMALL_PIXELS if obs_type == "pixels" else ["obs_type=features"]),
             *overrides,
             "num_seed_frames=252",
             "num_train_frames=504",

@@ -10,6 +10,10 @@ TINY = [
     "use_tensorboard=false",
 ]
 
+# Pixels at half the suites' 84: the same code path at about a quarter of the conv cost. The slow
+# pixel cases (tests/test_scripts.py's BC -> ROT -> eval, the levers together) keep 84.
+SMALL_PIXELS = ["obs_type=pixels", "suite.img_size=42"]
+
 
 def feature_episode(obs):
     """An :class:`~rot.data.episode.Episode` of feature observations ``(T+1, d)`` (zero actions,
