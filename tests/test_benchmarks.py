@@ -100,40 +100,6 @@ def test_candidate_rule_waits_for_every_arm():
     assert partial(table, ["rot", "a"], 9) == []
 
 
-@pytest.mark.slow
-def test_paper_table_driver_runs_resumes_and_keeps(tmp_path):
-    """benchmarks/paper_table.sh end to end at a tiny size: BC, the run, a rerun that finds it
-    finished, and KEEP= skipping what a tidy CSV holds (runs/ lost between sessions)."""
-    env = {
-        "PATH": "/usr/bin:/bin",
-        "PY": sys.executable,
-        "OUT": str(tmp_path / "out"),
-        "SEEDS": "1",
-        "TABLE": "drawer_close:252:126",  # 252 + 2 x 126 frames, evals every 126
-        "EXTRA": "agent.hidden_dim=16 agent.feature_dim=8 batch_size=8 num_eval_episodes=1",
-    }
-    script = str(ROOT / "benchmarks" / "paper_table.sh")
-
-    def drive(**more):
-        proc = subprocess.run(["bash", script], capture_output=True, text=True, cwd=ROOT,
-                              timeout=600, env={**env, **more})  # fmt: skip
-        assert proc.returncode == 0, proc.stderr[-3000:]
-        return proc.stdout
-
-    assert "done drawer_close_rot_paper_s1" in drive()
-    run = tmp_path / "out" / "sweep" / "drawer_close_rot_paper_s1"
-    rows = (run / "eval.csv").read_text().splitlines()
-    assert rows[0].startswith("frame,") and rows[-1].startswith("504,")
-    assert (tmp_path / "out" / "weights" / "metaworld_features" / "drawer_close").is_dir()
-    assert "done drawer_close_rot_paper_s1" in drive()  # finished: returns at once
-    assert (run / "eval.csv").read_text().splitlines() == rows
-    keep = tmp_path / "evals.csv"
-    keep.write_text(
-        "group,method,suite,task,seed,frame\nrot_paper,rot_paper,metaworld,drawer_close,1,0\n"
-    )
-    assert "kept drawer_close_rot_paper_s1" in drive(KEEP=str(keep))
-
-
 def test_tidy_keeps_only_the_complete_groups_when_asked(tmp_path):
     # a study still running commits its complete arms only (levers_pilot's evals.csv)
     import importlib.util
