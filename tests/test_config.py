@@ -142,8 +142,7 @@ def test_drqv2_exploration_schedule_per_task(task):
     cfg = _compose("train_rot", [f"suite={suite}", f"task={task}", "method=drqv2"])
     steps = 100000 if task in EASY_DRQ | {"fetch_reach"} else 500000
     assert cfg.agent.stddev_schedule == f"linear(1.0,0.1,{steps})"
-    rot = _compose("train_rot", [f"suite={suite}", f"task={task}"])
-    assert rot.agent.stddev_schedule == 0.1  # ROT's own exploration does not change
+    # ROT's own exploration stays 0.1 on every task: test_train_config_per_task
 
 
 def test_handoff_keys_and_their_defaults():

@@ -36,7 +36,8 @@ def _collect(tmp_path, suite, task, frames=20, n=1):
     "suite,task",
     [
         ("metaworld", "drawer_close"),
-        ("metaworld", "hammer"),  # corner3 camera, a variation that moves objects
+        # corner3 camera, a variation that moves objects (13 s; drawer_close's path is the same)
+        pytest.param("metaworld", "hammer", marks=pytest.mark.slow),
         ("fetch", "fetch_push"),
         ("particle", "particle_around"),
     ],

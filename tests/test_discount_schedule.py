@@ -300,6 +300,7 @@ def test_ads_needs_a_trajectory_matching_rewarder(tmp_path):
         Trainer(_compose([*RUN, "rewarder=pwil"]), tmp_path / "run")
 
 
+@pytest.mark.slow  # 26 s; an ADS run and its replay discount: test_successor_rewards.py
 def test_ads_run_logs_its_discount_and_resumes_exactly(tmp_path, monkeypatch):
     from rot.training.trainer import Trainer
 

@@ -148,6 +148,34 @@ def test_variation_seed_fixes_the_set_seed_the_draws():
             e.close()
 
 
+def test_cached_variations_are_mt1s_and_change_no_trajectory():
+    """The variations are made once per process (rot.envs.metaworld.variations): they equal a
+    fresh MT1's, and an env built on them steps exactly as one built the uncached way."""
+    import metaworld
+
+    from rot.envs.metaworld import MetaWorldEnv, variations
+
+    fresh = metaworld.MT1("drawer-close-v3", seed=3)
+    assert [t.data for t in variations("drawer-close-v3", 3)] == [t.data for t in fresh.train_tasks]
+    state = np.random.get_state()
+    ours = MetaWorldEnv("drawer-close-v3", seed=3)
+    assert variations("drawer-close-v3", 3) is ours._tasks  # the cached set
+    assert np.array_equal(np.random.get_state()[1], state[1])  # numpy's global RNG untouched
+    ref = fresh.train_classes["drawer-close-v3"]()  # the uncached construction, as before
+    ref.seed(3)
+    rng, actions = np.random.default_rng(3), np.random.default_rng(0).uniform(-1, 1, (30, 4))
+    for _ in range(2):
+        task = int(rng.integers(50))
+        ours_obs = ours.reset()
+        assert ours.task_index == task
+        ref.set_task(fresh.train_tasks[task])
+        np.testing.assert_array_equal(ours_obs, ref.reset()[0].astype(np.float32))
+        for a in actions:
+            np.testing.assert_array_equal(ours.step(a)[0], ref.step(a)[0].astype(np.float32))
+    ours.close()
+    ref.close()
+
+
 def _task_configs() -> dict[str, dict]:
     """Every ``cfgs/task/*.yaml`` of the metaworld suite, by file name."""
     from rot.paths import REPO_ROOT

@@ -166,6 +166,7 @@ def test_slurm_launcher_resources_follow_the_obs_type(script):
     assert launcher("slurm.array_parallelism=8").array_parallelism == 8
 
 
+@pytest.mark.slow  # 47 s; the local launcher: tests/test_sweep.py, the plot: test_plotting.py
 def test_local_sweep_over_methods_then_plot(tmp_path):
     import subprocess
     import sys
@@ -202,6 +203,7 @@ def test_local_sweep_over_methods_then_plot(tmp_path):
     assert (tmp_path / "curves.png").is_file()
 
 
+@pytest.mark.slow  # 28 s; DAC on features: test_method_runs_end_to_end[dac]
 def test_dac_runs_on_pixels(tmp_path):
     """DAC on pixels: discriminator on the target conv features, batches rescored (ROT on pixels:
     tests/test_scripts.py)."""

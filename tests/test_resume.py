@@ -107,6 +107,7 @@ def test_a_run_resumed_past_its_budget_still_ends_on_a_final_eval(tmp_path):
     assert _rows(run_dir / "eval.csv") == after
 
 
+@pytest.mark.slow  # 41 s; the exact resume in one process: test_interrupted_run_resumes_exactly
 def test_sigkill_then_rerun_the_same_command(tmp_path):
     run_dir = tmp_path / "run"
     cmd = [

@@ -165,9 +165,20 @@ def test_bc_checkpoint_of_another_task_is_rejected(tmp_path, demo_file):
 @pytest.mark.parametrize(
     "script,override,message",
     [
-        ("train_rot.py", "num_train_frames=-5", "num_train_frames must be an integer >= 1"),
+        # one process each (8-10 s): two are slow; every check's message is in test_bad_input.py
+        pytest.param(
+            "train_rot.py",
+            "num_train_frames=-5",
+            "num_train_frames must be an integer >= 1",
+            marks=pytest.mark.slow,
+        ),
         ("train_rot.py", "num_demos=0", "num_demos must be an integer >= 1, got 0"),
-        ("pretrain_bc.py", "batch_size=0", "batch_size must be an integer >= 1, got 0"),
+        pytest.param(
+            "pretrain_bc.py",
+            "batch_size=0",
+            "batch_size must be an integer >= 1, got 0",
+            marks=pytest.mark.slow,
+        ),
         ("pretrain_bc.py", "demo_path=/nonexistent/demos.npz", "demo file /nonexistent"),
     ],
 )

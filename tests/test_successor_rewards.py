@@ -330,7 +330,7 @@ def bc_weights(tmp_path_factory):
         ("features", ["rewarder=otr", "rewarder.mask_k=10"]),
         # one pixel run for TemporalOT's squash and ADS together (a pixel run is ~20 s)
         ("pixels", ["rewarder=temporal_ot", "rewarder.squash=exp", "discount_schedule=ads"]),
-        ("pixels", ["rewarder=pwil"]),
+        pytest.param("pixels", ["rewarder=pwil"], marks=pytest.mark.slow),  # 24 s
         ("features", ["discount_schedule=ads"]),
         ("features", ["discount_schedule=ads", "regularizer=none"]),
     ],

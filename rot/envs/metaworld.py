@@ -2,11 +2,24 @@
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from rot.envs.base import SuiteEnv
 from rot.envs.render import FastRenderer, mujoco_state
 from rot.errors import ConfigError
+
+
+@functools.lru_cache(maxsize=64)
+def variations(env_name: str, variation_seed: int) -> tuple:
+    """The 50 variations of ``metaworld.MT1(env_name, seed=variation_seed)``, made once per
+    process: MT1 resets a fresh env 50 times to draw them (about 1.6 s, most of an env's
+    construction). They are pure data (pickled goal vectors), and MT1 restores numpy's global RNG
+    after drawing them, so a cached set changes nothing but the time."""
+    import metaworld
+
+    return tuple(metaworld.MT1(env_name, seed=variation_seed).train_tasks)
 
 
 class MetaWorldEnv(SuiteEnv):
@@ -38,10 +51,9 @@ class MetaWorldEnv(SuiteEnv):
                 f"known: {sorted(metaworld.ALL_V3_ENVIRONMENTS)}"
             )
         variation_seed = seed if variation_seed is None else variation_seed
-        benchmark = metaworld.MT1(env_name, seed=variation_seed)
-        self._env = benchmark.train_classes[env_name]()
+        self._env = metaworld.ALL_V3_ENVIRONMENTS[env_name]()
         self._env.seed(seed)
-        self._tasks = benchmark.train_tasks
+        self._tasks = variations(env_name, variation_seed)
         self._rng = np.random.default_rng(seed)
         self.env_name = env_name
         self.features_dim = int(self._env.observation_space.shape[0])  # type: ignore[index]
