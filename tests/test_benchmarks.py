@@ -24,6 +24,7 @@ def _run(script, *args):
     return proc.stdout
 
 
+@pytest.mark.slow  # 17 s at Table 1's sizes; the same script in the fast suite: the next test
 def test_update_step_benchmark_runs():
     out = _run("perf/update_step.py", "--obs", "features", "--repeats", "2", "--batch-size", "8")
     row = [line for line in out.splitlines() if line.startswith("| features | malloc default |")]

@@ -66,8 +66,6 @@ def test_train_config_per_task(task):
     assert cfg.rewarder.scale_factor == (25 if suite == "dmc" else 10)
     assert cfg.rewarder.target_update_frames == 20000
     assert cfg.regularizer.alpha == 0.03 and cfg.regularizer._target_.endswith("QFilter")
-    linear = _compose("train_rot", [f"suite={suite}", f"task={task}", "method=fixed_schedule"])
-    assert linear.regularizer.schedule == "linear(1.0,0.1,20000)"
     if suite == "gymnasium":
         frames, budget, repeat = (*GYMNASIUM_FACTS[task], 1)
     else:
@@ -80,6 +78,19 @@ def test_train_config_per_task(task):
     assert cfg.suite.frame_stack == 3 and cfg.suite.img_size == 84
     if suite == "dmc":
         assert cfg.task.camera == (2 if task == "quadruped_run" else 0)
+
+
+def test_the_fixed_schedule_is_the_same_on_every_task():
+    """The preset's schedule comes from cfgs/regularizer/linear.yaml, which no task file
+    overrides: composed once per suite, and every task file read for a regularizer key."""
+    import yaml
+
+    for task in TASKS:
+        assert "regularizer" not in yaml.safe_load(Path(CFGS, "task", f"{task}.yaml").read_text())
+    for task in {_suite_of(t): t for t in TASKS}.values():
+        linear = _compose("train_rot", [f"suite={_suite_of(task)}", f"task={task}",
+                                        "method=fixed_schedule"])  # fmt: skip
+        assert linear.regularizer.schedule == "linear(1.0,0.1,20000)"
 
 
 def test_task_and_suite_must_match():

@@ -136,6 +136,7 @@ def test_missing_bc_checkpoint_names_the_command(tmp_path, demo_file):
     assert "python scripts/pretrain_bc.py suite=metaworld task=drawer_close" in proc.stderr
 
 
+@pytest.mark.slow  # 25 s; in one process: test_checkpoint_logging.py, by CLI: test_experts.py
 def test_bc_checkpoint_of_another_task_is_rejected(tmp_path, demo_file):
     weights = tmp_path / "w"
     run(
@@ -165,7 +166,7 @@ def test_bc_checkpoint_of_another_task_is_rejected(tmp_path, demo_file):
 @pytest.mark.parametrize(
     "script,override,message",
     [
-        # one process each (8-10 s): two are slow; every check's message is in test_bad_input.py
+        # one process each (8-20 s): three are slow; every check's message is in test_bad_input.py
         pytest.param(
             "train_rot.py",
             "num_train_frames=-5",
@@ -179,7 +180,12 @@ def test_bc_checkpoint_of_another_task_is_rejected(tmp_path, demo_file):
             "batch_size must be an integer >= 1, got 0",
             marks=pytest.mark.slow,
         ),
-        ("pretrain_bc.py", "demo_path=/nonexistent/demos.npz", "demo file /nonexistent"),
+        pytest.param(
+            "pretrain_bc.py",
+            "demo_path=/nonexistent/demos.npz",
+            "demo file /nonexistent",
+            marks=pytest.mark.slow,
+        ),
     ],
 )
 def test_a_user_error_is_one_line_and_a_non_zero_exit(tmp_path, script, override, message):

@@ -199,8 +199,10 @@ def test_report_runs_plot_with_the_report_options(tmp_path):
     assert table.startswith("# s: 4 runs\n") and "last-3 IQM" in table
 
 
-def test_shipped_study_files_load_and_compose():
-    """Every committed study: it loads, and each arm's overrides compose with train_rot."""
+@pytest.mark.parametrize("every_arm", [False, pytest.param(True, marks=pytest.mark.slow)])
+def test_shipped_study_files_load_and_compose(every_arm):
+    """Every committed study: it loads, and its last arm's overrides (slow: each arm's) compose
+    with train_rot (81 arms, 0.4 s a compose)."""
     from hydra import compose, initialize_config_dir
 
     files = sorted(STUDIES.glob("*.yaml"))
@@ -208,7 +210,8 @@ def test_shipped_study_files_load_and_compose():
     with initialize_config_dir(config_dir=str(ROOT / "cfgs"), version_base="1.3"):
         for path in files:
             study = Study.load(path.stem)
-            for arm, overrides in study.arms.items():
+            arms = list(study.arms.items())
+            for arm, overrides in arms if every_arm else arms[-1:]:
                 for task in study.tasks[:1]:
                     extra = [*study.common, *study.per_task.get(task, []), *overrides]
                     where = [f"suite={study.suite}", f"obs_type={study.obs_type}", f"task={task}"]
