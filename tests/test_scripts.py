@@ -166,7 +166,8 @@ def test_bc_checkpoint_of_another_task_is_rejected(tmp_path, demo_file):
 @pytest.mark.parametrize(
     "script,override,message",
     [
-        # one process each (8-20 s): three are slow; every check's message is in test_bad_input.py
+        # one process each (8-20 s): three are slow; their messages are checked in one process in
+        # test_bad_input.py (the bounds) and test_demos.py (a missing demo file)
         pytest.param(
             "train_rot.py",
             "num_train_frames=-5",
