@@ -15,9 +15,9 @@ def main(cfg: DictConfig) -> None:
         from rot.paths import demo_file
 
         demos = load_demos(demo_file(cfg), suite=cfg.suite.name, task=cfg.task.name)
-        env, _ = task_env(cfg)
+        env, steps = task_env(cfg)
         try:
-            dataset = export_minari(demos, cfg.dataset, env)
+            dataset = export_minari(demos, cfg.dataset, env, steps)
         finally:
             env.close()
         print(f"wrote {dataset.total_episodes} episodes to the Minari dataset {cfg.dataset}")

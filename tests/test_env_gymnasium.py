@@ -286,6 +286,46 @@ def test_frames_are_drawn_from_the_state_and_the_rng_state_resumes():
         env.close()
 
 
+class _TwoPendulums(gym.Env):
+    """An env made of an inner env with its own RNG (as AntMaze holds its ``ant_env``): a
+    pendulum whose start the outer RNG flips and the inner one draws."""
+
+    metadata = {"render_modes": []}
+
+    def __init__(self):
+        self.inner = gym.make("Pendulum-v1").unwrapped
+        self.observation_space = self.inner.observation_space
+        self.action_space = self.inner.action_space
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        obs, info = self.inner.reset(seed=seed)  # no seed after the first: its own RNG goes on
+        return obs * self.np_random.choice([-1.0, 1.0]), info
+
+    def step(self, action):
+        return self.inner.step(action)
+
+
+def test_the_rng_state_holds_an_inner_envs_rng_so_the_next_starts_are_the_same():
+    # the episodes after a restore (a resume, the next eval's fixed episodes) start as before,
+    # where an inner env draws the start with an RNG of its own
+    gym.register("TwoPendulums-v0", entry_point=_TwoPendulums, max_episode_steps=5)
+    env = GymnasiumEnv("TwoPendulums-v0", seed=3)
+    try:
+        env.reset()
+        state = env.get_rng_state()
+        assert set(state["inner_rngs"]) == {"inner"}
+        first = [env.reset() for _ in range(2)]
+        env.set_rng_state(state)
+        again = [env.reset() for _ in range(2)]
+    finally:
+        env.close()
+        gym.registry.pop("TwoPendulums-v0")
+    assert not np.array_equal(first[0], first[1])
+    for a, b in zip(first, again, strict=True):
+        np.testing.assert_array_equal(a, b)
+
+
 def test_a_tiny_run_trains_on_a_gymnasium_env(tmp_path):
     # DrQ-v2 on the env reward (no demos needed): the loop, the replay and the logs on the suite
     from rot.training.trainer import Trainer
@@ -312,6 +352,29 @@ def test_maze_path_by_hand():
     assert maze_path(umaze, (1, 2), (1, 2)) == [(1, 2)]
     walled = [[0, 1, 0]]
     assert maze_path(walled, (0, 0), (0, 2)) is None
+    # a diverse maze's map marks goal, reset and combined cells with letters: free, and a wall
+    # beside them stays a wall (through numpy the map would be all str, and "1" != 1)
+    lettered = [[1, 1, 1, 1], [1, "r", 1, "g"], [1, "c", 0, 0], [1, 1, 1, 1]]
+    assert maze_path(lettered, (1, 1), (1, 3)) == [(1, 1), (2, 1), (2, 2), (2, 3), (1, 3)]
+    assert maze_path([["r", 1, "g"]], (0, 0), (0, 2)) is None
+
+
+def test_the_maze_expert_goes_around_a_wall_on_a_map_with_letters():
+    from rot.envs.gymnasium_suite import maze_action
+
+    class Maze:  # cell (row, col) has its centre at x = col, y = row
+        maze_map = [[1, 1, 1, 1], [1, "r", 1, "g"], [1, "c", 0, 0], [1, 1, 1, 1]]
+
+        def cell_xy_to_rowcol(self, xy):
+            return round(xy[1]), round(xy[0])
+
+        def cell_rowcol_to_xy(self, rowcol):
+            return np.array([rowcol[1], rowcol[0]], np.float64)
+
+    # at rest in the reset cell (1, 1), the goal in (1, 3) beyond the wall at (1, 2): the next
+    # cell is (2, 1), so the force is 10 * (+1 in y) clipped; through the wall it would be +x
+    force = maze_action(Maze(), np.array([1.0, 1.0, 0.0, 0.0]), np.array([3.0, 1.0]))
+    np.testing.assert_array_equal(force, [0.0, 1.0])
 
 
 def test_the_scripted_maze_expert_reaches_the_goal_and_others_have_none():

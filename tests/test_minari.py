@@ -59,7 +59,7 @@ def test_round_trip_gives_identical_arrays_and_minari_reads_it():
     env = GymnasiumEnv("Hopper-v5", seed=0, make_kwargs={"terminate_when_unhealthy": False})
     try:
         demos = _demos(env)
-        export_minari(demos, "rot/hopper-test-v0", env)
+        export_minari(demos, "rot/hopper-test-v0", env, 12)
         ds = minari.load_dataset("rot/hopper-test-v0")  # Minari's own API
         assert ds.total_episodes == 2 and ds.spec.env_spec.id == "Hopper-v5"
         assert ds.spec.env_spec.kwargs["terminate_when_unhealthy"] is False
@@ -86,7 +86,7 @@ def test_an_episode_that_terminated_ends_there_and_comes_back_padded():
         demos = _demos(env, n=2, t=80)
         ends = [absorbing_from(f, r, st) for f, r, st in zip(*demos_arrays(demos), strict=True)]
         assert all(k is not None and 1 < k < 80 for k in ends), ends  # random actions fall
-        export_minari(demos, "rot/hopper-falls-v0", env)
+        export_minari(demos, "rot/hopper-falls-v0", env, 80)
         episodes = minari.load_dataset("rot/hopper-falls-v0").iterate_episodes()
         for episode, k in zip(episodes, ends, strict=True):
             assert len(episode.actions) == k and len(episode.observations) == k + 1
@@ -123,19 +123,38 @@ def absorbing_from_(*args):
     return absorbing_from(*args)
 
 
-def test_actions_on_other_bounds_come_back_in_unit_range():
+def test_actions_on_other_bounds_come_back_within_one_float32_ulp():
     from rot.data.minari_io import export_minari, import_minari
 
     env = GymnasiumEnv("InvertedPendulum-v5", seed=0)  # actions in [-3, 3]
     try:
-        demos = _demos(env, t=3)
-        dataset = export_minari(demos, "rot/pendulum-test-v0", env)
+        demos = _demos(env, n=2, t=200)
+        dataset = export_minari(demos, "rot/pendulum-test-v0", env, 200)
         episode = next(dataset.iterate_episodes())
-        np.testing.assert_allclose(episode.actions, 3.0 * demos.actions[0], rtol=1e-6)
-        back = import_minari("rot/pendulum-test-v0", env, "gymnasium", "pendulum", steps=3)
-        np.testing.assert_allclose(back.actions, demos.actions, atol=1e-6)
+        k = len(episode.actions)  # the pendulum falls: the export ends where it terminated
+        np.testing.assert_allclose(episode.actions, 3.0 * demos.actions[0, :k], rtol=1e-6)
+        back = import_minari("rot/pendulum-test-v0", env, "gymnasium", "pendulum", steps=200)
     finally:
         env.close()
+    # the env's float32 actions round 3u: u comes back within one float32 ulp of itself
+    ulp = np.spacing(np.abs(demos.actions[0, :k]))
+    assert np.all(np.abs(back.actions[0, :k] - demos.actions[0, :k]) <= ulp)
+
+
+def test_unit_bounds_map_every_action_to_itself():
+    # [-1, 1] bounds (Hopper's, the mazes'): the env's action is the agent's, bit for bit, tiny
+    # values and the bounds included, and back; on [0, 1] the inverse is within one ulp
+    from rot.envs.gymnasium_suite import env_action, unit_action
+
+    u = np.array([-1.0, -0.5, -1e-10, 0.0, 3e-39, 0.1, 0.7, 1.0], np.float32)
+    low, high = -np.ones(8, np.float32), np.ones(8, np.float32)
+    np.testing.assert_array_equal(env_action(u, low, high).astype(np.float32), u)
+    np.testing.assert_array_equal(unit_action(u, low, high), u)
+    half = env_action(u, np.zeros(8), np.ones(8))  # [0, 1]: (u + 1) / 2 by hand
+    np.testing.assert_array_equal(half, (u.astype(np.float64) + 1.0) / 2.0)
+    np.testing.assert_array_equal(env_action([2.0, -7.0], [-1, 0], [1, 4]), [1.0, 0.0])  # clipped
+    back = unit_action(half.astype(np.float32), np.zeros(8), np.ones(8))
+    assert np.all(np.abs(back - u) <= np.spacing(np.float32(1.0)))
 
 
 def _foreign_umaze(
@@ -178,15 +197,21 @@ def _foreign_umaze(
     return raw
 
 
-def test_a_foreign_dict_dataset_is_flattened_as_the_suite_does_and_padded_when_it_ended():
+def test_a_foreign_dict_dataset_is_flattened_as_the_suite_does_and_padded_when_it_ended(capsys):
     from rot.data.minari_io import import_minari
 
     raw = _foreign_umaze(lengths=[10, 6, 7], terminated=[False, True, False])
     env = GymnasiumEnv("PointMaze_UMaze-v3", seed=0, make_kwargs=UMAZE)
     try:
         demos = import_minari("other/umaze-v0", env, "gymnasium", "point_maze", steps=10)
+        dropped = "note: Minari dataset other/umaze-v0: of 3 episodes, 1 dropped (truncated before"
+        assert _notes(capsys) == [f"{dropped} 10 steps)"]
+        shorter = import_minari("other/umaze-v0", env, "gymnasium", "point_maze", steps=8)
+        assert _notes(capsys) == [f"{dropped} 8 steps) and 1 cut to 8 steps"]
     finally:
         env.close()
+    assert len(shorter) == 2 and shorter.features.shape[1] == 9  # the 10-step one, cut to 8
+    np.testing.assert_array_equal(shorter.features[0], demos.features[0, :9])
     # kept: the full one and the one that terminated (padded); dropped: the truncated 7-step one
     assert len(demos) == 2 and list(demos.seeds) == [20, 21] and demos.states is None
     expect = np.concatenate([raw[0]["observation"], raw[0]["desired_goal"]], 1)
@@ -205,7 +230,7 @@ def test_mismatched_datasets_are_refused_in_one_line():
     hopper = GymnasiumEnv("Hopper-v5", seed=0)
     maze = GymnasiumEnv("PointMaze_UMaze-v3", seed=0, make_kwargs=UMAZE)
     try:
-        export_minari(_demos(hopper, n=1, t=4), "rot/hopper-small-v0", hopper)
+        export_minari(_demos(hopper, n=1, t=4), "rot/hopper-small-v0", hopper, 4)
         with pytest.raises(
             DemoError, match=r"is of env Hopper-v5, the task's is PointMaze_UMaze-v3"
         ):
@@ -215,19 +240,33 @@ def test_mismatched_datasets_are_refused_in_one_line():
         with pytest.raises(DemoError, match=r"no local Minari dataset 'rot/none-v0'"):
             import_minari("rot/none-v0", hopper, "gymnasium", "hopper", steps=4)
         with pytest.raises(DemoError, match=r"a local Minari dataset 'rot/hopper-small-v0' exists"):
-            export_minari(_demos(hopper, n=1, t=4), "rot/hopper-small-v0", hopper)
+            export_minari(_demos(hopper, n=1, t=4), "rot/hopper-small-v0", hopper, 4)
         with pytest.raises(DemoError, match=r"is not a Minari dataset"):
             import_minari(ROOT / "cfgs", hopper, "gymnasium", "hopper", steps=4)
+        # the same id, another env behind it: its make kwargs are compared, over the
+        # constructor's defaults (Hopper terminates by default: passing it is the same env)
         falls = GymnasiumEnv("Hopper-v5", seed=0, make_kwargs={"terminate_when_unhealthy": True})
-        try:  # the same id, another env behind it: its make kwargs are compared
+        stays = GymnasiumEnv("Hopper-v5", seed=0, make_kwargs={"terminate_when_unhealthy": False})
+        try:
+            assert len(import_minari("rot/hopper-small-v0", falls, "gymnasium", "hopper", 4)) == 1
             with pytest.raises(
                 DemoError,
-                match=r"made with Hopper-v5 kwargs \{\}, the task's are "
-                r"\{'terminate_when_unhealthy': True\} \(task.make_kwargs\)$",
+                match=r"made with Hopper-v5 kwargs \{'terminate_when_unhealthy': True\}, the "
+                r"task's are \{'terminate_when_unhealthy': False\} \(task.make_kwargs\)$",
             ):
-                import_minari("rot/hopper-small-v0", falls, "gymnasium", "hopper", steps=4)
+                import_minari("rot/hopper-small-v0", stays, "gymnasium", "hopper", steps=4)
         finally:
             falls.close()
+            stays.close()
+        # demos that are not the task's: another length (another action repeat or episode), or
+        # other widths
+        with pytest.raises(DemoError, match=r"have 4 steps per episode, the task's env runs 8"):
+            export_minari(_demos(hopper, n=1, t=4), "rot/hopper-other-v0", hopper, 8)
+        narrow = _demos(hopper, n=1, t=4)
+        narrow = Demos(**{**vars(narrow), "actions": narrow.actions[..., :2]})
+        with pytest.raises(DemoError, match=r"11 features and 2 action dims, the env Hopper-v5 "
+                           r"has 11 and 3$"):  # fmt: skip
+            export_minari(narrow, "rot/hopper-other-v0", hopper, 4)
     finally:
         hopper.close()
         maze.close()
@@ -244,7 +283,7 @@ def test_a_dataset_of_the_same_env_id_with_other_kwargs_or_spaces_is_refused():
     maze = GymnasiumEnv("PointMaze_UMaze-v3", seed=0, make_kwargs=UMAZE)
     hopper = GymnasiumEnv("Hopper-v5", seed=0)
     try:  # a continuing maze (the goal does not end the episode): not the task's env
-        kwargs = r"kwargs .*'continuing_task': True.*'continuing_task': False"
+        kwargs = r"kwargs \{'continuing_task': True\}, the task's are \{'continuing_task': False\}"
         with pytest.raises(DemoError, match=kwargs):
             import_minari("other/continuing-v0", maze, "gymnasium", "point_maze", steps=4)
         wide = gym.spaces.Box(-np.inf, np.inf, (12,), np.float64)  # Hopper's are 11 wide
@@ -287,7 +326,7 @@ def test_64_bit_seeds_reproduce_their_episode_and_a_goal_env_keeps_states_only_s
             np.testing.assert_array_equal(again.reset(), demos.features[0, 0])
         finally:
             again.close()
-        export_minari(demos, "rot/umaze-back-v0", maze)
+        export_minari(demos, "rot/umaze-back-v0", maze, 5)
         meta = minari.load_dataset("rot/umaze-back-v0").storage.get_episode_metadata([0, 1])
         assert [int(m["seed"]) for m in meta] == [big, 3]
         # an episode that its recorded seed does not reproduce (another goal), or without a
@@ -366,6 +405,19 @@ def test_a_dataset_on_other_action_bounds_or_a_foreign_flattening_is_refused():
         maze.close()
 
 
+def test_a_wide_space_is_said_on_one_line():
+    import gymnasium as gym
+
+    from rot.data.minari_io import _lengths, _space
+
+    box = gym.spaces.Box(-np.linspace(1, 3, 28), np.linspace(1, 3, 28), dtype=np.float64)
+    assert "\n" in str(box)  # numpy wraps the bounds of a 28-dim Box (an Adroit hand's)
+    one = _space(box)
+    assert "\n" not in one and one.startswith("Box([-1. ") and one.endswith("(28,), float64)")
+    assert _lengths([5, 3, 5]) == "[3, 5]"
+    assert _lengths(list(range(100, 200))) == "100 lengths from 100 to 199"
+
+
 def _with_dict_obs(buffer, env):
     """``buffer`` with the env's own Dict observations (5 of its first reset's)."""
     import dataclasses
@@ -382,7 +434,7 @@ def test_bc_then_rot_on_an_imported_dataset(tmp_path):
 
     env = GymnasiumEnv("Hopper-v5", seed=0, make_kwargs={"terminate_when_unhealthy": False})
     try:
-        export_minari(_demos(env, n=2, t=50), "rot/hopper-e2e-v0", env)
+        export_minari(_demos(env, n=2, t=50), "rot/hopper-e2e-v0", env, 50)
         demos = import_minari("rot/hopper-e2e-v0", env, "gymnasium", "hopper", steps=50)
     finally:
         env.close()
@@ -417,6 +469,26 @@ def test_the_training_path_never_imports_minari():
         "[m for m in sys.modules if 'minari' in m or 'h5py' in m]"
     )
     subprocess.run([sys.executable, "-c", code], check=True, cwd=ROOT, timeout=120)
+    # nor lazily, inside a function: only the Minari module and its two scripts import it
+    assert _importers_of("minari", "rot.data.minari_io") == {
+        "rot/data/minari_io.py", "scripts/export_minari.py", "scripts/import_minari.py"
+    }  # fmt: skip
+
+
+def _importers_of(*modules: str) -> set[str]:
+    """The files under rot/ and scripts/ with an ``import`` of any of ``modules`` (or a module
+    inside one), at any depth of the file (a function's lazy import included)."""
+    import ast
+
+    found = set()
+    for path in [*ROOT.glob("rot/**/*.py"), *ROOT.glob("scripts/*.py")]:
+        for node in ast.walk(ast.parse(path.read_text())):
+            names = [a.name for a in node.names] if isinstance(node, ast.Import) else []
+            if isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+                names = [node.module]
+            if any(n == m or n.startswith(m + ".") for n in names for m in modules):
+                found.add(str(path.relative_to(ROOT)))
+    return found
 
 
 def test_states_come_from_recorded_qpos_and_qvel():

@@ -11,7 +11,12 @@ task's env spec (with its ``make_kwargs``). An episode that terminated early end
 ``terminations[-1]`` true: its absorbing tail (:func:`absorbing_from`: the observation, and the
 state where there is one, repeated bit for bit with reward 0 to the end) is left out; the others
 run the task's ``T`` steps and end truncated. Importing the export pads the tail back, with zero
-actions (the env ignored the actions recorded there).
+actions (the env ignored the actions recorded there); every other array comes back identical,
+the actions too where the env's bounds are ``[-1, 1]`` (on other bounds the env's float32 action
+rounds ``centre + u * half``: within one float32 ulp). Demos of another ``T`` (another
+``suite.action_repeat`` or episode length) or of other widths than the task's env are refused.
+An episode that terminates on its very step ``T`` cannot be told from one truncated there (the
+demo schema keeps no termination flag): it is exported as truncated.
 
 In (:func:`import_minari`): a local dataset (an id under ``MINARI_DATASETS_PATH``, or a path)
 into our schema, checked against the task's env: its env id, its observation space (the env's own,
@@ -41,7 +46,7 @@ from typing import Any
 import numpy as np
 
 from rot.data.demos import DemoError, Demos
-from rot.envs.gymnasium_suite import GymnasiumEnv
+from rot.envs.gymnasium_suite import GymnasiumEnv, env_action, unit_action
 
 
 def _minari():
@@ -82,19 +87,31 @@ def _description(ds) -> str | None:
     return ds.storage.metadata.get("description")
 
 
-def _unit_actions(actions: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
-    """Env actions -> ``[-1, 1]`` (the inverse of :meth:`GymnasiumEnv.action`; an action out of
-    the bounds is clipped, as the env's own mapping clips it)."""
-    return np.clip(2.0 * (actions - low) / (high - low) - 1.0, -1.0, 1.0).astype(np.float32)
-
-
-def _make_kwargs(spec) -> dict:
-    """An env spec's ``gymnasium.make`` kwargs as JSON values (a dataset's spec went through
-    JSON), without ``render_mode`` (how frames are drawn, not the env)."""
+def _make_kwargs(spec, defaults: dict) -> dict:
+    """An env spec's ``gymnasium.make`` kwargs over its constructor's ``defaults``, as JSON values
+    (a dataset's spec went through JSON), without ``render_mode`` (how frames are drawn, not the
+    env): two specs that make the same env give the same dict, whether a default was passed or
+    left out."""
     import json
 
-    kwargs = {k: v for k, v in (spec.kwargs or {}).items() if k != "render_mode"}
+    kwargs = {k: v for k, v in {**defaults, **(spec.kwargs or {})}.items() if k != "render_mode"}
     return json.loads(json.dumps(kwargs, default=str))
+
+
+def _defaults(spec) -> dict:
+    """The keyword defaults of the constructor behind ``spec``'s entry point (``{}`` where they
+    cannot be read)."""
+    import inspect
+
+    from gymnasium.envs.registration import load_env_creator
+
+    try:
+        entry = spec.entry_point
+        creator = load_env_creator(entry) if isinstance(entry, str) else entry
+        params = inspect.signature(creator).parameters.values()
+    except Exception:  # an entry point that does not load, or has no signature
+        return {}
+    return {p.name: p.default for p in params if p.default is not inspect.Parameter.empty}
 
 
 def _seed(meta: dict) -> int | None:
@@ -107,6 +124,21 @@ def _seed(meta: dict) -> int | None:
         return None
     seed = int(seed)
     return seed - 2**64 if seed >= 2**63 else seed
+
+
+def _lengths(lengths: list[int]) -> str:
+    """Episode lengths for a one-line message: all of them where there are a few, else a range."""
+    values = sorted(set(lengths))
+    return (
+        str(values)
+        if len(values) <= 8
+        else f"{len(values)} lengths from {values[0]} to {values[-1]}"
+    )
+
+
+def _space(space) -> str:
+    """A gymnasium space on one line (numpy wraps the bounds of a wide ``Box`` over several)."""
+    return " ".join(str(space).split())
 
 
 def _note(where: str, what: str) -> None:
@@ -133,11 +165,15 @@ def import_minari(
     if spec is not None and task_spec is not None:
         if spec.id != task_spec.id:  # the registered id (a task's `module:id` imports module)
             raise DemoError(f"{where} is of env {spec.id}, the task's is {task_spec.id}")
-        theirs, ours_kw = _make_kwargs(spec), _make_kwargs(task_spec)
-        if theirs != ours_kw:  # another env behind the id (Hopper's termination, a maze's goal)
+        defaults = _defaults(task_spec)  # the same id: the same constructor
+        theirs, ours_kw = _make_kwargs(spec, defaults), _make_kwargs(task_spec, defaults)
+        differ = sorted(
+            k for k in theirs.keys() | ours_kw.keys() if theirs.get(k) != ours_kw.get(k)
+        )
+        if differ:  # another env behind the id (Hopper's termination, a maze's goal)
             raise DemoError(
-                f"{where} was made with {spec.id} kwargs {theirs}, the task's are {ours_kw} "
-                "(task.make_kwargs)"
+                f"{where} was made with {spec.id} kwargs { ({k: theirs.get(k) for k in differ}) }, "
+                f"the task's are { ({k: ours_kw.get(k) for k in differ}) } (task.make_kwargs)"
             )
     obs_space, act_space = ds.observation_space, ds.action_space
     env_obs, env_act = env._env.observation_space, env._env.action_space
@@ -149,23 +185,31 @@ def import_minari(
         and _description(ds) == _EXPORTED.format(keys=env._keys)
     )
     if obs_space != env_obs and not ours:
-        raise DemoError(f"{where}: observation space {obs_space} differs from the env's {env_obs}")
+        raise DemoError(
+            f"{where}: observation space {_space(obs_space)} differs from the env's "
+            f"{_space(env_obs)}"
+        )
     same_bounds = getattr(act_space, "shape", None) == env_act.shape and all(
         np.array_equal(getattr(act_space, b), getattr(env_act, b)) for b in ("low", "high")
     )
     if not same_bounds:  # actions on other bounds (a rescaling wrapper) would be mis-mapped
-        raise DemoError(f"{where}: action space {act_space} differs from the env's {env_act}")
+        raise DemoError(
+            f"{where}: action space {_space(act_space)} differs from the env's {_space(env_act)}"
+        )
     low, high = np.asarray(env_act.low, np.float64), np.asarray(env_act.high, np.float64)
     metadata = ds.storage.get_episode_metadata(ds.episode_indices)
     kept: dict[str, list] = {k: [] for k in ("features", "actions", "rewards", "successes")}
     seeds, states, lengths = [], [], []
     unseeded, other_start = 0, 0  # goal-env episodes whose goal a reset cannot give back
+    short, cut = 0, 0  # episodes dropped (truncated before T steps), cut to T steps
     for episode, meta in zip(ds.iterate_episodes(), metadata, strict=True):
         n = len(episode.actions)
         lengths.append(n)
         ended = bool(np.asarray(episode.terminations)[-1])
         if n < steps and not ended:
+            short += 1
             continue  # truncated short: no absorbing state to pad with
+        cut += n > steps
         obs = episode.observations
         feats = (
             np.asarray(obs, np.float32).reshape(n + 1, -1)
@@ -175,7 +219,7 @@ def import_minari(
         infos = episode.infos or {}
         success = infos.get("is_success", infos.get("success"))
         success = np.zeros(n, bool) if success is None else np.asarray(success, bool)[-n:]
-        actions = _unit_actions(np.asarray(episode.actions, np.float64), low, high)
+        actions = unit_action(episode.actions, low, high)
         rewards = np.asarray(episode.rewards, np.float32)
         state = _states(infos, env, n)
         pad = max(0, steps - n)
@@ -205,8 +249,12 @@ def import_minari(
     if not seeds:
         raise DemoError(
             f"{where}: no episode has the task's {steps} steps (or terminated earlier); its "
-            f"lengths: {sorted(set(lengths))}"
+            f"lengths: {_lengths(lengths)}"
         )
+    if short or cut:
+        said = [f"{short} dropped (truncated before {steps} steps)"] if short else []
+        said += [f"{cut} cut to {steps} steps"] if cut else []
+        _note(where, f"of {len(lengths)} episodes, {' and '.join(said)}")
     has_states = all(s is not None for s in states)
     if not has_states and any(s is not None for s in states):
         why = []
@@ -275,13 +323,35 @@ def absorbing_from(
     return k if k < t else None
 
 
-def export_minari(demos: Demos, dataset_id: str, env: GymnasiumEnv):
-    """Write ``demos`` as the Minari dataset ``dataset_id`` (module docstring); returns it."""
+def export_minari(demos: Demos, dataset_id: str, env: GymnasiumEnv, steps: int):
+    """Write ``demos`` as the Minari dataset ``dataset_id`` (module docstring); returns it.
+
+    Args:
+        demos: demos of the task, ``T = steps`` actions per episode.
+        dataset_id: the new dataset's id.
+        env: the task's env, made as the dataset's spec records it (``action_repeat`` 1).
+        steps: ``T``, the task's agent steps per episode: demos of another length (collected with
+            another ``suite.action_repeat`` or ``task.episode_frames``) are refused, as are demos
+            whose features or actions are not the env's width.
+    """
     import gymnasium as gym
 
     minari = _minari()
     from minari.data_collector import EpisodeBuffer
 
+    n, t = demos.actions.shape[:2]
+    where = f"demos of {demos.suite}/{demos.task}"
+    if t != steps:
+        raise DemoError(
+            f"{where} have {t} steps per episode, the task's env runs {steps} with one env step "
+            "each: collect them with suite.action_repeat=1 and this task's episode_frames"
+        )
+    widths = (demos.features.shape[-1], demos.actions.shape[-1])
+    if widths != (env.features_dim, env.action_dim):
+        raise DemoError(
+            f"{where} have {widths[0]} features and {widths[1]} action dims, the env "
+            f"{env.env_id} has {env.features_dim} and {env.action_dim}"
+        )
     if dataset_id in minari.list_local_datasets():
         raise DemoError(
             f"a local Minari dataset {dataset_id!r} exists already: pick another id, or "
@@ -290,7 +360,6 @@ def export_minari(demos: Demos, dataset_id: str, env: GymnasiumEnv):
 
     act_space = env._env.action_space
     low, high = np.asarray(act_space.low, np.float64), np.asarray(act_space.high, np.float64)
-    n, t = demos.actions.shape[:2]
     buffers = []
     for i in range(n):
         states = None if demos.states is None else demos.states[i]
@@ -302,7 +371,7 @@ def export_minari(demos: Demos, dataset_id: str, env: GymnasiumEnv):
         infos: dict[str, np.ndarray] = {"success": success}
         if states is not None:
             infos["state"] = states[: k + 1]
-        actions = low + (demos.actions[i, :k].astype(np.float64) + 1.0) * 0.5 * (high - low)
+        actions = env_action(demos.actions[i, :k], low, high)
         buffers.append(
             EpisodeBuffer(
                 id=i,

@@ -114,7 +114,8 @@ class GymnasiumEnv(SuiteEnv):
         env_id: its id (``Hopper-v5``, ``PointMaze_UMaze-v3``, ...).
         seed: seeds the env's first reset; later resets continue its own RNG.
         img_size: square frame size.
-        camera: a MuJoCo camera name or id, or a free camera dict; None: the model's default view.
+        camera: a MuJoCo camera name or id, or a free camera dict; None: MuJoCo's default free
+            camera (-1, fixed on the model's centre; not gymnasium's ``default_camera_config``).
         obs_keys: a ``Dict`` observation's keys to concatenate (None: module docstring).
         make_kwargs: passed to ``gymnasium.make``.
     """
@@ -172,9 +173,7 @@ class GymnasiumEnv(SuiteEnv):
 
     def action(self, action: np.ndarray) -> np.ndarray:
         """``[-1, 1]`` -> the env's bounds, ``(A,)`` in the action space's dtype."""
-        a = np.clip(np.asarray(action, np.float64), -1.0, 1.0)
-        scaled = self._low + (a + 1.0) * 0.5 * (self._high - self._low)
-        return scaled.astype(self._env.action_space.dtype)
+        return env_action(action, self._low, self._high).astype(self._env.action_space.dtype)
 
     def reset(self) -> np.ndarray:
         obs, _ = self._env.reset(seed=self._seed)
@@ -211,7 +210,7 @@ class GymnasiumEnv(SuiteEnv):
         if self._obs is None:
             raise RuntimeError("expert_action before reset")
         force = maze_action(maze, self._obs["observation"], self._obs["desired_goal"])
-        return _unit(force, self._low, self._high)
+        return unit_action(force, self._low, self._high)
 
     @property
     def has_state(self) -> bool:
@@ -260,14 +259,27 @@ class GymnasiumEnv(SuiteEnv):
     def render_state(self, state: np.ndarray) -> np.ndarray:
         return self._need_renderer().render_state(state)
 
+    def _inner_envs(self) -> dict[str, Any]:
+        """The envs inside the env, by attribute (AntMaze's ``ant_env``, PointMaze's
+        ``point_env``): each has an RNG of its own, which a reset with no seed (every one after
+        the first) continues."""
+        import gymnasium as gym
+
+        return {k: v for k, v in sorted(vars(self._u).items()) if isinstance(v, gym.Env)}
+
     def get_rng_state(self) -> dict:
-        return {"env_rng": self._u.np_random.bit_generator.state, "first_seed": self._seed}
+        inner = {k: e.np_random.bit_generator.state for k, e in self._inner_envs().items()}
+        return {"env_rng": self._u.np_random.bit_generator.state, "inner_rngs": inner,
+                "first_seed": self._seed}  # fmt: skip
 
     def set_rng_state(self, state: dict) -> None:
         if "env_rng" in state:
             self._seed = state["first_seed"]
             if self._seed is None:
                 self._u.np_random.bit_generator.state = state["env_rng"]
+                envs = self._inner_envs()
+                for k, rng in state.get("inner_rngs", {}).items():  # none in older checkpoints
+                    envs[k].np_random.bit_generator.state = rng
 
     def close(self) -> None:
         if self._renderer is not None:
@@ -275,14 +287,27 @@ class GymnasiumEnv(SuiteEnv):
         self._env.close()
 
 
-def _unit(action: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
-    """Env actions -> the agent's ``[-1, 1]``."""
-    return np.clip(2.0 * (action - low) / (high - low) - 1.0, -1.0, 1.0).astype(np.float32)
+def env_action(unit: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
+    """The agent's ``[-1, 1]`` (clipped) -> the env's bounds ``[low, high]``, float64, ``(..., A)``:
+    ``centre + u * half``, so that symmetric unit bounds map every action to itself bit for bit
+    (:func:`unit_action` is the inverse; on other bounds a float32 round trip is within one ulp)."""
+    u = np.clip(np.asarray(unit, np.float64), -1.0, 1.0)
+    low, high = np.asarray(low, np.float64), np.asarray(high, np.float64)
+    return (high + low) / 2 + u * ((high - low) / 2)
 
 
-def maze_path(maze_map: list[list[int]], start: tuple[int, int], goal: tuple[int, int]):
-    """The shortest 4-connected path of free cells (``0``) from ``start`` to ``goal`` (row, col),
-    both included; None when there is none (breadth-first search)."""
+def unit_action(action: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
+    """Env actions ``(..., A)`` -> the agent's ``[-1, 1]``, float32 (an action out of the bounds
+    is clipped, as :func:`env_action` clips)."""
+    a = np.asarray(action, np.float64)
+    low, high = np.asarray(low, np.float64), np.asarray(high, np.float64)
+    return np.clip((a - (high + low) / 2) / ((high - low) / 2), -1.0, 1.0).astype(np.float32)
+
+
+def maze_path(maze_map: list[list[int | str]], start: tuple[int, int], goal: tuple[int, int]):
+    """The shortest 4-connected path of free cells from ``start`` to ``goal`` (row, col), both
+    included; None when there is none (breadth-first search). A wall is ``1``; every other cell
+    is free (``0``, and gymnasium-robotics' ``"g"``, ``"r"`` and ``"c"``: goal, reset, both)."""
     from collections import deque
 
     rows, cols = len(maze_map), len(maze_map[0])
@@ -297,7 +322,8 @@ def maze_path(maze_map: list[list[int]], start: tuple[int, int], goal: tuple[int
             return path[::-1]
         r, c = cell
         for nxt in ((r + 1, c), (r - 1, c), (r, c + 1), (r, c - 1)):
-            free = 0 <= nxt[0] < rows and 0 <= nxt[1] < cols and maze_map[nxt[0]][nxt[1]] != 1
+            inside = 0 <= nxt[0] < rows and 0 <= nxt[1] < cols
+            free = inside and str(maze_map[nxt[0]][nxt[1]]) != "1"
             if free and nxt not in previous:
                 previous[nxt] = cell
                 queue.append(nxt)
@@ -312,7 +338,7 @@ def maze_action(maze, observation: np.ndarray, goal: np.ndarray) -> np.ndarray:
     row, col = maze.cell_xy_to_rowcol(pos)
     goal_row, goal_col = maze.cell_xy_to_rowcol(np.asarray(goal, np.float64))
     here, there = (int(row), int(col)), (int(goal_row), int(goal_col))
-    path = maze_path(np.asarray(maze.maze_map).tolist(), here, there)
+    path = maze_path(maze.maze_map, here, there)  # as it is: numpy makes a map with letters str
     target = np.asarray(goal, np.float64)
     if path is not None and len(path) > 1:
         target = np.asarray(maze.cell_rowcol_to_xy(np.asarray(path[1])), np.float64)

@@ -1,0 +1,1 @@
+"""ROT: Regularized Optimal Transport for imitation learning."""

@@ -1,0 +1,134 @@
+"""The frozen target copy of the agent's feature processor that learned-feature rewarders read."""
+
+from __future__ import annotations
+
+import copy
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+import numpy as np
+import torch
+from torch import nn
+
+from rot.data.episode import Episode
+from rot.rewarders.base import Rewarder, RewarderContext
+from rot.settings import Settings, integer, setting
+
+
+@dataclass
+class TargetSettings(Settings):
+    """The target feature processor's keys, shared by every learned-feature rewarder."""
+
+    target_update_frames: int | None = setting(
+        20000,
+        "refresh the target features every this many frames; null: never (the BC features "
+        "for the whole run, what the 2022 code's Meta-World runs had)",
+        integer(1, nullable=True),
+    )
+    encode_batch_size: int = setting(512, "chunk size when encoding observations", integer(1))
+
+    prefix: ClassVar[str] = "rewarder"
+
+
+class TargetFeatureRewarder(Rewarder):
+    """Base of the rewarders that score observations in the agent's feature space.
+
+    Holds a frozen copy of the online ``f_phi`` (encoder + trunk), refreshed every
+    ``target_update_frames`` frames (paper Sec. 4: the target features change slowly, so rewards
+    stay comparable between refreshes).
+
+    Args:
+        context: the run's (:class:`~rot.rewarders.base.RewarderContext`): the agent's online
+            feature processor, the observations (which records of an episode to read, how to
+            stack) and the device.
+        settings: the rewarder's settings (its ``settings_class``), default: the defaults;
+        overrides: settings by name, on top of ``settings`` (what ``_target_`` passes from
+            ``cfgs/rewarder/*.yaml``).
+    """
+
+    settings_class: ClassVar[type[TargetSettings]] = TargetSettings
+
+    def __init__(
+        self, context: RewarderContext, settings: TargetSettings | None = None, **overrides: Any
+    ) -> None:
+        self.settings = self.settings_class.of(settings, **overrides)  # checked once, there
+        self.obs_spec = context.obs_spec
+        self.device = torch.device(context.device)
+        self.frames_since_refresh = 0
+        self.num_refreshes = 0
+        self.target = copy.deepcopy(context.feature_processor).eval()
+        for p in self.target.parameters():
+            p.requires_grad_(False)
+
+    def refresh(self, feature_processor: nn.Module) -> None:
+        """Copy the online weights into the target."""
+        self.target.load_state_dict(feature_processor.state_dict())
+        self.frames_since_refresh = 0
+        self.num_refreshes += 1
+
+    def count_frames(self, frames: int, feature_processor: nn.Module) -> None:
+        """Add an episode's frames; refresh the target once ``target_update_frames`` are reached."""
+        self.frames_since_refresh += frames
+        every = self.settings.target_update_frames
+        if every is not None and self.frames_since_refresh >= every:
+            self.refresh(feature_processor)
+
+    def episode_observations(self, episode: Episode) -> torch.Tensor:
+        """``(T+1, *obs_spec.shape)`` observations of an episode as the agent sees them, on the
+        device."""
+        obs = self.obs_spec.stack(episode.observations(self.obs_spec))
+        return torch.as_tensor(obs, device=self.device)
+
+    @torch.no_grad()
+    def encode(self, obs: torch.Tensor) -> torch.Tensor:
+        """``(T, *obs_shape) -> (T, feature_dim)`` through the target (no gradient)."""
+        size = self.settings.encode_batch_size
+        chunks = [self.target(obs[i : i + size].float()) for i in range(0, len(obs), size)]
+        return torch.cat(chunks)
+
+    def state_dict(self) -> dict:
+        return {
+            "target": self.target.state_dict(),
+            "frames_since_refresh": self.frames_since_refresh,
+            "num_refreshes": self.num_refreshes,
+        }
+
+    def load_state_dict(self, state: dict) -> None:
+        self.target.load_state_dict(state["target"])
+        self.frames_since_refresh = int(state["frames_since_refresh"])
+        self.num_refreshes = int(state["num_refreshes"])
+
+
+class DemoFeatureRewarder(TargetFeatureRewarder):
+    """A target-feature rewarder that scores against the demos' target features: holds the demo
+    observations on the device and their features, encoded once per target (dropped at every
+    refresh and load).
+
+    ``context.demo_obs``: ``(N, T_e+1, *obs_shape)`` expert observations as the agent sees
+    them; the rest as :class:`TargetFeatureRewarder`.
+    """
+
+    def __init__(
+        self, context: RewarderContext, settings: TargetSettings | None = None, **overrides: Any
+    ) -> None:
+        demo_obs = context.require_demos(type(self).__name__)
+        super().__init__(context, settings, **overrides)
+        self.demo_obs = torch.as_tensor(np.asarray(demo_obs), device=self.device)
+        self._demo_features: torch.Tensor | None = None  # cache, valid until the next refresh
+
+    def demo_features(self) -> torch.Tensor:
+        """``(N, T_e+1, feature_dim)``, cached until the target changes."""
+        if self._demo_features is None:
+            n, t = self.demo_obs.shape[:2]
+            flat = self.demo_obs.reshape(n * t, *self.demo_obs.shape[2:])
+            self._demo_features = self.encode(flat).reshape(n, t, -1)
+        return self._demo_features
+
+    def refresh(self, feature_processor: nn.Module) -> None:
+        """Copy the online weights into the target and drop the cached demo features."""
+        super().refresh(feature_processor)
+        self._demo_features = None
+
+    def load_state_dict(self, state: dict) -> None:
+        super().load_state_dict(state)
+        self._demo_features = None
