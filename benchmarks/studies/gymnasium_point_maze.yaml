@@ -2,7 +2,7 @@
 # gymnasium-robotics' PointMaze_UMaze-v3 (features), 10 scripted demos (shipped), 3 seeds; the BC
 # start is each run's frame-0 eval (the sweep pretrains the BC checkpoints). Not run yet.
 name: gymnasium_point_maze
-code: 1fcabaa              # the generic suite (with the review's fixes), the maze expert and its demos
+code: 6a5dad3              # the generic suite (with both reviews' fixes), the maze expert and its demos
 suite: gymnasium
 obs_type: features
 tasks: [point_maze]
@@ -16,8 +16,8 @@ arms:
   ot: [method=ot]
 notes: >-
   Planned (issue 29): the first study of the generic Gymnasium suite. Run with
-  `git worktree add ../wt_1fcabaa 1fcabaa && python -m rot.launch.study run gymnasium_point_maze
-  --code ../wt_1fcabaa --jobs 2`; suite.has_success=true: the maze reports info["success"].
+  `git worktree add ../wt_6a5dad3 6a5dad3 && python -m rot.launch.study run gymnasium_point_maze
+  --code ../wt_6a5dad3 --jobs 2`; suite.has_success=true: the maze reports info["success"].
   Before any run, a look at the BC start (not a result: HEAD 4a317eb, seed 1, 10 demos, hidden
   256, 2000 BC steps, 20 eval episodes): success 0.70 at step 1000, 0.60 at step 2000, so there is
   room above it.
