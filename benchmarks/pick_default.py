@@ -24,6 +24,11 @@ from collections import defaultdict
 import numpy as np
 
 P_LOW, DROP_SLACK = 0.5, 0.02
+EPS = 1e-9
+"""Below the resolution of what the rule reads (an eval is a share of 50 episodes, a bootstrap
+probability one of 2000 resamples), above float rounding: a mean drop difference of exactly 0.02,
+summed from decimals such as 0.78 - 0.22, comes out as 0.0200000000000001, and must pass rule 2
+as 0.02 does; a probability of exactly 0.5 that comes out a hair above must not pass rule 1."""
 
 
 def candidate_stats(runs, baseline: str, candidates: list[str], reps: int = 2000) -> dict:
@@ -59,7 +64,7 @@ def candidate_stats(runs, baseline: str, candidates: list[str], reps: int = 2000
 
 def passes(row: dict) -> bool:
     """Rules 1 and 2 for one candidate's :func:`candidate_stats` row."""
-    return row["p_low"] > P_LOW and row["drop_diff"] <= DROP_SLACK
+    return row["p_low"] > P_LOW + EPS and row["drop_diff"] <= DROP_SLACK + EPS
 
 
 def pick(table: dict, baseline: str, cost: dict[str, float]) -> str:

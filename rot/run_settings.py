@@ -138,7 +138,8 @@ class TrainSettings(RunSettings):
     )
     update_repeat: int = setting(
         1,
-        "updates each time one is due (update-to-data ratio: this / agent_update_every_steps)",
+        "updates each time one is due (update-to-data ratio: this / agent_update_every_steps); "
+        "each is a whole update, critic, actor and target, on fresh batches",
         integer(1),
     )
     expert_batch_size: int = setting(

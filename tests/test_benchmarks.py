@@ -133,6 +133,11 @@ def test_default_rule_by_hand():
     base = {"rot": {"last3": 0.6}}
     assert passes(row(0.51, 0.02, 0.7)) and not passes(row(0.50, 0.0, 0.7))
     assert not passes(row(0.9, 0.021, 0.9))  # learns more, drops more: fails rule 2
+    # the thresholds as the decimals they are, not their float rounding: a mean drop of exactly
+    # 0.02 summed from evals passes; a probability of exactly 0.5 does not
+    drop = 0.08 - 0.06  # one pair's drop difference (shares of 50 episodes): 0.020000000000000004
+    assert drop > 0.02 and passes(row(0.6, drop, 0.7))
+    assert not passes(row(0.5 + 1e-15, 0.0, 0.7))
     table = {**base, "ln": row(0.55, 0.0, 0.70), "utd": row(0.6, -0.1, 0.75)}
     assert pick(table, "rot", {}) == "utd"
     table = {**base, "ln": row(0.55, 0.0, 0.701), "utd": row(0.6, -0.1, 0.699)}

@@ -7,7 +7,8 @@ RNG restored each time), so a curve is flat until the first update by constructi
 - **Dense evals** around the handoff: every ``dense_eval_every_frames`` frames for the first
   ``dense_eval_frames`` frames after ``num_seed_frames`` (the first update). An update is every
   ``agent_update_every_steps`` agent steps, i.e. every 4 frames with action repeat 2, so a
-  1000-frame spacing resolves 250 updates; the collapses of RESULTS 7.1 happen near update 125.
+  1000-frame spacing resolves 250 updates (500 with ``update_repeat=2``: the clock is frames,
+  not updates); the collapses of RESULTS 7.1 happen near update 125.
   Dense evals are flagged (``eval/dense``); the early stop and the last-k score read regular ones.
 - **Early stop** (``early_stop_threshold``): once ``early_stop_evals`` consecutive regular evals
   have ``early_stop_metric >= threshold`` (the evals before the first update count once: they
