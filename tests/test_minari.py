@@ -568,3 +568,44 @@ def test_an_env_of_the_users_own_module_by_module_and_id(tmp_path, monkeypatch):
         env.close()
     assert demos.features.shape == (1, 7, 3) and demos.states is None  # not MuJoCo: features
     assert np.all(demos.actions == 1.0)  # 4 is beyond Pendulum's 2: clipped, as the env clips it
+
+
+def test_the_scripts_export_the_shipped_maze_demos_and_import_them_back(tmp_path, monkeypatch):
+    # scripts/export_minari.py and import_minari.py as a user runs them: every array of the
+    # shipped demos comes back (the actions of the live steps; the absorbing tails' are zeros),
+    # and demos of another length than the task's are refused in one line
+    from rot.data.minari_io import absorbing_from
+
+    monkeypatch.setenv("MINARI_DATASETS_PATH", str(tmp_path / "minari"))
+    task = ["suite=gymnasium", "task=point_maze"]
+
+    def script(name, *overrides):
+        return subprocess.run(
+            [sys.executable, str(ROOT / "scripts" / name), *task, *overrides],
+            capture_output=True, text=True, cwd=ROOT, timeout=300,
+        )  # fmt: skip
+
+    out = script("export_minari.py", "dataset=rot/maze-cli-v0")
+    assert out.returncode == 0, out.stderr[-3000:]
+    assert out.stdout.strip().endswith("wrote 50 episodes to the Minari dataset rot/maze-cli-v0")
+    back = tmp_path / "back.npz"
+    out = script("import_minari.py", "dataset=rot/maze-cli-v0", f"demo_path={back}")
+    assert out.returncode == 0, out.stderr[-3000:]
+    assert out.stdout.strip().endswith(f"wrote 50 demos (300 steps each, with states) to {back}")
+    shipped, got = (
+        load_demos(ROOT / "expert_demos/gymnasium/point_maze/demos.npz"),
+        load_demos(back),
+    )
+    for name in ("features", "rewards", "successes", "seeds", "states"):
+        np.testing.assert_array_equal(getattr(got, name), getattr(shipped, name), err_msg=name)
+    for i in range(len(shipped)):
+        k = absorbing_from(shipped.features[i], shipped.rewards[i], shipped.states[i]) or 300
+        np.testing.assert_array_equal(got.actions[i, :k], shipped.actions[i, :k])
+        assert not got.actions[i, k:].any()
+    out = script("export_minari.py", "dataset=rot/maze-short-v0", "task.episode_frames=200")
+    assert out.returncode == 1 and "Traceback" not in out.stderr
+    assert out.stderr.strip().splitlines()[-2] == (
+        "error: demos of gymnasium/point_maze have 300 steps per episode, the task's env runs 200 "
+        "with one env step each: collect them with suite.action_repeat=1 and this task's "
+        "episode_frames"
+    )
