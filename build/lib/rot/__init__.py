@@ -1,1 +1,0 @@
-"""ROT: Regularized Optimal Transport for imitation learning."""
