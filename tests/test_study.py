@@ -285,11 +285,12 @@ def test_a_tiny_study_runs_resumes_tidies_and_reports(tmp_path):
     assert seeds == {("rot", "1"), ("ema", "1"), ("ema_live", "1")}
 
 
-def test_local_run_puts_lone_seed_batches_side_by_side(tmp_path, monkeypatch):
-    """With ``jobs=2``, a block's lone seed runs two arms at once; a two-seed batch takes both
-    slots, so it starts only once the batch before it has ended. A batch starts beside another
-    only once the other's jobs have started (its BC pretraining is over): a run directory left
-    from an earlier session does not count. A failed batch is counted."""
+def test_local_run_refills_each_slot_as_soon_as_a_run_ends(tmp_path, monkeypatch):
+    """With ``jobs=2``, each run is a batch of its own and starts as soon as a slot is free: when
+    seed 2 ends, the next run (ibrl seed 1) starts while seed 1 of the same multirun is still
+    going, and no more than two runs are ever going. A run starts beside another only once the
+    other's job has started (its BC pretraining is over): a run directory left from an earlier
+    session does not count. A failed run is counted."""
     import os
 
     from rot.launch import study as study_mod
@@ -299,18 +300,20 @@ def test_local_run_puts_lone_seed_batches_side_by_side(tmp_path, monkeypatch):
     old = tmp_path / "sweep" / "drawer_close_rot_s3"  # a killed run of an earlier session
     _finished_run_dir(old, 504, 126)
     os.utime(old / ".hydra" / "config.yaml", (1e9, 1e9))
+    started: list[tuple[str, list[str], list[int]]] = []
 
     def fake_command(study, arm, tasks, seeds, out, code, launcher):
+        started.append((arm, tasks, seeds))
         tag = f"{arm}{''.join(map(str, seeds))}"
         dirs = [str(out / "sweep" / f"{tasks[0]}_{arm}_s{s}") for s in seeds]
         script = (
             "import os, sys, time\n"
             f"open({str(log)!r}, 'a').write(f'{tag} begin {{time.monotonic()}}\\n')\n"
-            "time.sleep(0.4)\n"  # the sweep callback pretraining BC
+            "time.sleep(0.3)\n"  # the sweep callback pretraining BC
             f"for d in {dirs!r}: os.makedirs(d + '/.hydra', exist_ok=True); "
             "open(d + '/.hydra/config.yaml', 'w').write('num_train_frames: 504')\n"
             f"open({str(log)!r}, 'a').write(f'{tag} start {{time.monotonic()}}\\n')\n"
-            "time.sleep(0.8)\n"
+            f"time.sleep({3.0 if tag == 'rot1' else 0.5})\n"
             f"open({str(log)!r}, 'a').write(f'{tag} end {{time.monotonic()}}\\n')\n"
             f"sys.exit({int(tag == 'ibrl3')})\n"
         )
@@ -319,14 +322,19 @@ def test_local_run_puts_lone_seed_batches_side_by_side(tmp_path, monkeypatch):
     monkeypatch.setattr(study_mod, "multirun_command", fake_command)
     failed = study_mod.run(study, tmp_path, tmp_path, [], results=tmp_path / "r", jobs=2)
     assert failed == 1
+    arms_seeds = [(a, s[0]) for a, _, s in started]
+    assert arms_seeds == [("rot", 1), ("rot", 2), ("ibrl", 1), ("ibrl", 2), ("rot", 3), ("ibrl", 3)]
     t = {}
     for line in log.read_text().split("\n")[:-1]:
         tag, what, when = line.split()
         t[(tag, what)] = float(when)
-    assert t[("rot12", "end")] <= t[("ibrl12", "begin")]  # two slots each: one after another
-    assert t[("ibrl12", "end")] <= t[("rot3", "begin")]
-    assert t[("rot3", "start")] <= t[("ibrl3", "begin")]  # after rot3's BC, not during it
-    assert t[("ibrl3", "begin")] < t[("rot3", "end")]  # the lone seeds overlap
+    assert t[("rot2", "end")] <= t[("ibrl1", "begin")] < t[("rot1", "end")]  # seed 2's slot
+    for tag in ["rot2", "ibrl1", "ibrl2", "rot3", "ibrl3"]:
+        going = [o for o in ["rot1", "rot2", "ibrl1", "ibrl2", "rot3", "ibrl3"] if o != tag
+                 and t[(o, "begin")] <= t[(tag, "begin")] < t[(o, "end")]]  # fmt: skip
+        assert len(going) <= 1, (tag, going)
+        assert all(t[(o, "start")] <= t[(tag, "begin")] for o in going)  # after their BC
+    assert t[("rot3", "start")] <= t[("ibrl3", "begin")]  # rot3's old directory did not count
 
 
 def _finished_run_dir(run_dir: Path, frames: int, last_frame: int) -> None:
@@ -350,16 +358,16 @@ def test_run_skips_finished_untidied_runs_and_stops_starting_at_until(tmp_path, 
     _finished_run_dir(sweep / "drawer_close_rot_s1", 1000, 1000)  # finished
     _finished_run_dir(sweep / "drawer_close_ibrl_s1", 1000, 500)  # killed halfway
     _finished_run_dir(sweep / "drawer_close_rot_s2", 500, 500)  # finished, for another budget
-    started: list[str] = []
+    started: list[tuple[str, list[int]]] = []
 
     def fake_command(study, arm, tasks, seeds, out, code, launcher):
-        started.append(arm)
+        started.append((arm, seeds))
         return [sys.executable, "-c", "pass"]
 
     monkeypatch.setattr(study_mod, "multirun_command", fake_command)
     out, results = tmp_path / "out", tmp_path / "r"
     assert study_mod.run(study, out, tmp_path, [], results=results, jobs=2) == 0
-    assert started == ["rot", "ibrl"]  # rot seed 2 and ibrl seeds 1-2: rot seed 1 is done
+    assert started == [("rot", [2]), ("ibrl", [1]), ("ibrl", [2])]  # rot seed 1 is done
     # the other budget's run is set aside, whole, so that rot seed 2 does not resume it
     assert not (sweep / "drawer_close_rot_s2").exists()
     assert (sweep / "_set_aside" / "drawer_close_rot_s2_f500" / "eval.csv").is_file()
@@ -414,9 +422,9 @@ def test_run_gives_each_job_its_threads(tmp_path, monkeypatch):
         study_mod.run(study, tmp_path / "c", tmp_path, [], results=results, threads=0)
 
 
-def test_until_splits_batches_to_the_slots_so_it_is_seen_between_runs(tmp_path, monkeypatch):
-    """With ``until``, a multirun larger than ``jobs`` is cut into ones of ``jobs`` runs, one task
-    each, so a run that would start inside a multirun after ``until`` does not."""
+def test_until_splits_batches_into_runs_so_it_is_seen_between_them(tmp_path, monkeypatch):
+    """With ``until``, a multirun is cut into runs, one task and seed each, even with one job, so
+    a run that would start inside a multirun after ``until`` does not."""
     from rot.launch import study as study_mod
 
     study = Study.from_dict({**BASE, "seeds": [1, 2, 3], "frames": 1000,
@@ -433,9 +441,9 @@ def test_until_splits_batches_to_the_slots_so_it_is_seen_between_runs(tmp_path, 
     monkeypatch.setattr(study_mod, "multirun_command", fake_command)
     out, results = tmp_path / "out", tmp_path / "r"
     assert batches(study, study.runs()) == [("rot", ["drawer_close", "hammer"], [1, 2, 3])]
-    until = study_mod.time.time() + 3.0  # the second part starts at ~2 s, the third at ~4 s
-    assert study_mod.run(study, out, tmp_path, [], results=results, jobs=2, until=until) == 0
-    assert started == [(["drawer_close"], [1, 2]), (["drawer_close"], [3])]
+    until = study_mod.time.time() + 3.0  # the second run starts at ~2 s, the third at ~4 s
+    assert study_mod.run(study, out, tmp_path, [], results=results, jobs=1, until=until) == 0
+    assert started == [(["drawer_close"], [1]), (["drawer_close"], [2])]
 
 
 def test_tidy_takes_only_runs_at_the_studys_budget_and_code(tmp_path):

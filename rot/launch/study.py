@@ -30,15 +30,17 @@ not).
 ``python -m rot.launch.study run <name>`` runs what ``benchmarks/results/<name>/evals.csv`` does
 not hold yet, arm by arm, as Hydra multiruns of ``scripts/train_rot.py`` (``hydra/launcher=local``
 with ``--jobs``, or ``--launcher slurm``; the sweep callback pretrains the missing BC checkpoints,
-``rot/launch/sweep.py``). Locally, multiruns smaller than ``--jobs`` run side by side, so a lone
-seed does not leave a core idle. Rerun it to continue: killed runs resume from their checkpoints,
-and runs that finished but are not tidied yet are not started again. A run directory made for
-another ``num_train_frames`` is set aside (``<out>/sweep/_set_aside/``), never resumed. With
-``code:``, ``run`` refuses a ``--code`` checkout at another commit or with uncommitted changes, and
-the sweep folder records the commit (``code_commit``): ``run`` and ``tidy`` refuse runs of another
-one. ``--until HH:MM`` starts no batch after that time (the ones going finish; batches are then
-no larger than ``--jobs``): a session or allocation that ends at a known time stops between runs,
-not in them (with SLURM, between batches).
+``rot/launch/sweep.py``). Locally with ``--jobs`` > 1, each run is its own one-run multirun,
+started as soon as one of the ``--jobs`` slots is free, so no core idles while runs are left (a
+lone seed, a run that stops early, the last run of a multirun). Rerun it to continue: killed
+runs resume from their checkpoints, and runs that finished but are not tidied yet are not started
+again. A run directory made for another ``num_train_frames`` is set aside
+(``<out>/sweep/_set_aside/``), never resumed. With ``code:``, ``run`` refuses a ``--code`` checkout
+at another commit or with uncommitted changes, and the sweep folder records the commit
+(``code_commit``): ``run`` and ``tidy`` refuse runs of another one. ``--until HH:MM`` starts no
+batch after that time (the ones going finish; batches are then one run each): a session or
+allocation that ends at a known time stops between runs, not in them (with SLURM, between
+batches).
 
 ``missing`` lists those runs; ``tidy`` writes the finished ones into ``evals.csv``, keeping the
 ones already there; ``report`` writes ``table.md`` from it: with ``report:``, ``scripts/plot.py``
@@ -285,15 +287,18 @@ def run(
     started again; a run directory made for another ``num_train_frames`` is set aside
     (:func:`set_aside`), so that it is not resumed. ``commit``: the code's commit, checked against
     and written to ``out/sweep/code_commit`` (:func:`check_sweep_commit`). With ``until`` (a
-    ``time.time()``), no batch starts after it, and no batch has more runs than ``jobs``.
+    ``time.time()``), no batch starts after it.
 
-    With ``jobs`` > 1 (the local launcher), batches smaller than ``jobs`` run side by side, in
-    order, so that ``jobs`` runs are going at once: a block's lone seed runs two arms at a time
-    with ``jobs=2``. A batch starts beside others only once their jobs have started (Hydra has
+    With ``jobs`` > 1 (the local launcher) or with ``until``, each run is a batch of its own (one
+    task, one seed), started in order as soon as a slot is free, so that ``jobs`` runs are going
+    at once until the last ones: a run that ends early (a short budget, an early stop) frees its
+    slot for the next run, whatever multirun the next run would have shared, and ``until`` is
+    seen between runs. A batch starts beside others only once their jobs have started (Hydra has
     written their run directories' ``.hydra/config.yaml`` since they were launched: a directory
     left from an earlier session does not count): the sweep callback has then pretrained the BC
     checkpoints they share, so two sweeps never pretrain one, whatever the code of ``--code`` (its
-    own lock, ``sweep.checkpoint_lock``, may be older than this runner).
+    own lock, ``sweep.checkpoint_lock``, may be older than this runner). With one job and no
+    ``until``, a batch is a whole multirun of :func:`batches` (one SLURM array).
 
     ``threads``: torch's threads per job (``OMP_NUM_THREADS``). One by default, so that ``jobs``
     single-thread runs share the cores; ``--jobs 1 --threads 2`` gives a long run both of them."""
@@ -333,9 +338,8 @@ def run(
                 time.sleep(0.2)
 
     plan = batches(study, todo)
-    if until is not None:  # --until is seen between batches: none larger than the slots
-        plan = [(arm, [t], seeds[i : i + jobs]) for arm, tasks, seeds in plan for t in tasks
-                for i in range(0, len(seeds), jobs)]  # fmt: skip
+    if jobs > 1 or until is not None:  # one run a batch: a slot is refilled as soon as it frees
+        plan = [(arm, [t], [s]) for arm, tasks, seeds in plan for t in tasks for s in seeds]
     for arm, tasks, seeds in plan:
         n = len(seeds) * len(tasks)
         slots = max(1, min(n, jobs))
