@@ -166,7 +166,8 @@ def test_no_pixels_and_no_states_is_a_clear_error(tmp_path):
     save_demos(tmp_path / "bare.npz", bare)
     with pytest.raises(DemoError, match="neither 'pixels' nor simulator 'states'"):
         load_demos(tmp_path / "bare.npz", require_pixels=True)
-    with pytest.raises(DemoError, match="recollect them: python scripts/collect_demos.py"):
+    no_states = "use obs_type=features, or recollect them: python scripts/collect_demos.py"
+    with pytest.raises(DemoError, match=no_states):
         with_frames(bare, cfg.suite, cfg.task, tmp_path)
 
 

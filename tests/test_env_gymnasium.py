@@ -176,6 +176,8 @@ def test_dict_observations_are_flattened_goal_first_or_by_name():
 def test_refusals_are_one_clear_line():
     with pytest.raises(ConfigError, match=r"^task.env_id='NoSuchEnv-v0': "):
         GymnasiumEnv("NoSuchEnv-v0", seed=0)
+    with pytest.raises(ConfigError, match=r"^task.env_id='no_such_module:Env-v0': No module named"):
+        GymnasiumEnv("no_such_module:Env-v0", seed=0)  # gymnasium.make's module:id form
     with pytest.raises(ConfigError, match="actions must be a flat Box"):
         GymnasiumEnv("CartPole-v1", seed=0)  # discrete actions
     with pytest.raises(ConfigError, match=r"^task.make_kwargs=\{'wings': 2\} for Hopper-v5: "):

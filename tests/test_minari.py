@@ -530,6 +530,76 @@ def test_states_come_from_recorded_qpos_and_qvel():
         env.close()
 
 
+MOVING_HOPPER = """
+from gymnasium.envs.mujoco.hopper_v5 import HopperEnv
+
+
+class MovingHopper(HopperEnv):
+    # Hopper-v5 whose reset also slides its torso body along x by the reset's RNG (as Adroit's
+    # resets place the door or the object): the observations do not show it, the frames do
+    def reset_model(self):
+        self.model.body_pos[self.model.body("torso").id, 0] = self.np_random.uniform(-1, 1)
+        return super().reset_model()
+"""
+
+
+def test_an_env_whose_reset_moves_its_model_keeps_states_only_where_the_seed_gives_the_start(
+    capsys, tmp_path, monkeypatch
+):
+    # the frames of a state are drawn after a reset of the episode's seed; where the reset moves
+    # parts of the model, a seed that does not give the episode's start would draw another scene
+    import gymnasium as gym
+    import minari
+    from minari.data_collector import EpisodeBuffer
+
+    from rot.data.minari_io import import_minari, reset_moves_model
+
+    (tmp_path / "moving_envs.py").write_text(MOVING_HOPPER)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    gym.register("MovingHopper-v0", "moving_envs:MovingHopper", max_episode_steps=6)
+    kw = {"terminate_when_unhealthy": False}
+
+    def dataset(name, seeds, reset_seeds):
+        raw = gym.make("MovingHopper-v0", **kw)
+        buffers = []
+        for i, (seed, reset_seed) in enumerate(zip(seeds, reset_seeds, strict=True)):
+            obs, _ = raw.reset(seed=reset_seed)
+            seq = [obs]
+            qpos, qvel = [raw.unwrapped.data.qpos.copy()], [raw.unwrapped.data.qvel.copy()]
+            actions = np.random.default_rng(i).uniform(-1, 1, (6, 3)).astype(np.float32)
+            for a in actions:
+                seq.append(raw.step(a)[0])
+                qpos.append(raw.unwrapped.data.qpos.copy())
+                qvel.append(raw.unwrapped.data.qvel.copy())
+            buffers.append(EpisodeBuffer(
+                id=i, seed=seed, observations=np.array(seq), actions=actions, rewards=[1.0] * 6,
+                terminations=[False] * 6, truncations=[False] * 5 + [True],
+                infos={"qpos": np.array(qpos), "qvel": np.array(qvel)},
+            ))  # fmt: skip
+        minari.create_dataset_from_buffers(name, buffers, env=raw.spec)
+        raw.close()
+
+    env = GymnasiumEnv("MovingHopper-v0", seed=3, make_kwargs=kw)
+    hopper = GymnasiumEnv("Hopper-v5", seed=3, make_kwargs=kw)
+    try:
+        assert reset_moves_model(env) and not reset_moves_model(hopper)
+        dataset("other/moving-v0", seeds=[3, 4], reset_seeds=[3, 4])
+        kept = import_minari("other/moving-v0", env, "gymnasium", "moving", steps=6)
+        assert kept.states is not None and _notes(capsys) == []
+        env.reset()  # seed 3: the scene of episode 0
+        for a in kept.actions[0]:
+            env.step(a)
+        np.testing.assert_array_equal(env.render_state(kept.states[0][-1]), env.render())
+        dataset("other/moving-elsewhere-v0", seeds=[3, 4], reset_seeds=[3, 5])
+        moved = import_minari("other/moving-elsewhere-v0", env, "gymnasium", "moving", steps=6)
+        assert moved.states is None
+        notes = _notes(capsys)
+        assert len(notes) == 1 and "1 start elsewhere when reset with their seed" in notes[0]
+    finally:
+        env.close()
+        hopper.close()
+
+
 def test_a_minari_task_needs_one_agent_step_per_env_step():
     from rot.data.minari_io import task_env
     from rot.errors import ConfigError

@@ -74,8 +74,8 @@ def frames_key(demos: Demos, suite_cfg: DictConfig, task_cfg: DictConfig) -> str
 def _no_states(demos: Demos) -> DemoError:
     return DemoError(
         f"demos of {demos.suite}/{demos.task} have neither pixels nor simulator states to "
-        f"render them from; recollect them: python scripts/collect_demos.py "
-        f"suite={demos.suite} task={demos.task}"
+        f"render them from: use obs_type=features, or recollect them: python "
+        f"scripts/collect_demos.py suite={demos.suite} task={demos.task}"
     )
 
 

@@ -29,9 +29,10 @@ does after a termination); a
 shorter one that was truncated is dropped; a longer one is cut to ``T``. Successes come from
 ``infos["is_success"]`` or ``infos["success"]`` (else none); states from ``infos["state"]``, or
 from ``infos["qpos"]`` and ``infos["qvel"]`` of every observation (else none: pixels cannot be
-rendered, ``obs_type=features`` only). A goal env keeps its states only where a reset of every
-episode's seed gives that episode's first observation (the goal is drawn from the reset, not from
-the state). Seeds from ``2**63`` on are held as int64 (:func:`_seed`). What an import drops, and a
+rendered, ``obs_type=features`` only). A goal env, or one whose reset moves parts of its model
+(:func:`reset_moves_model`), keeps its states only where a reset of every episode's seed gives
+that episode's first observation (the goal, or those parts, are drawn from the reset, not from the
+state). Seeds from ``2**63`` on are held as int64 (:func:`_seed`). What an import drops, and a
 dataset without an env spec (only its spaces checked), is said in one ``note:`` line on stderr.
 Nothing is downloaded.
 """
@@ -197,6 +198,10 @@ def import_minari(
             f"{where}: action space {_space(act_space)} differs from the env's {_space(env_act)}"
         )
     low, high = np.asarray(env_act.low, np.float64), np.asarray(env_act.high, np.float64)
+    # a goal env draws its goal at reset, and some envs move parts of the model there (Adroit's
+    # door, object or target): the frames, drawn after a reset of the seed, hold the episode's
+    # scene only where that reset gives the episode's first observation
+    check_start = env._keys is not None or reset_moves_model(env)
     metadata = ds.storage.get_episode_metadata(ds.episode_indices)
     kept: dict[str, list] = {k: [] for k in ("features", "actions", "rewards", "successes")}
     seeds, states, lengths = [], [], []
@@ -232,8 +237,8 @@ def import_minari(
             if state is not None:
                 state = np.concatenate([state, np.repeat(np.asarray(state)[-1:], pad, 0)])
         seed = _seed(meta)
-        if state is not None and env._keys is not None:  # a goal env: the goal is not in the
-            # state, the frames draw the goal of a reset of the seed: it must give this start
+        if state is not None and check_start:  # the goal, or the moved parts, are not in the
+            # state: the frames draw those of a reset of the seed, which must give this start
             if seed is None:
                 state, unseeded = None, unseeded + 1
             else:
@@ -261,7 +266,9 @@ def import_minari(
         if unseeded:
             why.append(f"{unseeded} have no reset seed")
         if other_start:
-            why.append(f"{other_start} start elsewhere when reset with their seed (another goal)")
+            why.append(
+                f"{other_start} start elsewhere when reset with their seed (another goal or scene)"
+            )
         why.append(f"{sum(s is None for s in states)} of {len(states)} hold no states in all")
         _note(where, f"pixels cannot be rendered ({'; '.join(why)}): obs_type=features only")
     return Demos(
@@ -271,6 +278,26 @@ def import_minari(
         seeds=np.asarray(seeds, np.int64),
         states=np.stack(states) if has_states else None,  # type: ignore[arg-type]
     )
+
+
+MODEL_FIELDS = (
+    "body_pos", "body_quat", "geom_pos", "geom_quat", "geom_size", "site_pos", "site_quat",
+)  # fmt: skip
+"""The MuJoCo model's fields that a reset may change beside the state (``qpos``, ``qvel``)."""
+
+
+def reset_moves_model(env: GymnasiumEnv, seeds: tuple[int, int] = (1, 2)) -> bool:
+    """Whether resets of two seeds leave the MuJoCo model's :data:`MODEL_FIELDS` different (an
+    env that places parts of its scene at reset: a state alone does not draw its frames); False
+    for an env with no MuJoCo model. Resets ``env``'s inner env."""
+    model = getattr(env._u, "model", None)
+    if model is None:
+        return False
+    after = []
+    for seed in seeds:
+        env._env.reset(seed=seed)
+        after.append(np.concatenate([np.ravel(getattr(model, f)) for f in MODEL_FIELDS]))
+    return not np.array_equal(*after)
 
 
 def _states(infos: dict, env: GymnasiumEnv, n: int) -> np.ndarray | None:

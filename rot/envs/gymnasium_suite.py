@@ -57,7 +57,7 @@ def make_gymnasium(env_id: str, **kwargs: Any):
         pass
     try:
         return gym.make(env_id, disable_env_checker=True, **kwargs)
-    except gym.error.Error as e:
+    except (gym.error.Error, ModuleNotFoundError) as e:  # the latter: ``module:id``'s module
         raise ConfigError(f"task.env_id={env_id!r}: {e}") from None
     except TypeError as e:  # a keyword the env's constructor does not take
         raise ConfigError(f"task.make_kwargs={kwargs} for {env_id}: {e}") from None
