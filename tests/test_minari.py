@@ -2,7 +2,10 @@
 identical arrays, read back with Minari's own API; a foreign dataset of Dict observations
 flattened as the suite does; refusals of mismatched envs and spaces in one line; BC then ROT on an
 imported dataset; and a training path that never imports Minari. Datasets are made here, under a
-temporary MINARI_DATASETS_PATH: nothing is downloaded."""
+temporary MINARI_DATASETS_PATH: nothing is downloaded. Foreign datasets are written as Minari's
+``DataCollector`` writes them, by ``EpisodeBuffer``s and ``create_dataset_from_buffers`` (the
+collector itself needs jax, ``minari[create]``, which is no dependency here); ours from the
+shipped demos."""
 
 import csv
 import subprocess
