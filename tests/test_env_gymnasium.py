@@ -195,6 +195,25 @@ def test_refusals_are_one_clear_line():
         env.close()
 
 
+class _Unbounded(gym.Env):
+    """A 28-dim action space, its first bound infinite (numpy wraps its bounds over lines)."""
+
+    def __init__(self):
+        self.observation_space = gym.spaces.Box(-1.0, 1.0, (1,), np.float32)
+        low = -np.linspace(1, 3, 28)
+        low[0] = -np.inf
+        self.action_space = gym.spaces.Box(low, -low, dtype=np.float64)
+
+
+def test_infinite_action_bounds_are_refused_on_one_line():
+    gym.register("RotUnbounded-v0", entry_point=_Unbounded, max_episode_steps=4)
+    assert "\n" in str(_Unbounded().action_space)
+    with pytest.raises(ConfigError, match=r"^RotUnbounded-v0: the action bounds must be finite, "
+                       r"got Box\(\[ -inf ") as info:  # fmt: skip
+        GymnasiumEnv("RotUnbounded-v0", seed=0)
+    assert "\n" not in str(info.value)
+
+
 class _Dot(gym.Env):
     """A point on a line that renders itself (``rgb_array``, 40 x 60): the frame's column
     ``10 + 20 x`` is white. Not MuJoCo."""

@@ -411,11 +411,12 @@ def test_a_dataset_on_other_action_bounds_or_a_foreign_flattening_is_refused():
 def test_a_wide_space_is_said_on_one_line():
     import gymnasium as gym
 
-    from rot.data.minari_io import _lengths, _space
+    from rot.data.minari_io import _lengths
+    from rot.envs.gymnasium_suite import one_line
 
     box = gym.spaces.Box(-np.linspace(1, 3, 28), np.linspace(1, 3, 28), dtype=np.float64)
     assert "\n" in str(box)  # numpy wraps the bounds of a 28-dim Box (an Adroit hand's)
-    one = _space(box)
+    one = one_line(box)
     assert "\n" not in one and one.startswith("Box([-1. ") and one.endswith("(28,), float64)")
     assert _lengths([5, 3, 5]) == "[3, 5]"
     assert _lengths(list(range(100, 200))) == "100 lengths from 100 to 199"

@@ -47,7 +47,7 @@ from typing import Any
 import numpy as np
 
 from rot.data.demos import DemoError, Demos
-from rot.envs.gymnasium_suite import GymnasiumEnv, env_action, unit_action
+from rot.envs.gymnasium_suite import GymnasiumEnv, env_action, one_line, unit_action
 
 
 def _minari():
@@ -137,11 +137,6 @@ def _lengths(lengths: list[int]) -> str:
     )
 
 
-def _space(space) -> str:
-    """A gymnasium space on one line (numpy wraps the bounds of a wide ``Box`` over several)."""
-    return " ".join(str(space).split())
-
-
 def _note(where: str, what: str) -> None:
     """One line on stderr: what an import kept or dropped, and why."""
     print(f"note: {where}: {what}", file=sys.stderr, flush=True)
@@ -187,15 +182,16 @@ def import_minari(
     )
     if obs_space != env_obs and not ours:
         raise DemoError(
-            f"{where}: observation space {_space(obs_space)} differs from the env's "
-            f"{_space(env_obs)}"
+            f"{where}: observation space {one_line(obs_space)} differs from the env's "
+            f"{one_line(env_obs)}"
         )
     same_bounds = getattr(act_space, "shape", None) == env_act.shape and all(
         np.array_equal(getattr(act_space, b), getattr(env_act, b)) for b in ("low", "high")
     )
     if not same_bounds:  # actions on other bounds (a rescaling wrapper) would be mis-mapped
         raise DemoError(
-            f"{where}: action space {_space(act_space)} differs from the env's {_space(env_act)}"
+            f"{where}: action space {one_line(act_space)} differs from the env's "
+            f"{one_line(env_act)}"
         )
     low, high = np.asarray(env_act.low, np.float64), np.asarray(env_act.high, np.float64)
     # a goal env draws its goal at reset, and some envs move parts of the model there (Adroit's

@@ -44,6 +44,11 @@ def holds(observation: np.ndarray, part: np.ndarray) -> bool:
     return any(np.array_equal(o[i : i + len(p)], p) for i in range(len(o) - len(p) + 1))
 
 
+def one_line(space: Any) -> str:
+    """A gymnasium space on one line (numpy wraps the bounds of a wide ``Box`` over several)."""
+    return " ".join(str(space).split())
+
+
 def make_gymnasium(env_id: str, **kwargs: Any):
     """``gymnasium.make(env_id)`` with gymnasium-robotics' envs registered (when installed); an
     unknown id is a :class:`ConfigError` naming it."""
@@ -136,11 +141,13 @@ class GymnasiumEnv(SuiteEnv):
         self._u: Any = self._env.unwrapped
         action_space = self._env.action_space
         if not isinstance(action_space, spaces.Box) or len(action_space.shape) != 1:
-            raise ConfigError(f"{env_id}: actions must be a flat Box, got {action_space}")
+            raise ConfigError(f"{env_id}: actions must be a flat Box, got {one_line(action_space)}")
         self._low = np.asarray(action_space.low, np.float64)
         self._high = np.asarray(action_space.high, np.float64)
         if not (np.all(np.isfinite(self._low)) and np.all(np.isfinite(self._high))):
-            raise ConfigError(f"{env_id}: the action bounds must be finite, got {action_space}")
+            raise ConfigError(
+                f"{env_id}: the action bounds must be finite, got {one_line(action_space)}"
+            )
         self._seed: int | None = seed % 2**64  # negative: a 64-bit seed as int64 (Minari's)
         space = self._env.observation_space
         first = None
