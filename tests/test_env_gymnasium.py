@@ -422,6 +422,22 @@ def test_a_goal_envs_achieved_goal_is_added_where_the_observation_leaves_it_out(
     assert holds(np.array([3.0, 1.0, 2.0, 5.0]), np.array([1.0, 2.0]))
     assert not holds(np.array([3.0, 1.0, 5.0, 2.0]), np.array([1.0, 2.0]))  # not contiguous
     assert not holds(np.array([1.0]), np.array([1.0, 2.0]))
+    # the observation holds the achieved goal only where every start does: a coincidence in one
+    # (a goal at the origin and two zero velocities) does not drop the goal from the features
+    from rot.envs.gymnasium_suite import flatten_keys
+
+    box = gym.spaces.Box(-np.inf, np.inf, (2,))
+    space = gym.spaces.Dict(
+        {"observation": gym.spaces.Box(-np.inf, np.inf, (4,)), "achieved_goal": box,
+         "desired_goal": box}
+    )  # fmt: skip
+    by_chance = {"observation": np.array([1.0, 0.0, 0.0, 3.0]), "achieved_goal": np.zeros(2)}
+    copied = {"observation": np.array([1.0, 2.0, 0.5, 0.5]), "achieved_goal": np.array([2.0, 0.5])}
+    not_held = {"observation": np.array([1.0, 2.0, 3.0, 4.0]), "achieved_goal": np.ones(2)}
+    assert flatten_keys(space, None, [by_chance, copied]) == ["observation", "desired_goal"]
+    assert flatten_keys(space, None, [by_chance, not_held]) == [
+        "observation", "achieved_goal", "desired_goal"
+    ]  # fmt: skip
     # PointMaze's observation starts with the position, its achieved goal: not repeated
     maze = GymnasiumEnv("PointMaze_UMaze-v3", seed=0, make_kwargs=UMAZE)
     # AntMaze's observation leaves out the ant's x, y (its achieved goal): added

@@ -3,24 +3,24 @@ that no installed package registers: ``task.env_id=<module>:<id>``, which import
 first, as ``gymnasium.make`` does).
 
 Features: a flat ``Box`` observation as it is; a ``Dict`` one flattened, by default as
-gymnasium-robotics goal envs need: ``observation`` then ``desired_goal`` where the observation
-holds the achieved goal (Fetch, PointMaze), ``observation``, ``achieved_goal``, ``desired_goal``
-where it does not (AntMaze, whose observation leaves out the ant's position; checked on a reset of
-the env's seed), and otherwise every key in sorted order; a task may name the keys
-(``task.obs_keys``). Actions: the agent's ``[-1, 1]`` mapped affinely onto the env's ``Box``
-bounds. Success: ``info["is_success"]``, else ``info["success"]``; an env with neither reports no
-success (its return is what a run is judged by: ``suite.has_success=false``). Pixels, for MuJoCo
-envs: the frame of the simulator state through :class:`~rot.envs.render.FastRenderer`, so demos
-record states and are re-rendered as the other suites' are; the camera is a named camera, an id
-or a free camera (``{distance, azimuth, elevation, lookat}``). Other envs that render
-``rgb_array`` frames (classic control, Box2D: their rendering needs pygame) are made with
-``render_mode="rgb_array"``, their frames resized to the suite's size (OpenCV's area filter);
-they have no simulator state, so their demos record the frames (``record_pixels=true``) for
-pixel runs. Fetch's goal is drawn (its ``target0`` site, placed at each reset as its own
-``render()`` does). An env that terminates (Hopper falling), or truncates before the episode's
-frames are up, holds its last observation with reward 0 until they are (an
-absorbing state: every episode has the same length, as in DMC and Meta-World); gymnasium's
-MuJoCo locomotion tasks also take ``terminate_when_unhealthy=false`` (``task.make_kwargs``).
+gymnasium-robotics goal envs need: ``observation`` then ``desired_goal`` where the observation holds
+the achieved goal (Fetch, PointMaze), ``observation``, ``achieved_goal``, ``desired_goal`` where it
+does not (AntMaze, whose observation leaves out the ant's position; checked on resets of two fixed
+seeds, :data:`FLATTEN_SEEDS`), and otherwise every key in sorted order; a task may name the keys
+(``task.obs_keys``). Actions: the agent's ``[-1, 1]`` mapped affinely onto the env's ``Box`` bounds.
+Success: ``info["is_success"]``, else ``info["success"]``; an env with neither reports no success
+(its return is what a run is judged by: ``suite.has_success=false``). Pixels, for MuJoCo envs: the
+frame of the simulator state through :class:`~rot.envs.render.FastRenderer`, so demos record states
+and are re-rendered as the other suites' are; the camera is a named camera, an id or a free camera
+(``{distance, azimuth, elevation, lookat}``). Other envs that render ``rgb_array`` frames (classic
+control, Box2D: their rendering needs pygame) are made with ``render_mode="rgb_array"``, their
+frames resized to the suite's size (OpenCV's area filter); they have no simulator state, so their
+demos record the frames (``record_pixels=true``) for pixel runs. Fetch's goal is drawn (its
+``target0`` site, placed at each reset as its own ``render()`` does). An env that terminates (Hopper
+falling), or truncates before the episode's frames are up, holds its last observation with reward 0
+until they are (an absorbing state: every episode has the same length, as in DMC and Meta-World);
+gymnasium's MuJoCo locomotion tasks also take ``terminate_when_unhealthy=false``
+(``task.make_kwargs``).
 """
 
 from __future__ import annotations
@@ -34,6 +34,9 @@ from rot.envs.render import FastRenderer, free_camera, mujoco_state, place_goal_
 from rot.errors import ConfigError
 
 GOAL_KEYS = ("observation", "desired_goal")
+FLATTEN_SEEDS = (0, 1)
+"""The resets whose observations tell whether a goal env's observation holds its achieved goal
+(the same for every env of a task, whatever its seed)."""
 ACHIEVED = "achieved_goal"
 
 
@@ -78,10 +81,10 @@ def episode_steps(env_id: str, **make_kwargs: Any) -> int | None:
         env.close()
 
 
-def flatten_keys(space, obs_keys: list[str] | None, first_obs=None) -> list[str] | None:
+def flatten_keys(space, obs_keys: list[str] | None, starts: list | None = None) -> list[str] | None:
     """The ``Dict`` keys whose values make the features, in order (None: a ``Box``);
-    ``first_obs``, an observation of the env, tells whether a goal env's ``observation`` holds its
-    achieved goal (module docstring)."""
+    ``starts``, observations of the env, tell whether a goal env's ``observation`` holds its
+    achieved goal: it does where every one of them holds it (module docstring)."""
     from gymnasium import spaces
 
     if isinstance(space, spaces.Box):
@@ -97,8 +100,8 @@ def flatten_keys(space, obs_keys: list[str] | None, first_obs=None) -> list[str]
         not obs_keys
         and keys == list(GOAL_KEYS)
         and ACHIEVED in space.spaces
-        and first_obs is not None
-        and not holds(first_obs["observation"], first_obs[ACHIEVED])
+        and starts
+        and not all(holds(o["observation"], o[ACHIEVED]) for o in starts)
     ):
         keys = ["observation", ACHIEVED, "desired_goal"]
     missing = [k for k in keys if k not in space.spaces]
@@ -150,10 +153,12 @@ class GymnasiumEnv(SuiteEnv):
             )
         self._seed: int | None = seed % 2**64  # negative: a 64-bit seed as int64 (Minari's)
         space = self._env.observation_space
-        first = None
+        starts = None
         if not obs_keys and isinstance(space, spaces.Dict) and ACHIEVED in space.spaces:
-            first, _ = self._env.reset(seed=self._seed)  # the first reset repeats it
-        self._keys = flatten_keys(space, obs_keys, first)
+            # resets of fixed seeds, so that every env of the task flattens alike (the first
+            # reset of self._seed reseeds the env, and the RNGs inside it)
+            starts = [self._env.reset(seed=s)[0] for s in FLATTEN_SEEDS]
+        self._keys = flatten_keys(space, obs_keys, starts)
         self.action_dim = int(action_space.shape[0])
         self.features_dim = int(self._features(self._env.observation_space.sample()).shape[0])
         self._renderer = None
