@@ -406,14 +406,36 @@ def test_the_scripted_maze_expert_reaches_the_goal_and_others_have_none():
             env.reset()
             reached.append(any(env.step(env.expert_action())[2] for _ in range(300)))
         assert all(reached)
+        assert env.reports_success  # info["success"]
     finally:
         env.close()
     hopper = GymnasiumEnv("Hopper-v5", seed=0)
     try:
         with pytest.raises(NotImplementedError, match="no scripted expert: train one"):
             hopper.expert_action()
+        hopper.reset()
+        hopper.step(np.zeros(3, np.float32))
+        assert hopper.reports_success is False  # no success key in its info
     finally:
         hopper.close()
+
+
+def test_collecting_from_an_env_that_reports_success_without_has_success_says_so(tmp_path, capsys):
+    from rot.data.collect import collect_demos
+
+    for flag, said in [("false", True), ("true", False)]:
+        with initialize_config_dir(config_dir=CFGS, version_base="1.3"):
+            cfg = compose("collect_demos", [
+                "suite=gymnasium", "task=point_maze", "num_demos=1",
+                f"suite.has_success={flag}",
+            ])  # fmt: skip
+        collect_demos(cfg, tmp_path / f"{flag}.npz")
+        notes = [x for x in capsys.readouterr().err.splitlines() if x.startswith("note: ")]
+        assert notes == ([
+            "note: point_maze reports success (info['is_success'] or info['success']), but "
+            "suite.has_success=false: episodes are kept by return (min_return); "
+            "suite.has_success=true keeps only successes"
+        ] if said else [])  # fmt: skip
 
 
 def test_a_goal_envs_achieved_goal_is_added_where_the_observation_leaves_it_out():

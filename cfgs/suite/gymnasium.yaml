@@ -14,5 +14,6 @@ img_size: 84
 strict_success_steps: 10
 success_at_end: false
 has_success: false        # most gymnasium envs report none: demos are kept by return; a goal env
-                          # with info["is_success"] (Fetch) or info["success"] (mazes) may set suite.has_success=true
+                          # with info["is_success"] (Fetch) or info["success"] (mazes) may set
+                          # suite.has_success=true (collect_demos.py says so in a note: line)
 ot_scale_factor: 10       # c of the OT reward scale rules (rewarder.scale_factor)

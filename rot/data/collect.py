@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -73,6 +74,13 @@ def collect_demos(cfg: DictConfig, out: Path) -> Demos:
                     trained = trained_expert(paths.resolve(where), cfg, env)
                 policy = trained
             episode, states = _rollout(env, policy)
+            if attempt == 0 and env.suite_env.reports_success and not cfg.suite.has_success:
+                print(
+                    f"note: {cfg.task.name} reports success (info['is_success'] or "
+                    f"info['success']), but suite.has_success=false: episodes are kept by "
+                    f"return (min_return); suite.has_success=true keeps only successes",
+                    file=sys.stderr, flush=True,
+                )  # fmt: skip
         finally:
             env.close()
         ok = keep(episode, cfg)

@@ -44,6 +44,12 @@ class SuiteEnv(abc.ABC):
         raise NotImplementedError(f"{type(self).__name__} has no scripted expert")
 
     @property
+    def reports_success(self) -> bool | None:
+        """Whether the env's steps have reported a success flag (None: the suite's
+        ``has_success`` says, as for every suite but ``gymnasium``, whose envs may or may not)."""
+        return None
+
+    @property
     def has_state(self) -> bool:
         """Whether :meth:`get_state` records a simulator state (demo collection stores it)."""
         return True

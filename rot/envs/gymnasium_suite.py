@@ -177,6 +177,7 @@ class GymnasiumEnv(SuiteEnv):
         self._obs: Any = None  # the env's last observation (the scripted expert reads it)
         self._done = False
         self._ended_success = False  # the absorbing state's success (a goal reached stays so)
+        self._reports_success = False  # a step's info has had is_success or success
 
     def _features(self, obs) -> np.ndarray:
         if self._keys is None:
@@ -206,9 +207,14 @@ class GymnasiumEnv(SuiteEnv):
         self._done = bool(terminated or truncated)  # the env's own end: no step after it
         self._obs = obs
         self._last = self._features(obs)
+        self._reports_success = self._reports_success or bool({"is_success", "success"} & set(info))
         success = bool(info.get("is_success", info.get("success", False)))
         self._ended_success = success
         return self._last, float(reward), success
+
+    @property
+    def reports_success(self) -> bool:
+        return self._reports_success
 
     def expert_action(self) -> np.ndarray:
         """A scripted expert where the env family has one: gymnasium-robotics' point mazes (a
