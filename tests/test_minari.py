@@ -76,6 +76,26 @@ def test_round_trip_gives_identical_arrays_and_minari_reads_it():
         np.testing.assert_array_equal(getattr(back, name), getattr(demos, name), err_msg=name)
 
 
+def test_an_export_of_recorded_frames_without_states_says_they_are_left_out(capsys):
+    import dataclasses
+
+    from rot.data.minari_io import export_minari
+
+    env = GymnasiumEnv("Hopper-v5", seed=0, make_kwargs={"terminate_when_unhealthy": False})
+    try:
+        demos = _demos(env, n=1, t=4, states=False)
+        framed = dataclasses.replace(demos, pixels=np.zeros((1, 5, 3, 8, 8), np.uint8))
+        export_minari(demos, "rot/hopper-bare-v0", env, 4)
+        assert _notes(capsys) == []
+        export_minari(framed, "rot/hopper-framed-v0", env, 4)
+    finally:
+        env.close()
+    assert _notes(capsys) == [
+        "note: demos of gymnasium/hopper: their recorded frames are not exported (only "
+        "observations, actions, rewards and infos are): the dataset is for obs_type=features"
+    ]
+
+
 def test_an_episode_that_terminated_ends_there_and_comes_back_padded():
     """Hopper with its early termination: the absorbing tail the suite pads with is left out of the
     export (the episode ends terminated, the others truncated at T), and comes back on import with

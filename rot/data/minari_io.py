@@ -381,6 +381,9 @@ def export_minari(demos: Demos, dataset_id: str, env: GymnasiumEnv, steps: int):
             f"remove it (minari delete {dataset_id})"
         )
 
+    if demos.pixels is not None and demos.states is None:
+        _note(where, "their recorded frames are not exported (only observations, actions, "
+              "rewards and infos are): the dataset is for obs_type=features")  # fmt: skip
     act_space = env._env.action_space
     low, high = np.asarray(act_space.low, np.float64), np.asarray(act_space.high, np.float64)
     buffers = []
