@@ -12,8 +12,10 @@ For each candidate ``c`` (``--candidates``, default ``layernorm utd2``) against 
    goes to the cheaper arm (``--cost arm=GFLOP``, 10.4);
 4. none: the baseline stays.
 
-Nothing is decided while the CSV is partial: each arm needs ``--runs`` runs (12 tasks x 5 seeds)
-on the same (task, seed) pairs (:func:`incomplete`).
+Nothing is decided, and nothing of the rule's numbers is printed, while the CSV is partial: each
+arm, and each of ``--others`` (``rot_paper``: the table reports it), needs ``--runs`` runs (12
+tasks x 5 seeds) on the same (task, seed) pairs, each with an eval at ``--frames`` or later
+(:func:`incomplete`); until then only the counts are printed.
 """
 
 from __future__ import annotations
@@ -41,12 +43,14 @@ def candidate_stats(runs, baseline: str, candidates: list[str], reps: int = 2000
     _, last3 = ranking.score_matrices(runs)
     drop = defaultdict(dict)
     for r in runs:
-        drop[r.method][(r.task, r.seed)] = stats.handoff_drop(
-            r.frames, r.values, r.first_update_frame
-        )
+        d = stats.handoff_drop(r.frames, r.values, r.first_update_frame)
+        if not np.isfinite(d):
+            raise ValueError(f"{r.path}: its handoff drop is {d} (no frame-0 eval?)")
+        drop[r.method][(r.task, r.seed)] = d
+    iqm = stats.iqm_with_ci({arm: last3[arm] for arm in arms}, reps)  # one seeded bootstrap
     out = {}
     for arm in arms:
-        point, low, high = stats.iqm_with_ci({arm: last3[arm]}, reps)[arm]
+        point, low, high = iqm[arm]
         row = {"runs": float(last3[arm].size), "last3": point, "low": low, "high": high}
         if arm != baseline:
             p, p_low, p_high = stats.probability_of_improvement(last3[arm], last3[baseline], reps)
@@ -75,11 +79,13 @@ def pick(table: dict, baseline: str, cost: dict[str, float]) -> str:
     return min(ok, key=lambda a: (-round(table[a]["last3"], 2), cost.get(a, np.inf)))
 
 
-def incomplete(runs, arms: list[str], n: int) -> list[str]:
-    """``"arm (k of n)"`` for each arm short of ``n`` runs, or not on the pairs every arm has."""
+def incomplete(runs, arms: list[str], n: int, frames: int = 0) -> list[str]:
+    """``"arm (k of n)"`` for each arm short of ``n`` runs that reached ``frames`` (an eval at or
+    after it), or not on the pairs every arm has."""
     pairs: dict[str, set] = defaultdict(set)
     for r in runs:
-        pairs[r.method].add((r.task, r.seed))
+        if len(r.frames) and r.frames[-1] >= frames:
+            pairs[r.method].add((r.task, r.seed))
     common = set.intersection(*(pairs[a] for a in arms)) if arms else set()
     return [
         f"{a} ({len(pairs[a])} of {n}{', unpaired runs' if pairs[a] != common else ''})"
@@ -88,7 +94,7 @@ def incomplete(runs, arms: list[str], n: int) -> list[str]:
     ]
 
 
-def main() -> None:
+def main(argv: list[str] | None = None) -> None:
     from rot.analysis import tidy
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -101,11 +107,18 @@ def main() -> None:
         default=["layernorm=0.91", "utd2=1.82"],
         help="arm=GFLOP per update (10.4), for ties",
     )
+    parser.add_argument("--others", nargs="*", default=["rot_paper"],
+                        help="arms that must be complete too (the table reports them)")  # fmt: skip
     parser.add_argument("--runs", type=int, default=60, help="runs per arm when complete")
+    parser.add_argument("--frames", type=int, default=50000, help="the frames a run must reach")
     parser.add_argument("--reps", type=int, default=2000)
-    args = parser.parse_args()
+    args = parser.parse_args(argv)
     runs = tidy.load_runs([args.path])
     arms = [args.baseline, *args.candidates]
+    short = incomplete(runs, [*arms, *args.others], args.runs, args.frames)
+    if short:  # the rule's numbers wait for the whole matrix: nobody reads them before
+        print(f"partial, nothing decided (nor shown): {', '.join(short)}")
+        return
     table = candidate_stats(runs, args.baseline, args.candidates, args.reps)
     print(f"| arm | runs | last-3 IQM [95% CI] | P(arm > {args.baseline}) [95% CI] | "
           f"paired drop, arm - {args.baseline} [95% CI] | rules 1 and 2 |")  # fmt: skip
@@ -117,15 +130,11 @@ def main() -> None:
             row += " - | - | - |"
         else:
             row += (
-                f" {s['p']:.2f} [{s['p_low']:.2f}, {s['p_high']:.2f}] | {s['drop_diff']:+.3f} "
-                f"[{s['drop_low']:+.3f}, {s['drop_high']:+.3f}] | "
+                f" {s['p']:.2f} [{s['p_low']:.2f}, {s['p_high']:.2f}] | {s['drop_diff']:+.4f} "
+                f"[{s['drop_low']:+.4f}, {s['drop_high']:+.4f}] | "
                 f"{'pass' if passes(s) else 'fail'} |"
             )
         print(row)
-    short = incomplete(runs, arms, args.runs)
-    if short:
-        print(f"\npartial, nothing decided: {', '.join(short)}")
-        return
     cost = {k: float(v) for k, v in (c.split("=") for c in args.cost)}
     print(f"\nthe default by the rule: {pick(table, args.baseline, cost)}")
 

@@ -140,8 +140,12 @@ def test_default_rule_by_hand():
     assert not passes(row(0.5 + 1e-15, 0.0, 0.7))
     table = {**base, "ln": row(0.55, 0.0, 0.70), "utd": row(0.6, -0.1, 0.75)}
     assert pick(table, "rot", {}) == "utd"
-    table = {**base, "ln": row(0.55, 0.0, 0.701), "utd": row(0.6, -0.1, 0.699)}
+    # a tie at 2 decimals goes to the cheaper arm, though it is lower and listed second (a plain
+    # max, or the first of a tie, would pick utd)
+    table = {**base, "utd": row(0.6, -0.1, 0.701), "ln": row(0.55, 0.0, 0.699)}
     assert pick(table, "rot", {"ln": 0.91, "utd": 1.82}) == "ln"  # 0.70 = 0.70: cheaper
+    table = {**base, "utd": row(0.6, -0.1, 0.701), "ln": row(0.55, 0.0, 0.694)}
+    assert pick(table, "rot", {"ln": 0.91, "utd": 1.82}) == "utd"  # 0.70 > 0.69: no tie
     table = {**base, "ln": row(0.45, 0.0, 0.9), "utd": row(0.6, 0.05, 0.9)}
     assert pick(table, "rot", {}) == "rot"
 
@@ -175,3 +179,62 @@ def test_default_rule_waits_for_paired_complete_arms(tmp_path):
     moved = runs[:-1] + [run("good", "t3", 1, [0.5] * 6)]
     assert incomplete(moved, ["rot", "good"], 6) == ["rot (6 of 6, unpaired runs)",
                                                      "good (6 of 6, unpaired runs)"]  # fmt: skip
+    assert incomplete(runs, ["rot", "good"], 6, frames=30000) == []
+    cut = runs[:-1] + [Run(Path("good"), "good", "t2", 3, frames[:4], np.full(4, 0.5), {})]
+    assert incomplete(cut, ["rot", "good"], 6, frames=30000) == [
+        "rot (6 of 6, unpaired runs)", "good (5 of 6)"
+    ]  # fmt: skip  # good's t2 seed 3 stopped at 20000
+
+
+def test_default_rule_reads_dense_evals_for_the_drop_and_not_for_last3():
+    """A dense dip below the regular evals counts in the drop; a high dense eval among the last
+    ones does not count in the last-3 score (the 10.5 definitions, by hand)."""
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from pick_default import candidate_stats
+
+    from rot.analysis.plotting import Run
+
+    frames = np.array([0, 13000, 14000, 15000, 20000, 25000, 26000, 30000])
+    dense = np.array([0, 1, 1, 0, 0, 0, 1, 0], bool)
+    cfg = {"num_seed_frames": 12000}
+    runs = []
+    for task in ("t1", "t2"):
+        for seed in (1, 2):
+            base = [0.6, 0.5, 0.5, 0.5, 0.5, 0.5, 0.5, 0.5]
+            dips = [0.6, 0.6, 0.1, 0.6, 0.6, 0.6, 1.0, 0.6]  # dense 0.1 at 14k, 1.0 at 26k
+            runs.append(Run(Path("b"), "rot", task, seed, frames, np.array(base), cfg, dense))
+            runs.append(Run(Path("c"), "dip", task, seed, frames, np.array(dips), cfg, dense))
+    c = candidate_stats(runs, "rot", ["dip"], reps=100)["dip"]
+    assert c["drop_diff"] == pytest.approx((0.6 - 0.1) - (0.6 - 0.5))  # 0.5 - 0.1
+    # last-3: the regular evals 30000, 25000, 20000 (2500 frames apart), not the dense 26000
+    assert c["last3"] == pytest.approx(0.6)
+
+
+def test_pick_default_prints_nothing_of_the_rule_until_the_matrix_is_complete(tmp_path, capsys):
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from pick_default import main
+
+    head = "group,method,suite,task,seed,first_update_frame,frame,dense,success_rate"
+    rows = [head]
+    for arm, v in [("rot", 0.5), ("rot_paper", 0.4), ("ln", 0.8), ("utd", 0.3)]:
+        for task in ("t1", "t2"):
+            for seed in (1, 2, 3):
+                end = 0.02 * seed + v
+                rows += [f"{arm},rot,metaworld,{task},{seed},12000,{f},0,{x}"
+                         for f, x in [(0, 0.6), (15000, v), (20000, end), (25000, end),
+                                      (30000, end)]]  # fmt: skip
+    path = tmp_path / "evals.csv"
+    path.write_text("\n".join(rows[:-5]) + "\n")  # utd's t2 seed 3 missing
+    args = [str(path), "--candidates", "ln", "utd", "--cost", "ln=1", "utd=2", "--runs", "6",
+            "--frames", "30000", "--reps", "200"]  # fmt: skip
+    main(args)
+    out = capsys.readouterr().out
+    assert out == (
+        "partial, nothing decided (nor shown): rot (6 of 6, unpaired runs), ln (6 of 6, unpaired "
+        "runs), utd (5 of 6), rot_paper (6 of 6, unpaired runs)\n"
+    )  # the table's rows wait too
+    path.write_text("\n".join(rows) + "\n")
+    main(args)
+    out = capsys.readouterr().out.splitlines()
+    assert out[-1] == "the default by the rule: ln"  # higher on every pair, drops less
+    assert [line.split(" | ")[-1] for line in out[2:5]] == ["- |", "pass |", "fail |"]
