@@ -293,7 +293,7 @@ def reset_moves_model(env: GymnasiumEnv, seeds: tuple[int, int] = (1, 2)) -> boo
     for seed in seeds:
         env._env.reset(seed=seed)
         after.append(np.concatenate([np.ravel(getattr(model, f)) for f in MODEL_FIELDS]))
-    return not np.array_equal(*after)
+    return not np.array_equal(after[0], after[1])
 
 
 def _states(infos: dict, env: GymnasiumEnv, n: int) -> np.ndarray | None:
