@@ -337,6 +337,93 @@ def test_local_run_refills_each_slot_as_soon_as_a_run_ends(tmp_path, monkeypatch
     assert t[("rot3", "start")] <= t[("ibrl3", "begin")]  # rot3's old directory did not count
 
 
+def test_pool_slots_are_shared_by_descriptor_and_by_process_and_freed_when_a_holder_dies(
+    tmp_path,
+):
+    import subprocess
+    import time
+
+    from rot.launch.study import Pool
+
+    pool = Pool(tmp_path / "pool", 2)
+    every = pool.take(5)  # more than the pool has: all of it
+    assert every is not None and len(every) == 2
+    Pool.give_back(every)
+    a = pool.take(1)
+    assert a is not None and len(a) == 1
+    assert pool.take(2) is None  # one slot left: none taken
+    b = pool.take(1)  # a descriptor of its own: the same process does not share a slot
+    assert b is not None and len(b) == 1
+    assert pool.take(1) is None
+    Pool.give_back(a + b)
+    # another process holds one slot; killed, it frees it
+    holder = subprocess.Popen([sys.executable, "-c", (
+        "import fcntl, os, time\n"
+        f"fd = os.open({str(tmp_path / 'pool' / 'slot0')!r}, os.O_RDWR)\n"
+        "fcntl.flock(fd, fcntl.LOCK_EX)\nprint('held', flush=True)\ntime.sleep(60)\n"
+    )], stdout=subprocess.PIPE, text=True)  # fmt: skip
+    try:
+        assert holder.stdout.readline() == "held\n"
+        assert pool.take(2) is None and (one := pool.take(1)) is not None
+        Pool.give_back(one)
+    finally:
+        holder.kill()
+        holder.wait()
+    time.sleep(0.1)
+    both = pool.take(2)
+    assert both is not None and len(both) == 2
+    Pool.give_back(both)
+    with pytest.raises(UserError, match="pool must be >= 1, got 0"):
+        Pool(tmp_path / "pool", 0)
+
+
+def test_a_run_waits_for_a_pool_slot_that_another_runner_holds(tmp_path, monkeypatch):
+    """Two jobs, but a pool of one slot, held by another runner for a while: the first run
+    begins once that runner frees it, and the two runs never overlap."""
+    import threading
+    import time
+
+    from rot.launch import study as study_mod
+
+    study = Study.from_dict({**BASE, "tasks": ["drawer_close"], "seeds": [1, 2], "arms":
+                             {"rot": ["method=rot"]}})  # fmt: skip
+    log = tmp_path / "log"
+
+    def fake_command(study, arm, tasks, seeds, out, code, launcher):
+        tag = f"{arm}{seeds[0]}"
+        d = str(out / "sweep" / f"{tasks[0]}_{arm}_s{seeds[0]}")
+        script = (
+            "import os, time\n"
+            f"os.makedirs({d!r} + '/.hydra', exist_ok=True)\n"
+            f"open({d!r} + '/.hydra/config.yaml', 'w').write('num_train_frames: 504')\n"
+            f"open({str(log)!r}, 'a').write(f'{tag} begin {{time.monotonic()}}\\n')\n"
+            "time.sleep(0.4)\n"
+            f"open({str(log)!r}, 'a').write(f'{tag} end {{time.monotonic()}}\\n')\n"
+        )
+        return [sys.executable, "-c", script]
+
+    monkeypatch.setattr(study_mod, "multirun_command", fake_command)
+    pool = study_mod.Pool(tmp_path / "pool", 1)
+    other = pool.take(1)  # another runner's run
+    assert other is not None
+    freed = []
+
+    def free_later():
+        time.sleep(1.0)
+        freed.append(time.monotonic())
+        study_mod.Pool.give_back(other)
+
+    threading.Thread(target=free_later).start()
+    failed = study_mod.run(study, tmp_path, tmp_path, [], results=tmp_path / "r", jobs=2, pool=pool)
+    assert failed == 0
+    t = {tuple(line.split()[:2]): float(line.split()[2]) for line in log.read_text().splitlines()}
+    assert t[("rot1", "begin")] >= freed[0]
+    assert t[("rot1", "end")] <= t[("rot2", "begin")]  # one slot: one run at a time
+    again = pool.take(1)  # the runner gave its slot back
+    assert again is not None
+    study_mod.Pool.give_back(again)
+
+
 def _finished_run_dir(run_dir: Path, frames: int, last_frame: int) -> None:
     """A run directory as train_rot.py leaves it: its config and eval log."""
     (run_dir / ".hydra").mkdir(parents=True)

@@ -32,7 +32,9 @@ not hold yet, arm by arm, as Hydra multiruns of ``scripts/train_rot.py`` (``hydr
 with ``--jobs``, or ``--launcher slurm``; the sweep callback pretrains the missing BC checkpoints,
 ``rot/launch/sweep.py``). Locally with ``--jobs`` > 1, each run is its own one-run multirun,
 started as soon as one of the ``--jobs`` slots is free, so no core idles while runs are left (a
-lone seed, a run that stops early, the last run of a multirun). Rerun it to continue: killed
+lone seed, a run that stops early, the last run of a multirun); ``--pool N`` shares N slots
+with the other runners given it (:class:`Pool`), so studies of different code fill the cores
+together. Rerun it to continue: killed
 runs resume from their checkpoints, and runs that finished but are not tidied yet are not started
 again. A run directory made for another ``num_train_frames`` is set aside
 (``<out>/sweep/_set_aside/``), never resumed. With ``code:``, ``run`` refuses a ``--code`` checkout
@@ -56,6 +58,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import fcntl
 import os
 import shlex
 import subprocess
@@ -74,6 +77,7 @@ KEYS = {"name", "code", "suite", "obs_type", "tasks", "seeds", "frames", "common
         "arms", "split", "weights", "report", "blocks", "notes"}  # fmt: skip
 PLOT = REPO_ROOT / "scripts" / "plot.py"
 STUDY_PATHS = ("--out", "--profile")  # plot.py's options naming files: in the study folder
+POOL = REPO_ROOT / "runs" / ".pool"  # --pool's slot files
 
 
 @dataclass(frozen=True)
@@ -269,6 +273,43 @@ def multirun_command(
     ]  # fmt: skip
 
 
+class Pool:
+    """``size`` slots that the runners on one machine share (``--pool N``): slot ``i`` is an
+    exclusive ``flock`` on ``<folder>/slot<i>``, held by a runner while one of its runs goes (the
+    runs do not inherit it) and freed by the OS when the runner ends, killed or not. So runners of
+    several studies, each with its own code, fill the cores together: when one's run ends early,
+    another's next run takes its slot."""
+
+    def __init__(self, folder: Path, size: int) -> None:
+        if size < 1:
+            raise UserError(f"pool must be >= 1, got {size}")
+        folder.mkdir(parents=True, exist_ok=True)
+        self.folder, self.size = folder, size
+
+    def take(self, k: int) -> list[int] | None:
+        """The descriptors of ``min(k, size)`` slots, now locked, or None (none taken) when
+        fewer are free."""
+        held: list[int] = []
+        for i in range(self.size):
+            fd = os.open(self.folder / f"slot{i}", os.O_RDWR | os.O_CREAT, 0o644)
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:
+                os.close(fd)
+                continue
+            held.append(fd)
+            if len(held) == min(k, self.size):
+                return held
+        for fd in held:
+            os.close(fd)
+        return None
+
+    @staticmethod
+    def give_back(held: list[int]) -> None:
+        for fd in held:
+            os.close(fd)  # closing the descriptor frees its lock
+
+
 def run(
     study: Study,
     out: Path,
@@ -280,6 +321,7 @@ def run(
     until: float | None = None,
     commit: str | None = None,
     threads: int = 1,
+    pool: Pool | None = None,
 ) -> int:
     """Run the missing runs, batch by batch; returns how many batches failed.
 
@@ -301,7 +343,10 @@ def run(
     ``until``, a batch is a whole multirun of :func:`batches` (one SLURM array).
 
     ``threads``: torch's threads per job (``OMP_NUM_THREADS``). One by default, so that ``jobs``
-    single-thread runs share the cores; ``--jobs 1 --threads 2`` gives a long run both of them."""
+    single-thread runs share the cores; ``--jobs 1 --threads 2`` gives a long run both of them.
+
+    ``pool``: a batch also waits for as many of the pool's slots as it has jobs (:class:`Pool`),
+    held until it ends: runners of other studies on the same pool share them."""
     if threads < 1:
         raise UserError(f"threads must be >= 1, got {threads}")
     if commit is not None:
@@ -318,22 +363,27 @@ def run(
     env = {**os.environ, "PYTHONPATH": str(code), "OMP_NUM_THREADS": str(threads),
            "MKL_NUM_THREADS": str(threads)}  # fmt: skip
     failed, started = 0, total - len(todo)
-    going: list[tuple[subprocess.Popen, str, int, int, list[Path], float]] = []  # + dirs, start
+    # each batch going: its process, what, slots, runs, run dirs, start time, pool slots held
+    going: list[tuple[subprocess.Popen, str, int, int, list[Path], float, list[int]]] = []
 
     def free() -> int:
         return jobs - sum(g[2] for g in going)
 
-    def reap(room: int) -> None:  # wait until ``room`` slots are free
+    def collect() -> None:  # the batches that have ended
         nonlocal failed, started
+        for item in [g for g in going if g[0].poll() is not None]:
+            going.remove(item)
+            proc, what, _, n, _, _, held = item
+            Pool.give_back(held)
+            if proc.returncode != 0:
+                failed += 1
+                print(f"[study {study.name}] FAILED: {what}", flush=True)
+            started += n
+            print(f"[study {study.name}] {started} of {total} runs through", flush=True)
+
+    def reap(room: int) -> None:  # wait until ``room`` slots are free
         while going and free() < room:
-            for item in [g for g in going if g[0].poll() is not None]:
-                going.remove(item)
-                proc, what, _, n, _, _ = item
-                if proc.returncode != 0:
-                    failed += 1
-                    print(f"[study {study.name}] FAILED: {what}", flush=True)
-                started += n
-                print(f"[study {study.name}] {started} of {total} runs through", flush=True)
+            collect()
             if going and free() < room:
                 time.sleep(0.2)
 
@@ -346,7 +396,14 @@ def run(
         reap(slots)
         while any(g[0].poll() is None and not all(launched(d, g[5]) for d in g[4]) for g in going):
             time.sleep(0.2)  # the batches going are still pretraining their BC checkpoints
+        held: list[int] = []
+        if pool is not None and not dry_run:  # the shared slots: others' runs may hold them
+            while (taken := pool.take(slots)) is None and (until is None or time.time() < until):
+                collect()
+                time.sleep(0.5)
+            held = taken or []
         if until is not None and time.time() >= until:  # checked once the slots are free
+            Pool.give_back(held)
             left = total - started - sum(g[3] for g in going)
             print(f"[study {study.name}] --until {time.strftime('%H:%M', time.localtime(until))} "
                   f"reached: no more batches start ({left} runs left; run again to continue)",
@@ -359,7 +416,8 @@ def run(
             continue
         dirs = [out / "sweep" / RunSpec(arm, t, s).name for t in tasks for s in seeds]
         t0 = time.time()
-        going.append((subprocess.Popen(cmd, env=env, cwd=REPO_ROOT), what, slots, n, dirs, t0))
+        proc = subprocess.Popen(cmd, env=env, cwd=REPO_ROOT)
+        going.append((proc, what, slots, n, dirs, t0, held))
     reap(jobs)  # every slot free: all done
     return failed
 
@@ -685,6 +743,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--code", type=Path, default=None, help="a checkout (worktree) to run")
     parser.add_argument("--jobs", type=int, default=2, help="local parallel jobs")
     parser.add_argument("--threads", type=int, default=1, help="run: torch threads per job")
+    parser.add_argument(
+        "--pool", type=int, default=None,
+        help="run: share N slots with the other runners given --pool (runs/.pool/)",
+    )  # fmt: skip
     parser.add_argument("--launcher", default="local", choices=["local", "slurm", "basic"])
     parser.add_argument("--results", type=Path, default=RESULTS, help="the studies' results")
     parser.add_argument("--dry-run", action="store_true", help="print the commands only")
@@ -716,8 +778,9 @@ def main(argv: list[str] | None = None) -> int:
             }[args.launcher]
             jobs = args.jobs if args.launcher == "local" else 1  # SLURM: one batch at a time
             until = parse_until(args.until) if args.until else None
+            pool = Pool(POOL, args.pool) if args.pool is not None else None
             failed = run(study, out, code, launcher, args.dry_run, args.results, jobs, until,
-                         commit, args.threads)  # fmt: skip
+                         commit, args.threads, pool)  # fmt: skip
             return 1 if failed else 0
         elif args.command == "tidy":
             n = tidy(study, out, args.results)
