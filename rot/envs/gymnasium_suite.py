@@ -207,7 +207,7 @@ class GymnasiumEnv(SuiteEnv):
         self._done = bool(terminated or truncated)  # the env's own end: no step after it
         self._obs = obs
         self._last = self._features(obs)
-        self._reports_success = self._reports_success or bool({"is_success", "success"} & set(info))
+        self._reports_success = self._reports_success or "is_success" in info or "success" in info
         success = bool(info.get("is_success", info.get("success", False)))
         self._ended_success = success
         return self._last, float(reward), success
