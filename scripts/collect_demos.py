@@ -17,9 +17,10 @@ def main(cfg: DictConfig) -> None:
         out = demo_file(cfg)
         demos = collect_demos(cfg, out)
         rate = demos.success_rate(cfg.suite.success_at_end)
+        success = f"success rate {rate:.2f}, " if cfg.suite.has_success else ""  # else none read
         print(
-            f"wrote {len(demos)} demos ({demos.actions.shape[1]} steps each, success rate "
-            f"{rate:.2f}, mean return {demos.rewards.sum(1).mean():.1f}) to {out}"
+            f"wrote {len(demos)} demos ({demos.actions.shape[1]} steps each, {success}"
+            f"mean return {demos.rewards.sum(1).mean():.1f}) to {out}"
         )
 
 

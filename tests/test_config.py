@@ -41,6 +41,7 @@ SUITE_FACTS = {
 GYMNASIUM_FACTS = {  # task: (physics steps per episode, frame budget); action repeat 1
     "hopper": (1000, 1_000_000),
     "point_maze": (300, 500_000),
+    "reacher": (50, 100_000),
     "gymnasium": (None, 1_000_000),  # any env id: the spec's episode length
 }
 
@@ -151,7 +152,7 @@ EASY_DRQ = {"cartpole_swingup", "finger_spin", "walker_stand", "walker_walk", "h
 def test_drqv2_exploration_schedule_per_task(task):
     suite = _suite_of(task)
     cfg = _compose("train_rot", [f"suite={suite}", f"task={task}", "method=drqv2"])
-    steps = 100000 if task in EASY_DRQ | {"fetch_reach"} else 500000
+    steps = 100000 if task in EASY_DRQ | {"fetch_reach", "reacher"} else 500000
     assert cfg.agent.stddev_schedule == f"linear(1.0,0.1,{steps})"
     # ROT's own exploration stays 0.1 on every task: test_train_config_per_task
 

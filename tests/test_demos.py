@@ -173,6 +173,8 @@ OTHER_SHIPPED = [
     ("dmc", "hopper_hop", 10, 500, 4, False),
     ("dmc", "quadruped_run", 10, 500, 12, False),
     ("dmc", "walker_run", 10, 500, 6, False),
+    ("gymnasium", "point_maze", 50, 300, 2, False),  # scripted
+    ("gymnasium", "reacher", 10, 50, 2, False),  # scripted, no success: kept by return
 ]
 # each DMC file's collect_demos min_return (benchmarks/RESULTS.md 5 and 8.4)
 DMC_MIN_RETURN = {
@@ -186,6 +188,7 @@ DMC_MIN_RETURN = {
     "hopper_hop": 60,
     "quadruped_run": 250,
     "walker_run": 250,
+    "reacher": -10,  # the scripted expert's -3.8 on average (rot/envs/gymnasium_experts.py)
 }
 
 
@@ -194,7 +197,7 @@ def test_shipped_fetch_and_particle_demos_are_valid(suite, task, n, steps, adim,
     from rot.paths import demo_path
 
     d = load_demos(demo_path("expert_demos", suite, task), suite=suite, task=task)
-    if suite == "dmc":  # kept by return (collect_demos min_return, see benchmarks/RESULTS.md)
+    if suite == "dmc" or task == "reacher":  # kept by return (collect_demos min_return)
         assert len(d) == n and (d.rewards.sum(1) >= DMC_MIN_RETURN[task]).all()
     else:
         assert len(d) == n and d.success_rate(at_end=at_end) == 1.0

@@ -1,5 +1,5 @@
-"""The generic Gymnasium suite (suite=gymnasium): two envs the project has no adapter for
-(gymnasium's Hopper-v5 and gymnasium-robotics' PointMaze), their specs, episode length, success,
+"""The generic Gymnasium suite (suite=gymnasium): envs the project has no adapter for (gymnasium's
+Hopper-v5 and Reacher-v5, gymnasium-robotics' PointMaze), their specs, episode length, success,
 determinism, action bounds, the absorbing state after termination, Dict flattening, state
 re-rendering, the frames of an env that renders itself, the RNG state for resume, refusals in one
 line, and a tiny training run."""
@@ -46,7 +46,7 @@ def _rollout(env, actions):
 
 @pytest.mark.parametrize(
     "task, dim, adim, steps",
-    [("task=hopper", 11, 3, 1000), ("task=point_maze", 6, 2, 300)],
+    [("task=hopper", 11, 3, 1000), ("task=point_maze", 6, 2, 300), ("task=reacher", 10, 2, 50)],
 )
 def test_specs_episode_length_and_determinism(task, dim, adim, steps):
     envs = [_env([task], seed=3) for _ in range(2)]
@@ -363,7 +363,7 @@ def test_a_tiny_run_trains_on_a_gymnasium_env(tmp_path):
 
 
 def test_maze_path_by_hand():
-    from rot.envs.gymnasium_suite import maze_path
+    from rot.envs.gymnasium_experts import maze_path
 
     umaze = [[1, 1, 1, 1, 1], [1, 0, 0, 0, 1], [1, 1, 1, 0, 1], [1, 0, 0, 0, 1], [1, 1, 1, 1, 1]]
     # from the bottom-left arm to the top-left one: around the U
@@ -381,7 +381,7 @@ def test_maze_path_by_hand():
 
 
 def test_the_maze_expert_goes_around_a_wall_on_a_map_with_letters():
-    from rot.envs.gymnasium_suite import maze_action
+    from rot.envs.gymnasium_experts import maze_action
 
     class Maze:  # cell (row, col) has its centre at x = col, y = row
         maze_map = [[1, 1, 1, 1], [1, "r", 1, "g"], [1, "c", 0, 0], [1, 1, 1, 1]]
@@ -418,6 +418,57 @@ def test_the_scripted_maze_expert_reaches_the_goal_and_others_have_none():
         assert hopper.reports_success is False  # no success key in its info
     finally:
         hopper.close()
+
+
+def _reacher_obs(q, target, qdot=(0.0, 0.0)):
+    """Reacher's observation ``(10,)`` at joint angles ``q``, the target and joint speeds (the
+    fingertip offset, unread by the expert, left at 0)."""
+    q = np.asarray(q, np.float64)
+    return np.concatenate([np.cos(q), np.sin(q), target, qdot, [0.0, 0.0]])
+
+
+def test_the_reacher_expert_by_hand():
+    from rot.envs.gymnasium_experts import reacher_action
+
+    # stretched out (the target at 0.1 + 0.11 along x): q* = (0, 0); PD 0.3 e - 0.05 qdot
+    a = reacher_action(_reacher_obs([0.5, 0.0], [0.21, 0.0], [0.2, -0.4]))
+    # (arccos near 1 turns the rounding of 0.21^2 into an elbow angle of ~3e-8)
+    np.testing.assert_allclose(a, [0.3 * -0.5 - 0.05 * 0.2, 0.05 * 0.4], atol=1e-7)
+    # the target at sqrt(0.1^2 + 0.11^2): a right-angled elbow, on the side the elbow is on;
+    # the shoulder turns back by atan(0.11 / 0.1)
+    r, back = np.hypot(0.1, 0.11), np.arctan2(0.11, 0.1)
+    a = reacher_action(_reacher_obs([0.0, 0.1], [r, 0.0]))
+    np.testing.assert_allclose(a, [0.3 * -back, 0.3 * (np.pi / 2 - 0.1)], atol=1e-12)
+    a = reacher_action(_reacher_obs([0.0, -0.1], [r, 0.0]))
+    np.testing.assert_allclose(a, [0.3 * back, 0.3 * (-np.pi / 2 + 0.1)], atol=1e-12)
+    # the shoulder's error wraps: from -pi + 0.1 to pi - 0.1 is -0.2, not 2 pi - 0.2
+    far = 0.21 * np.array([np.cos(np.pi - 0.1), np.sin(np.pi - 0.1)])
+    a = reacher_action(_reacher_obs([-np.pi + 0.1, 0.0], far))
+    np.testing.assert_allclose(a, [0.3 * -0.2, 0.0], atol=1e-7)
+    # a large error saturates at the torque bounds
+    np.testing.assert_array_equal(
+        reacher_action(_reacher_obs([0.0, 0.0], [0.0, 0.21]), gains=(10, 0)), [1.0, 0.0]
+    )
+
+
+def test_the_scripted_reacher_expert_reaches_every_target():
+    env = GymnasiumEnv("Reacher-v5", seed=0)
+    zero = GymnasiumEnv("Reacher-v5", seed=0)
+    try:
+        returns, zero_returns = [], []
+        for _ in range(5):
+            env.reset(), zero.reset()
+            total = zero_total = 0.0
+            for _ in range(50):
+                obs, reward, _ = env.step(env.expert_action())
+                zero_total += zero.step(np.zeros(2, np.float32))[1]
+                total += reward
+            assert np.linalg.norm(obs[8:10]) < 1e-3  # the fingertip on the target
+            returns.append(total), zero_returns.append(zero_total)
+        assert np.mean(returns) > -6.0 > np.mean(zero_returns)  # -3.8 on seeds 0-49 (docstring)
+        assert not env.reports_success  # Reacher reports none: its return is the score
+    finally:
+        env.close(), zero.close()
 
 
 def test_collecting_from_an_env_that_reports_success_without_has_success_says_so(tmp_path, capsys):

@@ -217,18 +217,20 @@ class GymnasiumEnv(SuiteEnv):
         return self._reports_success
 
     def expert_action(self) -> np.ndarray:
-        """A scripted expert where the env family has one: gymnasium-robotics' point mazes (a
-        shortest path over the maze's cells, :func:`maze_action`). Others: train an expert
+        """A scripted expert where the env family has one (``rot/envs/gymnasium_experts.py``:
+        gymnasium-robotics' point mazes, gymnasium's Reacher). Others: train an expert
         (``scripts/train_expert.py``)."""
-        maze = getattr(self._u, "maze", None)
-        if maze is None or not self.env_id.startswith("PointMaze"):
+        from rot.envs.gymnasium_experts import scripted_expert
+
+        if not hasattr(self, "_expert"):
+            self._expert = scripted_expert(self.env_id, self._u)
+        if self._expert is None:
             raise NotImplementedError(
                 f"{self.env_id} has no scripted expert: train one (scripts/train_expert.py)"
             )
         if self._obs is None:
             raise RuntimeError("expert_action before reset")
-        force = maze_action(maze, self._obs["observation"], self._obs["desired_goal"])
-        return unit_action(force, self._low, self._high)
+        return unit_action(self._expert(self._obs), self._low, self._high)
 
     @property
     def has_state(self) -> bool:
@@ -320,44 +322,3 @@ def unit_action(action: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.nda
     a = np.asarray(action, np.float64)
     low, high = np.asarray(low, np.float64), np.asarray(high, np.float64)
     return np.clip((a - (high + low) / 2) / ((high - low) / 2), -1.0, 1.0).astype(np.float32)
-
-
-def maze_path(maze_map: list[list[int | str]], start: tuple[int, int], goal: tuple[int, int]):
-    """The shortest 4-connected path of free cells from ``start`` to ``goal`` (row, col), both
-    included; None when there is none (breadth-first search). A wall is ``1``; every other cell
-    is free (``0``, and gymnasium-robotics' ``"g"``, ``"r"`` and ``"c"``: goal, reset, both)."""
-    from collections import deque
-
-    rows, cols = len(maze_map), len(maze_map[0])
-    previous: dict[tuple[int, int], tuple[int, int] | None] = {start: None}
-    queue = deque([start])
-    while queue:
-        cell = queue.popleft()
-        if cell == goal:
-            path = [cell]
-            while previous[path[-1]] is not None:
-                path.append(previous[path[-1]])  # type: ignore[arg-type]
-            return path[::-1]
-        r, c = cell
-        for nxt in ((r + 1, c), (r - 1, c), (r, c + 1), (r, c - 1)):
-            inside = 0 <= nxt[0] < rows and 0 <= nxt[1] < cols
-            free = inside and str(maze_map[nxt[0]][nxt[1]]) != "1"
-            if free and nxt not in previous:
-                previous[nxt] = cell
-                queue.append(nxt)
-    return None
-
-
-def maze_action(maze, observation: np.ndarray, goal: np.ndarray) -> np.ndarray:
-    """A point-mass controller for gymnasium-robotics' point mazes: toward the centre of the next
-    cell on the shortest path to the goal's cell, then to the goal, as a damped spring
-    ``10 (target - x) - 2 v`` in the env's force units, clipped to ``[-1, 1]``."""
-    pos, vel = np.asarray(observation[:2], np.float64), np.asarray(observation[2:4], np.float64)
-    row, col = maze.cell_xy_to_rowcol(pos)
-    goal_row, goal_col = maze.cell_xy_to_rowcol(np.asarray(goal, np.float64))
-    here, there = (int(row), int(col)), (int(goal_row), int(goal_col))
-    path = maze_path(maze.maze_map, here, there)  # as it is: numpy makes a map with letters str
-    target = np.asarray(goal, np.float64)
-    if path is not None and len(path) > 1:
-        target = np.asarray(maze.cell_rowcol_to_xy(np.asarray(path[1])), np.float64)
-    return np.clip(10.0 * (target - pos) - 2.0 * vel, -1.0, 1.0)
