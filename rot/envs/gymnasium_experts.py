@@ -93,8 +93,8 @@ def reacher_action(
     q = np.arctan2(o[2:4], o[0:2])
     target = o[4:6]
     c = (target @ target - link1**2 - link2**2) / (2 * link1 * link2)
-    elbow = np.arccos(np.clip(c, -1.0, 1.0)) * (1.0 if q[1] >= 0 else -1.0)
-    elbow = float(np.clip(elbow, -2.9, 2.9))  # the elbow's range is [-3, 3]
+    side = 1.0 if q[1] >= 0 else -1.0
+    elbow = float(np.clip(side * np.arccos(np.clip(c, -1.0, 1.0)), -2.9, 2.9))  # range [-3, 3]
     shoulder = np.arctan2(target[1], target[0]) - np.arctan2(
         link2 * np.sin(elbow), link1 + link2 * np.cos(elbow)
     )
