@@ -445,10 +445,9 @@ def test_the_reacher_expert_by_hand():
     far = 0.21 * np.array([np.cos(np.pi - 0.1), np.sin(np.pi - 0.1)])
     a = reacher_action(_reacher_obs([-np.pi + 0.1, 0.0], far))
     np.testing.assert_allclose(a, [0.3 * -0.2, 0.0], atol=1e-7)
-    # a large error saturates at the torque bounds
-    np.testing.assert_array_equal(
-        reacher_action(_reacher_obs([0.0, 0.0], [0.0, 0.21]), gains=(10, 0)), [1.0, 0.0]
-    )
+    # a large error saturates at the torque bounds (the elbow's ~3e-8 as above)
+    a = reacher_action(_reacher_obs([0.0, 0.0], [0.0, 0.21]), gains=(10, 0))
+    assert a[0] == 1.0 and abs(a[1]) < 1e-6
 
 
 def test_the_scripted_reacher_expert_reaches_every_target():
