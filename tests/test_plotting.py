@@ -73,6 +73,14 @@ def test_aggregate_and_table(sweep):
     (row,) = plotting.speedup_table(without_ot, expert, 0.9)
     assert row["second"] == "bc_ot" and row["second_frames"] == ">80000"
     assert row["speedup"] == ">4.00"
+    # a negative expert score (a cost: Reacher's return) has no fraction to reach
+    assert plotting.speedup_table(curves, {"drawer_close": -3.8}, 0.9) == []
+    summary = plotting.method_summary(curves, {"drawer_close": -3.8}, 0.9)
+    rot_row = next(x for x in summary.splitlines() if x.startswith("| drawer_close | ROT |"))
+    assert rot_row.split(" | ")[3] == "n/a"
+    assert plotting.fraction_target(-3.8, 0.9) is None
+    assert plotting.fraction_target(0.0, 0.9) is None
+    assert plotting.fraction_target(2.0, 0.9) == 0.9 * 2.0
 
 
 def test_plot_script_writes_png_and_table(sweep, tmp_path):

@@ -213,6 +213,13 @@ def frames_to_fraction(frames: np.ndarray, mean: np.ndarray, target: float) -> i
     return int(frames[hit[0]]) if len(hit) else None
 
 
+def fraction_target(expert: float, fraction: float) -> float | None:
+    """``fraction`` x the expert's score, the milestone of the frames-to-fraction columns; None
+    where that score is <= 0 (a return that is a cost, Reacher's: a fraction of it would be a
+    score above the expert's), and those columns say ``n/a``."""
+    return fraction * expert if expert > 0 else None
+
+
 def speedup_table(
     curves: dict, expert: dict[str, float], fraction: float = 0.9, ours: str = "rot"
 ) -> list[dict]:
@@ -220,7 +227,9 @@ def speedup_table(
     other method, and the speedup (other's frames / ours; ``>`` when one never got there)."""
     rows = []
     for task in sorted({t for t, _ in curves}):
-        target = fraction * expert[task]
+        target = fraction_target(expert[task], fraction)
+        if target is None:
+            continue
         reach, last = {}, {}
         for (t, m), (frames, mean, _) in curves.items():
             if t == task:
@@ -286,8 +295,10 @@ def method_summary(
         "|---|---|---|---|---|---|---|",
     ]
     for (task, method), (frames, mean, std) in sorted(curves.items()):
-        reach = frames_to_fraction(frames, mean, fraction * expert[task])
+        target = fraction_target(expert[task], fraction)
+        reach = None if target is None else frames_to_fraction(frames, mean, target)
         when = "offline" if is_offline(frames) else _fmt(reach, int(frames[-1]))
+        when = "n/a" if target is None else when
         n = (seeds or {}).get((task, method), "")
         lines.append(
             f"| {task} | {LABELS.get(method, method)} | {n} | {when} | "
