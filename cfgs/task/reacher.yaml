@@ -1,6 +1,6 @@
 # gymnasium's Reacher-v5 (MuJoCo): a two-link arm puts its fingertip on a target drawn in a disc of
 # radius 0.2; 50 env steps, no success signal (the score is the return: minus the distance, minus
-# 0.1 |a|^2, a step); a scripted expert (rot/envs/gymnasium_experts.py: reacher_action); a free
+# |a|^2, a step); a scripted expert (rot/envs/gymnasium_experts.py: reacher_action); a free
 # camera looking down on the arena.
 name: reacher
 suite: gymnasium

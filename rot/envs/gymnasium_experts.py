@@ -85,7 +85,8 @@ def reacher_action(
     fingertip minus target. A joint's inertia is its armature (1; the links weigh little), damping
     1, gear 200, so ``qddot ~ 200 a - qdot``; with ``kp, kd = 0.3, 0.05`` the loop is
     ``qddot = 60 e - 11 qdot``: 7.7 rad/s, damping ratio 0.71. Gains trade the distance against
-    the control cost (0.1 |a|^2 a step). On the resets of seeds 0-49 the return is -3.8 +- 1.6 at
+    the control cost (``|a|^2`` a step: Reacher-v5's constructor's ``reward_control_weight=1``,
+    as v4's; gymnasium's docs say 0.1). On the resets of seeds 0-49 the return is -3.8 +- 1.6 at
     (0.3, 0.05), -4.6 at (0.5, 0.095) and -11.0 at (3, 0.25), the fingertip ending within 1 mm of
     the target at each (zero torque: -11.5; uniform random torques: -43.6).
     """
