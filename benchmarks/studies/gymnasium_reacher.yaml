@@ -14,6 +14,7 @@ common: [num_demos=10, device=cpu, agent.hidden_dim=256, use_tensorboard=false,
 arms:
   rot: [method=rot]
   ot: [method=ot]
+report: [--metric, episode_reward, --reference, ot, --above-start, --per-task-ci]
 notes: >-
   Issue 29's second env of the generic suite. Run with `git worktree add ../wt_a6223f6 a6223f6 &&
   python -m rot.launch.study run gymnasium_reacher --code ../wt_a6223f6 --jobs 2`. Reacher's
