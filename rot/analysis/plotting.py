@@ -296,9 +296,12 @@ def method_summary(
     ]
     for (task, method), (frames, mean, std) in sorted(curves.items()):
         target = fraction_target(expert[task], fraction)
-        reach = None if target is None else frames_to_fraction(frames, mean, target)
-        when = "offline" if is_offline(frames) else _fmt(reach, int(frames[-1]))
-        when = "n/a" if target is None else when
+        if target is None:
+            when = "n/a"
+        elif is_offline(frames):
+            when = "offline"
+        else:
+            when = _fmt(frames_to_fraction(frames, mean, target), int(frames[-1]))
         n = (seeds or {}).get((task, method), "")
         lines.append(
             f"| {task} | {LABELS.get(method, method)} | {n} | {when} | "
