@@ -30,6 +30,7 @@ from typing import Any
 import numpy as np
 
 from rot.envs.base import SuiteEnv
+from rot.envs.gymnasium_experts import scripted_expert
 from rot.envs.render import FastRenderer, free_camera, mujoco_state, place_goal_site
 from rot.errors import ConfigError
 
@@ -173,6 +174,7 @@ class GymnasiumEnv(SuiteEnv):
             self._env = make_gymnasium(env_id, render_mode="rgb_array", **(make_kwargs or {}))
             self._u = self._env.unwrapped
             self._rgb_array = True
+        self._expert = scripted_expert(env_id, self._u)  # None: no scripted expert
         self._last: np.ndarray | None = None  # the features an absorbing state repeats
         self._obs: Any = None  # the env's last observation (the scripted expert reads it)
         self._done = False
@@ -220,10 +222,6 @@ class GymnasiumEnv(SuiteEnv):
         """A scripted expert where the env family has one (``rot/envs/gymnasium_experts.py``:
         gymnasium-robotics' point mazes, gymnasium's Reacher). Others: train an expert
         (``scripts/train_expert.py``)."""
-        from rot.envs.gymnasium_experts import scripted_expert
-
-        if not hasattr(self, "_expert"):
-            self._expert = scripted_expert(self.env_id, self._u)
         if self._expert is None:
             raise NotImplementedError(
                 f"{self.env_id} has no scripted expert: train one (scripts/train_expert.py)"
