@@ -23,7 +23,16 @@ from typing import Any, ClassVar
 from omegaconf import MISSING
 
 from rot.envs.base import OBS_TYPES
-from rot.settings import Number, OneOf, Pattern, Settings, check_at_most, integer, setting
+from rot.settings import (
+    Number,
+    OneOf,
+    Pattern,
+    Settings,
+    check_at_most,
+    integer,
+    positive,
+    setting,
+)
 
 _BOOL = OneOf((True, False))
 DEVICE = Pattern(
@@ -208,6 +217,18 @@ class TrainSettings(RunSettings):
 
 
 @dataclass
+class RewardCheckSettings(TrainSettings):
+    """``scripts/check_reward.py``: a run's reward at its start, on a few policies' episodes."""
+
+    check_episodes: int = setting(
+        20, "episodes per policy (every policy on the same fixed eval episodes)", integer(1)
+    )
+    check_noise: float = setting(
+        0.3, "the bc_noise policy: the std of the Gaussian added to BC's mean action", positive()
+    )
+
+
+@dataclass
 class CollectSettings(Settings):
     """``scripts/collect_demos.py``: expert demos, states always (pixels rendered from them)."""
 
@@ -273,6 +294,7 @@ SCRIPTS: dict[str, type[Settings]] = {
     "collect_demos": CollectSettings,
     "eval": EvalSettings,
     "minari": MinariSettings,
+    "check_reward": RewardCheckSettings,
 }
 """Each script's settings, by its config name."""
 
@@ -298,6 +320,11 @@ class TrainNode(TrainSettings, _Components):
 
 
 @dataclass
+class RewardCheckNode(RewardCheckSettings, TrainNode):
+    """The schema of ``cfgs/check_reward.yaml`` (which extends ``train_rot.yaml``)."""
+
+
+@dataclass
 class BCNode(BCRunSettings, _Components):
     """The schema of ``cfgs/pretrain_bc.yaml``."""
 
@@ -320,5 +347,6 @@ NODES: dict[str, type] = {
     "collect_demos": CollectNode,
     "eval": EvalSettings,
     "minari": MinariNode,
+    "check_reward": RewardCheckNode,
 }
 """Each script's Hydra schema, ``<script>_schema`` (:func:`rot.schemas.register_configs`)."""

@@ -107,6 +107,7 @@ def sections() -> list[tuple[str, list[tuple[type, str, str]]]]:
         CollectSettings,
         EvalSettings,
         MinariSettings,
+        RewardCheckSettings,
         RunSettings,
         TrainSettings,
     )
@@ -122,6 +123,7 @@ def sections() -> list[tuple[str, list[tuple[type, str, str]]]]:
                 (CollectSettings, "", "collect_demos (cfgs/collect_demos.yaml)"),
                 (EvalSettings, "", "eval (cfgs/eval.yaml)"),
                 (MinariSettings, "", "import_minari, export_minari (cfgs/minari.yaml)"),
+                (RewardCheckSettings, "", "check_reward (cfgs/check_reward.yaml)"),
             ],
         ),
         ("Suites", [(SuiteSettings, "suite", "every suite (cfgs/suite/*.yaml)")]),

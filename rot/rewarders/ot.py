@@ -142,6 +142,12 @@ class ClosestDemoRewarder(DemoFeatureRewarder):
             self._encoded = cached = (episode, self.num_refreshes, features)
         return cached[2]
 
+    def demo_rewards(self, x: torch.Tensor) -> torch.Tensor:
+        """``(T+1, f)`` target features of an episode -> ``(N, T+1)`` unscaled rewards against
+        each demo, squashed where ``squash`` is set: what :meth:`relabel` ranks the demos by."""
+        per_demo = self.feature_rewards(x)
+        return self.squash(per_demo, self.demo_features().shape[-1], self.mass_weighted)
+
     def paired_rewards(self, x: torch.Tensor, y: torch.Tensor) -> torch.Tensor:
         """Unscaled rewards ``(N, T+1)`` of feature sequence ``x[n]`` ``(N, T+1, f)`` against
         demo features ``y[n]`` ``(N, T_e+1, f)``."""
@@ -214,8 +220,7 @@ class ClosestDemoRewarder(DemoFeatureRewarder):
         before this episode is scored. Returns ``ot/`` metrics.
         """
         self.count_frames(frames, feature_processor)
-        per_demo = self.feature_rewards(self.episode_features(episode))  # (N, T+1)
-        per_demo = self.squash(per_demo, self.demo_features().shape[-1], self.mass_weighted)
+        per_demo = self.demo_rewards(self.episode_features(episode))  # (N, T+1)
         totals = per_demo[:, 1:].sum(-1)
         chosen = torch.argsort(totals, descending=True, stable=True)[
             : self.settings.top_k

@@ -1,0 +1,268 @@
+"""Does the trajectory-matching reward rank behaviour the way the task does, at ROT's start?
+(``scripts/check_reward.py``)
+
+Before a run, a researcher can ask whether the OT reward against their demos prefers the expert's
+behaviour to the BC policy's: ROT can only improve on its BC start where it does. This plays a few
+policies on the run's eval env (every policy on the same fixed episodes) and scores each episode
+as :meth:`~rot.rewarders.ot.ClosestDemoRewarder.relabel` does at the run's first episode: in the
+BC checkpoint's target features, against the closest demo (the ``top_k`` closest with OTR's
+``top_k``).
+
+The policies:
+
+- ``bc``: the BC policy's mean action (ROT's frame-0 policy);
+- ``bc_noise``: BC's mean plus Gaussian noise of std ``check_noise``, clipped to [-1, 1];
+- ``random``: uniform actions in [-1, 1];
+- ``expert``: the suite's scripted expert, where the env has one;
+- ``demos``: each of the run's demos scored against the others (leave-one-out), with 2 demos or
+  more: a new expert episode the reward has not seen.
+
+The OT return is unscaled (transitions 1..T; the scale is one positive number for a whole run, so
+it changes no order). :func:`summarize` gives each policy's means and ``P(OT return > bc's)`` over
+pairs of episodes; :func:`rank_correlation`, the Spearman correlation of the OT return with the env
+return over the rollouts.
+"""
+
+from __future__ import annotations
+
+import csv
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+import torch
+from omegaconf import DictConfig
+
+from rot.config_check import check_config
+from rot.data.episode import Episode, EpisodeBuilder
+from rot.envs import Env
+from rot.envs.base import TimeStep
+from rot.errors import ConfigError
+from rot.rewarders.ot import ClosestDemoRewarder
+from rot.run_settings import RewardCheckSettings
+from rot.training import factory
+from rot.utils import resolve_device, set_seed
+
+POLICIES = ("bc", "bc_noise", "random", "expert", "demos")
+"""The policies in the order they are played and reported."""
+
+
+@dataclass(frozen=True)
+class EpisodeScore:
+    """One scored episode: its policy, index, env return, success (None: the suite reports
+    none), unscaled OT return against the closest demo and that demo's index."""
+
+    policy: str
+    episode: int
+    env_return: float
+    success: float | None
+    ot_return: float
+    demo: int
+
+
+def closest_return(
+    per_demo: torch.Tensor, top_k: int = 1, exclude: int | None = None
+) -> tuple[float, int]:
+    """``(N, T+1)`` unscaled rewards against each demo -> the return (transitions 1..T) against
+    the closest demo (the mean over the ``top_k`` closest), and the closest demo's index, as
+    :meth:`~rot.rewarders.ot.ClosestDemoRewarder.relabel` ranks them. ``exclude``: a demo left
+    out (the episode is that demo)."""
+    totals = per_demo[:, 1:].sum(-1).double()
+    if exclude is not None:
+        if len(totals) < 2:
+            raise ValueError("leave-one-out needs at least 2 demos")
+        totals[exclude] = -torch.inf
+    k = min(top_k, len(totals) - (exclude is not None))
+    chosen = torch.argsort(totals, descending=True, stable=True)[:k]
+    return float(totals[chosen].mean()), int(chosen[0])
+
+
+def superiority(x: np.ndarray, y: np.ndarray) -> float:
+    """``P(X > Y)`` over all pairs of a value of ``x`` and one of ``y`` (ties count 1/2): the
+    Mann-Whitney U over ``len(x) * len(y)``."""
+    x, y = np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64)
+    if len(x) == 0 or len(y) == 0:
+        raise ValueError("superiority needs values on both sides")
+    diff = x[:, None] - y[None, :]
+    return float(((diff > 0) + 0.5 * (diff == 0)).mean())
+
+
+def rank_correlation(x: np.ndarray, y: np.ndarray) -> float:
+    """Spearman's rank correlation of ``x`` and ``y`` (NaN where either is constant)."""
+    from scipy.stats import spearmanr
+
+    x, y = np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64)
+    if len(x) < 3 or np.ptp(x) == 0 or np.ptp(y) == 0:
+        return float("nan")
+    return float(spearmanr(x, y).statistic)
+
+
+@dataclass(frozen=True)
+class PolicySummary:
+    """A policy's episodes: how many, mean env return, success rate (None: no success flag),
+    mean OT return and ``P(OT return > bc's)`` (None for ``bc`` itself)."""
+
+    policy: str
+    episodes: int
+    env_return: float
+    success: float | None
+    ot_return: float
+    above_bc: float | None
+
+
+def summarize(scores: list[EpisodeScore]) -> list[PolicySummary]:
+    """One row per policy, in :data:`POLICIES` order."""
+    by_policy = {p: [s for s in scores if s.policy == p] for p in POLICIES}
+    bc_ot = np.array([s.ot_return for s in by_policy["bc"]])
+    rows = []
+    for policy, group in by_policy.items():
+        if not group:
+            continue
+        ot_returns = np.array([s.ot_return for s in group])
+        flags = [s.success for s in group if s.success is not None]
+        rows.append(
+            PolicySummary(
+                policy=policy,
+                episodes=len(group),
+                env_return=float(np.mean([s.env_return for s in group])),
+                success=float(np.mean(flags)) if flags else None,
+                ot_return=float(ot_returns.mean()),
+                above_bc=None
+                if policy == "bc" or not len(bc_ot)
+                else superiority(ot_returns, bc_ot),
+            )
+        )
+    return rows
+
+
+def summary_table(scores: list[EpisodeScore]) -> str:
+    """The printed report: a markdown table of :func:`summarize` and the rank correlation."""
+    lines = [
+        "| policy | episodes | env return | success | OT return | P(OT return > bc's) |",
+        "|---|---|---|---|---|---|",
+    ]
+    for r in summarize(scores):
+        success = "" if r.success is None else f"{r.success:.2f}"
+        above = "" if r.above_bc is None else f"{r.above_bc:.2f}"
+        lines.append(
+            f"| {r.policy} | {r.episodes} | {r.env_return:.2f} | {success} | "
+            f"{r.ot_return:.3f} | {above} |"
+        )
+    rollouts = [s for s in scores if s.policy != "demos"]
+    rho = rank_correlation(
+        np.array([s.ot_return for s in rollouts]), np.array([s.env_return for s in rollouts])
+    )
+    lines.append("")
+    lines.append(
+        f"Spearman correlation of the OT return with the env return over the "
+        f"{len(rollouts)} rollouts: {rho:.2f}"
+    )
+    return "\n".join(lines)
+
+
+def play(env: Env, act: Callable[[TimeStep], np.ndarray]) -> Episode:
+    """One episode of ``act`` (a time step -> an action ``(A,)``) on ``env``."""
+    builder = EpisodeBuilder()
+    ts = env.reset()
+    builder.start(ts)
+    while not ts.last:
+        action = act(ts)
+        ts = env.step(action)
+        builder.add(action, ts)
+    return builder.build()
+
+
+def _has_expert(env: Env) -> bool:
+    env.reset()
+    try:
+        env.suite_env.expert_action()
+    except NotImplementedError:
+        return False
+    return True
+
+
+def check_reward(cfg: DictConfig, out_dir: str | Path) -> list[EpisodeScore]:
+    """Play and score the policies (module docstring) with the run config ``cfg`` (a
+    ``train_rot`` config and the ``check_*`` keys), write ``reward_check.csv`` and
+    ``reward_check.md`` to ``out_dir``; returns the scored episodes."""
+    s = check_config(cfg, "check_reward")
+    assert isinstance(s, RewardCheckSettings)
+    if not s.load_bc:
+        raise ConfigError(
+            "check_reward scores ROT's start from the BC checkpoint: it needs load_bc=true"
+        )
+    set_seed(s.seed)
+    device = resolve_device(s.device)
+    env = factory.make_eval_env(cfg)
+    try:
+        demos = factory.load_task_demos(cfg, env)
+        agent = factory.make_agent(cfg, env, device)
+        factory.load_bc_into(agent, cfg)
+        rewarder = factory.make_rewarder(cfg, demos, agent, env.obs_spec, device)
+        if not isinstance(rewarder, ClosestDemoRewarder):
+            raise ConfigError(
+                f"check_reward scores trajectory-matching rewards (OT, stepwise); "
+                f"{cfg.rewarder._target_} is not one"
+            )
+        top_k = rewarder.settings.top_k
+        rng = np.random.default_rng(s.seed)
+        noise, num_episodes = s.check_noise, s.check_episodes
+        agent.train(False)
+
+        def bc(ts: TimeStep) -> np.ndarray:
+            return agent.act(ts.observation, 0, eval_mode=True)
+
+        policies: dict[str, Callable[[TimeStep], np.ndarray]] = {
+            "bc": bc,
+            "bc_noise": lambda ts: np.clip(
+                bc(ts) + rng.normal(0.0, noise, env.action_shape), -1.0, 1.0
+            ).astype(np.float32),
+            "random": lambda ts: rng.uniform(-1.0, 1.0, env.action_shape).astype(np.float32),
+        }
+        if _has_expert(env):
+            policies["expert"] = lambda ts: env.suite_env.expert_action()
+        has_success = bool(cfg.suite.get("has_success", True))
+        at_end = bool(cfg.suite.get("success_at_end", False))
+        episodes_rng = env.suite_env.get_rng_state()
+        scores: list[EpisodeScore] = []
+        with torch.no_grad():
+            for name, act in policies.items():
+                env.suite_env.set_rng_state(episodes_rng)  # every policy on the same episodes
+                for i in range(num_episodes):
+                    episode = play(env, act)
+                    per_demo = rewarder.demo_rewards(rewarder.episode_features(episode))
+                    ot_return, demo = closest_return(per_demo, top_k)
+                    success = float(episode.succeeded(at_end)) if has_success else None
+                    scores.append(
+                        EpisodeScore(
+                            name, i, float(episode.env_rewards.sum()), success, ot_return, demo
+                        )
+                    )
+            demo_features = rewarder.demo_features()
+            if len(demo_features) >= 2:
+                for i in range(len(demo_features)):
+                    per_demo = rewarder.demo_rewards(demo_features[i])
+                    ot_return, demo = closest_return(per_demo, top_k, exclude=i)
+                    flags = demos.successes[i]
+                    success = float(flags[-1] if at_end else flags.any()) if has_success else None
+                    scores.append(
+                        EpisodeScore(
+                            "demos", i, float(demos.rewards[i].sum()), success, ot_return, demo
+                        )
+                    )
+    finally:
+        env.close()
+    write(scores, Path(out_dir))
+    return scores
+
+
+def write(scores: list[EpisodeScore], out_dir: Path) -> None:
+    """``reward_check.csv`` (one row per episode) and ``reward_check.md`` (the summary)."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    with open(out_dir / "reward_check.csv", "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(EpisodeScore.__dataclass_fields__))
+        writer.writeheader()
+        for score in scores:
+            writer.writerow(asdict(score))
+    (out_dir / "reward_check.md").write_text(summary_table(scores) + "\n")

@@ -1,0 +1,191 @@
+"""scripts/check_reward.py: the closest-demo return, the pair statistics, the config, end to end."""
+
+import csv
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+from hydra import compose, initialize_config_dir
+from omegaconf import OmegaConf
+from tiny import TINY, feature_episode
+
+from rot.config_check import check_config
+from rot.errors import ConfigError
+from rot.obs_spec import ObsSpec
+from rot.rewarders import OTRewarder
+from rot.rewarders.base import RewarderContext
+from rot.training.bc import pretrain_bc
+from rot.training.reward_check import (
+    EpisodeScore,
+    check_reward,
+    closest_return,
+    rank_correlation,
+    summarize,
+    summary_table,
+    superiority,
+)
+
+CFGS = str(Path(__file__).resolve().parents[1] / "cfgs")
+REACHER = ["suite=gymnasium", "task=reacher", "num_demos=3", *TINY]
+
+
+def _compose(name, overrides):
+    with initialize_config_dir(config_dir=CFGS, version_base="1.3"):
+        return compose(name, list(overrides))
+
+
+def test_closest_return_by_hand():
+    # 3 demos x (T+1 = 3) rewards; o_0's column is not a transition's and is left out
+    per_demo = torch.tensor([[9.0, -1.0, -1.0], [0.0, -0.5, -0.2], [-9.0, -0.3, -0.3]])
+    assert closest_return(per_demo) == pytest.approx((-0.6, 2))  # totals -2, -0.7, -0.6
+    assert closest_return(per_demo, top_k=2) == pytest.approx((-0.65, 2))
+    assert closest_return(per_demo, exclude=2) == pytest.approx((-0.7, 1))
+    assert closest_return(per_demo, top_k=3, exclude=1) == pytest.approx((-1.3, 2))
+    with pytest.raises(ValueError, match="at least 2 demos"):
+        closest_return(per_demo[:1], exclude=0)
+
+
+def test_closest_return_is_what_relabel_gives_an_episode():
+    torch.manual_seed(0)
+    rng = np.random.default_rng(0)
+    demos = rng.normal(size=(4, 6, 5)).astype(np.float32)
+    rewarder = OTRewarder(
+        RewarderContext(demos, torch.nn.Linear(5, 8), ObsSpec.features(5), "cpu"), top_k=2
+    )
+    episode = feature_episode(rng.normal(size=(6, 5)).astype(np.float32))
+    metrics = rewarder.relabel(episode, torch.nn.Linear(5, 8), frames=5)
+    ot_return, demo = closest_return(
+        rewarder.demo_rewards(rewarder.episode_features(episode)), top_k=2
+    )
+    assert ot_return == pytest.approx(float(episode.rewards.sum()), rel=1e-5)
+    assert demo == metrics["ot/demo"]
+
+
+def test_superiority_is_the_mann_whitney_u_over_the_pairs():
+    from scipy.stats import mannwhitneyu
+
+    assert superiority([1.0, 2.0, 3.0], [2.0]) == 0.5  # 0 + 1/2 + 1 over 3 pairs
+    assert superiority([5.0], [1.0, 2.0]) == 1.0
+    rng = np.random.default_rng(1)
+    x, y = rng.integers(0, 5, 17).astype(float), rng.integers(0, 5, 11).astype(float)
+    u = mannwhitneyu(x, y).statistic
+    assert superiority(x, y) == pytest.approx(u / (len(x) * len(y)))
+    with pytest.raises(ValueError, match="both sides"):
+        superiority([], [1.0])
+
+
+def test_rank_correlation():
+    from scipy.stats import spearmanr
+
+    x = np.array([1.0, 2.0, 3.0, 4.0])
+    assert rank_correlation(x, x**3) == pytest.approx(1.0)
+    assert rank_correlation(x, -x) == pytest.approx(-1.0)
+    assert np.isnan(rank_correlation(x, np.ones(4)))
+    y = np.array([0.3, 0.1, 0.4, 0.2])
+    assert rank_correlation(x, y) == pytest.approx(spearmanr(x, y).statistic)  # 0.2
+
+
+def test_summary_rows_and_the_table():
+    def score(policy, i, ot, success=None):
+        return EpisodeScore(policy, i, env_return=10.0 * ot, success=success, ot_return=ot, demo=0)
+
+    scores = [score("bc", 0, -2.0, 0.0), score("bc", 1, -1.0, 1.0)]
+    scores += [score("expert", 0, -0.5, 1.0), score("expert", 1, -1.0, 1.0)]
+    scores += [score("demos", 0, -3.0, 1.0)]
+    rows = {r.policy: r for r in summarize(scores)}
+    assert list(rows) == ["bc", "expert", "demos"]  # POLICIES' order, the absent ones left out
+    assert rows["bc"].above_bc is None and rows["bc"].success == 0.5
+    assert rows["expert"].above_bc == pytest.approx(0.875)  # (1 + 1 + 1 + 1/2) / 4
+    assert rows["demos"].above_bc == pytest.approx(0.0)
+    assert rows["expert"].ot_return == pytest.approx(-0.75)
+    table = summary_table(scores)
+    assert "| expert | 2 | -7.50 | 1.00 | -0.750 | 0.88 |" in table
+    # the 4 rollouts (not the demos): env return = 10 x OT return, a rank correlation of 1
+    assert table.endswith("over the 4 rollouts: 1.00")
+    no_success = summary_table([score("bc", 0, -2.0), score("random", 0, -3.0)])
+    assert "| random | 1 | -30.00 |  | -3.000 | 0.00 |" in no_success
+
+
+def test_the_config_is_train_rots_with_the_check_keys():
+    # check_reward.yaml repeats train_rot.yaml's defaults: the two must compose the same run
+    for overrides in ([], ["method=rot_paper", "suite=dmc", "task=cartpole_swingup"]):
+        run = OmegaConf.to_container(_compose("train_rot", overrides), resolve=True)
+        check = OmegaConf.to_container(_compose("check_reward", overrides), resolve=True)
+        assert check.pop("check_episodes") == 20 and check.pop("check_noise") == 0.3
+        assert check == run
+    check_config(_compose("check_reward", []), "check_reward")
+    for override, match in [
+        ("check_episodes=0", "check_episodes must be an integer >= 1, got 0"),
+        ("check_noise=0", "check_noise must be"),
+    ]:
+        with pytest.raises(ConfigError, match=match):
+            check_config(_compose("check_reward", [override]), "check_reward")
+
+
+@pytest.fixture(scope="module")
+def reacher_bc(tmp_path_factory):
+    root = tmp_path_factory.mktemp("bc")
+    cfg = _compose("pretrain_bc", [*REACHER, "bc_steps=20", "eval_every_steps=20",
+                                   f"weights_dir={root}"])  # fmt: skip
+    pretrain_bc(cfg, root / "run")
+    return root
+
+
+def test_end_to_end_on_reacher(reacher_bc, tmp_path, monkeypatch):
+    # Reacher: a scripted expert, 3 shipped demos scored leave-one-out, no success flag
+    from rot.training import reward_check
+
+    starts = []  # each played episode's first observation, in play order
+
+    def recorded(env, act):
+        episode = play(env, act)
+        starts.append(episode.features[0])
+        return episode
+
+    play = reward_check.play
+    monkeypatch.setattr(reward_check, "play", recorded)
+    cfg = _compose("check_reward", [*REACHER, f"weights_dir={reacher_bc}", "check_episodes=2"])
+    scores = check_reward(cfg, tmp_path)
+    # every policy on the same fixed episodes: bc's two starts, again for each of the 4 policies
+    assert len(starts) == 8 and not np.array_equal(starts[0], starts[1])
+    for i in range(2, 8):
+        np.testing.assert_array_equal(starts[i], starts[i % 2])
+    counts = {p: sum(s.policy == p for s in scores) for p in {s.policy for s in scores}}
+    assert counts == {"bc": 2, "bc_noise": 2, "random": 2, "expert": 2, "demos": 3}
+    assert all(s.success is None for s in scores)
+    assert all(np.isfinite(s.ot_return) and s.ot_return < 0 for s in scores)  # costs >= 0
+    assert all(s.demo != s.episode for s in scores if s.policy == "demos")  # left out
+    demos = [s for s in scores if s.policy == "demos"]
+    assert all(s.env_return < 0 for s in demos)  # the demos' own returns, Reacher's costs
+    with open(tmp_path / "reward_check.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) == len(scores) and rows[0]["policy"] == "bc"
+    assert float(rows[-1]["ot_return"]) == pytest.approx(scores[-1].ot_return)
+    assert (tmp_path / "reward_check.md").read_text().startswith("| policy | episodes |")
+
+
+def test_refuses_what_it_cannot_score(reacher_bc, tmp_path):
+    base = [*REACHER, f"weights_dir={reacher_bc}", "check_episodes=1"]
+    with pytest.raises(ConfigError, match="needs load_bc=true"):
+        check_reward(_compose("check_reward", [*base, "load_bc=false"]), tmp_path)
+    with pytest.raises(ConfigError, match="trajectory-matching rewards"):
+        check_reward(_compose("check_reward", [*base, "rewarder=dac"]), tmp_path)
+    assert not (tmp_path / "reward_check.csv").exists()
+
+
+def test_the_script_prints_the_table(reacher_bc, tmp_path):
+    import subprocess
+    import sys
+
+    root = Path(__file__).resolve().parents[1]
+    proc = subprocess.run(
+        [sys.executable, str(root / "scripts" / "check_reward.py"), *REACHER,
+         f"weights_dir={reacher_bc}", "check_episodes=1", f"hydra.run.dir={tmp_path}"],
+        capture_output=True, text=True, cwd=root, timeout=600,
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    lines = proc.stdout.strip().splitlines()
+    assert lines[0].startswith("| policy | episodes | env return | success | OT return |")
+    assert lines[-1] == f"per episode: {tmp_path}/reward_check.csv"
+    assert (tmp_path / "reward_check.csv").is_file()
