@@ -21,6 +21,7 @@ from rot.training.reward_check import (
     check_reward,
     closest_return,
     rank_correlation,
+    read,
     summarize,
     summary_table,
     superiority,
@@ -162,6 +163,11 @@ def test_end_to_end_on_reacher(reacher_bc, tmp_path, monkeypatch):
         rows = list(csv.DictReader(f))
     assert len(rows) == len(scores) and rows[0]["policy"] == "bc"
     assert float(rows[-1]["ot_return"]) == pytest.approx(scores[-1].ot_return)
+    back = read(tmp_path / "reward_check.csv")  # the file round-trips, success None included
+    assert [(s.policy, s.episode, s.success, s.demo) for s in back] == [
+        (s.policy, s.episode, s.success, s.demo) for s in scores
+    ]
+    assert [s.ot_return for s in back] == pytest.approx([s.ot_return for s in scores])
     assert (tmp_path / "reward_check.md").read_text().startswith("| policy | episodes |")
 
 

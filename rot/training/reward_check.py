@@ -266,3 +266,19 @@ def write(scores: list[EpisodeScore], out_dir: Path) -> None:
         for score in scores:
             writer.writerow(asdict(score))
     (out_dir / "reward_check.md").write_text(summary_table(scores) + "\n")
+
+
+def read(path: str | Path) -> list[EpisodeScore]:
+    """A ``reward_check.csv`` (:func:`write`) back as :class:`EpisodeScore` rows."""
+    with open(path) as f:
+        return [
+            EpisodeScore(
+                policy=r["policy"],
+                episode=int(r["episode"]),
+                env_return=float(r["env_return"]),
+                success=None if r["success"] == "" else float(r["success"]),
+                ot_return=float(r["ot_return"]),
+                demo=int(r["demo"]),
+            )
+            for r in csv.DictReader(f)
+        ]

@@ -1,0 +1,123 @@
+"""``scripts/check_reward.py`` on many tasks and seeds, then one table: does the OT reward at ROT's
+start prefer the expert's episodes to BC's, task by task?
+
+    python benchmarks/reward_checks.py --suite metaworld --tasks drawer_close,hammer --seeds 1,2 \
+        --out runs/bench/reward_checks -- num_demos=1 agent.hidden_dim=256 device=cpu
+    python benchmarks/reward_checks.py ... --table-only    # the table from the finished checks
+
+Each (task, seed) pretrains its BC checkpoint where it is missing (``<out>/weights``, the run's
+BC keys) and runs the check into ``<out>/<task>_s<seed>/``. A finished check (its
+``reward_check.csv``) is not run again, so a killed sweep resumes. The table: per task and seed,
+the success rates of BC and of the scripted expert, ``P(OT return > BC's)`` for the expert,
+noisy BC and random actions, and the Spearman correlation of OT return with env return over the
+rollouts. ``--episodes-csv`` writes every scored episode, with its task and seed, to one file.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from rot.training.reward_check import (  # noqa: E402
+    EpisodeScore,
+    rank_correlation,
+    read,
+    superiority,
+)
+
+
+def _run(script: str, overrides: list[str], log: Path) -> None:
+    cmd = [sys.executable, str(ROOT / "scripts" / script), *overrides]
+    with open(log, "w") as f:
+        proc = subprocess.run(cmd, stdout=f, stderr=subprocess.STDOUT, cwd=ROOT)
+    if proc.returncode != 0:
+        raise SystemExit(f"{script} failed (exit {proc.returncode}); see {log}")
+
+
+def table_row(task: str, seed: int, scores: list[EpisodeScore]) -> str:
+    """One markdown row of the table (module docstring); blank where a policy is absent."""
+
+    def of(policy: str, field: str) -> np.ndarray:
+        return np.array([getattr(s, field) for s in scores if s.policy == policy], dtype=float)
+
+    bc = of("bc", "ot_return")
+    cells = []
+    for policy in ("bc", "expert"):
+        success = [s.success for s in scores if s.policy == policy and s.success is not None]
+        cells.append(f"{np.mean(success):.2f}" if success else "")
+    for policy in ("expert", "bc_noise", "random"):
+        other = of(policy, "ot_return")
+        cells.append(f"{superiority(other, bc):.2f}" if len(other) and len(bc) else "")
+    rollouts = [s for s in scores if s.policy != "demos"]
+    rho = rank_correlation(
+        np.array([s.ot_return for s in rollouts]), np.array([s.env_return for s in rollouts])
+    )
+    return f"| {task} | {seed} | " + " | ".join(cells) + f" | {rho:.2f} |"
+
+
+HEADER = (
+    "| task | seed | success: BC | success: expert | P(OT > BC's): expert | noisy BC | random "
+    "| Spearman(OT, env return) |\n|---|---|---|---|---|---|---|---|"
+)
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--suite", required=True)
+    p.add_argument("--tasks", required=True, help="comma-separated task names")
+    p.add_argument("--seeds", default="1", help="comma-separated seeds")
+    p.add_argument("--out", type=Path, default=ROOT / "runs" / "bench" / "reward_checks")
+    p.add_argument("--table-only", action="store_true", help="only the table of finished checks")
+    p.add_argument("--episodes-csv", type=Path, help="write every scored episode here")
+    p.add_argument("overrides", nargs="*", help="the run's keys (after --)")
+    args = p.parse_args()
+    tasks = [t for t in args.tasks.split(",") if t]
+    seeds = [int(s) for s in args.seeds.split(",") if s]
+    weights = args.out / "weights"
+    rows, episodes = [HEADER], []
+    for task in tasks:
+        for seed in seeds:
+            run_dir = args.out / f"{task}_s{seed}"
+            result = run_dir / "reward_check.csv"
+            keys = [f"suite={args.suite}", f"task={task}", f"seed={seed}", *args.overrides]
+            if not result.is_file() and not args.table_only:
+                run_dir.mkdir(parents=True, exist_ok=True)
+                bc = weights / f"{args.suite}_features" / task / f"seed{seed}" / "bc.pt"
+                if not bc.is_file():
+                    _run(
+                        "pretrain_bc.py",
+                        [*keys, f"weights_dir={weights}", f"hydra.run.dir={run_dir}/bc"],
+                        run_dir / "bc.log",
+                    )
+                _run(
+                    "check_reward.py",
+                    [*keys, f"weights_dir={weights}", f"hydra.run.dir={run_dir}"],
+                    run_dir / "check.log",
+                )
+                print(f"{task} seed {seed}: done", flush=True)
+            if result.is_file():
+                scores = read(result)
+                rows.append(table_row(task, seed, scores))
+                episodes += [(task, seed, s) for s in scores]
+    print("\n".join(rows))
+    if args.episodes_csv is not None:
+        args.episodes_csv.parent.mkdir(parents=True, exist_ok=True)
+        with open(args.episodes_csv, "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["task", "seed", *EpisodeScore.__dataclass_fields__])
+            for task, seed, s in episodes:
+                success = "" if s.success is None else s.success
+                w.writerow([task, seed, s.policy, s.episode, s.env_return, success,
+                            s.ot_return, s.demo])  # fmt: skip
+
+
+if __name__ == "__main__":
+    main()
