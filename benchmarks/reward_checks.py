@@ -9,8 +9,10 @@ Each (task, seed) pretrains its BC checkpoint where it is missing (``<out>/weigh
 BC keys) and runs the check into ``<out>/<task>_s<seed>/``. A finished check (its
 ``reward_check.csv``) is not run again, so a killed sweep resumes. The table: per task and seed,
 the success rates of BC and of the scripted expert, ``P(OT return > BC's)`` for the expert,
-noisy BC and random actions, and the Spearman correlation of OT return with env return over the
-rollouts. ``--episodes-csv`` writes every scored episode, with its task and seed, to one file.
+noisy BC and random actions, on how many of the episodes where exactly one of the expert and BC
+succeeded the OT return is higher for that one, and the Spearman correlation of OT return with
+env return over the rollouts. ``--episodes-csv`` writes every scored episode, with its task and
+seed, to one file.
 """
 
 from __future__ import annotations
@@ -30,6 +32,7 @@ from rot.training.reward_check import (  # noqa: E402
     EpisodeScore,
     rank_correlation,
     read,
+    sides_with_success,
     superiority,
 )
 
@@ -56,6 +59,10 @@ def table_row(task: str, seed: int, scores: list[EpisodeScore]) -> str:
     for policy in ("expert", "bc_noise", "random"):
         other = of(policy, "ot_return")
         cells.append(f"{superiority(other, bc):.2f}" if len(other) and len(bc) else "")
+    sides = sides_with_success(
+        [s for s in scores if s.policy == "expert"], [s for s in scores if s.policy == "bc"]
+    )
+    cells.append("" if sides is None else "{} of {}".format(*sides))
     rollouts = [s for s in scores if s.policy != "demos"]
     rho = rank_correlation(
         np.array([s.ot_return for s in rollouts]), np.array([s.env_return for s in rollouts])
@@ -65,7 +72,8 @@ def table_row(task: str, seed: int, scores: list[EpisodeScore]) -> str:
 
 HEADER = (
     "| task | seed | success: BC | success: expert | P(OT > BC's): expert | noisy BC | random "
-    "| Spearman(OT, env return) |\n|---|---|---|---|---|---|---|---|"
+    "| expert vs BC where one succeeds: OT sides with success | Spearman(OT, env return) |\n"
+    "|---|---|---|---|---|---|---|---|---|"
 )
 
 

@@ -22,6 +22,7 @@ from rot.training.reward_check import (
     closest_return,
     rank_correlation,
     read,
+    sides_with_success,
     summarize,
     summary_table,
     superiority,
@@ -87,6 +88,26 @@ def test_rank_correlation():
     assert rank_correlation(x, y) == pytest.approx(spearmanr(x, y).statistic)  # 0.2
 
 
+def test_sides_with_success_by_hand():
+    def score(policy, i, ot, success):
+        return EpisodeScore(policy, i, env_return=0.0, success=success, ot_return=ot, demo=0)
+
+    bc = [score("bc", i, ot, ok) for i, (ot, ok) in enumerate([(-1, 0), (-1, 0), (-1, 1), (-2, 1),
+                                                               (-1, 0), (-1, 0)])]  # fmt: skip
+    expert = [
+        score("expert", 0, -0.5, 1.0),  # only the expert succeeds, higher OT: sides with it
+        score("expert", 1, -3.0, 1.0),  # only the expert succeeds, lower OT: against it
+        score("expert", 2, -3.0, 0.0),  # only BC succeeds, BC's OT higher: sides with it
+        score("expert", 3, -1.0, 0.0),  # only BC succeeds, the expert's OT higher: against
+        score("expert", 4, -1.0, 1.0),  # a tie on OT: not siding
+        score("expert", 5, 0.0, 0.0),  # neither succeeds: not counted
+    ]
+    assert sides_with_success(expert, bc) == (2, 5)
+    assert sides_with_success(expert[:1], bc[1:]) == (0, 0)  # episode 0 has no BC pair there
+    no_flags = [score("random", 0, -1.0, None)]
+    assert sides_with_success(no_flags, [score("bc", 0, -1.0, None)]) is None
+
+
 def test_summary_rows_and_the_table():
     def score(policy, i, ot, success=None):
         return EpisodeScore(policy, i, env_return=10.0 * ot, success=success, ot_return=ot, demo=0)
@@ -101,11 +122,12 @@ def test_summary_rows_and_the_table():
     assert rows["demos"].above_bc == pytest.approx(0.0)
     assert rows["expert"].ot_return == pytest.approx(-0.75)
     table = summary_table(scores)
-    assert "| expert | 2 | -7.50 | 1.00 | -0.750 | 0.88 |" in table
+    assert "| expert | 2 | -7.50 | 1.00 | -0.750 | 0.88 | 1 of 1 |" in table  # episode 0
+    assert rows["expert"].sides_with_success == (1, 1) and rows["demos"].sides_with_success is None
     # the 4 rollouts (not the demos): env return = 10 x OT return, a rank correlation of 1
     assert table.endswith("over the 4 rollouts: 1.00")
     no_success = summary_table([score("bc", 0, -2.0), score("random", 0, -3.0)])
-    assert "| random | 1 | -30.00 |  | -3.000 | 0.00 |" in no_success
+    assert "| random | 1 | -30.00 |  | -3.000 | 0.00 |  |" in no_success
 
 
 def test_the_config_is_train_rots_with_the_check_keys():
@@ -195,3 +217,25 @@ def test_the_script_prints_the_table(reacher_bc, tmp_path):
     assert lines[0].startswith("| policy | episodes | env return | success | OT return |")
     assert lines[-1] == f"per episode: {tmp_path}/reward_check.csv"
     assert (tmp_path / "reward_check.csv").is_file()
+
+
+def test_the_benchmarks_table_row_by_hand():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(
+        "reward_checks", Path(__file__).resolve().parents[1] / "benchmarks" / "reward_checks.py"
+    )
+    reward_checks = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(reward_checks)
+
+    def score(policy, i, ot, success):
+        return EpisodeScore(policy, i, env_return=ot, success=success, ot_return=ot, demo=0)
+
+    scores = [score("bc", 0, -2.0, 0.0), score("bc", 1, -1.0, 1.0), score("expert", 0, -0.5, 1.0)]
+    scores += [score("random", 0, -3.0, 0.0), score("random", 1, -1.0, 0.0)]
+    # success: bc 0.50, expert 1.00; P(> bc): expert 1, noisy BC absent, random (0 + 0 + 1 + 1/2)/4
+    row = reward_checks.table_row("t", 3, scores)
+    # the OT returns are the env returns here: a rank correlation of 1
+    # episode 0: only the expert succeeds (-0.5 > BC's -2.0), 1 of 1
+    assert row == "| t | 3 | 0.50 | 1.00 | 1.00 |  | 0.38 | 1 of 1 | 1.00 |"
+    assert reward_checks.HEADER.splitlines()[0].count("|") == row.count("|")

@@ -18,9 +18,11 @@ The policies:
   more: a new expert episode the reward has not seen.
 
 The OT return is unscaled (transitions 1..T; the scale is one positive number for a whole run, so
-it changes no order). :func:`summarize` gives each policy's means and ``P(OT return > bc's)`` over
-pairs of episodes; :func:`rank_correlation`, the Spearman correlation of the OT return with the env
-return over the rollouts.
+it changes no order). :func:`summarize` gives each policy's means, ``P(OT return > bc's)`` over
+all pairs of their episodes, and, episode by episode where one of the policy and BC succeeded and
+the other did not, how often the OT return is higher for the one that succeeded
+(:func:`sides_with_success`); :func:`rank_correlation`, the Spearman correlation of the OT return
+with the env return over the rollouts.
 """
 
 from __future__ import annotations
@@ -109,10 +111,34 @@ class PolicySummary:
     success: float | None
     ot_return: float
     above_bc: float | None
+    sides_with_success: tuple[int, int] | None = None
+
+
+def sides_with_success(
+    scores: list[EpisodeScore], bc: list[EpisodeScore]
+) -> tuple[int, int] | None:
+    """Paired by episode (every policy plays the same fixed episodes): of the ``n`` episodes on
+    which exactly one of the policy and BC succeeded, the ``k`` on which the successful one has
+    the higher OT return: ``(k, n)``. None without success flags."""
+    bc_by_episode = {s.episode: s for s in bc}
+    k = n = 0
+    for s in scores:
+        other = bc_by_episode.get(s.episode)
+        if other is None or s.success is None or other.success is None:
+            continue
+        if s.success == other.success:
+            continue
+        n += 1
+        winner, loser = (s, other) if s.success > other.success else (other, s)
+        k += winner.ot_return > loser.ot_return
+    if not any(s.success is not None for s in scores):
+        return None
+    return k, n
 
 
 def summarize(scores: list[EpisodeScore]) -> list[PolicySummary]:
-    """One row per policy, in :data:`POLICIES` order."""
+    """One row per policy, in :data:`POLICIES` order (the demos are other episodes than the
+    rollouts': no pairing for them)."""
     by_policy = {p: [s for s in scores if s.policy == p] for p in POLICIES}
     bc_ot = np.array([s.ot_return for s in by_policy["bc"]])
     rows = []
@@ -131,6 +157,9 @@ def summarize(scores: list[EpisodeScore]) -> list[PolicySummary]:
                 above_bc=None
                 if policy == "bc" or not len(bc_ot)
                 else superiority(ot_returns, bc_ot),
+                sides_with_success=None
+                if policy in ("bc", "demos")
+                else sides_with_success(group, by_policy["bc"]),
             )
         )
     return rows
@@ -139,15 +168,17 @@ def summarize(scores: list[EpisodeScore]) -> list[PolicySummary]:
 def summary_table(scores: list[EpisodeScore]) -> str:
     """The printed report: a markdown table of :func:`summarize` and the rank correlation."""
     lines = [
-        "| policy | episodes | env return | success | OT return | P(OT return > bc's) |",
-        "|---|---|---|---|---|---|",
+        "| policy | episodes | env return | success | OT return | P(OT return > bc's) "
+        "| OT sides with success, vs bc |",
+        "|---|---|---|---|---|---|---|",
     ]
     for r in summarize(scores):
         success = "" if r.success is None else f"{r.success:.2f}"
         above = "" if r.above_bc is None else f"{r.above_bc:.2f}"
+        sides = "" if r.sides_with_success is None else "{} of {}".format(*r.sides_with_success)
         lines.append(
             f"| {r.policy} | {r.episodes} | {r.env_return:.2f} | {success} | "
-            f"{r.ot_return:.3f} | {above} |"
+            f"{r.ot_return:.3f} | {above} | {sides} |"
         )
     rollouts = [s for s in scores if s.policy != "demos"]
     rho = rank_correlation(
