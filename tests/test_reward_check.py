@@ -239,3 +239,14 @@ def test_the_benchmarks_table_row_by_hand():
     # episode 0: only the expert succeeds (-0.5 > BC's -2.0), 1 of 1
     assert row == "| t | 3 | 0.50 | 1.00 | 1.00 |  | 0.38 | 1 of 1 | 1.00 |"
     assert reward_checks.HEADER.splitlines()[0].count("|") == row.count("|")
+
+
+def test_pixels_end_to_end(tmp_path):
+    # the episodes' frames are stacked and encoded as the run's rewarder reads them
+    from tiny import SMALL_PIXELS
+
+    keys = [*REACHER, "num_demos=2", *SMALL_PIXELS, f"weights_dir={tmp_path}"]
+    pretrain_bc(_compose("pretrain_bc", [*keys, "bc_steps=5", "eval_every_steps=5"]), tmp_path)
+    scores = check_reward(_compose("check_reward", [*keys, "check_episodes=1"]), tmp_path / "c")
+    assert [s.policy for s in scores] == ["bc", "bc_noise", "random", "expert", "demos", "demos"]
+    assert all(np.isfinite(s.ot_return) for s in scores)
