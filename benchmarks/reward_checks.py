@@ -4,6 +4,7 @@ start prefer the expert's episodes to BC's, task by task?
     python benchmarks/reward_checks.py --suite metaworld --tasks drawer_close,hammer --seeds 1,2 \
         --out runs/bench/reward_checks -- num_demos=1 agent.hidden_dim=256 device=cpu
     python benchmarks/reward_checks.py ... --table-only    # the table from the finished checks
+    python benchmarks/reward_checks.py --from benchmarks/results/reward_checks/episodes.csv
 
 Each (task, seed) pretrains its BC checkpoint where it is missing (``<out>/weights``, the run's
 BC keys) and runs the check into ``<out>/<task>_s<seed>/``. A finished check (its
@@ -77,20 +78,59 @@ HEADER = (
 )
 
 
+def read_episodes(path: Path) -> dict[tuple[str, int], list[EpisodeScore]]:
+    """An ``--episodes-csv`` file back as ``{(task, seed): scores}``, in the file's order."""
+    groups: dict[tuple[str, int], list[EpisodeScore]] = {}
+    with open(path) as f:
+        for r in csv.DictReader(f):
+            score = EpisodeScore(
+                policy=r["policy"],
+                episode=int(r["episode"]),
+                env_return=float(r["env_return"]),
+                success=None if r["success"] == "" else float(r["success"]),
+                ot_return=float(r["ot_return"]),
+                demo=int(r["demo"]),
+            )
+            groups.setdefault((r["task"], int(r["seed"])), []).append(score)
+    return groups
+
+
+def write_episodes(path: Path, groups: dict[tuple[str, int], list[EpisodeScore]]) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["task", "seed", *EpisodeScore.__dataclass_fields__])
+        for (task, seed), scores in groups.items():
+            for s in scores:
+                success = "" if s.success is None else s.success
+                w.writerow([task, seed, s.policy, s.episode, s.env_return, success,
+                            s.ot_return, s.demo])  # fmt: skip
+
+
+def table(groups: dict[tuple[str, int], list[EpisodeScore]]) -> str:
+    return "\n".join([HEADER, *(table_row(t, seed, g) for (t, seed), g in groups.items())])
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--suite", required=True)
-    p.add_argument("--tasks", required=True, help="comma-separated task names")
+    p.add_argument("--suite")
+    p.add_argument("--tasks", help="comma-separated task names")
     p.add_argument("--seeds", default="1", help="comma-separated seeds")
     p.add_argument("--out", type=Path, default=ROOT / "runs" / "bench" / "reward_checks")
     p.add_argument("--table-only", action="store_true", help="only the table of finished checks")
     p.add_argument("--episodes-csv", type=Path, help="write every scored episode here")
+    p.add_argument("--from", dest="source", type=Path, help="the table of an --episodes-csv file")
     p.add_argument("overrides", nargs="*", help="the run's keys (after --)")
     args = p.parse_args()
+    if args.source is not None:
+        print(table(read_episodes(args.source)))
+        return
+    if not args.suite or not args.tasks:
+        p.error("--suite and --tasks are needed (or --from a file)")
     tasks = [t for t in args.tasks.split(",") if t]
     seeds = [int(s) for s in args.seeds.split(",") if s]
     weights = args.out / "weights"
-    rows, episodes = [HEADER], []
+    groups: dict[tuple[str, int], list[EpisodeScore]] = {}
     for task in tasks:
         for seed in seeds:
             run_dir = args.out / f"{task}_s{seed}"
@@ -112,19 +152,10 @@ def main() -> None:
                 )
                 print(f"{task} seed {seed}: done", flush=True)
             if result.is_file():
-                scores = read(result)
-                rows.append(table_row(task, seed, scores))
-                episodes += [(task, seed, s) for s in scores]
-    print("\n".join(rows))
+                groups[(task, seed)] = read(result)
+    print(table(groups))
     if args.episodes_csv is not None:
-        args.episodes_csv.parent.mkdir(parents=True, exist_ok=True)
-        with open(args.episodes_csv, "w", newline="") as f:
-            w = csv.writer(f)
-            w.writerow(["task", "seed", *EpisodeScore.__dataclass_fields__])
-            for task, seed, s in episodes:
-                success = "" if s.success is None else s.success
-                w.writerow([task, seed, s.policy, s.episode, s.env_return, success,
-                            s.ot_return, s.demo])  # fmt: skip
+        write_episodes(args.episodes_csv, groups)
 
 
 if __name__ == "__main__":

@@ -219,7 +219,7 @@ def test_the_script_prints_the_table(reacher_bc, tmp_path):
     assert (tmp_path / "reward_check.csv").is_file()
 
 
-def test_the_benchmarks_table_row_by_hand():
+def test_the_benchmarks_table_row_by_hand(tmp_path):
     import importlib.util
 
     spec = importlib.util.spec_from_file_location(
@@ -239,6 +239,11 @@ def test_the_benchmarks_table_row_by_hand():
     # episode 0: only the expert succeeds (-0.5 > BC's -2.0), 1 of 1
     assert row == "| t | 3 | 0.50 | 1.00 | 1.00 |  | 0.38 | 1 of 1 | 1.00 |"
     assert reward_checks.HEADER.splitlines()[0].count("|") == row.count("|")
+    path = tmp_path / "episodes.csv"  # the committed file round-trips, and gives the same table
+    reward_checks.write_episodes(path, {("t", 3): scores, ("u", 1): scores[:2]})
+    groups = reward_checks.read_episodes(path)
+    assert list(groups) == [("t", 3), ("u", 1)] and groups[("t", 3)] == scores
+    assert reward_checks.table(groups).splitlines()[2] == row
 
 
 def test_pixels_end_to_end(tmp_path):
