@@ -11,9 +11,9 @@ BC keys) and runs the check into ``<out>/<task>_s<seed>/``. A finished check (it
 ``reward_check.csv``) is not run again, so a killed sweep resumes. The table: per task and seed,
 the success rates of BC and of the scripted expert, ``P(OT return > BC's)`` for the expert,
 noisy BC and random actions, on how many of the episodes where exactly one of the expert and BC
-succeeded the OT return is higher for that one, and the Spearman correlation of OT return with
-env return over the rollouts. ``--episodes-csv`` writes every scored episode, with its task and
-seed, to one file.
+succeeded the OT return is higher for that one (and the mean margin), and the Spearman
+correlation of OT return with env return over the rollouts. ``--episodes-csv`` writes every
+scored episode, with its task and seed, to one file.
 """
 
 from __future__ import annotations
@@ -31,6 +31,7 @@ sys.path.insert(0, str(ROOT))
 
 from rot.training.reward_check import (  # noqa: E402
     EpisodeScore,
+    format_sides,
     rank_correlation,
     read,
     sides_with_success,
@@ -63,7 +64,7 @@ def table_row(task: str, seed: int, scores: list[EpisodeScore]) -> str:
     sides = sides_with_success(
         [s for s in scores if s.policy == "expert"], [s for s in scores if s.policy == "bc"]
     )
-    cells.append("" if sides is None else "{} of {}".format(*sides))
+    cells.append(format_sides(sides))
     rollouts = [s for s in scores if s.policy != "demos"]
     rho = rank_correlation(
         np.array([s.ot_return for s in rollouts]), np.array([s.env_return for s in rollouts])
@@ -73,7 +74,8 @@ def table_row(task: str, seed: int, scores: list[EpisodeScore]) -> str:
 
 HEADER = (
     "| task | seed | success: BC | success: expert | P(OT > BC's): expert | noisy BC | random "
-    "| expert vs BC where one succeeds: OT sides with success | Spearman(OT, env return) |\n"
+    "| expert vs BC where one succeeds: OT sides with success (mean margin) "
+    "| Spearman(OT, env return) |\n"
     "|---|---|---|---|---|---|---|---|---|"
 )
 

@@ -102,8 +102,10 @@ def test_sides_with_success_by_hand():
         score("expert", 4, -1.0, 1.0),  # a tie on OT: not siding
         score("expert", 5, 0.0, 0.0),  # neither succeeds: not counted
     ]
-    assert sides_with_success(expert, bc) == (2, 5)
-    assert sides_with_success(expert[:1], bc[1:]) == (0, 0)  # episode 0 has no BC pair there
+    # margins, the successful one's OT return minus the other's: 0.5, -2, 2, -1, 0
+    assert sides_with_success(expert, bc) == pytest.approx((2, 5, -0.1))
+    k, n, margin = sides_with_success(expert[:1], bc[1:])  # episode 0 has no BC pair there
+    assert (k, n) == (0, 0) and np.isnan(margin)
     no_flags = [score("random", 0, -1.0, None)]
     assert sides_with_success(no_flags, [score("bc", 0, -1.0, None)]) is None
 
@@ -122,8 +124,9 @@ def test_summary_rows_and_the_table():
     assert rows["demos"].above_bc == pytest.approx(0.0)
     assert rows["expert"].ot_return == pytest.approx(-0.75)
     table = summary_table(scores)
-    assert "| expert | 2 | -7.50 | 1.00 | -0.750 | 0.88 | 1 of 1 |" in table  # episode 0
-    assert rows["expert"].sides_with_success == (1, 1) and rows["demos"].sides_with_success is None
+    assert "| expert | 2 | -7.50 | 1.00 | -0.750 | 0.88 | 1 of 1 (+1.500) |" in table  # episode 0
+    assert rows["expert"].sides_with_success == (1, 1, 1.5)
+    assert rows["demos"].sides_with_success is None
     # the 4 rollouts (not the demos): env return = 10 x OT return, a rank correlation of 1
     assert table.endswith("over the 4 rollouts: 1.00")
     no_success = summary_table([score("bc", 0, -2.0), score("random", 0, -3.0)])
@@ -236,8 +239,8 @@ def test_the_benchmarks_table_row_by_hand(tmp_path):
     # success: bc 0.50, expert 1.00; P(> bc): expert 1, noisy BC absent, random (0 + 0 + 1 + 1/2)/4
     row = reward_checks.table_row("t", 3, scores)
     # the OT returns are the env returns here: a rank correlation of 1
-    # episode 0: only the expert succeeds (-0.5 > BC's -2.0), 1 of 1
-    assert row == "| t | 3 | 0.50 | 1.00 | 1.00 |  | 0.38 | 1 of 1 | 1.00 |"
+    # episode 0: only the expert succeeds (-0.5 > BC's -2.0, by 1.5), 1 of 1
+    assert row == "| t | 3 | 0.50 | 1.00 | 1.00 |  | 0.38 | 1 of 1 (+1.500) | 1.00 |"
     assert reward_checks.HEADER.splitlines()[0].count("|") == row.count("|")
     path = tmp_path / "episodes.csv"  # the committed file round-trips, and gives the same table
     reward_checks.write_episodes(path, {("t", 3): scores, ("u", 1): scores[:2]})

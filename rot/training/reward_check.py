@@ -20,9 +20,9 @@ The policies:
 The OT return is unscaled (transitions 1..T; the scale is one positive number for a whole run, so
 it changes no order). :func:`summarize` gives each policy's means, ``P(OT return > bc's)`` over
 all pairs of their episodes, and, episode by episode where one of the policy and BC succeeded and
-the other did not, how often the OT return is higher for the one that succeeded
-(:func:`sides_with_success`); :func:`rank_correlation`, the Spearman correlation of the OT return
-with the env return over the rollouts.
+the other did not, how often the OT return is higher for the one that succeeded and by how much
+on average (:func:`sides_with_success`); :func:`rank_correlation`, the Spearman correlation of the
+OT return with the env return over the rollouts.
 """
 
 from __future__ import annotations
@@ -111,29 +111,39 @@ class PolicySummary:
     success: float | None
     ot_return: float
     above_bc: float | None
-    sides_with_success: tuple[int, int] | None = None
+    sides_with_success: tuple[int, int, float] | None = None
 
 
 def sides_with_success(
     scores: list[EpisodeScore], bc: list[EpisodeScore]
-) -> tuple[int, int] | None:
+) -> tuple[int, int, float] | None:
     """Paired by episode (every policy plays the same fixed episodes): of the ``n`` episodes on
     which exactly one of the policy and BC succeeded, the ``k`` on which the successful one has
-    the higher OT return: ``(k, n)``. None without success flags."""
+    the higher OT return, and the mean over the ``n`` of its OT return minus the other's (NaN
+    for ``n = 0``): ``(k, n, margin)``. None without success flags."""
+    if not any(s.success is not None for s in scores):
+        return None
     bc_by_episode = {s.episode: s for s in bc}
-    k = n = 0
+    differences = []
     for s in scores:
         other = bc_by_episode.get(s.episode)
         if other is None or s.success is None or other.success is None:
             continue
         if s.success == other.success:
             continue
-        n += 1
         winner, loser = (s, other) if s.success > other.success else (other, s)
-        k += winner.ot_return > loser.ot_return
-    if not any(s.success is not None for s in scores):
-        return None
-    return k, n
+        differences.append(winner.ot_return - loser.ot_return)
+    k = sum(d > 0 for d in differences)
+    margin = float(np.mean(differences)) if differences else float("nan")
+    return k, len(differences), margin
+
+
+def format_sides(sides: tuple[int, int, float] | None) -> str:
+    """``k of n (+margin)``; blank for None."""
+    if sides is None:
+        return ""
+    k, n, margin = sides
+    return f"{k} of {n}" + (f" ({margin:+.3f})" if n else "")
 
 
 def summarize(scores: list[EpisodeScore]) -> list[PolicySummary]:
@@ -169,13 +179,13 @@ def summary_table(scores: list[EpisodeScore]) -> str:
     """The printed report: a markdown table of :func:`summarize` and the rank correlation."""
     lines = [
         "| policy | episodes | env return | success | OT return | P(OT return > bc's) "
-        "| OT sides with success, vs bc |",
+        "| OT sides with success, vs bc (mean margin) |",
         "|---|---|---|---|---|---|---|",
     ]
     for r in summarize(scores):
         success = "" if r.success is None else f"{r.success:.2f}"
         above = "" if r.above_bc is None else f"{r.above_bc:.2f}"
-        sides = "" if r.sides_with_success is None else "{} of {}".format(*r.sides_with_success)
+        sides = format_sides(r.sides_with_success)
         lines.append(
             f"| {r.policy} | {r.episodes} | {r.env_return:.2f} | {success} | "
             f"{r.ot_return:.3f} | {above} | {sides} |"
