@@ -29,11 +29,13 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from rot import paths  # noqa: E402
 from rot.training.reward_check import (  # noqa: E402
     EpisodeScore,
     format_sides,
     rank_correlation,
     read,
+    score_of,
     sides_with_success,
     superiority,
 )
@@ -85,15 +87,7 @@ def read_episodes(path: Path) -> dict[tuple[str, int], list[EpisodeScore]]:
     groups: dict[tuple[str, int], list[EpisodeScore]] = {}
     with open(path) as f:
         for r in csv.DictReader(f):
-            score = EpisodeScore(
-                policy=r["policy"],
-                episode=int(r["episode"]),
-                env_return=float(r["env_return"]),
-                success=None if r["success"] == "" else float(r["success"]),
-                ot_return=float(r["ot_return"]),
-                demo=int(r["demo"]),
-            )
-            groups.setdefault((r["task"], int(r["seed"])), []).append(score)
+            groups.setdefault((r["task"], int(r["seed"])), []).append(score_of(r))
     return groups
 
 
@@ -109,8 +103,45 @@ def write_episodes(path: Path, groups: dict[tuple[str, int], list[EpisodeScore]]
                             s.ot_return, s.demo])  # fmt: skip
 
 
+SPLIT_HEADER = (
+    "| task | seed | BC: successes, failures | P(OT: a BC success > a BC failure) "
+    "| mean OT: BC's successes | BC's failures | the expert's "
+    "| expert minus BC where only the expert succeeds, / std of BC's OT |\n"
+    "|---|---|---|---|---|---|---|---|"
+)
+
+
+def split_row(task: str, seed: int, scores: list[EpisodeScore]) -> str:
+    """BC's own successes against its failures, and the expert against both: whether the reward
+    pays success, or resembling the demo (BC's successes may be the variations nearest it)."""
+    bc = [s for s in scores if s.policy == "bc"]
+    wins = np.array([s.ot_return for s in bc if s.success == 1.0])
+    losses = np.array([s.ot_return for s in bc if s.success == 0.0])
+    expert = np.array([s.ot_return for s in scores if s.policy == "expert"])
+
+    def mean(x: np.ndarray) -> str:
+        return f"{x.mean():.3f}" if len(x) else ""
+
+    p = f"{superiority(wins, losses):.2f}" if len(wins) and len(losses) else ""
+    by_episode = {s.episode: s for s in bc}
+    gaps = [
+        s.ot_return - by_episode[s.episode].ot_return
+        for s in scores
+        if s.policy == "expert" and s.success == 1.0 and by_episode[s.episode].success == 0.0
+    ]
+    spread = float(np.std([s.ot_return for s in bc]))
+    gap = f"{np.mean(gaps) / spread:+.2f} ({len(gaps)})" if gaps and spread > 0 else ""
+    return (
+        f"| {task} | {seed} | {len(wins)}, {len(losses)} | {p} | {mean(wins)} | {mean(losses)} "
+        f"| {mean(expert)} | {gap} |"
+    )
+
+
 def table(groups: dict[tuple[str, int], list[EpisodeScore]]) -> str:
-    return "\n".join([HEADER, *(table_row(t, seed, g) for (t, seed), g in groups.items())])
+    """The table of the module docstring, then BC's successes against its failures."""
+    rows = [table_row(t, seed, g) for (t, seed), g in groups.items()]
+    split = [split_row(t, seed, g) for (t, seed), g in groups.items()]
+    return "\n".join([HEADER, *rows, "", SPLIT_HEADER, *split])
 
 
 def main() -> None:
@@ -138,9 +169,13 @@ def main() -> None:
             run_dir = args.out / f"{task}_s{seed}"
             result = run_dir / "reward_check.csv"
             keys = [f"suite={args.suite}", f"task={task}", f"seed={seed}", *args.overrides]
+            obs_type = next(
+                (k.split("=", 1)[1] for k in args.overrides if k.startswith("obs_type=")),
+                "features",
+            )
             if not result.is_file() and not args.table_only:
                 run_dir.mkdir(parents=True, exist_ok=True)
-                bc = weights / f"{args.suite}_features" / task / f"seed{seed}" / "bc.pt"
+                bc = paths.bc_checkpoint_path(weights, args.suite, task, obs_type, seed)
                 if not bc.is_file():
                     _run(
                         "pretrain_bc.py",

@@ -247,6 +247,10 @@ def test_the_benchmarks_table_row_by_hand(tmp_path):
     groups = reward_checks.read_episodes(path)
     assert list(groups) == [("t", 3), ("u", 1)] and groups[("t", 3)] == scores
     assert reward_checks.table(groups).splitlines()[2] == row
+    # BC's success (-1.0) above its failure (-2.0): P 1; the expert's paired gain on episode 0,
+    # 1.5, over the std of BC's OT returns, 0.5: +3.00
+    split = reward_checks.split_row("t", 3, scores)
+    assert split == "| t | 3 | 1, 1 | 1.00 | -1.000 | -2.000 | -0.500 | +3.00 (1) |"
 
 
 def test_pixels_end_to_end(tmp_path):

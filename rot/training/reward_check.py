@@ -15,7 +15,8 @@ The policies:
 - ``random``: uniform actions in [-1, 1];
 - ``expert``: the suite's scripted expert, where the env has one;
 - ``demos``: each of the run's demos scored against the others (leave-one-out), with 2 demos or
-  more: a new expert episode the reward has not seen.
+  more: an expert episode that is not among the demos it is scored against (BC was trained on
+  it). With ``top_k`` = N it averages the N-1 others.
 
 The OT return is unscaled (transitions 1..T; the scale is one positive number for a whole run, so
 it changes no order). :func:`summarize` gives each policy's means, ``P(OT return > bc's)`` over
@@ -37,7 +38,7 @@ import torch
 from omegaconf import DictConfig
 
 from rot.config_check import check_config
-from rot.data.episode import Episode, EpisodeBuilder
+from rot.data.episode import Episode, EpisodeBuilder, succeeded
 from rot.envs import Env
 from rot.envs.base import TimeStep
 from rot.errors import ConfigError
@@ -103,7 +104,8 @@ def rank_correlation(x: np.ndarray, y: np.ndarray) -> float:
 @dataclass(frozen=True)
 class PolicySummary:
     """A policy's episodes: how many, mean env return, success rate (None: no success flag),
-    mean OT return and ``P(OT return > bc's)`` (None for ``bc`` itself)."""
+    mean OT return, ``P(OT return > bc's)`` (None for ``bc`` itself) and, paired with BC's
+    episodes, :func:`sides_with_success` (None for ``bc``, the demos and suites without success)."""
 
     policy: str
     episodes: int
@@ -261,11 +263,11 @@ def check_reward(cfg: DictConfig, out_dir: str | Path) -> list[EpisodeScore]:
             ).astype(np.float32),
             "random": lambda ts: rng.uniform(-1.0, 1.0, env.action_shape).astype(np.float32),
         }
-        if _has_expert(env):
+        episodes_rng = env.suite_env.get_rng_state()  # the run's eval episodes, from the first
+        if _has_expert(env):  # (its probe reset draws an episode: the state is restored below)
             policies["expert"] = lambda ts: env.suite_env.expert_action()
         has_success = bool(cfg.suite.get("has_success", True))
         at_end = bool(cfg.suite.get("success_at_end", False))
-        episodes_rng = env.suite_env.get_rng_state()
         scores: list[EpisodeScore] = []
         with torch.no_grad():
             for name, act in policies.items():
@@ -285,8 +287,7 @@ def check_reward(cfg: DictConfig, out_dir: str | Path) -> list[EpisodeScore]:
                 for i in range(len(demo_features)):
                     per_demo = rewarder.demo_rewards(demo_features[i])
                     ot_return, demo = closest_return(per_demo, top_k, exclude=i)
-                    flags = demos.successes[i]
-                    success = float(flags[-1] if at_end else flags.any()) if has_success else None
+                    success = float(succeeded(demos.successes[i], at_end)) if has_success else None
                     scores.append(
                         EpisodeScore(
                             "demos", i, float(demos.rewards[i].sum()), success, ot_return, demo
@@ -309,17 +310,19 @@ def write(scores: list[EpisodeScore], out_dir: Path) -> None:
     (out_dir / "reward_check.md").write_text(summary_table(scores) + "\n")
 
 
+def score_of(row: dict[str, str]) -> EpisodeScore:
+    """One row of a ``reward_check.csv`` (:func:`write`) as an :class:`EpisodeScore`."""
+    return EpisodeScore(
+        policy=row["policy"],
+        episode=int(row["episode"]),
+        env_return=float(row["env_return"]),
+        success=None if row["success"] == "" else float(row["success"]),
+        ot_return=float(row["ot_return"]),
+        demo=int(row["demo"]),
+    )
+
+
 def read(path: str | Path) -> list[EpisodeScore]:
     """A ``reward_check.csv`` (:func:`write`) back as :class:`EpisodeScore` rows."""
     with open(path) as f:
-        return [
-            EpisodeScore(
-                policy=r["policy"],
-                episode=int(r["episode"]),
-                env_return=float(r["env_return"]),
-                success=None if r["success"] == "" else float(r["success"]),
-                ot_return=float(r["ot_return"]),
-                demo=int(r["demo"]),
-            )
-            for r in csv.DictReader(f)
-        ]
+        return [score_of(r) for r in csv.DictReader(f)]
