@@ -254,7 +254,7 @@ def test_the_benchmarks_table_row_by_hand(tmp_path):
 
 
 def test_pixels_end_to_end(tmp_path):
-    # the episodes' frames are stacked and encoded as the run's rewarder reads them
+    # the pixel path runs: every policy's frames are recorded, stacked and scored (finite)
     from tiny import SMALL_PIXELS
 
     keys = [*REACHER, "num_demos=2", *SMALL_PIXELS, f"weights_dir={tmp_path}"]

@@ -10,7 +10,8 @@ BC checkpoint's target features, against the closest demo (the ``top_k`` closest
 
 The policies:
 
-- ``bc``: the BC policy's mean action (ROT's frame-0 policy);
+- ``bc``: the agent's eval action after loading BC, ROT's frame-0 policy (BC's mean action; with
+  a residual or IBRL's selection, what they make of it);
 - ``bc_noise``: BC's mean plus Gaussian noise of std ``check_noise``, clipped to [-1, 1];
 - ``random``: uniform actions in [-1, 1];
 - ``expert``: the suite's scripted expert, where the env has one;
