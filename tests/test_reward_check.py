@@ -262,3 +262,15 @@ def test_pixels_end_to_end(tmp_path):
     scores = check_reward(_compose("check_reward", [*keys, "check_episodes=1"]), tmp_path / "c")
     assert [s.policy for s in scores] == ["bc", "bc_noise", "random", "expert", "demos", "demos"]
     assert all(np.isfinite(s.ot_return) for s in scores)
+
+
+def test_the_same_seed_gives_the_same_scores(reacher_bc, tmp_path):
+    # BC's acts, the noise, the random actions and the episodes all come from the run's seed
+    keys = [*REACHER, f"weights_dir={reacher_bc}", "check_episodes=2"]
+    first = check_reward(_compose("check_reward", keys), tmp_path / "a")
+    again = check_reward(_compose("check_reward", keys), tmp_path / "b")
+    assert first == again
+    other = check_reward(_compose("check_reward", [*keys, "check_noise=0.9"]), tmp_path / "c")
+    noisy = [s.ot_return for s in other if s.policy == "bc_noise"]
+    assert noisy != [s.ot_return for s in first if s.policy == "bc_noise"]  # the key is read
+    assert [s for s in other if s.policy == "bc"] == [s for s in first if s.policy == "bc"]
