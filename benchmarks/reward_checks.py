@@ -38,6 +38,7 @@ from rot.training.reward_check import (  # noqa: E402
     score_of,
     sides_with_success,
     superiority,
+    write_csv,
 )
 
 
@@ -93,14 +94,9 @@ def read_episodes(path: Path) -> dict[tuple[str, int], list[EpisodeScore]]:
 
 def write_episodes(path: Path, groups: dict[tuple[str, int], list[EpisodeScore]]) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
-    with open(path, "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(["task", "seed", *EpisodeScore.__dataclass_fields__])
-        for (task, seed), scores in groups.items():
-            for s in scores:
-                success = "" if s.success is None else s.success
-                w.writerow([task, seed, s.policy, s.episode, s.env_return, success,
-                            s.ot_return, s.demo])  # fmt: skip
+    write_csv(
+        path, [({"task": task, "seed": seed}, scores) for (task, seed), scores in groups.items()]
+    )
 
 
 SPLIT_HEADER = (

@@ -274,3 +274,31 @@ def test_the_same_seed_gives_the_same_scores(reacher_bc, tmp_path):
     noisy = [s.ot_return for s in other if s.policy == "bc_noise"]
     assert noisy != [s.ot_return for s in first if s.policy == "bc_noise"]  # the key is read
     assert [s for s in other if s.policy == "bc"] == [s for s in first if s.policy == "bc"]
+
+
+def test_the_episodes_are_the_runs_first_eval_episodes(reacher_bc, tmp_path, monkeypatch):
+    # the check plays the eval episodes a train_rot run with these keys evaluates on, from its
+    # first: the Trainer's fixed eval episodes (not shifted by the expert probe's reset)
+    from rot.training import reward_check
+    from rot.training.trainer import Trainer
+
+    starts = []
+
+    def recorded(env, act):
+        episode = play(env, act)
+        starts.append(episode.features[0])
+        return episode
+
+    play = reward_check.play
+    monkeypatch.setattr(reward_check, "play", recorded)
+    keys = [*REACHER, f"weights_dir={reacher_bc}"]
+    check_reward(_compose("check_reward", [*keys, "check_episodes=3"]), tmp_path / "check")
+    trainer = Trainer(_compose("train_rot", keys), tmp_path / "run")
+    try:
+        env = trainer.eval_env
+        env.suite_env.set_rng_state(trainer._eval_rng)  # what every eval of the run restores
+        runs = [env.reset().features for _ in range(3)]
+    finally:
+        trainer.close()
+    for i in range(3):
+        np.testing.assert_array_equal(starts[i], runs[i])

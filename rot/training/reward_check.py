@@ -300,14 +300,21 @@ def check_reward(cfg: DictConfig, out_dir: str | Path) -> list[EpisodeScore]:
     return scores
 
 
+def write_csv(path: Path, groups: list[tuple[dict[str, object], list[EpisodeScore]]]) -> None:
+    """One row per episode: each group's leading columns (say ``task`` and ``seed``; the same
+    names in every group), then the :class:`EpisodeScore` fields (``success`` empty for None)."""
+    leading = list(groups[0][0]) if groups else []
+    with open(path, "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=[*leading, *EpisodeScore.__dataclass_fields__])
+        writer.writeheader()
+        for columns, scores in groups:
+            writer.writerows({**columns, **asdict(score)} for score in scores)
+
+
 def write(scores: list[EpisodeScore], out_dir: Path) -> None:
     """``reward_check.csv`` (one row per episode) and ``reward_check.md`` (the summary)."""
     out_dir.mkdir(parents=True, exist_ok=True)
-    with open(out_dir / "reward_check.csv", "w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=list(EpisodeScore.__dataclass_fields__))
-        writer.writeheader()
-        for score in scores:
-            writer.writerow(asdict(score))
+    write_csv(out_dir / "reward_check.csv", [({}, scores)])
     (out_dir / "reward_check.md").write_text(summary_table(scores) + "\n")
 
 
