@@ -7,7 +7,8 @@ start prefer the expert's episodes to BC's, task by task?
     python benchmarks/reward_checks.py --from benchmarks/results/reward_checks/episodes.csv
 
 Each (task, seed) pretrains its BC checkpoint where it is missing (``<out>/weights``, the run's
-BC keys) and runs the check into ``<out>/<task>_s<seed>/``. A finished check (its
+BC keys; ``--weights`` names another folder, to check the same BC starts again) and runs the
+check into ``<out>/<task>_s<seed>/``. A finished check (its
 ``reward_check.csv``) is not run again, so a killed sweep resumes. The table: per task and seed,
 the success rates of BC and of the scripted expert, ``P(OT return > BC's)`` for the expert,
 noisy BC and random actions, on how many of the episodes where exactly one of the expert and BC
@@ -146,6 +147,7 @@ def main() -> None:
     p.add_argument("--tasks", help="comma-separated task names")
     p.add_argument("--seeds", default="1", help="comma-separated seeds")
     p.add_argument("--out", type=Path, default=ROOT / "runs" / "bench" / "reward_checks")
+    p.add_argument("--weights", type=Path, help="the BC checkpoints (default: <out>/weights)")
     p.add_argument("--table-only", action="store_true", help="only the table of finished checks")
     p.add_argument("--episodes-csv", type=Path, help="write every scored episode here")
     p.add_argument("--from", dest="source", type=Path, help="the table of an --episodes-csv file")
@@ -158,7 +160,7 @@ def main() -> None:
         p.error("--suite and --tasks are needed (or --from a file)")
     tasks = [t for t in args.tasks.split(",") if t]
     seeds = [int(s) for s in args.seeds.split(",") if s]
-    weights = args.out / "weights"
+    weights = args.weights or args.out / "weights"
     groups: dict[tuple[str, int], list[EpisodeScore]] = {}
     for task in tasks:
         for seed in seeds:

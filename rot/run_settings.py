@@ -24,6 +24,7 @@ from omegaconf import MISSING
 
 from rot.envs.base import OBS_TYPES
 from rot.settings import (
+    Names,
     Number,
     OneOf,
     Pattern,
@@ -216,6 +217,10 @@ class TrainSettings(RunSettings):
         check_at_most(self, "critic_warmup_frames", "num_seed_frames")
 
 
+CHECK_POLICIES = ("bc", "bc_noise", "random", "expert", "demo_replay", "demos")
+"""``scripts/check_reward.py``'s policies (``bc``, the reference of every comparison, first)."""
+
+
 @dataclass
 class RewardCheckSettings(TrainSettings):
     """``scripts/check_reward.py``: a run's reward at its start, on a few policies' episodes."""
@@ -225,6 +230,12 @@ class RewardCheckSettings(TrainSettings):
     )
     check_noise: float = setting(
         0.3, "the bc_noise policy: the std of the Gaussian added to BC's mean action", positive()
+    )
+    check_policies: tuple[str, ...] = setting(
+        CHECK_POLICIES,
+        "the policies to play and score (rot/training/reward_check.py); expert and demos only "
+        "where the suite and demos allow",
+        Names(CHECK_POLICIES, required=("bc",)),
     )
 
 

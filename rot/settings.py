@@ -2,7 +2,7 @@
 
 A component's settings are one dataclass (``rot/agents/settings.py``: the agent's); each field is
 made by :func:`setting` with its default, a one-line doc and a rule (:class:`Number`,
-:class:`OneOf`, :class:`Pattern`, :class:`Schedule`). :func:`check` raises one
+:class:`OneOf`, :class:`Names`, :class:`Pattern`, :class:`Schedule`). :func:`check` raises one
 :class:`~rot.errors.ConfigError` in the project's one format, ``agent.lr must be a number > 0, got
 nan``, and :func:`rules` gives the fields' rules to :mod:`rot.config_check`, which checks a whole
 run config before anything is built.
@@ -13,6 +13,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import re
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any, ClassVar, TypeVar
 
@@ -64,6 +65,26 @@ class OneOf:
 
 
 @dataclass(frozen=True)
+class Names:
+    """A non-empty list of distinct names, each one of ``choices``, that includes ``required``."""
+
+    choices: tuple[str, ...]
+    required: tuple[str, ...] = ()
+
+    def problem(self, value) -> str | None:
+        shown = f"a list of distinct names from {list(self.choices)}"
+        if self.required:
+            shown += f" that includes {list(self.required)}"
+        if isinstance(value, str) or not isinstance(value, Sequence) or not value:
+            return shown
+        names = list(value)
+        unknown = [n for n in names if n not in self.choices]
+        if unknown or len(set(names)) < len(names) or not set(self.required) <= set(names):
+            return shown
+        return None
+
+
+@dataclass(frozen=True)
 class Pattern:
     """A string matching ``regex`` (``shown`` is what the error says it must be)."""
 
@@ -91,7 +112,7 @@ class Schedule:
         return None
 
 
-Rule = Number | OneOf | Pattern | Schedule  # what a value must be: .problem(value)
+Rule = Number | OneOf | Names | Pattern | Schedule  # what a value must be: .problem(value)
 
 
 def integer(low: float = -math.inf, nullable: bool = False) -> Number:

@@ -397,3 +397,20 @@ def test_the_key_reference_is_generated_from_the_settings_classes():
     train = text.split("### train_rot and train_expert")[1].split("###")[0]
     assert "| `num_eval_episodes` | `50` |" in train and "| `seed` |" not in train
     assert keys.describe(None) == "" and keys.describe(keys.OneOf((True, False))) == "true or false"
+    names = keys.Names(("a", "b", "c"), required=("a",))
+    assert keys.describe(names) == "a list of distinct names from a, b, c, with a"
+    assert "| `check_policies` | `[bc, bc_noise, random, expert, demo_replay, demos]` |" in text
+
+
+def test_a_list_of_names_by_hand():
+    from omegaconf import ListConfig
+
+    from rot.settings import Names
+
+    rule = Names(("a", "b", "c"), required=("a",))
+    for ok in (["a"], ("c", "a"), ListConfig(["a", "b", "c"])):
+        assert rule.problem(ok) is None, ok
+    for bad in ([], ["b"], ["a", "a"], ["a", "d"], "a", None, 1):
+        assert rule.problem(bad) == (
+            "a list of distinct names from ['a', 'b', 'c'] that includes ['a']"
+        ), bad

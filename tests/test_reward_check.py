@@ -10,13 +10,17 @@ from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 from tiny import TINY, feature_episode
 
+from rot import paths
 from rot.config_check import check_config
+from rot.envs.base import TimeStep
 from rot.errors import ConfigError
 from rot.obs_spec import ObsSpec
 from rot.rewarders import OTRewarder
 from rot.rewarders.base import RewarderContext
+from rot.run_settings import CHECK_POLICIES
 from rot.training.bc import pretrain_bc
 from rot.training.reward_check import (
+    DemoReplay,
     EpisodeScore,
     check_reward,
     closest_return,
@@ -139,6 +143,7 @@ def test_the_config_is_train_rots_with_the_check_keys():
         run = OmegaConf.to_container(_compose("train_rot", overrides), resolve=True)
         check = OmegaConf.to_container(_compose("check_reward", overrides), resolve=True)
         assert check.pop("check_episodes") == 20 and check.pop("check_noise") == 0.3
+        assert tuple(check.pop("check_policies")) == CHECK_POLICIES
         assert check == run
     check_config(_compose("check_reward", []), "check_reward")
     for override, match in [
@@ -173,12 +178,13 @@ def test_end_to_end_on_reacher(reacher_bc, tmp_path, monkeypatch):
     monkeypatch.setattr(reward_check, "play", recorded)
     cfg = _compose("check_reward", [*REACHER, f"weights_dir={reacher_bc}", "check_episodes=2"])
     scores = check_reward(cfg, tmp_path)
-    # every policy on the same fixed episodes: bc's two starts, again for each of the 4 policies
-    assert len(starts) == 8 and not np.array_equal(starts[0], starts[1])
-    for i in range(2, 8):
+    # every policy on the same fixed episodes: bc's two starts, again for each of the 5 policies
+    assert len(starts) == 10 and not np.array_equal(starts[0], starts[1])
+    for i in range(2, 10):
         np.testing.assert_array_equal(starts[i], starts[i % 2])
     counts = {p: sum(s.policy == p for s in scores) for p in {s.policy for s in scores}}
-    assert counts == {"bc": 2, "bc_noise": 2, "random": 2, "expert": 2, "demos": 3}
+    assert counts == {"bc": 2, "bc_noise": 2, "random": 2, "expert": 2, "demo_replay": 2,
+                      "demos": 3}  # fmt: skip
     assert all(s.success is None for s in scores)
     assert all(np.isfinite(s.ot_return) and s.ot_return < 0 for s in scores)  # costs >= 0
     assert all(s.demo != s.episode for s in scores if s.policy == "demos")  # left out
@@ -202,6 +208,9 @@ def test_refuses_what_it_cannot_score(reacher_bc, tmp_path):
         check_reward(_compose("check_reward", [*base, "load_bc=false"]), tmp_path)
     with pytest.raises(ConfigError, match="trajectory-matching rewards"):
         check_reward(_compose("check_reward", [*base, "rewarder=dac"]), tmp_path)
+    for bad in ("[random]", "[bc,bc]", "[bc,replay]"):  # bc is every comparison's reference
+        with pytest.raises(ConfigError, match="^check_policies must be a list of distinct names"):
+            check_reward(_compose("check_reward", [*base, f"check_policies={bad}"]), tmp_path)
     assert not (tmp_path / "reward_check.csv").exists()
 
 
@@ -260,7 +269,7 @@ def test_pixels_end_to_end(tmp_path):
     keys = [*REACHER, "num_demos=2", *SMALL_PIXELS, f"weights_dir={tmp_path}"]
     pretrain_bc(_compose("pretrain_bc", [*keys, "bc_steps=5", "eval_every_steps=5"]), tmp_path)
     scores = check_reward(_compose("check_reward", [*keys, "check_episodes=1"]), tmp_path / "c")
-    assert [s.policy for s in scores] == ["bc", "bc_noise", "random", "expert", "demos", "demos"]
+    assert [s.policy for s in scores] == [*CHECK_POLICIES[:-1], "demos", "demos"]
     assert all(np.isfinite(s.ot_return) for s in scores)
 
 
@@ -302,3 +311,45 @@ def test_the_episodes_are_the_runs_first_eval_episodes(reacher_bc, tmp_path, mon
         trainer.close()
     for i in range(3):
         np.testing.assert_array_equal(starts[i], runs[i])
+
+
+def test_demo_replay_plays_the_demos_actions_open_loop():
+    actions = np.arange(2 * 3 * 2, dtype=np.float32).reshape(2, 3, 2)  # 2 demos of 3 steps
+    replay = DemoReplay(actions)
+
+    def step(first: bool) -> TimeStep:
+        return TimeStep(np.zeros(1), np.zeros(1), None, 0.0, False, first, False)
+
+    played = [replay(step(t == 0)) for t in range(4)]  # episode 0, one step past demo 0's end
+    played += [replay(step(t == 0)) for t in range(2)]  # episode 1: demo 1
+    played += [replay(step(t == 0)) for t in range(1)]  # episode 2: demo 0 again
+    expected = [actions[0, 0], actions[0, 1], actions[0, 2], actions[0, 2], actions[1, 0],
+                actions[1, 1], actions[0, 0]]  # fmt: skip
+    np.testing.assert_array_equal(np.stack(played), np.stack(expected))
+
+
+def test_only_the_chosen_policies_and_the_replay_on_reacher(reacher_bc, tmp_path, monkeypatch):
+    from rot.data.demos import load_demos
+    from rot.training import reward_check
+
+    played = []
+
+    def recorded(env, act):
+        episode = play(env, act)
+        played.append(episode)
+        return episode
+
+    play = reward_check.play
+    monkeypatch.setattr(reward_check, "play", recorded)
+    keys = [*REACHER, f"weights_dir={reacher_bc}", "check_episodes=4",
+            "check_policies=[bc,demo_replay]"]  # fmt: skip
+    cfg = _compose("check_reward", keys)
+    scores = check_reward(cfg, tmp_path)
+    assert [s.policy for s in scores] == ["bc"] * 4 + ["demo_replay"] * 4
+    demos = load_demos(paths.demo_file(cfg), num_demos=3)
+    for k, episode in enumerate(played[4:]):  # episode k replays demo k mod 3, all its steps
+        assert len(episode) == demos.actions.shape[1]
+        np.testing.assert_array_equal(episode.actions, demos.actions[k % 3])
+    first = check_reward(_compose("check_reward", keys[:-1]), tmp_path / "all")
+    # bc and the replay score the same whatever else is played (neither draws random numbers)
+    assert [s for s in first if s.policy in ("bc", "demo_replay")] == scores

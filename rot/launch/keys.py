@@ -13,7 +13,7 @@ import dataclasses
 import sys
 from typing import Any
 
-from rot.settings import Number, OneOf, Pattern, Schedule
+from rot.settings import Names, Number, OneOf, Pattern, Schedule
 
 
 def describe(rule: Any) -> str:
@@ -27,6 +27,9 @@ def describe(rule: Any) -> str:
     if isinstance(rule, OneOf):
         choices = ", ".join(_value(c) for c in rule.choices)
         return f"one of {choices}" + (" or null" if rule.nullable else "")
+    if isinstance(rule, Names):
+        names = f"a list of distinct names from {', '.join(rule.choices)}"
+        return names + (f", with {', '.join(rule.required)}" if rule.required else "")
     if isinstance(rule, Pattern):
         return rule.shown
     if isinstance(rule, Schedule):
@@ -44,6 +47,8 @@ def _value(value: Any) -> str:
         return str(value).lower()
     if dataclasses.is_dataclass(value) and not isinstance(value, type):
         return ", ".join(f"{k}: {_value(v)}" for k, v in dataclasses.asdict(value).items())
+    if isinstance(value, (tuple, list)):
+        return "[" + ", ".join(_value(v) for v in value) + "]"
     if isinstance(value, dict):
         return "{" + ", ".join(f"{k}: {_value(v)}" for k, v in value.items()) + "}"
     return str(value)

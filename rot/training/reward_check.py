@@ -15,6 +15,9 @@ The policies:
 - ``bc_noise``: BC's mean plus Gaussian noise of std ``check_noise``, clipped to [-1, 1];
 - ``random``: uniform actions in [-1, 1];
 - ``expert``: the suite's scripted expert, where the env has one;
+- ``demo_replay``: the demos' recorded actions played open loop (eval episode k plays demo k mod
+  N's, holding its last action past its end): what copying the demos' motion, blind to where
+  this episode's objects are, is paid;
 - ``demos``: each of the run's demos scored against the others (leave-one-out), with 2 demos or
   more: an expert episode that is not among the demos it is scored against (BC was trained on
   it). With ``top_k`` = N it averages the N-1 others.
@@ -24,7 +27,8 @@ it changes no order). :func:`summarize` gives each policy's means, ``P(OT return
 all pairs of their episodes, and, episode by episode where one of the policy and BC succeeded and
 the other did not, how often the OT return is higher for the one that succeeded and by how much
 on average (:func:`sides_with_success`); :func:`rank_correlation`, the Spearman correlation of the
-OT return with the env return over the rollouts.
+OT return with the env return over the rollouts. ``check_policies`` picks the policies
+(``bc`` always: every comparison is against it).
 """
 
 from __future__ import annotations
@@ -217,6 +221,23 @@ def play(env: Env, act: Callable[[TimeStep], np.ndarray]) -> Episode:
     return builder.build()
 
 
+class DemoReplay:
+    """Open-loop playback of recorded actions ``(N, T, A)``: episode k (counted by its first time
+    step) plays demo k mod N's actions in order, then repeats its last one."""
+
+    def __init__(self, actions: np.ndarray) -> None:
+        self.actions = np.asarray(actions, dtype=np.float32)
+        self.episode, self.t = -1, 0
+
+    def __call__(self, ts: TimeStep) -> np.ndarray:
+        if ts.first:
+            self.episode, self.t = self.episode + 1, 0
+        demo = self.actions[self.episode % len(self.actions)]
+        action = demo[min(self.t, len(demo) - 1)]
+        self.t += 1
+        return action
+
+
 def _has_expert(env: Env) -> bool:
     env.reset()
     try:
@@ -257,6 +278,7 @@ def check_reward(cfg: DictConfig, out_dir: str | Path) -> list[EpisodeScore]:
         def bc(ts: TimeStep) -> np.ndarray:
             return agent.act(ts.observation, 0, eval_mode=True)
 
+        wanted = set(s.check_policies)
         policies: dict[str, Callable[[TimeStep], np.ndarray]] = {
             "bc": bc,
             "bc_noise": lambda ts: np.clip(
@@ -265,8 +287,10 @@ def check_reward(cfg: DictConfig, out_dir: str | Path) -> list[EpisodeScore]:
             "random": lambda ts: rng.uniform(-1.0, 1.0, env.action_shape).astype(np.float32),
         }
         episodes_rng = env.suite_env.get_rng_state()  # the run's eval episodes, from the first
-        if _has_expert(env):  # (its probe reset draws an episode: the state is restored below)
-            policies["expert"] = lambda ts: env.suite_env.expert_action()
+        if "expert" in wanted and _has_expert(env):  # (its probe reset draws an episode: the
+            policies["expert"] = lambda ts: env.suite_env.expert_action()  # state is restored)
+        policies["demo_replay"] = DemoReplay(demos.actions)
+        policies = {name: act for name, act in policies.items() if name in wanted}
         has_success = bool(cfg.suite.get("has_success", True))
         at_end = bool(cfg.suite.get("success_at_end", False))
         scores: list[EpisodeScore] = []
@@ -284,7 +308,7 @@ def check_reward(cfg: DictConfig, out_dir: str | Path) -> list[EpisodeScore]:
                         )
                     )
             demo_features = rewarder.demo_features()
-            if len(demo_features) >= 2:
+            if "demos" in wanted and len(demo_features) >= 2:
                 for i in range(len(demo_features)):
                     per_demo = rewarder.demo_rewards(demo_features[i])
                     ot_return, demo = closest_return(per_demo, top_k, exclude=i)
