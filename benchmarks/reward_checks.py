@@ -5,16 +5,19 @@ start prefer the expert's episodes to BC's, task by task?
         --out runs/bench/reward_checks -- num_demos=1 agent.hidden_dim=256 device=cpu
     python benchmarks/reward_checks.py ... --table-only    # the table from the finished checks
     python benchmarks/reward_checks.py --from benchmarks/results/reward_checks/episodes.csv
+    python benchmarks/reward_checks.py --from episodes.csv --add replay.csv --episodes-csv all.csv
 
 Each (task, seed) pretrains its BC checkpoint where it is missing (``<out>/weights``, the run's
 BC keys; ``--weights`` names another folder, to check the same BC starts again) and runs the
-check into ``<out>/<task>_s<seed>/``. A finished check (its
-``reward_check.csv``) is not run again, so a killed sweep resumes. The table: per task and seed,
-the success rates of BC and of the scripted expert, ``P(OT return > BC's)`` for the expert,
-noisy BC and random actions, on how many of the episodes where exactly one of the expert and BC
+check into ``<out>/<task>_s<seed>/``. A finished check (its ``reward_check.csv``) is not run
+again, so a killed sweep resumes. The table: per task and seed, the success rates of BC, the
+scripted expert and the demo replay, ``P(OT return > BC's)`` for the expert, noisy BC, random
+actions and the demo replay, on how many of the episodes where exactly one of the expert and BC
 succeeded the OT return is higher for that one (and the mean margin), and the Spearman
-correlation of OT return with env return over the rollouts. ``--episodes-csv`` writes every
-scored episode, with its task and seed, to one file.
+correlation of OT return with env return over the rollouts (:data:`SPEARMAN_OVER`).
+``--episodes-csv`` writes every scored episode, with its task and seed, to one file; ``--add``
+merges into it the checks of a policy run later (``check_policies=[bc,<policy>]``) on the same BC
+starts, and refuses them unless their ``bc`` rows are the same.
 """
 
 from __future__ import annotations
@@ -51,6 +54,11 @@ def _run(script: str, overrides: list[str], log: Path) -> None:
         raise SystemExit(f"{script} failed (exit {proc.returncode}); see {log}")
 
 
+SPEARMAN_OVER = ("bc", "bc_noise", "random", "expert")
+"""The policies whose rollouts the Spearman column ranks (the replay, added later, is not one:
+the column stays what it was)."""
+
+
 def table_row(task: str, seed: int, scores: list[EpisodeScore]) -> str:
     """One markdown row of the table (module docstring); blank where a policy is absent."""
 
@@ -59,17 +67,17 @@ def table_row(task: str, seed: int, scores: list[EpisodeScore]) -> str:
 
     bc = of("bc", "ot_return")
     cells = []
-    for policy in ("bc", "expert"):
+    for policy in ("bc", "expert", "demo_replay"):
         success = [s.success for s in scores if s.policy == policy and s.success is not None]
         cells.append(f"{np.mean(success):.2f}" if success else "")
-    for policy in ("expert", "bc_noise", "random"):
+    for policy in ("expert", "bc_noise", "random", "demo_replay"):
         other = of(policy, "ot_return")
         cells.append(f"{superiority(other, bc):.2f}" if len(other) and len(bc) else "")
     sides = sides_with_success(
         [s for s in scores if s.policy == "expert"], [s for s in scores if s.policy == "bc"]
     )
     cells.append(format_sides(sides))
-    rollouts = [s for s in scores if s.policy != "demos"]
+    rollouts = [s for s in scores if s.policy in SPEARMAN_OVER]
     rho = rank_correlation(
         np.array([s.ot_return for s in rollouts]), np.array([s.env_return for s in rollouts])
     )
@@ -77,10 +85,11 @@ def table_row(task: str, seed: int, scores: list[EpisodeScore]) -> str:
 
 
 HEADER = (
-    "| task | seed | success: BC | success: expert | P(OT > BC's): expert | noisy BC | random "
+    "| task | seed | success: BC | success: expert | success: demo replay "
+    "| P(OT > BC's): expert | noisy BC | random | demo replay "
     "| expert vs BC where one succeeds: OT sides with success (mean margin) "
     "| Spearman(OT, env return) |\n"
-    "|---|---|---|---|---|---|---|---|---|"
+    "|---|---|---|---|---|---|---|---|---|---|---|"
 )
 
 
@@ -134,6 +143,28 @@ def split_row(task: str, seed: int, scores: list[EpisodeScore]) -> str:
     )
 
 
+def merge(
+    base: dict[tuple[str, int], list[EpisodeScore]],
+    extra: dict[tuple[str, int], list[EpisodeScore]],
+) -> dict[tuple[str, int], list[EpisodeScore]]:
+    """``base`` with ``extra``'s policies that it lacks, per (task, seed) that both hold: the
+    checks of a policy added later, on the same BC starts. The policies both hold must have
+    identical rows (the same checkpoint on the same episodes), else :class:`SystemExit`."""
+    merged = {key: list(scores) for key, scores in base.items()}
+    for key, scores in extra.items():
+        if key not in merged:
+            raise SystemExit(f"{key[0]} seed {key[1]}: in the added file, not in the first")
+        have = {s.policy for s in merged[key]}
+        shared = [s for s in scores if s.policy in have]
+        if shared != [s for s in merged[key] if s.policy in {t.policy for t in shared}]:
+            raise SystemExit(
+                f"{key[0]} seed {key[1]}: the shared policies' episodes differ (another BC "
+                "start or other episodes): the checks do not pair"
+            )
+        merged[key] += [s for s in scores if s.policy not in have]
+    return merged
+
+
 def table(groups: dict[tuple[str, int], list[EpisodeScore]]) -> str:
     """The table of the module docstring, then BC's successes against its failures."""
     rows = [table_row(t, seed, g) for (t, seed), g in groups.items()]
@@ -151,10 +182,16 @@ def main() -> None:
     p.add_argument("--table-only", action="store_true", help="only the table of finished checks")
     p.add_argument("--episodes-csv", type=Path, help="write every scored episode here")
     p.add_argument("--from", dest="source", type=Path, help="the table of an --episodes-csv file")
+    p.add_argument("--add", type=Path, help="with --from: merge this file's added policies")
     p.add_argument("overrides", nargs="*", help="the run's keys (after --)")
     args = p.parse_args()
     if args.source is not None:
-        print(table(read_episodes(args.source)))
+        groups = read_episodes(args.source)
+        if args.add is not None:
+            groups = merge(groups, read_episodes(args.add))
+        print(table(groups))
+        if args.episodes_csv is not None:
+            write_episodes(args.episodes_csv, groups)
         return
     if not args.suite or not args.tasks:
         p.error("--suite and --tasks are needed (or --from a file)")

@@ -249,7 +249,7 @@ def test_the_benchmarks_table_row_by_hand(tmp_path):
     row = reward_checks.table_row("t", 3, scores)
     # the OT returns are the env returns here: a rank correlation of 1
     # episode 0: only the expert succeeds (-0.5 > BC's -2.0, by 1.5), 1 of 1
-    assert row == "| t | 3 | 0.50 | 1.00 | 1.00 |  | 0.38 | 1 of 1 (+1.500) | 1.00 |"
+    assert row == "| t | 3 | 0.50 | 1.00 |  | 1.00 |  | 0.38 |  | 1 of 1 (+1.500) | 1.00 |"
     assert reward_checks.HEADER.splitlines()[0].count("|") == row.count("|")
     path = tmp_path / "episodes.csv"  # the committed file round-trips, and gives the same table
     reward_checks.write_episodes(path, {("t", 3): scores, ("u", 1): scores[:2]})
@@ -353,3 +353,32 @@ def test_only_the_chosen_policies_and_the_replay_on_reacher(reacher_bc, tmp_path
     first = check_reward(_compose("check_reward", keys[:-1]), tmp_path / "all")
     # bc and the replay score the same whatever else is played (neither draws random numbers)
     assert [s for s in first if s.policy in ("bc", "demo_replay")] == scores
+
+
+def test_the_benchmarks_table_merges_a_policy_checked_later():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(
+        "reward_checks", Path(__file__).resolve().parents[1] / "benchmarks" / "reward_checks.py"
+    )
+    reward_checks = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(reward_checks)
+
+    def score(policy, i, ot, success):
+        return EpisodeScore(policy, i, env_return=ot, success=success, ot_return=ot, demo=0)
+
+    bc = [score("bc", 0, -2.0, 0.0), score("bc", 1, -1.0, 1.0)]
+    base = {("t", 3): [*bc, score("random", 0, -3.0, 0.0), score("random", 1, -1.0, 0.0)]}
+    replay = [score("demo_replay", 0, -1.5, 0.0), score("demo_replay", 1, -0.5, 0.0)]
+    merged = reward_checks.merge(base, {("t", 3): [*bc, *replay]})
+    assert merged[("t", 3)] == [*base[("t", 3)], *replay] and len(base[("t", 3)]) == 4
+    # random: P (0 + 0 + 1 + 1/2) / 4; the replay: success 0.00, P (1 + 1 + 0 + 1) / 4 = 0.75;
+    # Spearman still over
+    # bc and random only: -2, -1, -3, -1 against themselves, 1.00
+    row = reward_checks.table_row("t", 3, merged[("t", 3)])
+    assert row == "| t | 3 | 0.50 |  | 0.00 |  |  | 0.38 | 0.75 |  | 1.00 |"
+    other = [score("bc", 0, -2.0, 0.0), score("bc", 1, -1.25, 1.0), *replay]
+    with pytest.raises(SystemExit, match="t seed 3: the shared policies' episodes differ"):
+        reward_checks.merge(base, {("t", 3): other})  # another BC start: unpaired
+    with pytest.raises(SystemExit, match="u seed 1: in the added file"):
+        reward_checks.merge(base, {("u", 1): replay})
