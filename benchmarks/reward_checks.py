@@ -12,8 +12,9 @@ BC keys; ``--weights`` names another folder, to check the same BC starts again) 
 check into ``<out>/<task>_s<seed>/``. A finished check (its ``reward_check.csv``) is not run
 again, so a killed sweep resumes. The table: per task and seed, the success rates of BC, the
 scripted expert and the demo replay, ``P(OT return > BC's)`` for the expert, noisy BC, random
-actions and the demo replay, on how many of the episodes where exactly one of the expert and BC
-succeeded the OT return is higher for that one (and the mean margin), and the Spearman
+actions and the demo replay, on how many of the episodes where exactly one of the expert (then
+the demo replay) and BC succeeded the OT return is higher for that one (and the mean margin),
+and the Spearman
 correlation of OT return with env return over the rollouts (:data:`SPEARMAN_OVER`).
 ``--episodes-csv`` writes every scored episode, with its task and seed, to one file; ``--add``
 merges into it the checks of a policy run later (``check_policies=[bc,<policy>]``) on the same BC
@@ -73,10 +74,11 @@ def table_row(task: str, seed: int, scores: list[EpisodeScore]) -> str:
     for policy in ("expert", "bc_noise", "random", "demo_replay"):
         other = of(policy, "ot_return")
         cells.append(f"{superiority(other, bc):.2f}" if len(other) and len(bc) else "")
-    sides = sides_with_success(
-        [s for s in scores if s.policy == "expert"], [s for s in scores if s.policy == "bc"]
-    )
-    cells.append(format_sides(sides))
+    for policy in ("expert", "demo_replay"):
+        sides = sides_with_success(
+            [s for s in scores if s.policy == policy], [s for s in scores if s.policy == "bc"]
+        )
+        cells.append(format_sides(sides))
     rollouts = [s for s in scores if s.policy in SPEARMAN_OVER]
     rho = rank_correlation(
         np.array([s.ot_return for s in rollouts]), np.array([s.env_return for s in rollouts])
@@ -87,9 +89,9 @@ def table_row(task: str, seed: int, scores: list[EpisodeScore]) -> str:
 HEADER = (
     "| task | seed | success: BC | success: expert | success: demo replay "
     "| P(OT > BC's): expert | noisy BC | random | demo replay "
-    "| expert vs BC where one succeeds: OT sides with success (mean margin) "
+    "| expert vs BC where one succeeds: OT sides with success (mean margin) | demo replay vs BC "
     "| Spearman(OT, env return) |\n"
-    "|---|---|---|---|---|---|---|---|---|---|---|"
+    "|---|---|---|---|---|---|---|---|---|---|---|---|"
 )
 
 

@@ -249,7 +249,7 @@ def test_the_benchmarks_table_row_by_hand(tmp_path):
     row = reward_checks.table_row("t", 3, scores)
     # the OT returns are the env returns here: a rank correlation of 1
     # episode 0: only the expert succeeds (-0.5 > BC's -2.0, by 1.5), 1 of 1
-    assert row == "| t | 3 | 0.50 | 1.00 |  | 1.00 |  | 0.38 |  | 1 of 1 (+1.500) | 1.00 |"
+    assert row == "| t | 3 | 0.50 | 1.00 |  | 1.00 |  | 0.38 |  | 1 of 1 (+1.500) |  | 1.00 |"
     assert reward_checks.HEADER.splitlines()[0].count("|") == row.count("|")
     path = tmp_path / "episodes.csv"  # the committed file round-trips, and gives the same table
     reward_checks.write_episodes(path, {("t", 3): scores, ("u", 1): scores[:2]})
@@ -376,7 +376,8 @@ def test_the_benchmarks_table_merges_a_policy_checked_later():
     # Spearman still over
     # bc and random only: -2, -1, -3, -1 against themselves, 1.00
     row = reward_checks.table_row("t", 3, merged[("t", 3)])
-    assert row == "| t | 3 | 0.50 |  | 0.00 |  |  | 0.38 | 0.75 |  | 1.00 |"
+    # where only BC succeeds (episode 1) the replay's failure is paid more (-0.5 > -1.0): 0 of 1
+    assert row == "| t | 3 | 0.50 |  | 0.00 |  |  | 0.38 | 0.75 |  | 0 of 1 (-0.500) | 1.00 |"
     other = [score("bc", 0, -2.0, 0.0), score("bc", 1, -1.25, 1.0), *replay]
     with pytest.raises(SystemExit, match="t seed 3: the shared policies' episodes differ"):
         reward_checks.merge(base, {("t", 3): other})  # another BC start: unpaired
