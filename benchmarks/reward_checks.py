@@ -56,8 +56,9 @@ def _run(script: str, overrides: list[str], log: Path) -> None:
 
 
 SPEARMAN_OVER = ("bc", "bc_noise", "random", "expert")
-"""The policies whose rollouts the Spearman column ranks (the replay, added later, is not one:
-the column stays what it was)."""
+"""The policies whose rollouts the Spearman column ranks, blank unless 2 of them were played (the
+replay, added later, is not one: the column means what it meant before it)."""
+FIELDS = ("ot_return", "env_return")
 
 
 def table_row(task: str, seed: int, scores: list[EpisodeScore]) -> str:
@@ -80,10 +81,11 @@ def table_row(task: str, seed: int, scores: list[EpisodeScore]) -> str:
         )
         cells.append(format_sides(sides))
     rollouts = [s for s in scores if s.policy in SPEARMAN_OVER]
-    rho = rank_correlation(
-        np.array([s.ot_return for s in rollouts]), np.array([s.env_return for s in rollouts])
-    )
-    return f"| {task} | {seed} | " + " | ".join(cells) + f" | {rho:.2f} |"
+    rho = ""
+    if len({s.policy for s in rollouts}) >= 2:  # blank for a check of BC and a replay only
+        ot, env_return = (np.array([getattr(s, f) for s in rollouts]) for f in FIELDS)
+        rho = f"{rank_correlation(ot, env_return):.2f}"
+    return f"| {task} | {seed} | " + " | ".join(cells) + f" | {rho} |"
 
 
 HEADER = (
@@ -150,12 +152,15 @@ def merge(
     extra: dict[tuple[str, int], list[EpisodeScore]],
 ) -> dict[tuple[str, int], list[EpisodeScore]]:
     """``base`` with ``extra``'s policies that it lacks, per (task, seed) that both hold: the
-    checks of a policy added later, on the same BC starts. The policies both hold must have
-    identical rows (the same checkpoint on the same episodes), else :class:`SystemExit`."""
+    checks of a policy added later, on the same BC starts. Each added group must hold ``bc``, and
+    the policies both hold must have identical rows (the same checkpoint on the same episodes),
+    else :class:`SystemExit`."""
     merged = {key: list(scores) for key, scores in base.items()}
     for key, scores in extra.items():
         if key not in merged:
             raise SystemExit(f"{key[0]} seed {key[1]}: in the added file, not in the first")
+        if not any(s.policy == "bc" for s in scores):
+            raise SystemExit(f"{key[0]} seed {key[1]}: the added file has no bc rows to pair on")
         have = {s.policy for s in merged[key]}
         shared = [s for s in scores if s.policy in have]
         if shared != [s for s in merged[key] if s.policy in {t.policy for t in shared}]:

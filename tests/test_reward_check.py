@@ -120,9 +120,11 @@ def test_summary_rows_and_the_table():
 
     scores = [score("bc", 0, -2.0, 0.0), score("bc", 1, -1.0, 1.0)]
     scores += [score("expert", 0, -0.5, 1.0), score("expert", 1, -1.0, 1.0)]
-    scores += [score("demos", 0, -3.0, 1.0)]
+    scores += [score("demos", 0, -3.0, 1.0), score("demo_replay", 0, -2.5, 0.0)]
     rows = {r.policy: r for r in summarize(scores)}
-    assert list(rows) == ["bc", "expert", "demos"]  # POLICIES' order, the absent ones left out
+    # POLICIES' order, the absent ones left out
+    assert list(rows) == ["bc", "expert", "demo_replay", "demos"]
+    assert rows["demo_replay"].above_bc == pytest.approx(0.0)  # -2.5 below both of bc's
     assert rows["bc"].above_bc is None and rows["bc"].success == 0.5
     assert rows["expert"].above_bc == pytest.approx(0.875)  # (1 + 1 + 1 + 1/2) / 4
     assert rows["demos"].above_bc == pytest.approx(0.0)
@@ -131,8 +133,9 @@ def test_summary_rows_and_the_table():
     assert "| expert | 2 | -7.50 | 1.00 | -0.750 | 0.88 | 1 of 1 (+1.500) |" in table  # episode 0
     assert rows["expert"].sides_with_success == (1, 1, 1.5)
     assert rows["demos"].sides_with_success is None
-    # the 4 rollouts (not the demos): env return = 10 x OT return, a rank correlation of 1
-    assert table.endswith("over the 4 rollouts: 1.00")
+    assert "| demo_replay | 1 | -25.00 | 0.00 | -2.500 | 0.00 | 0 of 0 |" in table
+    # the 5 rollouts (not the demos): env return = 10 x OT return, a rank correlation of 1
+    assert table.endswith("over the 5 rollouts: 1.00")
     no_success = summary_table([score("bc", 0, -2.0), score("random", 0, -3.0)])
     assert "| random | 1 | -30.00 |  | -3.000 | 0.00 |  |" in no_success
 
@@ -283,6 +286,10 @@ def test_the_same_seed_gives_the_same_scores(reacher_bc, tmp_path):
     noisy = [s.ot_return for s in other if s.policy == "bc_noise"]
     assert noisy != [s.ot_return for s in first if s.policy == "bc_noise"]  # the key is read
     assert [s for s in other if s.policy == "bc"] == [s for s in first if s.policy == "bc"]
+    # each policy draws from its own generator: random's actions without bc_noise are the same
+    only = check_reward(_compose("check_reward", [*keys, "check_policies=[bc,random]"]), tmp_path)
+    assert [s.policy for s in only] == ["bc", "bc", "random", "random"]
+    assert only == [s for s in first if s.policy in ("bc", "random")]
 
 
 def test_the_episodes_are_the_runs_first_eval_episodes(reacher_bc, tmp_path, monkeypatch):
@@ -370,7 +377,7 @@ def test_the_benchmarks_table_merges_a_policy_checked_later():
     bc = [score("bc", 0, -2.0, 0.0), score("bc", 1, -1.0, 1.0)]
     base = {("t", 3): [*bc, score("random", 0, -3.0, 0.0), score("random", 1, -1.0, 0.0)]}
     replay = [score("demo_replay", 0, -1.5, 0.0), score("demo_replay", 1, -0.5, 0.0)]
-    merged = reward_checks.merge(base, {("t", 3): [*bc, *replay]})
+    merged = reward_checks.merge(base, {("t", 3): [*bc, *replay]})  # bc: the same rows
     assert merged[("t", 3)] == [*base[("t", 3)], *replay] and len(base[("t", 3)]) == 4
     # random: P (0 + 0 + 1 + 1/2) / 4; the replay: success 0.00, P (1 + 1 + 0 + 1) / 4 = 0.75;
     # Spearman still over
@@ -378,8 +385,12 @@ def test_the_benchmarks_table_merges_a_policy_checked_later():
     row = reward_checks.table_row("t", 3, merged[("t", 3)])
     # where only BC succeeds (episode 1) the replay's failure is paid more (-0.5 > -1.0): 0 of 1
     assert row == "| t | 3 | 0.50 |  | 0.00 |  |  | 0.38 | 0.75 |  | 0 of 1 (-0.500) | 1.00 |"
+    bc_and_replay = reward_checks.table_row("t", 3, [*bc, *replay])  # no Spearman: bc alone
+    assert bc_and_replay.endswith("| 0 of 1 (-0.500) |  |")
     other = [score("bc", 0, -2.0, 0.0), score("bc", 1, -1.25, 1.0), *replay]
     with pytest.raises(SystemExit, match="t seed 3: the shared policies' episodes differ"):
         reward_checks.merge(base, {("t", 3): other})  # another BC start: unpaired
+    with pytest.raises(SystemExit, match="t seed 3: the added file has no bc rows"):
+        reward_checks.merge(base, {("t", 3): replay})
     with pytest.raises(SystemExit, match="u seed 1: in the added file"):
         reward_checks.merge(base, {("u", 1): replay})

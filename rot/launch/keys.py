@@ -29,7 +29,7 @@ def describe(rule: Any) -> str:
         return f"one of {choices}" + (" or null" if rule.nullable else "")
     if isinstance(rule, Names):
         names = f"a list of distinct names from {', '.join(rule.choices)}"
-        return names + (f", with {', '.join(rule.required)}" if rule.required else "")
+        return names + (f", that includes {', '.join(rule.required)}" if rule.required else "")
     if isinstance(rule, Pattern):
         return rule.shown
     if isinstance(rule, Schedule):

@@ -48,12 +48,12 @@ from rot.envs import Env
 from rot.envs.base import TimeStep
 from rot.errors import ConfigError
 from rot.rewarders.ot import ClosestDemoRewarder
-from rot.run_settings import RewardCheckSettings
+from rot.run_settings import CHECK_POLICIES, RewardCheckSettings
 from rot.training import factory
 from rot.utils import resolve_device, set_seed
 
-POLICIES = ("bc", "bc_noise", "random", "expert", "demos")
-"""The policies in the order they are played and reported."""
+POLICIES = CHECK_POLICIES
+"""The policies in the order they are played and reported (``check_policies`` picks among them)."""
 
 
 @dataclass(frozen=True)
@@ -271,7 +271,9 @@ def check_reward(cfg: DictConfig, out_dir: str | Path) -> list[EpisodeScore]:
                 f"{cfg.rewarder._target_} is not one"
             )
         top_k = rewarder.settings.top_k
-        rng = np.random.default_rng(s.seed)
+        # one generator per policy, from the seed: a policy's draws do not depend on which
+        # others check_policies plays
+        rngs = {p: np.random.default_rng([s.seed, i]) for i, p in enumerate(POLICIES)}
         noise, num_episodes = s.check_noise, s.check_episodes
         agent.train(False)
 
@@ -282,9 +284,11 @@ def check_reward(cfg: DictConfig, out_dir: str | Path) -> list[EpisodeScore]:
         policies: dict[str, Callable[[TimeStep], np.ndarray]] = {
             "bc": bc,
             "bc_noise": lambda ts: np.clip(
-                bc(ts) + rng.normal(0.0, noise, env.action_shape), -1.0, 1.0
+                bc(ts) + rngs["bc_noise"].normal(0.0, noise, env.action_shape), -1.0, 1.0
             ).astype(np.float32),
-            "random": lambda ts: rng.uniform(-1.0, 1.0, env.action_shape).astype(np.float32),
+            "random": lambda ts: (
+                rngs["random"].uniform(-1.0, 1.0, env.action_shape).astype(np.float32)
+            ),
         }
         episodes_rng = env.suite_env.get_rng_state()  # the run's eval episodes, from the first
         if "expert" in wanted and _has_expert(env):  # (its probe reset draws an episode: the
