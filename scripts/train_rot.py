@@ -18,6 +18,7 @@ def main(cfg: DictConfig) -> float:
 
 def train(cfg: DictConfig) -> float:
     from rot.training import resume
+    from rot.training.logger import eval_result
     from rot.training.trainer import Trainer
 
     hydra_cfg = HydraConfig.get()
@@ -27,18 +28,15 @@ def train(cfg: DictConfig) -> float:
     trainer = Trainer(cfg, run_dir, resume_from=ckpt)
     metrics = trainer.train()
     start = trainer.start_eval
+    episodes = int(metrics.get("eval/num_episodes", cfg.num_eval_episodes))
+    has_success = cfg.suite.get("has_success", True)
     print(
-        f"final eval ({int(metrics.get('eval/num_episodes', cfg.num_eval_episodes))} episodes, "
-        f"frame {trainer.frame}): success_rate {metrics['eval/success_rate']:.2f} "
-        f"episode_reward {metrics['eval/episode_reward']:.1f}",
+        f"final eval ({episodes} episodes, frame {trainer.frame}): "
+        f"{eval_result(metrics, has_success)}",
         flush=True,
     )
     if start:
-        print(
-            f"start (frame 0, before any update): success_rate {start['eval/success_rate']:.2f} "
-            f"episode_reward {start['eval/episode_reward']:.1f}",
-            flush=True,
-        )
+        print(f"start (frame 0, before any update): {eval_result(start, has_success)}", flush=True)
     return metrics["eval/success_rate"]
 
 

@@ -6,7 +6,7 @@ import pytest
 import torch
 
 from rot.training import checkpoint
-from rot.training.logger import CSVLog, Logger
+from rot.training.logger import CSVLog, Logger, eval_keys, eval_result, summary_line
 
 
 def test_checkpoint_roundtrip_and_last_link(tmp_path):
@@ -95,3 +95,19 @@ def test_progress_and_eta_by_hand():
     assert progress(3000, 10000, 2000, 10.0) == "3000/10000 (30%), ETA 1m10s"
     assert progress(0, 500, 0, 0.0) == "0/500 (0%), ETA ?"
     assert duration(3 * 3600 + 5 * 60 + 9) == "3h05m" and duration(12.4) == "12s"
+
+
+def test_console_lines_leave_out_success_where_the_suite_reports_none():
+    # DMC and most gymnasium envs (suite.has_success=false) log a success rate of 0 to the CSV;
+    # their console lines do not show it
+    metrics = {"eval/success_rate": 0.6, "eval/success_rate_strict": 0.5}
+    metrics["eval/episode_reward"] = 512.34
+    assert eval_result(metrics, True) == "success_rate 0.60 episode_reward 512.3"
+    assert eval_result(metrics, False) == "episode_reward 512.3"
+    with_rates = summary_line("eval", 5000, metrics, eval_keys(True))
+    assert with_rates == (
+        "eval  frame     5000 | success_rate 0.6 | success_rate_strict 0.5 | episode_reward 512"
+    )
+    assert summary_line("eval", 5000, metrics, eval_keys(False)) == (
+        "eval  frame     5000 | episode_reward 512"
+    )

@@ -347,7 +347,7 @@ def test_the_rng_state_holds_an_inner_envs_rng_so_the_next_starts_are_the_same()
         np.testing.assert_array_equal(a, b)
 
 
-def test_a_tiny_run_trains_on_a_gymnasium_env(tmp_path):
+def test_a_tiny_run_trains_on_a_gymnasium_env(tmp_path, capsys):
     # DrQ-v2 on the env reward (no demos needed): the loop, the replay and the logs on the suite
     from rot.training.trainer import Trainer
 
@@ -360,6 +360,9 @@ def test_a_tiny_run_trains_on_a_gymnasium_env(tmp_path):
     metrics = trainer.train()
     assert np.isfinite(metrics["eval/episode_reward"]) and metrics["eval/episode_reward"] != 0
     assert trainer.frame >= 400 and trainer.replay.size > 0
+    # Hopper reports no success (suite.has_success=false): the console shows none
+    evals = [x for x in capsys.readouterr().out.splitlines() if x.startswith("eval ")]
+    assert evals and all("success" not in x and "episode_reward" in x for x in evals)
 
 
 def test_maze_path_by_hand():

@@ -11,7 +11,7 @@ from rot.config_check import check_config
 from rot.data.demos import ExpertSampler
 from rot.training import checkpoint, factory
 from rot.training.eval_episodes import evaluate
-from rot.training.logger import Logger, progress
+from rot.training.logger import Logger, eval_result, progress
 from rot.utils import resolve_device, rng_state, set_seed
 
 
@@ -37,6 +37,7 @@ def pretrain_bc(cfg: DictConfig, run_dir: str | Path) -> tuple[Path, dict[str, f
         eval_rng = eval_env.suite_env.get_rng_state()
         metrics: dict[str, float] = {}
         start = time.perf_counter()
+        has_success = cfg.suite.get("has_success", True)
         for step in range(1, cfg.bc_steps + 1):
             train = agent.bc_update(sampler.sample(cfg.batch_size))
             if step % cfg.log_every_steps == 0:
@@ -55,9 +56,8 @@ def pretrain_bc(cfg: DictConfig, run_dir: str | Path) -> tuple[Path, dict[str, f
                 metrics.update({f"bc/{k.split('/')[-1]}": v for k, v in train.items()})
                 logger.log("eval", 0, step, metrics)
                 print(
-                    f"bc step {step:>6d} | loss {train['bc/pretrain_loss']:.3g} | success_rate "
-                    f"{metrics['eval/success_rate']:.2f} | episode_reward "
-                    f"{metrics['eval/episode_reward']:.1f} | "
+                    f"bc step {step:>6d} | loss {train['bc/pretrain_loss']:.3g} | "
+                    f"{eval_result(metrics, has_success)} | "
                     f"{step / (time.perf_counter() - start):.1f} steps/s | step "
                     f"{progress(step, cfg.bc_steps, 0, time.perf_counter() - start)}",
                     flush=True,

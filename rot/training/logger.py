@@ -201,3 +201,16 @@ class EpisodeStats:
         self.update_sums.clear()
         self.update_counts.clear()
         return row
+
+
+def eval_keys(has_success: bool) -> list[str]:
+    """The eval metrics a console line shows: the success rates only where the suite reports
+    success (``suite.has_success``; a suite without one would show a meaningless 0)."""
+    rates = ["eval/success_rate", "eval/success_rate_strict"] if has_success else []
+    return [*rates, "eval/episode_reward"]
+
+
+def eval_result(metrics: dict[str, float], has_success: bool) -> str:
+    """``success_rate 0.60 episode_reward 512.3`` (no success rate without ``has_success``)."""
+    rate = f"success_rate {metrics['eval/success_rate']:.2f} " if has_success else ""
+    return f"{rate}episode_reward {metrics['eval/episode_reward']:.1f}"

@@ -20,7 +20,14 @@ from rot.run_settings import TrainSettings
 from rot.training import checkpoint, factory
 from rot.training.eval_episodes import evaluate
 from rot.training.eval_schedule import EarlyStop, EvalSchedule
-from rot.training.logger import EpisodeStats, Logger, UpdateTrace, progress, summary_line
+from rot.training.logger import (
+    EpisodeStats,
+    Logger,
+    UpdateTrace,
+    eval_keys,
+    progress,
+    summary_line,
+)
 from rot.training.video import VideoRecorder
 from rot.utils import resolve_device, rng_state, set_rng_state, set_seed
 
@@ -64,6 +71,7 @@ class Trainer:
         self.device = resolve_device(s.device)
         self.train_env, self.eval_env = factory.make_train_eval_envs(cfg, s.save_video)
         self._eval_rng = self.eval_env.suite_env.get_rng_state()
+        self._has_success = bool(cfg.suite.get("has_success", True))  # else no rates printed
         # DrQ-v2 with the env reward (e.g. training a DMC expert) needs no demos at all.
         needs_demos = factory.needs_demos(cfg)
         self.demos = factory.load_task_demos(cfg, self.train_env) if needs_demos else None
@@ -169,12 +177,7 @@ class Trainer:
             self._start_eval = dict(metrics)
         self.logger.log("eval", self.frame, self.step, metrics)
         print(
-            summary_line(
-                "eval",
-                self.frame,
-                metrics,
-                ["eval/success_rate", "eval/success_rate_strict", "eval/episode_reward"],
-            ),
+            summary_line("eval", self.frame, metrics, eval_keys(self._has_success)),
             flush=True,
         )
         return metrics
@@ -407,7 +410,7 @@ class Trainer:
             keys = [
                 "train/episode",
                 *rewards,
-                "train/success",
+                *(["train/success"] if self._has_success else []),
                 "bc/lambda",
                 "ads/discount",
                 "time/fps",
