@@ -157,6 +157,22 @@ def test_the_config_is_train_rots_with_the_check_keys():
             check_config(_compose("check_reward", [override]), "check_reward")
 
 
+@pytest.fixture
+def played(monkeypatch):
+    """Every episode check_reward plays, in play order."""
+    from rot.training import reward_check
+
+    episodes = []
+    play = reward_check.play
+
+    def recorded(env, act):
+        episodes.append(play(env, act))
+        return episodes[-1]
+
+    monkeypatch.setattr(reward_check, "play", recorded)
+    return episodes
+
+
 @pytest.fixture(scope="module")
 def reacher_bc(tmp_path_factory):
     root = tmp_path_factory.mktemp("bc")
@@ -166,21 +182,11 @@ def reacher_bc(tmp_path_factory):
     return root
 
 
-def test_end_to_end_on_reacher(reacher_bc, tmp_path, monkeypatch):
+def test_end_to_end_on_reacher(reacher_bc, tmp_path, played):
     # Reacher: a scripted expert, 3 shipped demos scored leave-one-out, no success flag
-    from rot.training import reward_check
-
-    starts = []  # each played episode's first observation, in play order
-
-    def recorded(env, act):
-        episode = play(env, act)
-        starts.append(episode.features[0])
-        return episode
-
-    play = reward_check.play
-    monkeypatch.setattr(reward_check, "play", recorded)
     cfg = _compose("check_reward", [*REACHER, f"weights_dir={reacher_bc}", "check_episodes=2"])
     scores = check_reward(cfg, tmp_path)
+    starts = [episode.features[0] for episode in played]
     # every policy on the same fixed episodes: bc's two starts, again for each of the 5 policies
     assert len(starts) == 10 and not np.array_equal(starts[0], starts[1])
     for i in range(2, 10):
@@ -234,17 +240,25 @@ def test_the_script_prints_the_table(reacher_bc, tmp_path):
     assert (tmp_path / "reward_check.csv").is_file()
 
 
-def test_the_benchmarks_table_row_by_hand(tmp_path):
+def _benchmark():
+    """``benchmarks/reward_checks.py`` as a module (it is a script, not a package module)."""
     import importlib.util
 
     spec = importlib.util.spec_from_file_location(
         "reward_checks", Path(__file__).resolve().parents[1] / "benchmarks" / "reward_checks.py"
     )
-    reward_checks = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(reward_checks)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
-    def score(policy, i, ot, success):
-        return EpisodeScore(policy, i, env_return=ot, success=success, ot_return=ot, demo=0)
+
+def _score(policy, i, ot, success):
+    """An episode whose env return is its OT return."""
+    return EpisodeScore(policy, i, env_return=ot, success=success, ot_return=ot, demo=0)
+
+
+def test_the_benchmarks_table_row_by_hand(tmp_path):
+    reward_checks, score = _benchmark(), _score
 
     scores = [score("bc", 0, -2.0, 0.0), score("bc", 1, -1.0, 1.0), score("expert", 0, -0.5, 1.0)]
     scores += [score("random", 0, -3.0, 0.0), score("random", 1, -1.0, 0.0)]
@@ -292,23 +306,14 @@ def test_the_same_seed_gives_the_same_scores(reacher_bc, tmp_path):
     assert only == [s for s in first if s.policy in ("bc", "random")]
 
 
-def test_the_episodes_are_the_runs_first_eval_episodes(reacher_bc, tmp_path, monkeypatch):
+def test_the_episodes_are_the_runs_first_eval_episodes(reacher_bc, tmp_path, played):
     # the check plays the eval episodes a train_rot run with these keys evaluates on, from its
     # first: the Trainer's fixed eval episodes (not shifted by the expert probe's reset)
-    from rot.training import reward_check
     from rot.training.trainer import Trainer
 
-    starts = []
-
-    def recorded(env, act):
-        episode = play(env, act)
-        starts.append(episode.features[0])
-        return episode
-
-    play = reward_check.play
-    monkeypatch.setattr(reward_check, "play", recorded)
     keys = [*REACHER, f"weights_dir={reacher_bc}"]
     check_reward(_compose("check_reward", [*keys, "check_episodes=3"]), tmp_path / "check")
+    starts = [episode.features[0] for episode in played]
     trainer = Trainer(_compose("train_rot", keys), tmp_path / "run")
     try:
         env = trainer.eval_env
@@ -335,19 +340,9 @@ def test_demo_replay_plays_the_demos_actions_open_loop():
     np.testing.assert_array_equal(np.stack(played), np.stack(expected))
 
 
-def test_only_the_chosen_policies_and_the_replay_on_reacher(reacher_bc, tmp_path, monkeypatch):
+def test_only_the_chosen_policies_and_the_replay_on_reacher(reacher_bc, tmp_path, played):
     from rot.data.demos import load_demos
-    from rot.training import reward_check
 
-    played = []
-
-    def recorded(env, act):
-        episode = play(env, act)
-        played.append(episode)
-        return episode
-
-    play = reward_check.play
-    monkeypatch.setattr(reward_check, "play", recorded)
     keys = [*REACHER, f"weights_dir={reacher_bc}", "check_episodes=4",
             "check_policies=[bc,demo_replay]"]  # fmt: skip
     cfg = _compose("check_reward", keys)
@@ -363,16 +358,7 @@ def test_only_the_chosen_policies_and_the_replay_on_reacher(reacher_bc, tmp_path
 
 
 def test_the_benchmarks_table_merges_a_policy_checked_later():
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location(
-        "reward_checks", Path(__file__).resolve().parents[1] / "benchmarks" / "reward_checks.py"
-    )
-    reward_checks = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(reward_checks)
-
-    def score(policy, i, ot, success):
-        return EpisodeScore(policy, i, env_return=ot, success=success, ot_return=ot, demo=0)
+    reward_checks, score = _benchmark(), _score
 
     bc = [score("bc", 0, -2.0, 0.0), score("bc", 1, -1.0, 1.0)]
     base = {("t", 3): [*bc, score("random", 0, -3.0, 0.0), score("random", 1, -1.0, 0.0)]}
