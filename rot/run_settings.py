@@ -217,7 +217,7 @@ class TrainSettings(RunSettings):
         check_at_most(self, "critic_warmup_frames", "num_seed_frames")
 
 
-CHECK_POLICIES = ("bc", "bc_noise", "random", "expert", "demo_replay", "demos")
+CHECK_POLICIES = ("bc", "agent", "bc_noise", "random", "expert", "demo_replay", "demos")
 """``scripts/check_reward.py``'s policies (``bc``, the reference of every comparison, first)."""
 
 
@@ -233,9 +233,15 @@ class RewardCheckSettings(TrainSettings):
     )
     check_policies: tuple[str, ...] = setting(
         CHECK_POLICIES,
-        "the policies to play and score (rot/training/reward_check.py); expert and demos only "
-        "where the suite and demos allow",
+        "the policies to play and score (rot/training/reward_check.py); agent only with "
+        "check_from, expert and demos only where the suite and demos allow",
         Names(CHECK_POLICIES, required=("bc",)),
+    )
+    check_from: str | None = setting(
+        None,
+        "a train_rot checkpoint (<run>/checkpoints/last or /<frame>) of a run with these keys: "
+        "score with its reward as at that frame (refreshed target features) and play its agent "
+        "as the agent policy; null: ROT's start",
     )
 
 

@@ -399,7 +399,9 @@ def test_the_key_reference_is_generated_from_the_settings_classes():
     assert keys.describe(None) == "" and keys.describe(keys.OneOf((True, False))) == "true or false"
     names = keys.Names(("a", "b", "c"), required=("a",))
     assert keys.describe(names) == "a list of distinct names from a, b, c, that includes a"
-    assert "| `check_policies` | `[bc, bc_noise, random, expert, demo_replay, demos]` |" in text
+    assert (
+        "| `check_policies` | `[bc, agent, bc_noise, random, expert, demo_replay, demos]` |" in text
+    )
 
 
 def test_a_list_of_names_by_hand():

@@ -13,7 +13,7 @@ from tiny import TINY, feature_episode
 from rot import paths
 from rot.config_check import check_config
 from rot.envs.base import TimeStep
-from rot.errors import ConfigError
+from rot.errors import CheckpointError, ConfigError
 from rot.obs_spec import ObsSpec
 from rot.rewarders import OTRewarder
 from rot.rewarders.base import RewarderContext
@@ -147,6 +147,7 @@ def test_the_config_is_train_rots_with_the_check_keys():
         check = OmegaConf.to_container(_compose("check_reward", overrides), resolve=True)
         assert check.pop("check_episodes") == 20 and check.pop("check_noise") == 0.3
         assert tuple(check.pop("check_policies")) == CHECK_POLICIES
+        assert check.pop("check_from") is None
         assert check == run
     check_config(_compose("check_reward", []), "check_reward")
     for override, match in [
@@ -286,7 +287,8 @@ def test_pixels_end_to_end(tmp_path):
     keys = [*REACHER, "num_demos=2", *SMALL_PIXELS, f"weights_dir={tmp_path}"]
     pretrain_bc(_compose("pretrain_bc", [*keys, "bc_steps=5", "eval_every_steps=5"]), tmp_path)
     scores = check_reward(_compose("check_reward", [*keys, "check_episodes=1"]), tmp_path / "c")
-    assert [s.policy for s in scores] == [*CHECK_POLICIES[:-1], "demos", "demos"]
+    played = [p for p in CHECK_POLICIES if p not in ("agent", "demos")]  # agent: check_from
+    assert [s.policy for s in scores] == [*played, "demos", "demos"]
     assert all(np.isfinite(s.ot_return) for s in scores)
 
 
@@ -380,3 +382,50 @@ def test_the_benchmarks_table_merges_a_policy_checked_later():
         reward_checks.merge(base, {("t", 3): replay})
     with pytest.raises(SystemExit, match="u seed 1: in the added file"):
         reward_checks.merge(base, {("u", 1): replay})
+
+
+@pytest.fixture(scope="module")
+def reacher_run(reacher_bc, tmp_path_factory):
+    # a tiny ROT run from the BC start, its target features refreshed once (at 100 frames)
+    from rot.training.trainer import Trainer
+
+    run_dir = tmp_path_factory.mktemp("run")
+    keys = [*REACHER, f"weights_dir={reacher_bc}", "num_seed_frames=100", "num_train_frames=200",
+            "eval_every_frames=1000", "save_every_frames=1000", "num_eval_episodes=3",
+            "final_eval_episodes=3", "rewarder.target_update_frames=100"]  # fmt: skip
+    trainer = Trainer(_compose("train_rot", keys), run_dir)
+    metrics = trainer.train()
+    assert trainer.rewarder.num_refreshes >= 1
+    trainer.close()
+    return keys, run_dir / "checkpoints" / "last", metrics
+
+
+def test_a_check_from_a_run_scores_with_its_reward_and_plays_its_agent(reacher_run, tmp_path):
+    keys, last, metrics = reacher_run
+    start = check_reward(_compose("check_reward", [*keys, "check_episodes=3"]), tmp_path / "a")
+    later = check_reward(
+        _compose("check_reward", [*keys, "check_episodes=3", f"check_from={last}"]), tmp_path / "b"
+    )
+    assert [s.policy for s in later if s.policy in ("bc", "agent")] == ["bc"] * 3 + ["agent"] * 3
+    assert "agent" not in {s.policy for s in start}  # only with check_from
+    # the agent is the run's: on the run's fixed eval episodes it makes the run's final eval
+    agent = [s.env_return for s in later if s.policy == "agent"]
+    assert np.mean(agent) == pytest.approx(metrics["eval/episode_reward"], rel=1e-5)
+    # the same BC episodes, scored in the refreshed target features: other OT returns
+    bc_start, bc_later = ([s for s in x if s.policy == "bc"] for x in (start, later))
+    assert [s.env_return for s in bc_start] == [s.env_return for s in bc_later]
+    assert [s.ot_return for s in bc_start] != pytest.approx([s.ot_return for s in bc_later])
+
+
+def test_a_check_from_another_runs_checkpoint_is_one_line(reacher_run, reacher_bc, tmp_path):
+    # (another suite, task or seed: checkpoint.check_meta's line, as for a BC checkpoint)
+    keys, last, _ = reacher_run
+    base = [*keys, "check_episodes=1"]
+    with pytest.raises(
+        ConfigError, match=r"^check_from=.*: the run had rewarder\.\w+=False, these"
+    ):
+        check_reward(_compose("check_reward", [*base, "method=rot_paper", f"check_from={last}"]),
+                     tmp_path)  # fmt: skip
+    bc = next(Path(reacher_bc).rglob("bc.pt"))
+    with pytest.raises(CheckpointError, match=r"is a 'bc' checkpoint, not a train_rot run's"):
+        check_reward(_compose("check_reward", [*base, f"check_from={bc}"]), tmp_path)

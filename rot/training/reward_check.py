@@ -12,6 +12,7 @@ The policies:
 
 - ``bc``: the agent's eval action after loading BC, ROT's frame-0 policy (BC's mean action; with
   a residual or IBRL's selection, what they make of it);
+- ``agent``: with ``check_from``, a run's checkpoint: that run's eval action at that frame;
 - ``bc_noise``: BC's mean plus Gaussian noise of std ``check_noise``, clipped to [-1, 1];
 - ``random``: uniform actions in [-1, 1];
 - ``expert``: the suite's scripted expert, where the env has one;
@@ -29,27 +30,34 @@ the other did not, how often the OT return is higher for the one that succeeded 
 on average (:func:`sides_with_success`); :func:`rank_correlation`, the Spearman correlation of the
 OT return with the env return over the rollouts. ``check_policies`` picks the policies
 (``bc`` always: every comparison is against it).
+
+``check_from`` asks the same later in a run: the reward is the checkpoint's (its target features
+refreshed as at that frame, :meth:`~rot.rewarders.target.DemoFeatureRewarder.load_state_dict`), and
+its agent plays beside BC. It must be a run of the same keys (suite, task, seed, agent and
+rewarder); else one line names the first key that differs.
 """
 
 from __future__ import annotations
 
 import csv
+import zlib
 from collections.abc import Callable
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
 import torch
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
+from rot import paths
 from rot.config_check import check_config
 from rot.data.episode import Episode, EpisodeBuilder, succeeded
 from rot.envs import Env
 from rot.envs.base import TimeStep
-from rot.errors import ConfigError
+from rot.errors import CheckpointError, ConfigError
 from rot.rewarders.ot import ClosestDemoRewarder
 from rot.run_settings import CHECK_POLICIES, RewardCheckSettings
-from rot.training import factory
+from rot.training import checkpoint, factory
 from rot.utils import resolve_device, set_seed
 
 POLICIES = CHECK_POLICIES
@@ -238,6 +246,43 @@ class DemoReplay:
         return action
 
 
+def _first_difference(here: object, there: object, key: str) -> str | None:
+    """The first key path under ``key`` where two plain configs differ (None: equal)."""
+    if isinstance(here, dict) and isinstance(there, dict):
+        for k in sorted(set(here) | set(there), key=str):
+            found = _first_difference(here.get(k), there.get(k), f"{key}.{k}")
+            if found is not None:
+                return found
+        return None
+    return None if here == there else key
+
+
+def run_checkpoint(cfg: DictConfig, path: str, agent) -> dict:
+    """A ``train_rot`` checkpoint (``check_from``), checked against the check's own keys: the same
+    suite, task, observations, shapes and seed (:func:`~rot.training.checkpoint.check_meta`), and
+    the same agent and rewarder settings, so that its states load into what ``cfg`` builds."""
+    state = checkpoint.load(paths.resolve(path))
+    where = f"check_from={path}"
+    if state.get("kind") != "run":
+        raise CheckpointError(
+            f"{where} is a {state.get('kind')!r} checkpoint, not a train_rot run's "
+            "(<run>/checkpoints/last)"
+        )
+    checkpoint.check_meta(state, checkpoint.meta(cfg, agent), where)
+    saved = OmegaConf.create(state["config"])
+    for node in ("agent", "rewarder"):
+        here = OmegaConf.to_container(cfg[node], resolve=True)
+        there = OmegaConf.to_container(saved[node], resolve=True)
+        key = _first_difference(here, there, node)
+        if key is not None:
+            got, want = (OmegaConf.select(c, key, default=None) for c in (cfg, saved))
+            raise ConfigError(
+                f"{where}: the run had {key}={want!r}, these keys give {got!r} (pass the run's "
+                "own keys, method= included)"
+            )
+    return state
+
+
 def _has_expert(env: Env) -> bool:
     env.reset()
     try:
@@ -271,9 +316,9 @@ def check_reward(cfg: DictConfig, out_dir: str | Path) -> list[EpisodeScore]:
                 f"{cfg.rewarder._target_} is not one"
             )
         top_k = rewarder.settings.top_k
-        # one generator per policy, from the seed: a policy's draws do not depend on which
-        # others check_policies plays
-        rngs = {p: np.random.default_rng([s.seed, i]) for i, p in enumerate(POLICIES)}
+        # one generator per policy, from the seed and its name: a policy's draws do not depend
+        # on which others check_policies plays
+        rngs = {p: np.random.default_rng([s.seed, zlib.crc32(p.encode())]) for p in POLICIES}
         noise, num_episodes = s.check_noise, s.check_episodes
         agent.train(False)
 
@@ -290,11 +335,21 @@ def check_reward(cfg: DictConfig, out_dir: str | Path) -> list[EpisodeScore]:
                 rngs["random"].uniform(-1.0, 1.0, env.action_shape).astype(np.float32)
             ),
         }
+        if s.check_from is not None:  # a later point of a run: its reward and its agent
+            state = run_checkpoint(cfg, s.check_from, agent)
+            rewarder.load_state_dict(state["rewarder"])
+            run_agent = factory.make_agent(cfg, env, device)
+            run_agent.load_state_dict(state["agent"])
+            run_agent.train(False)
+            step = int(state["counters"]["step"])
+            policies["agent"] = lambda ts: run_agent.act(ts.observation, step, eval_mode=True)
         episodes_rng = env.suite_env.get_rng_state()  # the run's eval episodes, from the first
         if "expert" in wanted and _has_expert(env):  # (its probe reset draws an episode: the
             policies["expert"] = lambda ts: env.suite_env.expert_action()  # state is restored)
         policies["demo_replay"] = DemoReplay(demos.actions)
-        policies = {name: act for name, act in policies.items() if name in wanted}
+        policies = {
+            name: policies[name] for name in POLICIES if name in wanted and name in policies
+        }
         has_success = bool(cfg.suite.get("has_success", True))
         at_end = bool(cfg.suite.get("success_at_end", False))
         scores: list[EpisodeScore] = []
