@@ -6,6 +6,7 @@ import torch
 from tiny import feature_episode
 from torch import nn
 
+from rot.errors import ConfigError
 from rot.obs_spec import ObsSpec
 from rot.rewarders import EnvRewarder, OTRewarder, RewarderContext
 
@@ -226,3 +227,37 @@ def test_a_target_that_is_not_a_rewarder_is_refused():
     agent = DDPGAgent(ObsSpec.features(3), (2,), "cpu", hidden_dim=16, feature_dim=4)
     with pytest.raises(ConfigError, match="not a rot Rewarder"):
         factory.make_rewarder(cfg, None, agent, ObsSpec.features(3), "cpu")
+
+
+def test_features_observation_compares_the_observations_themselves():
+    # a learned processor that doubles its input: the trunk reward reads 2x, the observation one
+    # the observations, and its refreshes copy nothing (the online weights change, it does not)
+    demos = np.stack([_traj(20, 1.5), _traj(20, 0.0)])
+    double = nn.Linear(3, 3, bias=False)
+    with torch.no_grad():
+        double.weight.copy_(2 * torch.eye(3))
+    ep = feature_episode(_traj(20, 0.05))
+    raw = _rewarder(demos, double, features="observation", scale_rule="fixed")
+    np.testing.assert_array_equal(raw.demo_features().numpy(), demos)
+    np.testing.assert_array_equal(raw.episode_features(ep).numpy(), ep.features)
+    reference = _rewarder(demos, nn.Identity(), scale_rule="fixed")  # the trunk, the identity
+    raw.relabel(ep, double, frames=40)
+    rewards = ep.rewards.copy()
+    reference.relabel(ep, nn.Identity(), frames=40)
+    np.testing.assert_array_equal(rewards, ep.rewards)
+    with torch.no_grad():
+        double.weight.mul_(3.0)
+    raw.refresh(double)
+    assert raw.num_refreshes == 1 and list(raw.target.parameters()) == []
+    np.testing.assert_array_equal(raw.episode_features(ep).numpy(), ep.features)
+    trunk = _rewarder(demos, double)  # the paper's: the processor's features
+    np.testing.assert_allclose(trunk.demo_features().numpy(), 6 * demos, rtol=1e-6)
+    with pytest.raises(ConfigError, match="^rewarder.features=observation compares the obs"):
+        OTRewarder(
+            RewarderContext(
+                np.zeros((1, 3, 9, 8, 8), np.uint8), nn.Identity(), ObsSpec.pixels(8, 3), "cpu"
+            ),
+            features="observation",
+        )
+    with pytest.raises(ConfigError, match="rewarder.features must be one of"):
+        _rewarder(demos, double, features="raw")

@@ -11,8 +11,9 @@ import torch
 from torch import nn
 
 from rot.data.episode import Episode
+from rot.errors import ConfigError
 from rot.rewarders.base import Rewarder, RewarderContext
-from rot.settings import Settings, integer, setting
+from rot.settings import OneOf, Settings, integer, setting
 
 
 @dataclass
@@ -26,6 +27,13 @@ class TargetSettings(Settings):
         integer(1, nullable=True),
     )
     encode_batch_size: int = setting(512, "chunk size when encoding observations", integer(1))
+    features: str = setting(
+        "trunk",
+        "what the cost compares: trunk, the target copy of the agent's encoder + actor trunk "
+        "(the paper's); observation, the feature observations themselves (obs_type=features; "
+        "nothing to refresh)",
+        OneOf(("trunk", "observation")),
+    )
 
     prefix: ClassVar[str] = "rewarder"
 
@@ -35,7 +43,9 @@ class TargetFeatureRewarder(Rewarder):
 
     Holds a frozen copy of the online ``f_phi`` (encoder + trunk), refreshed every
     ``target_update_frames`` frames (paper Sec. 4: the target features change slowly, so rewards
-    stay comparable between refreshes).
+    stay comparable between refreshes). With ``features=observation`` the "target" is the
+    identity: the cost compares the feature observations themselves, and a refresh changes
+    nothing (it is still counted).
 
     Args:
         context: the run's (:class:`~rot.rewarders.base.RewarderContext`): the agent's online
@@ -56,13 +66,22 @@ class TargetFeatureRewarder(Rewarder):
         self.device = torch.device(context.device)
         self.frames_since_refresh = 0
         self.num_refreshes = 0
-        self.target = copy.deepcopy(context.feature_processor).eval()
+        self.learned = self.settings.features == "trunk"
+        if not self.learned and self.obs_spec.is_pixels:
+            raise ConfigError(
+                "rewarder.features=observation compares the observations themselves: it needs "
+                "obs_type=features"
+            )
+        processor = context.feature_processor if self.learned else nn.Identity()
+        self.target = copy.deepcopy(processor).eval()
         for p in self.target.parameters():
             p.requires_grad_(False)
 
     def refresh(self, feature_processor: nn.Module) -> None:
-        """Copy the online weights into the target."""
-        self.target.load_state_dict(feature_processor.state_dict())
+        """Copy the online weights into the target (with ``features=observation``: nothing to
+        copy)."""
+        if self.learned:
+            self.target.load_state_dict(feature_processor.state_dict())
         self.frames_since_refresh = 0
         self.num_refreshes += 1
 
