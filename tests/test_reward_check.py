@@ -408,24 +408,63 @@ def test_a_check_from_a_run_scores_with_its_reward_and_plays_its_agent(reacher_r
     )
     assert [s.policy for s in later if s.policy in ("bc", "agent")] == ["bc"] * 3 + ["agent"] * 3
     assert "agent" not in {s.policy for s in start}  # only with check_from
-    # the agent is the run's: on the run's fixed eval episodes it makes the run's final eval
+    # the agent is the run's, not BC: on the run's fixed eval episodes it makes the run's final
+    # eval, and other returns than BC's
     agent = [s.env_return for s in later if s.policy == "agent"]
     assert np.mean(agent) == pytest.approx(metrics["eval/episode_reward"], rel=1e-5)
+    assert agent != [s.env_return for s in later if s.policy == "bc"]
     # the same BC episodes, scored in the refreshed target features: other OT returns
     bc_start, bc_later = ([s for s in x if s.policy == "bc"] for x in (start, later))
     assert [s.env_return for s in bc_start] == [s.env_return for s in bc_later]
     assert [s.ot_return for s in bc_start] != pytest.approx([s.ot_return for s in bc_later])
+    # and those are the checkpoint's target features': its rewarder state scores them so
+    from rot.training import checkpoint, factory, reward_check
+
+    cfg = _compose("check_reward", keys)
+    env = factory.make_eval_env(cfg)
+    try:
+        agent = factory.make_agent(cfg, env, "cpu")
+        factory.load_bc_into(agent, cfg)
+        rewarder = factory.make_rewarder(
+            cfg, factory.load_task_demos(cfg, env), agent, env.obs_spec, "cpu"
+        )
+        rewarder.load_state_dict(checkpoint.load(last)["rewarder"])
+        agent.train(False)
+        episode = reward_check.play(env, lambda ts: agent.act(ts.observation, 0, eval_mode=True))
+    finally:
+        env.close()
+    per_demo = rewarder.demo_rewards(rewarder.episode_features(episode))
+    assert closest_return(per_demo, 1)[0] == pytest.approx(bc_later[0].ot_return, rel=1e-6)
 
 
 def test_a_check_from_another_runs_checkpoint_is_one_line(reacher_run, reacher_bc, tmp_path):
     # (another suite, task or seed: checkpoint.check_meta's line, as for a BC checkpoint)
     keys, last, _ = reacher_run
-    base = [*keys, "check_episodes=1"]
-    with pytest.raises(
-        ConfigError, match=r"^check_from=.*: the run had rewarder\.\w+=False, these"
-    ):
-        check_reward(_compose("check_reward", [*base, "method=rot_paper", f"check_from={last}"]),
-                     tmp_path)  # fmt: skip
+    base = [*keys, "check_episodes=1", f"check_from={last}"]
+    for override, match in [
+        (
+            "method=rot_paper",
+            r"the run had rewarder\.scale_rule='null_reference', these keys "
+            r"give 'first_episode' \(pass the run's own keys",
+        ),
+        ("rewarder.features=observation", r"the run had rewarder\.features='trunk', these keys"),
+        ("num_demos=2", r"the run had num_demos 3, these keys give 2"),
+        ("agent.lr=0.001", r"the run had agent\.lr=0\.0001, these keys give 0\.001"),
+    ]:
+        with pytest.raises(ConfigError, match=rf"^check_from=\S+: {match}") as error:
+            check_reward(_compose("check_reward", [*base, override]), tmp_path)
+        assert "\n" not in str(error.value)
     bc = next(Path(reacher_bc).rglob("bc.pt"))
     with pytest.raises(CheckpointError, match=r"is a 'bc' checkpoint, not a train_rot run's"):
-        check_reward(_compose("check_reward", [*base, f"check_from={bc}"]), tmp_path)
+        check_reward(_compose("check_reward", [*base[:-1], f"check_from={bc}"]), tmp_path)
+    # a checkpoint saved before a key existed compares as that key's default
+    import torch
+
+    state = torch.load(last / "state.pt", weights_only=True)
+    old = tmp_path / "old"
+    old.mkdir()
+    state["config"] = state["config"].replace("  features: trunk\n", "")
+    assert "features: trunk" not in state["config"]
+    torch.save(state, old / "state.pt")
+    scores = check_reward(_compose("check_reward", [*base[:-1], f"check_from={old}"]), tmp_path)
+    assert "agent" in {s.policy for s in scores}

@@ -6,7 +6,7 @@ import torch
 from tiny import feature_episode
 from torch import nn
 
-from rot.errors import ConfigError
+from rot.errors import CheckpointError, ConfigError
 from rot.obs_spec import ObsSpec
 from rot.rewarders import EnvRewarder, OTRewarder, RewarderContext
 
@@ -230,8 +230,8 @@ def test_a_target_that_is_not_a_rewarder_is_refused():
 
 
 def test_features_observation_compares_the_observations_themselves():
-    # a learned processor that doubles its input: the trunk reward reads 2x, the observation one
-    # the observations, and its refreshes copy nothing (the online weights change, it does not)
+    # a learned processor that doubles its input (then 6x): the trunk reward reads what it
+    # makes, the observation one the observations, and its refreshes copy nothing
     demos = np.stack([_traj(20, 1.5), _traj(20, 0.0)])
     double = nn.Linear(3, 3, bias=False)
     with torch.no_grad():
@@ -261,3 +261,11 @@ def test_features_observation_compares_the_observations_themselves():
         )
     with pytest.raises(ConfigError, match="rewarder.features must be one of"):
         _rewarder(demos, double, features="raw")
+    # a resume carries the choice, and refuses the other one in one line
+    again = _rewarder(demos, double, features="observation")
+    again.load_state_dict(raw.state_dict())
+    assert again.num_refreshes == 1
+    with pytest.raises(CheckpointError, match="^the checkpoint's rewarder compared features=obs"):
+        trunk.load_state_dict(raw.state_dict())
+    with pytest.raises(CheckpointError, match="compared features=trunk, this run's rewarder"):
+        raw.load_state_dict(trunk.state_dict())

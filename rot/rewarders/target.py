@@ -11,7 +11,7 @@ import torch
 from torch import nn
 
 from rot.data.episode import Episode
-from rot.errors import ConfigError
+from rot.errors import CheckpointError, ConfigError
 from rot.rewarders.base import Rewarder, RewarderContext
 from rot.settings import OneOf, Settings, integer, setting
 
@@ -108,11 +108,18 @@ class TargetFeatureRewarder(Rewarder):
     def state_dict(self) -> dict:
         return {
             "target": self.target.state_dict(),
+            "features": self.settings.features,
             "frames_since_refresh": self.frames_since_refresh,
             "num_refreshes": self.num_refreshes,
         }
 
     def load_state_dict(self, state: dict) -> None:
+        saved = state.get("features", "trunk")  # checkpoints before the key: the trunk's
+        if saved != self.settings.features:
+            raise CheckpointError(
+                f"the checkpoint's rewarder compared features={saved}, this run's "
+                f"rewarder.features={self.settings.features}"
+            )
         self.target.load_state_dict(state["target"])
         self.frames_since_refresh = int(state["frames_since_refresh"])
         self.num_refreshes = int(state["num_refreshes"])

@@ -40,6 +40,7 @@ rewarder); else one line names the first key that differs.
 from __future__ import annotations
 
 import csv
+import dataclasses
 import zlib
 from collections.abc import Callable
 from dataclasses import asdict, dataclass
@@ -47,6 +48,7 @@ from pathlib import Path
 
 import numpy as np
 import torch
+from hydra.utils import get_class
 from omegaconf import DictConfig, OmegaConf
 
 from rot import paths
@@ -57,6 +59,7 @@ from rot.envs.base import TimeStep
 from rot.errors import CheckpointError, ConfigError
 from rot.rewarders.ot import ClosestDemoRewarder
 from rot.run_settings import CHECK_POLICIES, RewardCheckSettings
+from rot.settings import Settings
 from rot.training import checkpoint, factory
 from rot.utils import resolve_device, set_seed
 
@@ -246,21 +249,33 @@ class DemoReplay:
         return action
 
 
-def _first_difference(here: object, there: object, key: str) -> str | None:
-    """The first key path under ``key`` where two plain configs differ (None: equal)."""
-    if isinstance(here, dict) and isinstance(there, dict):
-        for k in sorted(set(here) | set(there), key=str):
-            found = _first_difference(here.get(k), there.get(k), f"{key}.{k}")
-            if found is not None:
-                return found
-        return None
-    return None if here == there else key
+def _settings(node: DictConfig, where: str) -> tuple[str, object]:
+    """A component node's ``_target_`` and its settings, every key the node lacks at its default
+    (a checkpoint saved before a key existed compares as that default)."""
+    container = OmegaConf.to_container(node, resolve=True)
+    assert isinstance(container, dict)
+    values = {str(k): v for k, v in container.items()}
+    target = str(values.pop("_target_"))
+    settings_class: type[Settings] = get_class(target).settings_class  # type: ignore[attr-defined]
+    try:
+        return target, settings_class.of(**values)
+    except ConfigError as e:
+        raise ConfigError(f"{where}: the run's settings do not load in this code: {e}") from None
 
 
-def run_checkpoint(cfg: DictConfig, path: str, agent) -> dict:
+def _first_difference(here: object, there: object) -> str | None:
+    """The first field of two settings dataclasses that differs (None: all equal)."""
+    for field in dataclasses.fields(here):  # type: ignore[arg-type]
+        if getattr(here, field.name) != getattr(there, field.name):
+            return field.name
+    return None
+
+
+def run_checkpoint(cfg: DictConfig, path: str, agent, bc_path: Path) -> dict:
     """A ``train_rot`` checkpoint (``check_from``), checked against the check's own keys: the same
-    suite, task, observations, shapes and seed (:func:`~rot.training.checkpoint.check_meta`), and
-    the same agent and rewarder settings, so that its states load into what ``cfg`` builds."""
+    suite, task, observations, shapes and seed (:func:`~rot.training.checkpoint.check_meta`),
+    demos, agent and rewarder settings, and, where the run kept its frozen BC policy, the same BC
+    start as ``agent`` (loaded from ``bc_path``)."""
     state = checkpoint.load(paths.resolve(path))
     where = f"check_from={path}"
     if state.get("kind") != "run":
@@ -270,16 +285,30 @@ def run_checkpoint(cfg: DictConfig, path: str, agent) -> dict:
         )
     checkpoint.check_meta(state, checkpoint.meta(cfg, agent), where)
     saved = OmegaConf.create(state["config"])
-    for node in ("agent", "rewarder"):
-        here = OmegaConf.to_container(cfg[node], resolve=True)
-        there = OmegaConf.to_container(saved[node], resolve=True)
-        key = _first_difference(here, there, node)
-        if key is not None:
-            got, want = (OmegaConf.select(c, key, default=None) for c in (cfg, saved))
+    hint = "(pass the run's own keys, method= included)"
+    for key, want, got in [
+        ("num_demos", saved.num_demos, cfg.num_demos),
+        ("the demo file", str(paths.demo_file(saved)), str(paths.demo_file(cfg))),
+    ]:
+        if want != got:
             raise ConfigError(
-                f"{where}: the run had {key}={want!r}, these keys give {got!r} (pass the run's "
-                "own keys, method= included)"
+                f"{where}: the run had {key} {want!r}, these keys give {got!r} {hint}"
             )
+    for node in ("agent", "rewarder"):
+        (target, here), (was, there) = _settings(cfg[node], where), _settings(saved[node], where)
+        if target != was:
+            raise ConfigError(f"{where}: the run's {node} was {was}, these keys give {target}")
+        field = _first_difference(here, there)
+        if field is not None:
+            raise ConfigError(
+                f"{where}: the run had {node}.{field}={getattr(there, field)!r}, these keys give "
+                f"{getattr(here, field)!r} {hint}"
+            )
+    frozen = state["agent"].get("bc_actor")
+    if frozen is not None and any(
+        not torch.equal(v, frozen[k]) for k, v in agent.actor.state_dict().items()
+    ):
+        raise CheckpointError(f"{where}: the run started from another BC checkpoint than {bc_path}")
     return state
 
 
@@ -308,7 +337,7 @@ def check_reward(cfg: DictConfig, out_dir: str | Path) -> list[EpisodeScore]:
     try:
         demos = factory.load_task_demos(cfg, env)
         agent = factory.make_agent(cfg, env, device)
-        factory.load_bc_into(agent, cfg)
+        bc_path = factory.load_bc_into(agent, cfg)
         rewarder = factory.make_rewarder(cfg, demos, agent, env.obs_spec, device)
         if not isinstance(rewarder, ClosestDemoRewarder):
             raise ConfigError(
@@ -336,7 +365,7 @@ def check_reward(cfg: DictConfig, out_dir: str | Path) -> list[EpisodeScore]:
             ),
         }
         if s.check_from is not None:  # a later point of a run: its reward and its agent
-            state = run_checkpoint(cfg, s.check_from, agent)
+            state = run_checkpoint(cfg, s.check_from, agent, bc_path)
             rewarder.load_state_dict(state["rewarder"])
             run_agent = factory.make_agent(cfg, env, device)
             run_agent.load_state_dict(state["agent"])
