@@ -130,14 +130,17 @@ def test_summary_rows_and_the_table():
     assert rows["demos"].above_bc == pytest.approx(0.0)
     assert rows["expert"].ot_return == pytest.approx(-0.75)
     table = summary_table(scores)
-    assert "| expert | 2 | -7.50 | 1.00 | -0.750 | 0.88 | 1 of 1 (+1.500) |" in table  # episode 0
+    assert "| expert | 2 | -7.50 | 1.00 | -0.750 | 0.88 | 1 of 1 (+1.500) |  |" in table  # ep. 0
+    # P(> the expert's): bc (0 + 0 + 0 + 1/2) / 4; the expert itself blank
+    assert rows["bc"].above_expert == pytest.approx(0.125) and rows["expert"].above_expert is None
+    assert "| bc | 2 | -15.00 | 0.50 | -1.500 |  |  | 0.12 |" in table
     assert rows["expert"].sides_with_success == (1, 1, 1.5)
     assert rows["demos"].sides_with_success is None
-    assert "| demo_replay | 1 | -25.00 | 0.00 | -2.500 | 0.00 | 0 of 0 |" in table
+    assert "| demo_replay | 1 | -25.00 | 0.00 | -2.500 | 0.00 | 0 of 0 | 0.00 |" in table
     # the 5 rollouts (not the demos): env return = 10 x OT return, a rank correlation of 1
     assert table.endswith("over the 5 rollouts: 1.00")
     no_success = summary_table([score("bc", 0, -2.0), score("random", 0, -3.0)])
-    assert "| random | 1 | -30.00 |  | -3.000 | 0.00 |  |" in no_success
+    assert "| random | 1 | -30.00 |  | -3.000 | 0.00 |  |  |" in no_success  # no expert
 
 
 def test_the_config_is_train_rots_with_the_check_keys():

@@ -120,8 +120,10 @@ def rank_correlation(x: np.ndarray, y: np.ndarray) -> float:
 @dataclass(frozen=True)
 class PolicySummary:
     """A policy's episodes: how many, mean env return, success rate (None: no success flag),
-    mean OT return, ``P(OT return > bc's)`` (None for ``bc`` itself) and, paired with BC's
-    episodes, :func:`sides_with_success` (None for ``bc``, the demos and suites without success)."""
+    mean OT return, ``P(OT return > bc's)`` (None for ``bc`` itself), ``P(OT return > the
+    expert's)`` (None for the expert itself, or without one: is a policy paid more than the
+    behaviour the demos show?) and, paired with BC's episodes, :func:`sides_with_success` (None
+    for ``bc``, the demos and suites without success)."""
 
     policy: str
     episodes: int
@@ -130,6 +132,7 @@ class PolicySummary:
     ot_return: float
     above_bc: float | None
     sides_with_success: tuple[int, int, float] | None = None
+    above_expert: float | None = None
 
 
 def sides_with_success(
@@ -169,6 +172,7 @@ def summarize(scores: list[EpisodeScore]) -> list[PolicySummary]:
     rollouts': no pairing for them)."""
     by_policy = {p: [s for s in scores if s.policy == p] for p in POLICIES}
     bc_ot = np.array([s.ot_return for s in by_policy["bc"]])
+    expert_ot = np.array([s.ot_return for s in by_policy["expert"]])
     rows = []
     for policy, group in by_policy.items():
         if not group:
@@ -188,6 +192,9 @@ def summarize(scores: list[EpisodeScore]) -> list[PolicySummary]:
                 sides_with_success=None
                 if policy in ("bc", "demos")
                 else sides_with_success(group, by_policy["bc"]),
+                above_expert=None
+                if policy == "expert" or not len(expert_ot)
+                else superiority(ot_returns, expert_ot),
             )
         )
     return rows
@@ -197,16 +204,17 @@ def summary_table(scores: list[EpisodeScore]) -> str:
     """The printed report: a markdown table of :func:`summarize` and the rank correlation."""
     lines = [
         "| policy | episodes | env return | success | OT return | P(OT return > bc's) "
-        "| OT sides with success, vs bc (mean margin) |",
-        "|---|---|---|---|---|---|---|",
+        "| OT sides with success, vs bc (mean margin) | P(OT return > expert's) |",
+        "|---|---|---|---|---|---|---|---|",
     ]
     for r in summarize(scores):
         success = "" if r.success is None else f"{r.success:.2f}"
         above = "" if r.above_bc is None else f"{r.above_bc:.2f}"
         sides = format_sides(r.sides_with_success)
+        over = "" if r.above_expert is None else f"{r.above_expert:.2f}"
         lines.append(
             f"| {r.policy} | {r.episodes} | {r.env_return:.2f} | {success} | "
-            f"{r.ot_return:.3f} | {above} | {sides} |"
+            f"{r.ot_return:.3f} | {above} | {sides} | {over} |"
         )
     rollouts = [s for s in scores if s.policy != "demos"]
     rho = rank_correlation(
