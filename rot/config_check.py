@@ -27,21 +27,27 @@ COMPONENTS = ("suite", "agent", "regularizer", "rewarder", "discount_schedule")
 """The config groups whose node names a class with a ``settings_class``."""
 
 
-def _check_settings(cfg: DictConfig, key: str) -> None:
-    """The component at ``cfg.<key>`` checks its keys itself: its ``_target_`` class's
-    ``settings_class`` (a :class:`rot.settings.Settings`) is made from them."""
-    node = OmegaConf.select(cfg, key, default=None)
-    if node is None or "_target_" not in node:
-        return
+def component_settings(node: DictConfig, key: str) -> Settings | None:
+    """The settings the component node ``node`` (at ``cfg.<key>``) makes: its ``_target_``
+    class's ``settings_class`` (a :class:`rot.settings.Settings`) from its keys, checked; a key
+    the node lacks takes its default. None: the class has no settings class."""
     try:
         settings_class = getattr(get_class(node._target_), "settings_class", None)
     except Exception as e:
         raise ConfigError(f"{key}._target_={node._target_!r} cannot be imported: {e}") from e
-    if settings_class is not None:
-        container = OmegaConf.to_container(node, resolve=True)
-        assert isinstance(container, dict)
-        values = {str(k): v for k, v in container.items() if k != "_target_"}
-        settings_class.of(**values)
+    if settings_class is None:
+        return None
+    container = OmegaConf.to_container(node, resolve=True)
+    assert isinstance(container, dict)
+    values = {str(k): v for k, v in container.items() if k != "_target_"}
+    return settings_class.of(**values)
+
+
+def _check_settings(cfg: DictConfig, key: str) -> None:
+    """The component at ``cfg.<key>`` checks its keys itself (:func:`component_settings`)."""
+    node = OmegaConf.select(cfg, key, default=None)
+    if node is not None and "_target_" in node:
+        component_settings(node, key)
 
 
 def run_settings(cfg: DictConfig, script: str) -> Settings:

@@ -33,8 +33,8 @@ OT return with the env return over the rollouts. ``check_policies`` picks the po
 
 ``check_from`` asks the same later in a run: the reward is the checkpoint's (its target features
 refreshed as at that frame, :meth:`~rot.rewarders.target.DemoFeatureRewarder.load_state_dict`), and
-its agent plays beside BC. It must be a run of the same keys (suite, task, seed, agent and
-rewarder); else one line names the first key that differs.
+its agent plays beside BC. It must be a run of the same keys (suite, task, seed, demos, agent and
+rewarder settings) from the same BC start; else one line names the first that differs.
 """
 
 from __future__ import annotations
@@ -48,11 +48,10 @@ from pathlib import Path
 
 import numpy as np
 import torch
-from hydra.utils import get_class
 from omegaconf import DictConfig, OmegaConf
 
 from rot import paths
-from rot.config_check import check_config
+from rot.config_check import check_config, component_settings
 from rot.data.episode import Episode, EpisodeBuilder, succeeded
 from rot.envs import Env
 from rot.envs.base import TimeStep
@@ -257,22 +256,19 @@ class DemoReplay:
         return action
 
 
-def _settings(node: DictConfig, where: str) -> tuple[str, object]:
+def _settings(node: DictConfig, key: str, where: str) -> tuple[str, Settings | None]:
     """A component node's ``_target_`` and its settings, every key the node lacks at its default
     (a checkpoint saved before a key existed compares as that default)."""
-    container = OmegaConf.to_container(node, resolve=True)
-    assert isinstance(container, dict)
-    values = {str(k): v for k, v in container.items()}
-    target = str(values.pop("_target_"))
-    settings_class: type[Settings] = get_class(target).settings_class  # type: ignore[attr-defined]
     try:
-        return target, settings_class.of(**values)
+        return str(node._target_), component_settings(node, key)
     except ConfigError as e:
         raise ConfigError(f"{where}: the run's settings do not load in this code: {e}") from None
 
 
-def _first_difference(here: object, there: object) -> str | None:
+def _first_difference(here: Settings | None, there: Settings | None) -> str | None:
     """The first field of two settings dataclasses that differs (None: all equal)."""
+    if here is None or there is None:
+        return None
     for field in dataclasses.fields(here):  # type: ignore[arg-type]
         if getattr(here, field.name) != getattr(there, field.name):
             return field.name
@@ -303,7 +299,7 @@ def run_checkpoint(cfg: DictConfig, path: str, agent, bc_path: Path) -> dict:
                 f"{where}: the run had {key} {want!r}, these keys give {got!r} {hint}"
             )
     for node in ("agent", "rewarder"):
-        (target, here), (was, there) = _settings(cfg[node], where), _settings(saved[node], where)
+        (target, here), (was, there) = (_settings(c[node], node, where) for c in (cfg, saved))
         if target != was:
             raise ConfigError(f"{where}: the run's {node} was {was}, these keys give {target}")
         field = _first_difference(here, there)
