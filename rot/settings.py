@@ -2,10 +2,10 @@
 
 A component's settings are one dataclass (``rot/agents/settings.py``: the agent's); each field is
 made by :func:`setting` with its default, a one-line doc and a rule (:class:`Number`,
-:class:`OneOf`, :class:`Names`, :class:`Pattern`, :class:`Schedule`). :func:`check` raises one
-:class:`~rot.errors.ConfigError` in the project's one format, ``agent.lr must be a number > 0, got
-nan``, and :func:`rules` gives the fields' rules to :mod:`rot.config_check`, which checks a whole
-run config before anything is built.
+:class:`OneOf`, :class:`Names`, :class:`Indices`, :class:`Pattern`, :class:`Schedule`).
+:func:`check` raises one :class:`~rot.errors.ConfigError` in the project's one format,
+``agent.lr must be a number > 0, got nan``, and :func:`rules` gives the fields' rules to
+:mod:`rot.config_check`, which checks a whole run config before anything is built.
 """
 
 from __future__ import annotations
@@ -85,6 +85,24 @@ class Names:
 
 
 @dataclass(frozen=True)
+class Indices:
+    """A non-empty list of distinct integers >= 0 (positions along an axis whose length only the
+    constructor knows: it checks the upper bound)."""
+
+    nullable: bool = False
+
+    def problem(self, value) -> str | None:
+        shown = "a non-empty list of distinct integers >= 0" + (" or null" if self.nullable else "")
+        if isinstance(value, str) or not isinstance(value, Sequence) or not value:
+            return shown
+        items = list(value)
+        ints = all(isinstance(i, int) and not isinstance(i, bool) and i >= 0 for i in items)
+        if not ints or len(set(items)) < len(items):
+            return shown
+        return None
+
+
+@dataclass(frozen=True)
 class Pattern:
     """A string matching ``regex`` (``shown`` is what the error says it must be)."""
 
@@ -112,7 +130,7 @@ class Schedule:
         return None
 
 
-Rule = Number | OneOf | Names | Pattern | Schedule  # what a value must be: .problem(value)
+Rule = Number | OneOf | Names | Indices | Pattern | Schedule  # what a value must be: .problem()
 
 
 def integer(low: float = -math.inf, nullable: bool = False) -> Number:

@@ -269,3 +269,64 @@ def test_features_observation_compares_the_observations_themselves():
         trunk.load_state_dict(raw.state_dict())
     with pytest.raises(CheckpointError, match="compared features=trunk, this run's rewarder"):
         raw.load_state_dict(trunk.state_dict())
+
+
+def test_observation_dims_compare_only_those_dims():
+    # dims [2, 0] of 3: the reward is the one a rewarder gives on the sliced observations
+    demos = np.stack([_traj(20, 1.5), _traj(20, 0.0)])
+    obs = _traj(20, 0.05)
+    picked = _rewarder(
+        demos, nn.Identity(), features="observation", observation_dims=[2, 0], scale_rule="fixed"
+    )
+    np.testing.assert_array_equal(picked.demo_features().numpy(), demos[..., [2, 0]])
+    ep = feature_episode(obs)
+    picked.relabel(ep, nn.Identity(), frames=40)
+    sliced = OTRewarder(
+        RewarderContext(demos[..., [2, 0]], nn.Identity(), ObsSpec.features(2), "cpu"),
+        features="observation",
+        scale_rule="fixed",
+    )
+    reference = feature_episode(obs[:, [2, 0]])
+    sliced.relabel(reference, nn.Identity(), frames=40)
+    np.testing.assert_array_equal(ep.rewards, reference.rewards)
+    everything = _rewarder(demos, nn.Identity(), features="observation", scale_rule="fixed")
+    whole = feature_episode(obs)
+    everything.relabel(whole, nn.Identity(), frames=40)
+    assert not np.allclose(whole.rewards, ep.rewards)  # the dropped dim mattered
+    # a refresh copies nothing and keeps the dims
+    picked.refresh(CountingIdentity())
+    np.testing.assert_array_equal(picked.episode_features(ep).numpy(), obs[:, [2, 0]])
+
+
+@pytest.mark.parametrize(
+    ("overrides", "message"),
+    [
+        ({"features": "observation", "observation_dims": [3]}, r"\[3\] must be < the obs.* 3$"),
+        ({"observation_dims": [0]}, "^rewarder.observation_dims picks .* rewarder.features=obs"),
+        ({"features": "observation", "observation_dims": []}, "must be a non-empty list of"),
+        ({"features": "observation", "observation_dims": [1, 1]}, "list of distinct integers"),
+        ({"features": "observation", "observation_dims": [-1]}, "integers >= 0 or null, got"),
+        ({"features": "observation", "observation_dims": "0"}, "integers >= 0 or null, got '0'"),
+    ],
+)
+def test_bad_observation_dims_are_one_line(overrides, message):
+    demos = np.stack([_traj(20, 0.0)])
+    with pytest.raises(ConfigError, match=message):
+        _rewarder(demos, nn.Identity(), **overrides)
+
+
+def test_a_resume_keeps_the_observation_dims():
+    demos = np.stack([_traj(20, 0.0)])
+    picked = _rewarder(demos, nn.Identity(), features="observation", observation_dims=[1])
+    every = _rewarder(demos, nn.Identity(), features="observation")
+    picked.refresh(nn.Identity())
+    again = _rewarder(demos, nn.Identity(), features="observation", observation_dims=[1])
+    again.load_state_dict(picked.state_dict())
+    assert again.num_refreshes == 1
+    with pytest.raises(CheckpointError, match=r"observation_dims=\[1\], this run's .*None"):
+        every.load_state_dict(picked.state_dict())
+    with pytest.raises(CheckpointError, match=r"=None, this run's rewarder.observation_dims=\[1\]"):
+        picked.load_state_dict(every.state_dict())
+    old = every.state_dict()  # a checkpoint saved before the key: every dim
+    del old["observation_dims"]
+    every.load_state_dict(old)

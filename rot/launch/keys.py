@@ -13,7 +13,7 @@ import dataclasses
 import sys
 from typing import Any
 
-from rot.settings import Names, Number, OneOf, Pattern, Schedule
+from rot.settings import Indices, Names, Number, OneOf, Pattern, Schedule
 
 
 def describe(rule: Any) -> str:
@@ -30,6 +30,8 @@ def describe(rule: Any) -> str:
     if isinstance(rule, Names):
         names = f"a list of distinct names from {', '.join(rule.choices)}"
         return names + (f", that includes {', '.join(rule.required)}" if rule.required else "")
+    if isinstance(rule, Indices):
+        return rule.problem(None) or ""
     if isinstance(rule, Pattern):
         return rule.shown
     if isinstance(rule, Schedule):

@@ -13,7 +13,7 @@ from torch import nn
 from rot.data.episode import Episode
 from rot.errors import CheckpointError, ConfigError
 from rot.rewarders.base import Rewarder, RewarderContext
-from rot.settings import OneOf, Settings, integer, setting
+from rot.settings import Indices, OneOf, Settings, integer, setting
 
 
 @dataclass
@@ -34,8 +34,28 @@ class TargetSettings(Settings):
         "nothing to refresh)",
         OneOf(("trunk", "observation")),
     )
+    observation_dims: list[int] | None = setting(
+        None,
+        "features=observation only: the observation's dims (0-based) that the cost compares, "
+        "e.g. a goal-relative vector; null: all of them",
+        Indices(nullable=True),
+    )
 
     prefix: ClassVar[str] = "rewarder"
+
+
+class ObservationDims(nn.Module):
+    """``(..., d) -> (..., len(dims))``: the observations' ``dims``, in that order (the
+    "target" of ``features=observation observation_dims=[...]``; nothing to learn)."""
+
+    dims: torch.Tensor
+
+    def __init__(self, dims: list[int]) -> None:
+        super().__init__()
+        self.register_buffer("dims", torch.as_tensor(dims, dtype=torch.long), persistent=False)
+
+    def forward(self, obs: torch.Tensor) -> torch.Tensor:
+        return obs.index_select(-1, self.dims)
 
 
 class TargetFeatureRewarder(Rewarder):
@@ -44,8 +64,9 @@ class TargetFeatureRewarder(Rewarder):
     Holds a frozen copy of the online ``f_phi`` (encoder + trunk), refreshed every
     ``target_update_frames`` frames (paper Sec. 4: the target features change slowly, so rewards
     stay comparable between refreshes). With ``features=observation`` the "target" is the
-    identity: the cost compares the feature observations themselves, and a refresh changes
-    nothing (it is still counted).
+    identity: the cost compares the feature observations themselves (only their
+    ``observation_dims``, where given: :class:`ObservationDims`), and a refresh changes nothing
+    (it is still counted).
 
     Args:
         context: the run's (:class:`~rot.rewarders.base.RewarderContext`): the agent's online
@@ -72,10 +93,33 @@ class TargetFeatureRewarder(Rewarder):
                 "rewarder.features=observation compares the observations themselves: it needs "
                 "obs_type=features"
             )
-        processor = context.feature_processor if self.learned else nn.Identity()
+        self.observation_dims = self._observation_dims()
+        processor: nn.Module = context.feature_processor
+        if not self.learned:
+            dims = self.observation_dims
+            processor = nn.Identity() if dims is None else ObservationDims(dims)
         self.target = copy.deepcopy(processor).eval()
         for p in self.target.parameters():
             p.requires_grad_(False)
+
+    def _observation_dims(self) -> list[int] | None:
+        """``observation_dims`` as plain ints, checked against the features=observation choice
+        and the observation's width (the one bound only the run knows)."""
+        dims = self.settings.observation_dims
+        if dims is None:
+            return None
+        if self.learned:
+            raise ConfigError(
+                "rewarder.observation_dims picks dims of the observations: it needs "
+                "rewarder.features=observation"
+            )
+        width = self.obs_spec.frame_shape[-1]
+        dims = [int(i) for i in dims]
+        if max(dims) >= width:
+            raise ConfigError(
+                f"rewarder.observation_dims {dims} must be < the observation's width {width}"
+            )
+        return dims
 
     def refresh(self, feature_processor: nn.Module) -> None:
         """Copy the online weights into the target (with ``features=observation``: nothing to
@@ -109,6 +153,7 @@ class TargetFeatureRewarder(Rewarder):
         return {
             "target": self.target.state_dict(),
             "features": self.settings.features,
+            "observation_dims": self.observation_dims,
             "frames_since_refresh": self.frames_since_refresh,
             "num_refreshes": self.num_refreshes,
         }
@@ -119,6 +164,12 @@ class TargetFeatureRewarder(Rewarder):
             raise CheckpointError(
                 f"the checkpoint's rewarder compared features={saved}, this run's "
                 f"rewarder.features={self.settings.features}"
+            )
+        saved_dims = state.get("observation_dims")  # checkpoints before the key: all of them
+        if saved_dims != self.observation_dims:
+            raise CheckpointError(
+                f"the checkpoint's rewarder compared observation_dims={saved_dims}, this run's "
+                f"rewarder.observation_dims={self.observation_dims}"
             )
         self.target.load_state_dict(state["target"])
         self.frames_since_refresh = int(state["frames_since_refresh"])
