@@ -1,0 +1,24 @@
+# Issue 29, RESULTS 11.1.6: Reacher-v5 as 11.1, with the reward that 11.1.5 found carries the target:
+# the euclidean cost on the fingertip-to-target vector (observations 8-9) instead of the trunk
+# features. Does ROT then improve on its BC start? The runs of 11.1's `rot` arm are the reference:
+# the same BC checkpoints if this study's frame-0 evals equal theirs (checked before reading).
+name: gymnasium_reacher_goal
+code: 400986c              # rewarder.observation_dims
+suite: gymnasium
+obs_type: features
+tasks: [reacher]
+seeds: [1, 2, 3]
+frames: 50000
+common: [num_demos=10, device=cpu, agent.hidden_dim=256, use_tensorboard=false,
+         eval_every_frames=5000, dense_eval_every_frames=1000, dense_eval_frames=8000,
+         save_every_frames=10000]
+arms:
+  rot_goal:
+    - method=rot
+    - rewarder.features=observation
+    - "rewarder.observation_dims=[8,9]"
+    - rewarder.cost=euclidean
+notes: >-
+  Planned (issue 29): run with `git worktree add ../wt_400986c 400986c && python -m
+  rot.launch.study run gymnasium_reacher_goal --code ../wt_400986c --jobs 2`. The prediction,
+  written before any run, is in benchmarks/results/gymnasium_reacher/NOTES.md (11.1.6).
