@@ -14,8 +14,8 @@ again, so a killed sweep resumes. The table: per task and seed, the success rate
 scripted expert and the demo replay, ``P(OT return > BC's)`` for the expert, noisy BC, random
 actions and the demo replay, on how many of the episodes where exactly one of the expert (then
 the demo replay) and BC succeeded the OT return is higher for that one (and the mean margin),
-and the Spearman
-correlation of OT return with env return over the rollouts (:data:`SPEARMAN_OVER`).
+and the Spearman correlation of OT return with env return over the rollouts
+(:data:`SPEARMAN_OVER`).
 ``--episodes-csv`` writes every scored episode, with its task and seed, to one file; ``--add``
 merges into it the checks of a policy run later (``check_policies=[bc,<policy>]``) on the same BC
 starts, and refuses them unless their ``bc`` rows are the same.
@@ -58,7 +58,6 @@ def _run(script: str, overrides: list[str], log: Path) -> None:
 SPEARMAN_OVER = ("bc", "bc_noise", "random", "expert")
 """The policies whose rollouts the Spearman column ranks, blank unless 2 of them were played (the
 replay, added later, is not one: the column means what it meant before it)."""
-FIELDS = ("ot_return", "env_return")
 
 
 def table_row(task: str, seed: int, scores: list[EpisodeScore]) -> str:
@@ -83,7 +82,8 @@ def table_row(task: str, seed: int, scores: list[EpisodeScore]) -> str:
     rollouts = [s for s in scores if s.policy in SPEARMAN_OVER]
     rho = ""
     if len({s.policy for s in rollouts}) >= 2:  # blank for a check of BC and a replay only
-        ot, env_return = (np.array([getattr(s, f) for s in rollouts]) for f in FIELDS)
+        ot = np.array([s.ot_return for s in rollouts])
+        env_return = np.array([s.env_return for s in rollouts])
         rho = f"{rank_correlation(ot, env_return):.2f}"
     return f"| {task} | {seed} | " + " | ".join(cells) + f" | {rho} |"
 
