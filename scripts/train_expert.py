@@ -23,10 +23,10 @@ def train_expert(cfg: DictConfig) -> float:
     from rot.training.trainer import Trainer
 
     hydra_cfg = HydraConfig.get()
-    run_dir, ckpt = resume.resolve(cfg, hydra_cfg.runtime.output_dir)
-    print(f"run dir: {run_dir}", flush=True)
-    trainer = Trainer(cfg, run_dir, resume_from=ckpt)
-    metrics = trainer.train()
+    with resume.claimed(cfg, hydra_cfg.runtime.output_dir) as (run_dir, ckpt):
+        print(f"run dir: {run_dir}", flush=True)
+        trainer = Trainer(cfg, run_dir, resume_from=ckpt)
+        metrics = trainer.train()
     out = paths.resolve(cfg.expert_path)
     checkpoint.save(out, checkpoint.agent_checkpoint(cfg, trainer.agent, "expert", eval=metrics))
     print(f"expert eval return {metrics['eval/episode_reward']:.1f}; saved to {out}", flush=True)

@@ -23,10 +23,10 @@ def train(cfg: DictConfig) -> float:
 
     hydra_cfg = HydraConfig.get()
     method = hydra_cfg.runtime.choices.get("method")
-    run_dir, ckpt = resume.resolve(cfg, hydra_cfg.runtime.output_dir, method)
-    print(f"run dir: {run_dir}", flush=True)
-    trainer = Trainer(cfg, run_dir, resume_from=ckpt)
-    metrics = trainer.train()
+    with resume.claimed(cfg, hydra_cfg.runtime.output_dir, method) as (run_dir, ckpt):
+        print(f"run dir: {run_dir}", flush=True)
+        trainer = Trainer(cfg, run_dir, resume_from=ckpt)
+        metrics = trainer.train()
     start = trainer.start_eval
     episodes = int(metrics.get("eval/num_episodes", cfg.num_eval_episodes))
     has_success = cfg.suite.get("has_success", True)

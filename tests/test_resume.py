@@ -182,3 +182,54 @@ def test_run_dir_resolution(tmp_path):
     cfg.resume = False
     with pytest.raises(FileExistsError, match="already holds a run"):
         resume.resolve(cfg, done, "ot")
+
+
+def test_a_run_dir_is_held_by_one_run_at_a_time(tmp_path):
+    from rot.errors import RunDirError
+
+    live = tmp_path / "20260101_000000_ot_s1"
+    with resume.hold(live):
+        assert (live / resume.LOCK_FILE).read_text() == f"{os.getpid()}\n"
+        with pytest.raises(RunDirError, match=rf"in use by another run \(pid {os.getpid()}\)"):
+            with resume.hold(live):  # a second open file: refused even in this process
+                pass
+    with resume.hold(live):  # freed at the end of the block
+        pass
+    # another process holds it: refused with its pid; killed, it frees the dir
+    holder = subprocess.Popen([sys.executable, "-c", (
+        "import sys; from pathlib import Path; from rot.training import resume\n"
+        f"with resume.hold(Path({str(live)!r})):\n"
+        "    print('held', flush=True); sys.stdin.read()\n"
+    )], stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)  # fmt: skip
+    try:
+        assert holder.stdout.readline() == "held\n"
+        with pytest.raises(RunDirError, match=rf"^{live} is in use by another run \(pid "
+                                              rf"{holder.pid}\); wait"):  # fmt: skip
+            with resume.claimed(_cfg(), live, "ot"):
+                pass
+    finally:
+        holder.kill()
+        holder.wait()
+    time.sleep(0.1)
+    with resume.claimed(_cfg(), live, "ot") as (run_dir, checkpoint):
+        assert (run_dir, checkpoint) == (live, None)
+
+
+def test_resume_true_holds_the_earlier_run_it_continues(tmp_path):
+    from rot.errors import RunDirError
+
+    cfg = _cfg()
+    cfg.resume = True
+    done = tmp_path / "20250101_000000_ot_s1"
+    (done / "checkpoints" / "last").mkdir(parents=True)
+    (done / "checkpoints" / "last" / "state.pt").write_bytes(b"x")
+    fresh = tmp_path / "20260101_000000_ot_s1"
+    (fresh / ".hydra").mkdir(parents=True)
+    with resume.claimed(cfg, fresh, "ot") as (run_dir, checkpoint):
+        assert (run_dir, checkpoint) == (done, done / "checkpoints" / "last")
+        assert not fresh.exists()  # Hydra's empty dir (and its lock file) removed
+        with pytest.raises(RunDirError, match="in use by another run"):
+            with resume.hold(done):
+                pass
+    with resume.hold(done):
+        pass

@@ -4,6 +4,7 @@ hand, the shipped study files, ``report`` through ``scripts/plot.py`` with a stu
 options, and a tiny study run, resumed, tidied and reported end to end."""
 
 import csv
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -649,3 +650,37 @@ def test_a_runs_budget_is_the_last_num_train_frames_override():
     assert budget(study, RunSpec("long", "hammer", 1)) == 5000
     plain = Study.from_dict(BASE)
     assert budget(plain, RunSpec("rot", "hammer", 2)) == 504
+
+
+def test_one_runner_a_study(tmp_path, monkeypatch, capsys):
+    """``run`` holds ``<out>/.runner.lock`` while it runs: a second runner of the study is refused
+    in one line (a dry run takes no lock); runners of another study are not."""
+    import yaml
+
+    from rot.launch import study as study_mod
+
+    study_file = tmp_path / "s.yaml"
+    study_file.write_text(yaml.safe_dump(BASE))
+    out = tmp_path / "out"
+    seen = []
+
+    def fake_run(study, out, *args):  # what a second runner would meet meanwhile
+        busy = rf"^study s is being run into {out} by another runner \(pid {os.getpid()}\); one "
+        with pytest.raises(UserError, match=busy):
+            with study_mod.one_runner(study, out):
+                pass
+        other = Study.from_dict({**BASE, "name": "t"})
+        with study_mod.one_runner(other, tmp_path / "other"):
+            seen.append(study.name)
+        return 0
+
+    monkeypatch.setattr(study_mod, "run", fake_run)
+    argv = ["run", str(study_file), "--out", str(out), "--results", str(tmp_path / "r")]
+    assert study_mod.main(argv) == 0 and seen == ["s"]
+    assert (out / ".runner.lock").read_text() == f"{os.getpid()}\n"
+    with study_mod.one_runner(Study.from_dict(BASE), out):  # freed when the runner ended
+        pass
+    (out / ".runner.lock").unlink()
+    monkeypatch.setattr(study_mod, "run", lambda *args: 0)
+    assert study_mod.main([*argv, "--dry-run"]) == 0
+    assert not (out / ".runner.lock").exists()

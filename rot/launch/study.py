@@ -34,9 +34,9 @@ with ``--jobs``, or ``--launcher slurm``; the sweep callback pretrains the missi
 started as soon as one of the ``--jobs`` slots is free, so no core idles while runs are left (a
 lone seed, a run that stops early, the last run of a multirun); ``--pool N`` shares N slots
 with the other runners given it (:class:`Pool`), so studies of different code fill the cores
-together. Rerun it to continue: killed
-runs resume from their checkpoints, and runs that finished but are not tidied yet are not started
-again. A run directory made for another ``num_train_frames`` is set aside
+together; a second runner of one study is refused (:func:`one_runner`), and so is a second run of
+one run dir (:func:`rot.training.resume.hold`). Rerun it to continue: killed runs resume from
+their checkpoints, and runs that finished but are not tidied yet are not started again. A run directory made for another ``num_train_frames`` is set aside
 (``<out>/sweep/_set_aside/``), never resumed. With ``code:``, ``run`` refuses a ``--code`` checkout
 at another commit or with uncommitted changes, and the sweep folder records the commit
 (``code_commit``): ``run`` and ``tidy`` refuse runs of another one. ``--until HH:MM`` starts no
@@ -57,6 +57,7 @@ has a ``report:`` key and an ``evals.csv``; ``--to DIR`` writes the table and fi
 from __future__ import annotations
 
 import argparse
+import contextlib
 import csv
 import fcntl
 import os
@@ -69,6 +70,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from rot.errors import ConfigError, MissingFileError, UserError
+from rot.locks import held
 from rot.paths import REPO_ROOT
 
 STUDIES = REPO_ROOT / "benchmarks" / "studies"
@@ -308,6 +310,17 @@ class Pool:
     def give_back(held: list[int]) -> None:
         for fd in held:
             os.close(fd)  # closing the descriptor frees its lock
+
+
+def one_runner(study: Study, out: Path) -> contextlib.AbstractContextManager[None]:
+    """Held while a runner runs ``study`` into ``out`` (:func:`rot.locks.held` on
+    ``<out>/.runner.lock``): a second runner of it is refused in one line, as it would start the
+    runs the first one has going. Runners of other studies share the cores with ``--pool``."""
+    busy = (
+        f"study {study.name} is being run into {out} by another runner (pid {{pid}}); one runner "
+        f"a study (--pool shares the cores with another study's runner)"
+    )
+    return held(out / ".runner.lock", busy)
 
 
 def run(
@@ -779,8 +792,9 @@ def main(argv: list[str] | None = None) -> int:
             jobs = args.jobs if args.launcher == "local" else 1  # SLURM: one batch at a time
             until = parse_until(args.until) if args.until else None
             pool = Pool(POOL, args.pool) if args.pool is not None else None
-            failed = run(study, out, code, launcher, args.dry_run, args.results, jobs, until,
-                         commit, args.threads, pool)  # fmt: skip
+            with contextlib.nullcontext() if args.dry_run else one_runner(study, out):
+                failed = run(study, out, code, launcher, args.dry_run, args.results, jobs, until,
+                             commit, args.threads, pool)  # fmt: skip
             return 1 if failed else 0
         elif args.command == "tidy":
             n = tidy(study, out, args.results)

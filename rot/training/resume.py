@@ -1,16 +1,22 @@
-"""Where a run continues: its own run dir, an earlier run of the same method and seed, or none."""
+"""Where a run continues: its own run dir, an earlier run of the same method and seed, or none;
+and the run dir held by the one process that writes it (:func:`claimed`)."""
 
 from __future__ import annotations
 
+import contextlib
 import shutil
+from collections.abc import Iterator
 from pathlib import Path
 
 from omegaconf import DictConfig
 
 from rot.errors import ConfigError, MissingFileError, RunDirError
+from rot.locks import held
 
 RESUME_CHOICES = ("auto", True, False)
 LOG_FILES = ("train.csv", "eval.csv")
+LOCK_FILE = ".run.lock"
+"""In a run dir: the ``flock`` of the process writing it (:func:`hold`), and that process's pid."""
 
 
 def _has_checkpoint(run_dir: Path) -> bool:
@@ -56,7 +62,7 @@ def resolve(
                 f"resume=true: no checkpoint in {run_dir} nor in an earlier '*{suffix}' run under "
                 f"{run_dir.parent}; pass hydra.run.dir=<the run to continue>"
             )
-        if run_dir.is_dir() and {p.name for p in run_dir.iterdir()} <= {".hydra"}:
+        if run_dir.is_dir() and {p.name for p in run_dir.iterdir()} <= {".hydra", LOCK_FILE}:
             shutil.rmtree(run_dir)
         return earlier[-1], earlier[-1] / "checkpoints" / "last"
     if _has_logs(run_dir):
@@ -67,3 +73,32 @@ def resolve(
         for d in ("episodes", "tb", "checkpoints"):
             shutil.rmtree(run_dir / d, ignore_errors=True)
     return run_dir, None
+
+
+@contextlib.contextmanager
+def hold(run_dir: Path) -> Iterator[None]:
+    """Hold ``run_dir`` for this process until the block ends (:func:`rot.locks.held` on
+    ``<run_dir>/.run.lock``): a second process (or block) that asks for the same dir is refused
+    in one line, so two runs never write, resume or clear one dir at once."""
+    busy = (
+        f"{run_dir} is in use by another run (pid {{pid}}); wait for it to end or stop it: "
+        f"two runs in one dir would corrupt both"
+    )
+    with held(run_dir / LOCK_FILE, busy, RunDirError):
+        yield
+
+
+@contextlib.contextmanager
+def claimed(
+    cfg: DictConfig, run_dir: str | Path, method: str | None = None
+) -> Iterator[tuple[Path, Path | None]]:
+    """:func:`resolve`, with ``run_dir`` held (:func:`hold`) before anything in it is read or
+    cleared, and the dir it returns held until the block ends (with ``resume=true``, an earlier
+    run's: held too, before it is resumed)."""
+    run_dir = Path(run_dir)
+    with contextlib.ExitStack() as stack:
+        stack.enter_context(hold(run_dir))
+        target, checkpoint = resolve(cfg, run_dir, method)
+        if target != run_dir:
+            stack.enter_context(hold(target))
+        yield target, checkpoint
