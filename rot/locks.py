@@ -5,6 +5,8 @@ from __future__ import annotations
 import contextlib
 import fcntl
 import os
+import socket
+import sys
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -14,21 +16,30 @@ from rot.errors import UserError
 @contextlib.contextmanager
 def held(lock_file: Path, busy: str, error: type[UserError] = UserError) -> Iterator[None]:
     """Hold an exclusive ``flock`` on ``lock_file`` (made where missing; it keeps this process's
-    pid) until the block ends. Where another process, or another block of this one, holds it:
-    ``error(busy)`` at once, with ``{pid}`` in ``busy`` replaced by the holder's pid. The OS
-    frees the lock when the process ends, killed or not; the file stays, it holds nothing."""
+    ``host:pid``) until the block ends. Where another process, or another block of this one,
+    holds it: ``error`` at once, with ``busy``'s ``{holder}`` replaced by the holder's
+    ``host:pid``. The OS frees the lock when the process ends, killed or not; the file stays, it
+    holds nothing. On a filesystem without ``flock`` (some cluster mounts) one ``note:`` line
+    says so and the block runs unlocked."""
     lock_file.parent.mkdir(parents=True, exist_ok=True)
     with open(lock_file, "a+") as f:
         try:
             fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            locked = True
         except BlockingIOError:
             f.seek(0)
-            raise error(busy.replace("{pid}", f.read().strip() or "unknown")) from None
-        f.seek(0)
-        f.truncate()
-        f.write(f"{os.getpid()}\n")
-        f.flush()
+            holder = f.read().strip() or "unknown"
+            raise error(busy.format(holder=holder)) from None
+        except OSError as e:
+            print(f"note: cannot lock {lock_file} ({e.strerror}): unlocked", file=sys.stderr)
+            locked = False
+        if locked:
+            f.seek(0)
+            f.truncate()
+            f.write(f"{socket.gethostname()}:{os.getpid()}\n")
+            f.flush()
         try:
             yield
         finally:
-            fcntl.flock(f, fcntl.LOCK_UN)
+            if locked:
+                fcntl.flock(f, fcntl.LOCK_UN)

@@ -91,14 +91,17 @@ class Indices:
 
     nullable: bool = False
 
+    @property
+    def shown(self) -> str:
+        return "a non-empty list of distinct integers >= 0" + (" or null" if self.nullable else "")
+
     def problem(self, value) -> str | None:
-        shown = "a non-empty list of distinct integers >= 0" + (" or null" if self.nullable else "")
         if isinstance(value, str) or not isinstance(value, Sequence) or not value:
-            return shown
+            return self.shown
         items = list(value)
         ints = all(isinstance(i, int) and not isinstance(i, bool) and i >= 0 for i in items)
         if not ints or len(set(items)) < len(items):
-            return shown
+            return self.shown
         return None
 
 

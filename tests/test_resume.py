@@ -174,9 +174,10 @@ def test_run_dir_resolution(tmp_path):
     (done / "checkpoints" / "last" / "state.pt").write_bytes(b"x")
     assert resume.resolve(cfg, done, "ot") == (done, done / "checkpoints" / "last")
     (fresh / ".hydra").mkdir(parents=True)
+    (fresh / "train_rot.log").write_text("")  # Hydra's job log
     cfg.resume = True  # a new timestamped dir: continue the newest earlier ot/s1 run
     assert resume.resolve(cfg, fresh, "ot") == (done, done / "checkpoints" / "last")
-    assert not fresh.exists()  # the empty Hydra dir is removed
+    assert not fresh.exists()  # the Hydra dir of this start is removed
     with pytest.raises(FileNotFoundError, match="no checkpoint"):
         resume.resolve(cfg, tmp_path / "x_rot_s1", "rot")
     cfg.resume = False
@@ -185,17 +186,25 @@ def test_run_dir_resolution(tmp_path):
 
 
 def test_a_run_dir_is_held_by_one_run_at_a_time(tmp_path):
+    import re
+    import socket
+
     from rot.errors import RunDirError
 
+    me = f"{socket.gethostname()}:{os.getpid()}"
     live = tmp_path / "20260101_000000_ot_s1"
     with resume.hold(live):
-        assert (live / resume.LOCK_FILE).read_text() == f"{os.getpid()}\n"
-        with pytest.raises(RunDirError, match=rf"in use by another run \(pid {os.getpid()}\)"):
+        assert (live / resume.LOCK_FILE).read_text() == f"{me}\n"
+        with pytest.raises(RunDirError, match=rf"in use by another run \({re.escape(me)}\)"):
             with resume.hold(live):  # a second open file: refused even in this process
                 pass
     with resume.hold(live):  # freed at the end of the block
         pass
-    # another process holds it: refused with its pid; killed, it frees the dir
+    # a live run's logs (no checkpoint yet: resolve would clear them), held by another process:
+    # refused with its pid, and nothing of it is cleared; killed, it frees the dir
+    for name in resume.LOG_FILES:
+        (live / name).write_text("frame\n0\n")
+    (live / "episodes").mkdir()
     holder = subprocess.Popen([sys.executable, "-c", (
         "import sys; from pathlib import Path; from rot.training import resume\n"
         f"with resume.hold(Path({str(live)!r})):\n"
@@ -203,16 +212,37 @@ def test_a_run_dir_is_held_by_one_run_at_a_time(tmp_path):
     )], stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)  # fmt: skip
     try:
         assert holder.stdout.readline() == "held\n"
-        with pytest.raises(RunDirError, match=rf"^{live} is in use by another run \(pid "
-                                              rf"{holder.pid}\); wait"):  # fmt: skip
+        theirs = re.escape(f"{socket.gethostname()}:{holder.pid}")
+        with pytest.raises(RunDirError, match=rf"^{re.escape(str(live))} is in use by another "
+                                              rf"run \({theirs}\); wait") as refused:  # fmt: skip
             with resume.claimed(_cfg(), live, "ot"):
                 pass
+        assert "\n" not in str(refused.value)
+        assert all((live / name).read_text() == "frame\n0\n" for name in resume.LOG_FILES)
+        assert (live / "episodes").is_dir()
     finally:
         holder.kill()
         holder.wait()
-    time.sleep(0.1)
     with resume.claimed(_cfg(), live, "ot") as (run_dir, checkpoint):
-        assert (run_dir, checkpoint) == (live, None)
+        assert (run_dir, checkpoint) == (live, None)  # now cleared: a run that never saved
+    assert not (live / "train.csv").exists()
+
+
+def test_a_lock_on_a_filesystem_without_flock_is_one_note(tmp_path, monkeypatch, capsys):
+    import errno
+
+    from rot import locks
+
+    def no_flock(f, how):
+        raise OSError(errno.ENOLCK, "No locks available")
+
+    monkeypatch.setattr(locks.fcntl, "flock", no_flock)
+    ran = []
+    with resume.hold(tmp_path / "run"):
+        ran.append(1)
+    assert ran == [1]
+    lock = tmp_path / "run" / resume.LOCK_FILE
+    assert capsys.readouterr().err == f"note: cannot lock {lock} (No locks available): unlocked\n"
 
 
 def test_resume_true_holds_the_earlier_run_it_continues(tmp_path):
@@ -225,9 +255,10 @@ def test_resume_true_holds_the_earlier_run_it_continues(tmp_path):
     (done / "checkpoints" / "last" / "state.pt").write_bytes(b"x")
     fresh = tmp_path / "20260101_000000_ot_s1"
     (fresh / ".hydra").mkdir(parents=True)
+    (fresh / "train_rot.log").write_text("")  # Hydra's job log
     with resume.claimed(cfg, fresh, "ot") as (run_dir, checkpoint):
         assert (run_dir, checkpoint) == (done, done / "checkpoints" / "last")
-        assert not fresh.exists()  # Hydra's empty dir (and its lock file) removed
+        assert not fresh.exists()  # what its start made (Hydra's files, the lock) removed
         with pytest.raises(RunDirError, match="in use by another run"):
             with resume.hold(done):
                 pass

@@ -293,6 +293,7 @@ def test_observation_dims_compare_only_those_dims():
     whole = feature_episode(obs)
     everything.relabel(whole, nn.Identity(), frames=40)
     assert not np.allclose(whole.rewards, ep.rewards)  # the dropped dim mattered
+    assert all(b.device == picked.device for b in picked.target.buffers())  # its index too
     # a refresh copies nothing and keeps the dims
     picked.refresh(CountingIdentity())
     np.testing.assert_array_equal(picked.episode_features(ep).numpy(), obs[:, [2, 0]])
@@ -301,7 +302,7 @@ def test_observation_dims_compare_only_those_dims():
 @pytest.mark.parametrize(
     ("overrides", "message"),
     [
-        ({"features": "observation", "observation_dims": [3]}, r"\[3\] must be < the obs.* 3$"),
+        ({"features": "observation", "observation_dims": [3]}, r"dims < 3 \(the .*\), got \[3\]$"),
         ({"observation_dims": [0]}, "^rewarder.observation_dims picks .* rewarder.features=obs"),
         ({"features": "observation", "observation_dims": []}, "must be a non-empty list of"),
         ({"features": "observation", "observation_dims": [1, 1]}, "list of distinct integers"),
@@ -311,8 +312,9 @@ def test_observation_dims_compare_only_those_dims():
 )
 def test_bad_observation_dims_are_one_line(overrides, message):
     demos = np.stack([_traj(20, 0.0)])
-    with pytest.raises(ConfigError, match=message):
+    with pytest.raises(ConfigError, match=message) as refused:
         _rewarder(demos, nn.Identity(), **overrides)
+    assert "\n" not in str(refused.value)
 
 
 def test_a_resume_keeps_the_observation_dims():
@@ -330,3 +332,5 @@ def test_a_resume_keeps_the_observation_dims():
     old = every.state_dict()  # a checkpoint saved before the key: every dim
     del old["observation_dims"]
     every.load_state_dict(old)
+    with pytest.raises(CheckpointError, match=r"=None, this run's rewarder.observation_dims=\[1\]"):
+        picked.load_state_dict(old)

@@ -655,6 +655,9 @@ def test_a_runs_budget_is_the_last_num_train_frames_override():
 def test_one_runner_a_study(tmp_path, monkeypatch, capsys):
     """``run`` holds ``<out>/.runner.lock`` while it runs: a second runner of the study is refused
     in one line (a dry run takes no lock); runners of another study are not."""
+    import re
+    import socket
+
     import yaml
 
     from rot.launch import study as study_mod
@@ -662,11 +665,12 @@ def test_one_runner_a_study(tmp_path, monkeypatch, capsys):
     study_file = tmp_path / "s.yaml"
     study_file.write_text(yaml.safe_dump(BASE))
     out = tmp_path / "out"
+    me = f"{socket.gethostname()}:{os.getpid()}"
+    busy = rf"study s is being run into {re.escape(str(out))} by another runner \({re.escape(me)}\)"
     seen = []
 
     def fake_run(study, out, *args):  # what a second runner would meet meanwhile
-        busy = rf"^study s is being run into {out} by another runner \(pid {os.getpid()}\); one "
-        with pytest.raises(UserError, match=busy):
+        with pytest.raises(UserError, match=rf"^{busy}; one runner a study"):
             with study_mod.one_runner(study, out):
                 pass
         other = Study.from_dict({**BASE, "name": "t"})
@@ -677,9 +681,12 @@ def test_one_runner_a_study(tmp_path, monkeypatch, capsys):
     monkeypatch.setattr(study_mod, "run", fake_run)
     argv = ["run", str(study_file), "--out", str(out), "--results", str(tmp_path / "r")]
     assert study_mod.main(argv) == 0 and seen == ["s"]
-    assert (out / ".runner.lock").read_text() == f"{os.getpid()}\n"
+    assert (out / ".runner.lock").read_text() == f"{me}\n"
+    capsys.readouterr()
     with study_mod.one_runner(Study.from_dict(BASE), out):  # freed when the runner ended
-        pass
+        assert study_mod.main(argv) == 1 and seen == ["s"]  # a second runner: refused
+    err = capsys.readouterr().err
+    assert re.fullmatch(rf"error: {busy}; one runner a study .*\n", err), err
     (out / ".runner.lock").unlink()
     monkeypatch.setattr(study_mod, "run", lambda *args: 0)
     assert study_mod.main([*argv, "--dry-run"]) == 0

@@ -30,9 +30,7 @@ def describe(rule: Any) -> str:
     if isinstance(rule, Names):
         names = f"a list of distinct names from {', '.join(rule.choices)}"
         return names + (f", that includes {', '.join(rule.required)}" if rule.required else "")
-    if isinstance(rule, Indices):
-        return rule.problem(None) or ""
-    if isinstance(rule, Pattern):
+    if isinstance(rule, (Indices, Pattern)):
         return rule.shown
     if isinstance(rule, Schedule):
         low = f", >= {rule.low:g}" if rule.low > float("-inf") else ""

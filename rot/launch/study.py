@@ -36,8 +36,9 @@ lone seed, a run that stops early, the last run of a multirun); ``--pool N`` sha
 with the other runners given it (:class:`Pool`), so studies of different code fill the cores
 together; a second runner of one study is refused (:func:`one_runner`), and so is a second run of
 one run dir (:func:`rot.training.resume.hold`). Rerun it to continue: killed runs resume from
-their checkpoints, and runs that finished but are not tidied yet are not started again. A run directory made for another ``num_train_frames`` is set aside
-(``<out>/sweep/_set_aside/``), never resumed. With ``code:``, ``run`` refuses a ``--code`` checkout
+their checkpoints, and runs that finished but are not tidied yet are not started again. A run
+directory made for another ``num_train_frames`` is set aside (``<out>/sweep/_set_aside/``), never
+resumed. With ``code:``, ``run`` refuses a ``--code`` checkout
 at another commit or with uncommitted changes, and the sweep folder records the commit
 (``code_commit``): ``run`` and ``tidy`` refuse runs of another one. ``--until HH:MM`` starts no
 batch after that time (the ones going finish; batches are then one run each): a session or
@@ -316,9 +317,10 @@ def one_runner(study: Study, out: Path) -> contextlib.AbstractContextManager[Non
     """Held while a runner runs ``study`` into ``out`` (:func:`rot.locks.held` on
     ``<out>/.runner.lock``): a second runner of it is refused in one line, as it would start the
     runs the first one has going. Runners of other studies share the cores with ``--pool``."""
+    where = str(out).replace("{", "{{").replace("}", "}}")
     busy = (
-        f"study {study.name} is being run into {out} by another runner (pid {{pid}}); one runner "
-        f"a study (--pool shares the cores with another study's runner)"
+        f"study {study.name} is being run into {where} by another runner ({{holder}}); one "
+        f"runner a study (--pool shares the cores with another study's runner)"
     )
     return held(out / ".runner.lock", busy)
 

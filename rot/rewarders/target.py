@@ -98,7 +98,7 @@ class TargetFeatureRewarder(Rewarder):
         if not self.learned:
             dims = self.observation_dims
             processor = nn.Identity() if dims is None else ObservationDims(dims)
-        self.target = copy.deepcopy(processor).eval()
+        self.target = copy.deepcopy(processor).to(self.device).eval()
         for p in self.target.parameters():
             p.requires_grad_(False)
 
@@ -117,7 +117,8 @@ class TargetFeatureRewarder(Rewarder):
         dims = [int(i) for i in dims]
         if max(dims) >= width:
             raise ConfigError(
-                f"rewarder.observation_dims {dims} must be < the observation's width {width}"
+                f"rewarder.observation_dims must be dims < {width} (the observation's width), "
+                f"got {dims}"
             )
         return dims
 

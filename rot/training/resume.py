@@ -23,6 +23,12 @@ def _has_checkpoint(run_dir: Path) -> bool:
     return (run_dir / "checkpoints" / "last" / "state.pt").is_file()
 
 
+def _made_by_this_start(path: Path) -> bool:
+    """What a fresh run dir holds before the run writes anything: Hydra's ``.hydra/`` and job
+    log (``<script>.log``), and the lock (:data:`LOCK_FILE`)."""
+    return path.name in (".hydra", LOCK_FILE) or (path.suffix == ".log" and path.is_file())
+
+
 def _has_logs(run_dir: Path) -> bool:
     return any((run_dir / f).exists() for f in LOG_FILES)
 
@@ -34,8 +40,8 @@ def resolve(
 
     - a run dir with a checkpoint: resumed (``auto``/``true``), refused with ``false``;
     - ``true`` and a fresh run dir: the newest sibling ``*_<method>_s<seed>`` dir with a checkpoint
-      (the default run dirs are ``<time>_<method>_s<seed>``); the fresh dir, holding only Hydra's
-      ``.hydra``, is removed;
+      (the default run dirs are ``<time>_<method>_s<seed>``); the fresh dir, holding only what
+      its start made (Hydra's ``.hydra`` and job log, the lock), is removed;
     - logs but no checkpoint (killed before the first save): nothing to continue, the stale logs
       and episode files are cleared and the run starts over.
     """
@@ -62,7 +68,7 @@ def resolve(
                 f"resume=true: no checkpoint in {run_dir} nor in an earlier '*{suffix}' run under "
                 f"{run_dir.parent}; pass hydra.run.dir=<the run to continue>"
             )
-        if run_dir.is_dir() and {p.name for p in run_dir.iterdir()} <= {".hydra", LOCK_FILE}:
+        if run_dir.is_dir() and all(_made_by_this_start(p) for p in run_dir.iterdir()):
             shutil.rmtree(run_dir)
         return earlier[-1], earlier[-1] / "checkpoints" / "last"
     if _has_logs(run_dir):
@@ -80,8 +86,9 @@ def hold(run_dir: Path) -> Iterator[None]:
     """Hold ``run_dir`` for this process until the block ends (:func:`rot.locks.held` on
     ``<run_dir>/.run.lock``): a second process (or block) that asks for the same dir is refused
     in one line, so two runs never write, resume or clear one dir at once."""
+    where = str(run_dir).replace("{", "{{").replace("}", "}}")
     busy = (
-        f"{run_dir} is in use by another run (pid {{pid}}); wait for it to end or stop it: "
+        f"{where} is in use by another run ({{holder}}); wait for it to end or stop it: "
         f"two runs in one dir would corrupt both"
     )
     with held(run_dir / LOCK_FILE, busy, RunDirError):
