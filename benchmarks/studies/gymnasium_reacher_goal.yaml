@@ -3,7 +3,7 @@
 # features. Does ROT then improve on its BC start? The runs of 11.1's `rot` arm are the reference:
 # the same BC checkpoints if this study's frame-0 evals equal theirs (checked before reading).
 name: gymnasium_reacher_goal
-code: 400986c              # rewarder.observation_dims
+code: c6150e8              # rewarder.observation_dims (with its review fixes)
 suite: gymnasium
 obs_type: features
 tasks: [reacher]
@@ -19,6 +19,6 @@ arms:
     - "rewarder.observation_dims=[8,9]"
     - rewarder.cost=euclidean
 notes: >-
-  Planned (issue 29): run with `git worktree add ../wt_400986c 400986c && python -m
-  rot.launch.study run gymnasium_reacher_goal --code ../wt_400986c --jobs 2`. The prediction,
+  Planned (issue 29): run with `git worktree add ../wt_c6150e8 c6150e8 && python -m
+  rot.launch.study run gymnasium_reacher_goal --code ../wt_c6150e8 --jobs 2`. The prediction,
   written before any run, is in benchmarks/results/gymnasium_reacher/NOTES.md (11.1.6).
