@@ -13,6 +13,24 @@ from pathlib import Path
 from rot.errors import UserError
 
 
+def holder(lock_file: Path) -> str | None:
+    """The ``host:pid`` of the process that holds ``lock_file`` (:func:`held`) now, or None
+    where none does (or the file is missing, or the filesystem has no ``flock``)."""
+    try:
+        f = open(lock_file)
+    except FileNotFoundError:
+        return None
+    with f:
+        try:
+            fcntl.flock(f, fcntl.LOCK_SH | fcntl.LOCK_NB)
+        except BlockingIOError:
+            return f.read().strip() or "unknown"
+        except OSError:
+            return None
+        fcntl.flock(f, fcntl.LOCK_UN)
+        return None
+
+
 @contextlib.contextmanager
 def held(lock_file: Path, busy: str, error: type[UserError] = UserError) -> Iterator[None]:
     """Hold an exclusive ``flock`` on ``lock_file`` (made where missing; it keeps this process's

@@ -465,6 +465,38 @@ def test_run_skips_finished_untidied_runs_and_stops_starting_at_until(tmp_path, 
     assert started == []
 
 
+def test_run_leaves_alone_a_run_that_another_process_is_writing(tmp_path, monkeypatch, capsys):
+    """A run dir held by a live run (an earlier runner's, going on after its runner was stopped)
+    is neither started again nor set aside, even when made for another budget; freed, it is."""
+    import socket
+
+    from rot.launch import study as study_mod
+    from rot.training import resume
+
+    study = Study.from_dict({**BASE, "tasks": ["drawer_close"], "seeds": [1], "frames": 1000,
+                             "arms": {"rot": ["method=rot"]}})  # fmt: skip
+    run_dir = tmp_path / "out" / "sweep" / "drawer_close_rot_s1"
+    _finished_run_dir(run_dir, 500, 200)  # another budget, going
+    started: list[tuple[str, list[int]]] = []
+
+    def fake_command(study, arm, tasks, seeds, out, code, launcher):
+        started.append((arm, seeds))
+        return [sys.executable, "-c", "pass"]
+
+    monkeypatch.setattr(study_mod, "multirun_command", fake_command)
+    out, results = tmp_path / "out", tmp_path / "r"
+    with resume.hold(run_dir):
+        assert resume.in_use(run_dir) == f"{socket.gethostname()}:{os.getpid()}"
+        assert study_mod.run(study, out, tmp_path, [], results=results, jobs=2) == 0
+    log = capsys.readouterr().out
+    assert started == [] and run_dir.is_dir()
+    assert f"drawer_close_rot_s1 is going in another process ({socket.gethostname()}:" in log
+    assert "0 of 1 runs done; 1 going in another process; 0 to run" in log
+    assert resume.in_use(run_dir) is None and resume.in_use(tmp_path / "none") is None
+    assert study_mod.run(study, out, tmp_path, [], results=results, jobs=2) == 0
+    assert started == [("rot", [1])] and not run_dir.exists()  # set aside, then started
+
+
 def test_until_that_passes_while_a_batch_waits_for_its_slots_stops_it(tmp_path, monkeypatch):
     """``until`` is checked once a batch's slots are free, not before it waits for them: with one
     slot, a batch that was waiting on the first one when ``until`` passed does not start."""

@@ -73,6 +73,7 @@ from pathlib import Path
 from rot.errors import ConfigError, MissingFileError, UserError
 from rot.locks import held
 from rot.paths import REPO_ROOT
+from rot.training.resume import in_use
 
 STUDIES = REPO_ROOT / "benchmarks" / "studies"
 RESULTS = REPO_ROOT / "benchmarks" / "results"
@@ -341,8 +342,9 @@ def run(
     """Run the missing runs, batch by batch; returns how many batches failed.
 
     Runs that finished under ``out/sweep`` but are not in ``evals.csv`` yet (not tidied) are not
-    started again; a run directory made for another ``num_train_frames`` is set aside
-    (:func:`set_aside`), so that it is not resumed. ``commit``: the code's commit, checked against
+    started again, nor are runs that another process is writing (:func:`rot.training.resume.
+    in_use`: an earlier runner's, going on after it was stopped); a run directory made for another
+    ``num_train_frames`` is set aside (:func:`set_aside`), so that it is not resumed. ``commit``: the code's commit, checked against
     and written to ``out/sweep/code_commit`` (:func:`check_sweep_commit`). With ``until`` (a
     ``time.time()``), no batch starts after it.
 
@@ -368,16 +370,23 @@ def run(
         check_sweep_commit(out / "sweep", commit, write=not dry_run)
     todo = missing(study, results / study.name / "evals.csv")
     total = len(study.runs())
+    elsewhere = {r: who for r in todo if (who := in_use(out / "sweep" / r.name))}
+    for r, who in elsewhere.items():  # an earlier runner's run, going on after its runner ended
+        print(f"[study {study.name}] {r.name} is going in another process ({who}): not started",
+              flush=True)  # fmt: skip
+    todo = [r for r in todo if r not in elsewhere]
     for r in todo:
         set_aside(out / "sweep" / r.name, budget(study, r), dry_run)
     untidied = [r for r in todo if finished(out / "sweep" / r.name, budget(study, r))]
     todo = [r for r in todo if r not in untidied]
     more = f" ({len(untidied)} of them finished, not tidied yet)" if untidied else ""
-    print(f"[study {study.name}] {total - len(todo)} of {total} runs done{more}; {len(todo)} to "
-          f"run", flush=True)  # fmt: skip
+    more += f"; {len(elsewhere)} going in another process" if elsewhere else ""
+    done = total - len(todo) - len(elsewhere)
+    print(f"[study {study.name}] {done} of {total} runs done{more}; {len(todo)} to run",
+          flush=True)  # fmt: skip
     env = {**os.environ, "PYTHONPATH": str(code), "OMP_NUM_THREADS": str(threads),
            "MKL_NUM_THREADS": str(threads)}  # fmt: skip
-    failed, started = 0, total - len(todo)
+    failed, started = 0, done
     # each batch going: its process, what, slots, runs, run dirs, start time, pool slots held
     going: list[tuple[subprocess.Popen, str, int, int, list[Path], float, list[int]]] = []
 

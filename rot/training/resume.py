@@ -11,7 +11,7 @@ from pathlib import Path
 from omegaconf import DictConfig
 
 from rot.errors import ConfigError, MissingFileError, RunDirError
-from rot.locks import held
+from rot.locks import held, holder
 
 RESUME_CHOICES = ("auto", True, False)
 LOG_FILES = ("train.csv", "eval.csv")
@@ -21,6 +21,11 @@ LOCK_FILE = ".run.lock"
 
 def _has_checkpoint(run_dir: Path) -> bool:
     return (run_dir / "checkpoints" / "last" / "state.pt").is_file()
+
+
+def in_use(run_dir: Path) -> str | None:
+    """The ``host:pid`` of the run writing ``run_dir`` now (:func:`hold`), or None."""
+    return holder(run_dir / LOCK_FILE)
 
 
 def _made_by_this_start(path: Path) -> bool:
