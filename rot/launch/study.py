@@ -342,11 +342,12 @@ def run(
     """Run the missing runs, batch by batch; returns how many batches failed.
 
     Runs that finished under ``out/sweep`` but are not in ``evals.csv`` yet (not tidied) are not
-    started again, nor are runs that another process is writing (:func:`rot.training.resume.
-    in_use`: an earlier runner's, going on after it was stopped); a run directory made for another
-    ``num_train_frames`` is set aside (:func:`set_aside`), so that it is not resumed. ``commit``: the code's commit, checked against
-    and written to ``out/sweep/code_commit`` (:func:`check_sweep_commit`). With ``until`` (a
-    ``time.time()``), no batch starts after it.
+    started again, nor are runs that another process is writing
+    (:func:`rot.training.resume.in_use`: an earlier runner's, going on after it was stopped); a
+    run directory made for another ``num_train_frames`` is set aside (:func:`set_aside`), so that
+    it is not resumed. ``commit``: the code's commit, checked against and written to
+    ``out/sweep/code_commit`` (:func:`check_sweep_commit`). With ``until`` (a ``time.time()``), no
+    batch starts after it.
 
     With ``jobs`` > 1 (the local launcher) or with ``until``, each run is a batch of its own (one
     task, one seed), started in order as soon as a slot is free, so that ``jobs`` runs are going
