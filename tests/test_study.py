@@ -435,6 +435,20 @@ def _finished_run_dir(run_dir: Path, frames: int, last_frame: int) -> None:
     (run_dir / "eval.csv").write_text(f"frame,success_rate\n0,0.5\n{last_frame},0.75\n")
 
 
+def _recorded_batches(monkeypatch) -> list[tuple[str, list[int]]]:
+    """Have ``run`` record each batch it starts, ``(arm, seeds)``, and run nothing for it."""
+    from rot.launch import study as study_mod
+
+    started: list[tuple[str, list[int]]] = []
+
+    def fake_command(study, arm, tasks, seeds, out, code, launcher):
+        started.append((arm, seeds))
+        return [sys.executable, "-c", "pass"]
+
+    monkeypatch.setattr(study_mod, "multirun_command", fake_command)
+    return started
+
+
 def test_run_skips_finished_untidied_runs_and_stops_starting_at_until(tmp_path, monkeypatch):
     """A run that finished under ``out/sweep`` but is not in ``evals.csv`` is not started again;
     one cut short is, and so is one that finished with another ``num_train_frames``. With
@@ -446,13 +460,7 @@ def test_run_skips_finished_untidied_runs_and_stops_starting_at_until(tmp_path, 
     _finished_run_dir(sweep / "drawer_close_rot_s1", 1000, 1000)  # finished
     _finished_run_dir(sweep / "drawer_close_ibrl_s1", 1000, 500)  # killed halfway
     _finished_run_dir(sweep / "drawer_close_rot_s2", 500, 500)  # finished, for another budget
-    started: list[tuple[str, list[int]]] = []
-
-    def fake_command(study, arm, tasks, seeds, out, code, launcher):
-        started.append((arm, seeds))
-        return [sys.executable, "-c", "pass"]
-
-    monkeypatch.setattr(study_mod, "multirun_command", fake_command)
+    started = _recorded_batches(monkeypatch)
     out, results = tmp_path / "out", tmp_path / "r"
     assert study_mod.run(study, out, tmp_path, [], results=results, jobs=2) == 0
     assert started == [("rot", [2]), ("ibrl", [1]), ("ibrl", [2])]  # rot seed 1 is done
@@ -477,13 +485,7 @@ def test_run_leaves_alone_a_run_that_another_process_is_writing(tmp_path, monkey
                              "arms": {"rot": ["method=rot"]}})  # fmt: skip
     run_dir = tmp_path / "out" / "sweep" / "drawer_close_rot_s1"
     _finished_run_dir(run_dir, 500, 200)  # another budget, going
-    started: list[tuple[str, list[int]]] = []
-
-    def fake_command(study, arm, tasks, seeds, out, code, launcher):
-        started.append((arm, seeds))
-        return [sys.executable, "-c", "pass"]
-
-    monkeypatch.setattr(study_mod, "multirun_command", fake_command)
+    started = _recorded_batches(monkeypatch)
     out, results = tmp_path / "out", tmp_path / "r"
     with resume.hold(run_dir):
         assert resume.in_use(run_dir) == f"{socket.gethostname()}:{os.getpid()}"
