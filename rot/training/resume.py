@@ -16,7 +16,7 @@ from rot.locks import held, holder
 RESUME_CHOICES = ("auto", True, False)
 LOG_FILES = ("train.csv", "eval.csv")
 LOCK_FILE = ".run.lock"
-"""In a run dir: the ``flock`` of the process writing it (:func:`hold`), and that process's pid."""
+"""In a run dir: the ``flock`` of the process writing it (:func:`hold`), and its ``host:pid``."""
 
 
 def _has_checkpoint(run_dir: Path) -> bool:
