@@ -585,3 +585,20 @@ def test_all_levers_together_train_and_resume_exactly(obs_type, bc_weights, tmp_
 def test_each_lever_trains_and_resumes_exactly_on_pixels(lever, bc_weights, tmp_path, monkeypatch):
     cfg = _lever_cfg("pixels", LEVERS[lever], bc_weights)
     _killed_and_resumed_equals_uninterrupted(cfg, tmp_path, monkeypatch)
+
+
+@pytest.mark.slow
+def test_the_cost_on_observation_dims_trains_and_resumes_exactly(bc_weights, tmp_path, monkeypatch):
+    """``rewarder.observation_dims`` through Hydra, the trainer and a kill: the rows of an
+    uninterrupted run, and the rewarder compares those dims only."""
+    from rot.rewarders.target import ObservationDims
+
+    dims = ["rewarder.features=observation", "rewarder.observation_dims=[0,2]"]
+    cfg = _lever_cfg("features", [*dims, "rewarder.cost=euclidean"], bc_weights)
+    ref, resumed = _killed_and_resumed_equals_uninterrupted(cfg, tmp_path, monkeypatch)
+    for trainer in (ref, resumed):
+        assert isinstance(trainer.rewarder.target, ObservationDims)
+        assert trainer.rewarder.target.dims.tolist() == [0, 2]
+    train = _rows(tmp_path / "ref" / "train.csv")
+    returns = [float(r["ot/return"]) for r in train if r.get("ot/return")]
+    assert returns and all(math.isfinite(x) for x in returns)
