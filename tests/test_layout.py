@@ -62,8 +62,8 @@ def test_the_layout_shows_the_flow():
     }
     shared = {p.stem for p in ROOT.glob("*.py")} - {"__init__"}
     assert shared == {
-        "config_check", "errors", "obs_spec", "paths", "run_settings", "schedules", "schemas",
-        "settings", "utils",
+        "config_check", "errors", "locks", "obs_spec", "paths", "run_settings", "schedules",
+        "schemas", "settings", "utils",
     }  # fmt: skip
     graph = _imports()
     # the OT core and the data (but collection, which rolls out a trained policy) know nothing of
