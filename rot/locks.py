@@ -7,10 +7,17 @@ import fcntl
 import os
 import socket
 import sys
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
+from typing import IO
 
 from rot.errors import UserError
+
+
+def _written_holder(f: IO[str]) -> str:
+    """The ``host:pid`` that the holder of the lock file ``f`` wrote in it."""
+    f.seek(0)
+    return f.read().strip() or "unknown"
 
 
 def holder(lock_file: Path) -> str | None:
@@ -24,7 +31,7 @@ def holder(lock_file: Path) -> str | None:
         try:
             fcntl.flock(f, fcntl.LOCK_SH | fcntl.LOCK_NB)
         except BlockingIOError:
-            return f.read().strip() or "unknown"
+            return _written_holder(f)
         except OSError:
             return None
         fcntl.flock(f, fcntl.LOCK_UN)
@@ -32,22 +39,21 @@ def holder(lock_file: Path) -> str | None:
 
 
 @contextlib.contextmanager
-def held(lock_file: Path, busy: str, error: type[UserError] = UserError) -> Iterator[None]:
+def held(
+    lock_file: Path, busy: Callable[[str], str], error: type[UserError] = UserError
+) -> Iterator[None]:
     """Hold an exclusive ``flock`` on ``lock_file`` (made where missing; it keeps this process's
     ``host:pid``) until the block ends. Where another process, or another block of this one,
-    holds it: ``error`` at once, with ``busy``'s ``{holder}`` replaced by the holder's
-    ``host:pid``. The OS frees the lock when the process ends, killed or not; the file stays, it
-    holds nothing. On a filesystem without ``flock`` (some cluster mounts) one ``note:`` line
-    says so and the block runs unlocked."""
+    holds it: ``error(busy(<the holder's host:pid>))`` at once. The OS frees the lock when the
+    process ends, killed or not; the file stays, it holds nothing. On a filesystem without
+    ``flock`` (some cluster mounts) one ``note:`` line says so and the block runs unlocked."""
     lock_file.parent.mkdir(parents=True, exist_ok=True)
     with open(lock_file, "a+") as f:
         try:
             fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
             locked = True
         except BlockingIOError:
-            f.seek(0)
-            holder = f.read().strip() or "unknown"
-            raise error(busy.format(holder=holder)) from None
+            raise error(busy(_written_holder(f))) from None
         except OSError as e:
             print(f"note: cannot lock {lock_file} ({e.strerror}): unlocked", file=sys.stderr)
             locked = False

@@ -318,11 +318,13 @@ def one_runner(study: Study, out: Path) -> contextlib.AbstractContextManager[Non
     """Held while a runner runs ``study`` into ``out`` (:func:`rot.locks.held` on
     ``<out>/.runner.lock``): a second runner of it is refused in one line, as it would start the
     runs the first one has going. Runners of other studies share the cores with ``--pool``."""
-    where = str(out).replace("{", "{{").replace("}", "}}")
-    busy = (
-        f"study {study.name} is being run into {where} by another runner ({{holder}}); one "
-        f"runner a study (--pool shares the cores with another study's runner)"
-    )
+
+    def busy(who: str) -> str:
+        return (
+            f"study {study.name} is being run into {out} by another runner ({who}); one runner "
+            f"a study (--pool shares the cores with another study's runner)"
+        )
+
     return held(out / ".runner.lock", busy)
 
 

@@ -91,11 +91,13 @@ def hold(run_dir: Path) -> Iterator[None]:
     """Hold ``run_dir`` for this process until the block ends (:func:`rot.locks.held` on
     ``<run_dir>/.run.lock``): a second process (or block) that asks for the same dir is refused
     in one line, so two runs never write, resume or clear one dir at once."""
-    where = str(run_dir).replace("{", "{{").replace("}", "}}")
-    busy = (
-        f"{where} is in use by another run ({{holder}}); wait for it to end or stop it: "
-        f"two runs in one dir would corrupt both"
-    )
+
+    def busy(who: str) -> str:
+        return (
+            f"{run_dir} is in use by another run ({who}); wait for it to end or stop it: two "
+            f"runs in one dir would corrupt both"
+        )
+
     with held(run_dir / LOCK_FILE, busy, RunDirError):
         yield
 
