@@ -220,6 +220,17 @@ def test_a_run_dir_is_held_by_one_run_at_a_time(tmp_path):
         assert "\n" not in str(refused.value)
         assert all((live / name).read_text() == "frame\n0\n" for name in resume.LOG_FILES)
         assert (live / "episodes").is_dir()
+        # the script, with other keys: refused before Hydra or the run writes the live config
+        (live / ".hydra").mkdir()
+        (live / ".hydra" / "config.yaml").write_text("num_train_frames: 1260\n")
+        other = subprocess.run([sys.executable, str(ROOT / "scripts" / "train_rot.py"), *TINY,
+                                "num_train_frames=999", f"hydra.run.dir={live}"],
+                               capture_output=True, text=True, cwd=ROOT)  # fmt: skip
+        assert other.returncode == 1
+        who = f"{socket.gethostname()}:{holder.pid}"
+        assert other.stderr.startswith(f"error: {live} is in use by another run ({who}); wait")
+        assert (live / ".hydra" / "config.yaml").read_text() == "num_train_frames: 1260\n"
+        assert sorted(p.name for p in (live / ".hydra").iterdir()) == ["config.yaml"]
     finally:
         holder.kill()
         holder.wait()

@@ -99,6 +99,7 @@ def test_bc_then_rot_then_eval(tmp_path, demo_file, obs_type):
         "save_video=true",
         "log_every_frames=126",
         f"hydra.run.dir={run_dir}",
+        "hydra.output_subdir=.hydra_by_hydra",  # Hydra's own copy of what the run writes
     )
     assert "final eval (1 episodes, frame 630): success_rate" in proc.stdout
     assert "start (frame 0, before any update): success_rate" in proc.stdout
@@ -113,7 +114,11 @@ def test_bc_then_rot_then_eval(tmp_path, demo_file, obs_type):
         train[0]
     )
     assert any(r["bc/lambda"] for r in train)  # updates happened after the seed frames
-    assert (run_dir / ".hydra" / "config.yaml").is_file()
+    # the config the run wrote once it held its dir: Hydra's files, byte for byte
+    for name in ("config.yaml", "hydra.yaml", "overrides.yaml"):
+        ours = (run_dir / ".hydra" / name).read_text()
+        assert ours == (run_dir / ".hydra_by_hydra" / name).read_text(), name
+    assert f"demo_path: {demo_file}" in (run_dir / ".hydra" / "config.yaml").read_text()
     assert list((run_dir / "tb").glob("events.*"))
     assert list((run_dir / "videos").glob("*.mp4"))
     last = run_dir / "checkpoints" / "last"

@@ -355,7 +355,7 @@ def run(
     task, one seed), started in order as soon as a slot is free, so that ``jobs`` runs are going
     at once until the last ones: a run that ends early (a short budget, an early stop) frees its
     slot for the next run, whatever multirun the next run would have shared, and ``until`` is
-    seen between runs. A batch starts beside others only once their jobs have started (Hydra has
+    seen between runs. A batch starts beside others only once their jobs have started (they have
     written their run directories' ``.hydra/config.yaml`` since they were launched: a directory
     left from an earlier session does not count): the sweep callback has then pretrained the BC
     checkpoints they share, so two sweeps never pretrain one, whatever the code of ``--code`` (its
@@ -450,8 +450,9 @@ def run(
 
 
 def launched(run_dir: Path, since: float) -> bool:
-    """Whether Hydra has started the job of ``run_dir`` since ``since`` (a ``time.time()``): it
-    writes the job's ``.hydra/config.yaml`` when the job starts, after the sweep callback."""
+    """Whether the job of ``run_dir`` has started since ``since`` (a ``time.time()``): its
+    ``.hydra/config.yaml`` is written when the job starts, after the sweep callback (by the run
+    once it holds its dir, :func:`rot.training.resume.save_config`; by Hydra in code before it)."""
     try:
         return (run_dir / ".hydra" / "config.yaml").stat().st_mtime >= since - 1.0
     except FileNotFoundError:

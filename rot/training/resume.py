@@ -1,14 +1,15 @@
 """Where a run continues: its own run dir, an earlier run of the same method and seed, or none;
-and the run dir held by the one process that writes it (:func:`claimed`)."""
+and the run dir held by the one process that writes it, its config included (:func:`claimed`)."""
 
 from __future__ import annotations
 
 import contextlib
+import os
 import shutil
 from collections.abc import Iterator
 from pathlib import Path
 
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
 from rot.errors import ConfigError, MissingFileError, RunDirError
 from rot.locks import held, holder
@@ -17,6 +18,8 @@ RESUME_CHOICES = ("auto", True, False)
 LOG_FILES = ("train.csv", "eval.csv")
 LOCK_FILE = ".run.lock"
 """In a run dir: the ``flock`` of the process writing it (:func:`hold`), and its ``host:pid``."""
+CONFIG_DIR = ".hydra"
+"""In a run dir: the config of the process writing it (:func:`save_config`), as Hydra keeps it."""
 
 
 def _has_checkpoint(run_dir: Path) -> bool:
@@ -29,9 +32,10 @@ def in_use(run_dir: Path) -> str | None:
 
 
 def _made_by_this_start(path: Path) -> bool:
-    """What a fresh run dir holds before the run writes anything: Hydra's ``.hydra/`` and job
-    log (``<script>.log``), and the lock (:data:`LOCK_FILE`)."""
-    return path.name in (".hydra", LOCK_FILE) or (path.suffix == ".log" and path.is_file())
+    """What a fresh run dir holds before the run writes anything: Hydra's job log
+    (``<script>.log``), the lock (:data:`LOCK_FILE`), and ``.hydra/`` where Hydra wrote it (a
+    ``hydra.output_subdir`` given)."""
+    return path.name in (CONFIG_DIR, LOCK_FILE) or (path.suffix == ".log" and path.is_file())
 
 
 def _has_logs(run_dir: Path) -> bool:
@@ -108,11 +112,34 @@ def claimed(
 ) -> Iterator[tuple[Path, Path | None]]:
     """:func:`resolve`, with ``run_dir`` held (:func:`hold`) before anything in it is read or
     cleared, and the dir it returns held until the block ends (with ``resume=true``, an earlier
-    run's: held too, before it is resumed)."""
+    run's: held too, before it is resumed), with this run's config written in it
+    (:func:`save_config`)."""
     run_dir = Path(run_dir)
     with contextlib.ExitStack() as stack:
         stack.enter_context(hold(run_dir))
         target, checkpoint = resolve(cfg, run_dir, method)
         if target != run_dir:
             stack.enter_context(hold(target))
+        save_config(target, cfg)
         yield target, checkpoint
+
+
+def save_config(run_dir: Path, cfg: DictConfig) -> None:
+    """Write the run's config to ``<run_dir>/.hydra/``, the files Hydra writes at a job's start,
+    byte for byte: ``config.yaml`` (``cfg``) and, in a Hydra job, ``hydra.yaml`` and
+    ``overrides.yaml``. The scripts that hold their run dir (``train_rot``, ``train_expert``) set
+    ``hydra.output_subdir: null`` and write them here once they hold it (:func:`claimed`), so a
+    second process refused the dir changes nothing in it. Each file is replaced whole: a reader
+    (``plot.py``, a study's runner) never sees half of one."""
+    from hydra.core.hydra_config import HydraConfig
+
+    files = {"config.yaml": cfg}
+    if HydraConfig.initialized():
+        files["hydra.yaml"] = HydraConfig.instance().cfg
+        files["overrides.yaml"] = HydraConfig.get().overrides.task
+    out = run_dir / CONFIG_DIR
+    out.mkdir(parents=True, exist_ok=True)
+    for name, conf in files.items():
+        part = out / f".{name}.part"
+        part.write_text(OmegaConf.to_yaml(conf), encoding="utf-8")
+        os.replace(part, out / name)
