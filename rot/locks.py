@@ -1,4 +1,6 @@
-"""Exclusive, non-blocking file locks: one process at a time writes a run dir, or runs a study."""
+"""Exclusive file locks (``flock``), in one place: one process at a time writes a run dir or runs
+a study (:func:`held`, refused at once), pretrains a BC checkpoint (:func:`waited`), or holds a
+slot of a runners' pool (:func:`taken`)."""
 
 from __future__ import annotations
 
@@ -12,6 +14,20 @@ from pathlib import Path
 from typing import IO
 
 from rot.errors import UserError
+
+
+def _locked(f: IO[str] | int, how: int, lock_file: Path) -> bool:
+    """``flock(f, how)``: True once it holds, False (after one ``note:`` line) on a filesystem
+    without ``flock`` (some cluster mounts): the caller goes on unlocked. A lock that another
+    holds raises ``BlockingIOError`` with ``LOCK_NB``, and is waited for without it."""
+    try:
+        fcntl.flock(f, how)
+    except BlockingIOError:
+        raise
+    except OSError as e:
+        print(f"note: cannot lock {lock_file} ({e.strerror}): unlocked", file=sys.stderr)
+        return False
+    return True
 
 
 def _written_holder(f: IO[str]) -> str:
@@ -46,17 +62,13 @@ def held(
     ``host:pid``) until the block ends. Where another process, or another block of this one,
     holds it: ``error(busy(<the holder's host:pid>))`` at once. The OS frees the lock when the
     process ends, killed or not; the file stays, it holds nothing. On a filesystem without
-    ``flock`` (some cluster mounts) one ``note:`` line says so and the block runs unlocked."""
+    ``flock`` one ``note:`` line says so and the block runs unlocked."""
     lock_file.parent.mkdir(parents=True, exist_ok=True)
     with open(lock_file, "a+") as f:
         try:
-            fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
-            locked = True
+            locked = _locked(f, fcntl.LOCK_EX | fcntl.LOCK_NB, lock_file)
         except BlockingIOError:
             raise error(busy(_written_holder(f))) from None
-        except OSError as e:
-            print(f"note: cannot lock {lock_file} ({e.strerror}): unlocked", file=sys.stderr)
-            locked = False
         if locked:
             f.seek(0)
             f.truncate()
@@ -67,3 +79,31 @@ def held(
         finally:
             if locked:
                 fcntl.flock(f, fcntl.LOCK_UN)
+
+
+@contextlib.contextmanager
+def waited(lock_file: Path) -> Iterator[None]:
+    """Hold an exclusive ``flock`` on ``lock_file`` (made where missing) until the block ends,
+    waiting first while another process (or block) holds it. Freed by the OS as :func:`held` is;
+    on a filesystem without ``flock``, one ``note:`` line and the block runs unlocked."""
+    lock_file.parent.mkdir(parents=True, exist_ok=True)
+    with open(lock_file, "a") as f:
+        locked = _locked(f, fcntl.LOCK_EX, lock_file)
+        try:
+            yield
+        finally:
+            if locked:
+                fcntl.flock(f, fcntl.LOCK_UN)
+
+
+def taken(lock_file: Path) -> int | None:
+    """A descriptor of ``lock_file`` (made where missing) that holds its exclusive ``flock`` from
+    now until it is closed (``os.close``; or the process ends), or None where another holds it.
+    On a filesystem without ``flock``, one ``note:`` line and the descriptor, unlocked."""
+    fd = os.open(lock_file, os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        _locked(fd, fcntl.LOCK_EX | fcntl.LOCK_NB, lock_file)
+    except BlockingIOError:
+        os.close(fd)
+        return None
+    return fd

@@ -60,7 +60,6 @@ from __future__ import annotations
 import argparse
 import contextlib
 import csv
-import fcntl
 import os
 import shlex
 import subprocess
@@ -71,7 +70,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from rot.errors import ConfigError, MissingFileError, UserError
-from rot.locks import held
+from rot.locks import held, taken
 from rot.paths import REPO_ROOT
 from rot.training.resume import in_use
 
@@ -295,11 +294,7 @@ class Pool:
         fewer are free."""
         held: list[int] = []
         for i in range(self.size):
-            fd = os.open(self.folder / f"slot{i}", os.O_RDWR | os.O_CREAT, 0o644)
-            try:
-                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-            except BlockingIOError:
-                os.close(fd)
+            if (fd := taken(self.folder / f"slot{i}")) is None:
                 continue
             held.append(fd)
             if len(held) == min(k, self.size):
@@ -359,7 +354,7 @@ def run(
     written their run directories' ``.hydra/config.yaml`` since they were launched: a directory
     left from an earlier session does not count): the sweep callback has then pretrained the BC
     checkpoints they share, so two sweeps never pretrain one, whatever the code of ``--code`` (its
-    own lock, ``sweep.checkpoint_lock``, may be older than this runner). With one job and no
+    own lock, :func:`rot.locks.waited`, may be older than this runner). With one job and no
     ``until``, a batch is a whole multirun of :func:`batches` (one SLURM array).
 
     ``threads``: torch's threads per job (``OMP_NUM_THREADS``). One by default, so that ``jobs``

@@ -12,9 +12,6 @@ it: each holds a lock file beside it while it checks and pretrains, and the seco
 
 from __future__ import annotations
 
-import contextlib
-import fcntl
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -22,6 +19,7 @@ from hydra.experimental.callback import Callback
 from omegaconf import DictConfig, OmegaConf
 
 from rot.launch.multirun import job_overrides
+from rot.locks import waited
 
 _ABSENT = object()
 
@@ -105,24 +103,11 @@ def pretrain_here(runs: list[tuple[list[str], str, str]]) -> None:
     """Pretrain ``(overrides, run_dir, checkpoint)`` one after another on this machine, each
     under its checkpoint's lock; one another sweep made meanwhile is skipped."""
     for overrides, run_dir, bc_path in runs:
-        with checkpoint_lock(Path(bc_path)):
+        with waited(Path(bc_path + ".lock")):  # sweeps at once pretrain it once
             if Path(bc_path).is_file():
                 print(f"[sweep] {bc_path} was pretrained meanwhile by another sweep", flush=True)
                 continue
             pretrain_job(overrides, run_dir, bc_path)
-
-
-@contextlib.contextmanager
-def checkpoint_lock(path: Path) -> Iterator[None]:
-    """Hold an exclusive lock on ``<path>.lock`` (waiting for it): sweeps that run at once on
-    this machine pretrain one checkpoint once. The lock file stays; it holds nothing."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with open(path.with_name(path.name + ".lock"), "a") as f:
-        fcntl.flock(f, fcntl.LOCK_EX)
-        try:
-            yield
-        finally:
-            fcntl.flock(f, fcntl.LOCK_UN)
 
 
 def _run_name(overrides: list[str]) -> str:

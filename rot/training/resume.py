@@ -133,7 +133,7 @@ def save_config(run_dir: Path, cfg: DictConfig) -> None:
     (``plot.py``, a study's runner) never sees half of one."""
     from hydra.core.hydra_config import HydraConfig
 
-    files = {"config.yaml": cfg}
+    files: dict[str, object] = {"config.yaml": cfg}
     if HydraConfig.initialized():
         files["hydra.yaml"] = HydraConfig.instance().cfg
         files["overrides.yaml"] = HydraConfig.get().overrides.task
