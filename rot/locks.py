@@ -9,11 +9,16 @@ import fcntl
 import os
 import socket
 import sys
+import time
 from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import IO
 
 from rot.errors import UserError
+
+PROBE_RETRIES, PROBE_WAIT_S = 2, 0.05
+""":func:`held` asks again this many times, this far apart, before it refuses: :func:`holder`
+holds a lock for microseconds, a run holds it for its life."""
 
 
 def _locked(f: IO[str] | int, how: int, lock_file: Path) -> bool:
@@ -60,15 +65,19 @@ def held(
 ) -> Iterator[None]:
     """Hold an exclusive ``flock`` on ``lock_file`` (made where missing; it keeps this process's
     ``host:pid``) until the block ends. Where another process, or another block of this one,
-    holds it: ``error(busy(<the holder's host:pid>))`` at once. The OS frees the lock when the
+    holds it: ``error(busy(<the holder's host:pid>))``, within 0.1 s. The OS frees the lock when the
     process ends, killed or not; the file stays, it holds nothing. On a filesystem without
     ``flock`` one ``note:`` line says so and the block runs unlocked."""
     lock_file.parent.mkdir(parents=True, exist_ok=True)
     with open(lock_file, "a+") as f:
-        try:
-            locked = _locked(f, fcntl.LOCK_EX | fcntl.LOCK_NB, lock_file)
-        except BlockingIOError:
-            raise error(busy(_written_holder(f))) from None
+        for attempt in range(PROBE_RETRIES + 1):
+            try:
+                locked = _locked(f, fcntl.LOCK_EX | fcntl.LOCK_NB, lock_file)
+                break
+            except BlockingIOError:  # a holder, or for a moment a process asking who holds it
+                if attempt == PROBE_RETRIES:
+                    raise error(busy(_written_holder(f))) from None
+                time.sleep(PROBE_WAIT_S)
         if locked:
             f.seek(0)
             f.truncate()

@@ -1,5 +1,6 @@
-"""rot.locks where the filesystem has no ``flock``: one note, and the work goes on unlocked (the
-locks themselves: test_resume.py, test_sweep.py, test_study.py)."""
+"""rot.locks: a filesystem without ``flock`` (one note, the work goes on unlocked), a pool slot,
+and a lock asked for while another process probes it (the locks in use: test_resume.py,
+test_sweep.py, test_study.py)."""
 
 import errno
 import os
@@ -33,3 +34,22 @@ def test_a_slot_is_taken_once_until_its_descriptor_closes(tmp_path):
     again = locks.taken(tmp_path / "slot0")
     assert again is not None
     os.close(again)
+
+
+def test_a_lock_asked_for_while_holder_probes_it_is_still_taken(tmp_path, monkeypatch):
+    import fcntl
+    import socket
+
+    real, calls = fcntl.flock, []
+
+    def probed_once(f, how):  # the first try meets holder()'s shared lock of a moment
+        calls.append(how)
+        if len(calls) == 1:
+            raise BlockingIOError(errno.EWOULDBLOCK, "Resource temporarily unavailable")
+        return real(f, how)
+
+    monkeypatch.setattr(locks.fcntl, "flock", probed_once)
+    with locks.held(tmp_path / ".run.lock", lambda who: f"busy: {who}"):
+        mine = (tmp_path / ".run.lock").read_text()
+    assert mine == f"{socket.gethostname()}:{os.getpid()}\n"
+    assert calls[:2] == [fcntl.LOCK_EX | fcntl.LOCK_NB] * 2
