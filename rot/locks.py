@@ -1,6 +1,7 @@
 """Exclusive file locks (``flock``), in one place: one process at a time writes a run dir or runs
 a study (:func:`held`, refused at once), pretrains a BC checkpoint (:func:`waited`), or holds a
-slot of a runners' pool (:func:`taken`)."""
+slot of a runners' pool (:func:`taken`). Where the filesystem has no ``flock`` (some cluster
+mounts), the first two go on unlocked after one note; a pool slot is refused."""
 
 from __future__ import annotations
 
@@ -94,7 +95,8 @@ def held(
 def waited(lock_file: Path) -> Iterator[None]:
     """Hold an exclusive ``flock`` on ``lock_file`` (made where missing) until the block ends,
     waiting first while another process (or block) holds it. Freed by the OS as :func:`held` is;
-    on a filesystem without ``flock``, one ``note:`` line and the block runs unlocked."""
+    on a filesystem without ``flock``, one ``note:`` line and the block runs unlocked (two
+    sweeps may then pretrain one checkpoint both: each writes its own temporary file)."""
     lock_file.parent.mkdir(parents=True, exist_ok=True)
     with open(lock_file, "a") as f:
         locked = _locked(f, fcntl.LOCK_EX, lock_file)
@@ -108,11 +110,18 @@ def waited(lock_file: Path) -> Iterator[None]:
 def taken(lock_file: Path) -> int | None:
     """A descriptor of ``lock_file`` (made where missing) that holds its exclusive ``flock`` from
     now until it is closed (``os.close``; or the process ends), or None where another holds it.
-    On a filesystem without ``flock``, one ``note:`` line and the descriptor, unlocked."""
+    A slot that cannot be held alone is no slot: on a filesystem without ``flock``, a
+    :class:`UserError` in one line."""
     fd = os.open(lock_file, os.O_RDWR | os.O_CREAT, 0o644)
     try:
-        _locked(fd, fcntl.LOCK_EX | fcntl.LOCK_NB, lock_file)
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
     except BlockingIOError:
         os.close(fd)
         return None
+    except OSError as e:
+        os.close(fd)
+        raise UserError(
+            f"cannot lock {lock_file} ({e.strerror}): the pool's slots need flock; give "
+            f"--pool a folder on a local disk, or run without --pool"
+        ) from None
     return fd

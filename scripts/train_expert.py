@@ -26,6 +26,7 @@ def train_expert(cfg: DictConfig) -> float:
     with resume.claimed(cfg, hydra_cfg.runtime.output_dir) as (run_dir, ckpt):
         print(f"run dir: {run_dir}", flush=True)
         trainer = Trainer(cfg, run_dir, resume_from=ckpt)
+        resume.save_config(run_dir, cfg)  # built: a resume's checks have passed
         metrics = trainer.train()
     out = paths.resolve(cfg.expert_path)
     checkpoint.save(out, checkpoint.agent_checkpoint(cfg, trainer.agent, "expert", eval=metrics))

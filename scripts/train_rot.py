@@ -26,6 +26,7 @@ def train(cfg: DictConfig) -> float:
     with resume.claimed(cfg, hydra_cfg.runtime.output_dir, method) as (run_dir, ckpt):
         print(f"run dir: {run_dir}", flush=True)
         trainer = Trainer(cfg, run_dir, resume_from=ckpt)
+        resume.save_config(run_dir, cfg)  # built: a resume's checks have passed
         metrics = trainer.train()
     start = trainer.start_eval
     episodes = int(metrics.get("eval/num_episodes", cfg.num_eval_episodes))

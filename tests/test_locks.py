@@ -1,6 +1,6 @@
-"""rot.locks: a filesystem without ``flock`` (one note, the work goes on unlocked), a pool slot,
-and a lock asked for while another process probes it (the locks in use: test_resume.py,
-test_sweep.py, test_study.py)."""
+"""rot.locks: a filesystem without ``flock`` (one note and the work goes on unlocked, or a pool
+slot refused), a pool slot, and a lock asked for while another process probes it (the locks in
+use: test_resume.py, test_sweep.py, test_study.py)."""
 
 import errno
 import os
@@ -8,8 +8,12 @@ import os
 from rot import locks
 
 
-def test_without_flock_a_waited_lock_and_a_pool_slot_are_one_note_each(tmp_path, monkeypatch,
+def test_without_flock_a_waited_lock_is_a_note_and_a_pool_slot_refused(tmp_path, monkeypatch,
                                                                         capsys):  # fmt: skip
+    import pytest
+
+    from rot.errors import UserError
+
     def no_flock(f, how):
         raise OSError(errno.ENOLCK, "No locks available")
 
@@ -17,13 +21,15 @@ def test_without_flock_a_waited_lock_and_a_pool_slot_are_one_note_each(tmp_path,
     ran = []
     with locks.waited(tmp_path / "bc.pt.lock"):
         ran.append(1)
-    fd = locks.taken(tmp_path / "slot0")
-    assert ran == [1] and isinstance(fd, int)
-    os.close(fd)
-    assert capsys.readouterr().err.splitlines() == [
-        f"note: cannot lock {tmp_path / 'bc.pt.lock'} (No locks available): unlocked",
-        f"note: cannot lock {tmp_path / 'slot0'} (No locks available): unlocked",
-    ]
+    assert ran == [1]
+    assert capsys.readouterr().err == (
+        f"note: cannot lock {tmp_path / 'bc.pt.lock'} (No locks available): unlocked\n"
+    )
+    slot = tmp_path / "slot0"
+    with pytest.raises(UserError, match=rf"^cannot lock {slot} \(No locks available\): the "
+                                        r"pool's slots need flock; give --pool a folder on a local "
+                                        r"disk, or run without --pool$"):  # fmt: skip
+        locks.taken(slot)
 
 
 def test_a_slot_is_taken_once_until_its_descriptor_closes(tmp_path):

@@ -275,3 +275,26 @@ def test_resume_true_holds_the_earlier_run_it_continues(tmp_path):
                 pass
     with resume.hold(done):
         pass
+
+
+def test_resume_true_writes_the_config_that_continues_it_in_the_earlier_dir(tmp_path):
+    from hydra.core.hydra_config import HydraConfig
+    from omegaconf import OmegaConf, open_dict
+
+    with initialize_config_dir(config_dir=CFGS, version_base="1.3"):
+        full = compose("train_rot", [*TINY, "resume=true"], return_hydra_config=True)
+    fresh, earlier = tmp_path / "20260101_000000_ot_s1", tmp_path / "20250101_000000_ot_s1"
+    with open_dict(full):
+        full.hydra.runtime.output_dir = str(fresh)
+    cfg = OmegaConf.masked_copy(full, [k for k in full if k != "hydra"])
+    HydraConfig.instance().set_config(full)
+    try:
+        resume.save_config(earlier, cfg)  # what the script does once the resumed run is built
+        saved = OmegaConf.load(earlier / ".hydra" / "hydra.yaml").hydra
+        assert saved.runtime.output_dir == str(earlier)  # not the command's removed dir
+        assert HydraConfig.get().runtime.output_dir == str(fresh)  # the job's own is untouched
+        assert OmegaConf.load(earlier / ".hydra" / "config.yaml").resume is True
+        assert sorted(p.name for p in (earlier / ".hydra").iterdir()) == [
+            "config.yaml", "hydra.yaml", "overrides.yaml"]  # fmt: skip
+    finally:
+        HydraConfig.instance().cfg = None  # the next test's claimed() sees no Hydra job

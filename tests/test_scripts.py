@@ -119,6 +119,14 @@ def test_bc_then_rot_then_eval(tmp_path, demo_file, obs_type):
         ours = (run_dir / ".hydra" / name).read_text()
         assert ours == (run_dir / ".hydra_by_hydra" / name).read_text(), name
     assert f"demo_path: {demo_file}" in (run_dir / ".hydra" / "config.yaml").read_text()
+    # a resume that its checks refuse (another seed) rewrites nothing of the run's config
+    before = {f.name: f.read_bytes() for f in (run_dir / ".hydra").iterdir()}
+    other = [o if o != "seed=3" else "seed=4" for o in common]
+    proc = run("train_rot.py", *other, "load_bc=true", f"bc_checkpoint={bc}",
+               f"hydra.run.dir={run_dir}", ok=False)  # fmt: skip
+    assert proc.returncode == 1, proc.stderr[-2000:]
+    assert proc.stderr.startswith("error: resume: ") and "this run needs 4" in proc.stderr
+    assert {f.name: f.read_bytes() for f in (run_dir / ".hydra").iterdir()} == before
     assert list((run_dir / "tb").glob("events.*"))
     assert list((run_dir / "videos").glob("*.mp4"))
     last = run_dir / "checkpoints" / "last"

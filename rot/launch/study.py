@@ -292,20 +292,20 @@ class Pool:
     def take(self, k: int) -> list[int] | None:
         """The descriptors of ``min(k, size)`` slots, now locked, or None (none taken) when
         fewer are free."""
-        held: list[int] = []
+        fds: list[int] = []
         for i in range(self.size):
             if (fd := taken(self.folder / f"slot{i}")) is None:
                 continue
-            held.append(fd)
-            if len(held) == min(k, self.size):
-                return held
-        for fd in held:
+            fds.append(fd)
+            if len(fds) == min(k, self.size):
+                return fds
+        for fd in fds:
             os.close(fd)
         return None
 
     @staticmethod
-    def give_back(held: list[int]) -> None:
-        for fd in held:
+    def give_back(fds: list[int]) -> None:
+        for fd in fds:
             os.close(fd)  # closing the descriptor frees its lock
 
 
@@ -354,8 +354,9 @@ def run(
     written their run directories' ``.hydra/config.yaml`` since they were launched: a directory
     left from an earlier session does not count): the sweep callback has then pretrained the BC
     checkpoints they share, so two sweeps never pretrain one, whatever the code of ``--code`` (its
-    own lock, :func:`rot.locks.waited`, may be older than this runner). With one job and no
-    ``until``, a batch is a whole multirun of :func:`batches` (one SLURM array).
+    own lock, :func:`rot.locks.waited`, ``sweep.checkpoint_lock`` before, may be missing from an
+    older one). With one job and no ``until``, a batch is a whole multirun of :func:`batches` (one
+    SLURM array).
 
     ``threads``: torch's threads per job (``OMP_NUM_THREADS``). One by default, so that ``jobs``
     single-thread runs share the cores; ``--jobs 1 --threads 2`` gives a long run both of them.
@@ -395,8 +396,8 @@ def run(
         nonlocal failed, started
         for item in [g for g in going if g[0].poll() is not None]:
             going.remove(item)
-            proc, what, _, n, _, _, held = item
-            Pool.give_back(held)
+            proc, what, _, n, _, _, slots_held = item
+            Pool.give_back(slots_held)
             if proc.returncode != 0:
                 failed += 1
                 print(f"[study {study.name}] FAILED: {what}", flush=True)
@@ -418,14 +419,14 @@ def run(
         reap(slots)
         while any(g[0].poll() is None and not all(launched(d, g[5]) for d in g[4]) for g in going):
             time.sleep(0.2)  # the batches going are still pretraining their BC checkpoints
-        held: list[int] = []
+        slots_held: list[int] = []
         if pool is not None and not dry_run:  # the shared slots: others' runs may hold them
-            while (taken := pool.take(slots)) is None and (until is None or time.time() < until):
+            while (got := pool.take(slots)) is None and (until is None or time.time() < until):
                 collect()
                 time.sleep(0.5)
-            held = taken or []
+            slots_held = got or []
         if until is not None and time.time() >= until:  # checked once the slots are free
-            Pool.give_back(held)
+            Pool.give_back(slots_held)
             left = total - started - sum(g[3] for g in going)
             print(f"[study {study.name}] --until {time.strftime('%H:%M', time.localtime(until))} "
                   f"reached: no more batches start ({left} runs left; run again to continue)",
@@ -439,7 +440,7 @@ def run(
         dirs = [out / "sweep" / RunSpec(arm, t, s).name for t in tasks for s in seeds]
         t0 = time.time()
         proc = subprocess.Popen(cmd, env=env, cwd=REPO_ROOT)
-        going.append((proc, what, slots, n, dirs, t0, held))
+        going.append((proc, what, slots, n, dirs, t0, slots_held))
     reap(jobs)  # every slot free: all done
     return failed
 

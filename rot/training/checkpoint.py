@@ -58,10 +58,11 @@ def check_meta(state: dict, expect: dict, what: str) -> None:
 
 
 def save(path: str | Path, state: dict) -> None:
-    """Write ``state`` to ``path`` via a temporary file and an atomic rename."""
+    """Write ``state`` to ``path`` via a temporary file (this process's own) and an atomic
+    rename: two processes that save one path at once each leave it whole."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".tmp")
+    tmp = path.with_name(f"{path.name}.{os.getpid()}.tmp")
     try:
         torch.save({"format_version": FORMAT_VERSION, **state}, tmp)
     except (OSError, RuntimeError) as e:  # a full disk, a quota: the old checkpoint stays

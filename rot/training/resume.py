@@ -4,12 +4,14 @@ and the run dir held by the one process that writes it, its config included (:fu
 from __future__ import annotations
 
 import contextlib
+import copy
 import os
 import shutil
 from collections.abc import Iterator
 from pathlib import Path
+from typing import cast
 
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import DictConfig, OmegaConf, read_write
 
 from rot.errors import ConfigError, MissingFileError, RunDirError
 from rot.locks import held, holder
@@ -18,8 +20,6 @@ RESUME_CHOICES = ("auto", True, False)
 LOG_FILES = ("train.csv", "eval.csv")
 LOCK_FILE = ".run.lock"
 """In a run dir: the ``flock`` of the process writing it (:func:`hold`), and its ``host:pid``."""
-CONFIG_DIR = ".hydra"
-"""In a run dir: the config of the process writing it (:func:`save_config`), as Hydra keeps it."""
 
 
 def _has_checkpoint(run_dir: Path) -> bool:
@@ -35,7 +35,7 @@ def _made_by_this_start(path: Path) -> bool:
     """What a fresh run dir holds before the run writes anything: Hydra's job log
     (``<script>.log``), the lock (:data:`LOCK_FILE`), and ``.hydra/`` where Hydra wrote it (a
     ``hydra.output_subdir`` given)."""
-    return path.name in (CONFIG_DIR, LOCK_FILE) or (path.suffix == ".log" and path.is_file())
+    return path.name in (".hydra", LOCK_FILE) or (path.suffix == ".log" and path.is_file())
 
 
 def _has_logs(run_dir: Path) -> bool:
@@ -50,7 +50,7 @@ def resolve(
     - a run dir with a checkpoint: resumed (``auto``/``true``), refused with ``false``;
     - ``true`` and a fresh run dir: the newest sibling ``*_<method>_s<seed>`` dir with a checkpoint
       (the default run dirs are ``<time>_<method>_s<seed>``); the fresh dir, holding only what
-      its start made (Hydra's ``.hydra`` and job log, the lock), is removed;
+      its start made (Hydra's job log, the lock), is removed;
     - logs but no checkpoint (killed before the first save): nothing to continue, the stale logs
       and episode files are cleared and the run starts over.
     """
@@ -112,15 +112,14 @@ def claimed(
 ) -> Iterator[tuple[Path, Path | None]]:
     """:func:`resolve`, with ``run_dir`` held (:func:`hold`) before anything in it is read or
     cleared, and the dir it returns held until the block ends (with ``resume=true``, an earlier
-    run's: held too, before it is resumed), with this run's config written in it
-    (:func:`save_config`)."""
+    run's: held too, before it is resumed). The block writes the run's config in it
+    (:func:`save_config`) once the run is built, a resume's checks passed."""
     run_dir = Path(run_dir)
     with contextlib.ExitStack() as stack:
         stack.enter_context(hold(run_dir))
         target, checkpoint = resolve(cfg, run_dir, method)
         if target != run_dir:
             stack.enter_context(hold(target))
-        save_config(target, cfg)
         yield target, checkpoint
 
 
@@ -128,16 +127,23 @@ def save_config(run_dir: Path, cfg: DictConfig) -> None:
     """Write the run's config to ``<run_dir>/.hydra/``, the files Hydra writes at a job's start,
     byte for byte: ``config.yaml`` (``cfg``) and, in a Hydra job, ``hydra.yaml`` and
     ``overrides.yaml``. The scripts that hold their run dir (``train_rot``, ``train_expert``) set
-    ``hydra.output_subdir: null`` and write them here once they hold it (:func:`claimed`), so a
-    second process refused the dir changes nothing in it. Each file is replaced whole: a reader
-    (``plot.py``, a study's runner) never sees half of one."""
+    ``hydra.output_subdir: null`` and call this inside :func:`claimed` once their run is built:
+    a process refused the dir, or a resume refused by its checks, changes nothing in it. With
+    ``resume=true`` the earlier run's dir gets the config that continues it (its ``hydra.yaml``
+    names that dir as the output dir; the command's own dir is gone). Each file is replaced
+    whole: a reader (``plot.py``, a study's runner) never sees half of one."""
     from hydra.core.hydra_config import HydraConfig
 
     files: dict[str, object] = {"config.yaml": cfg}
     if HydraConfig.initialized():
-        files["hydra.yaml"] = HydraConfig.instance().cfg
+        hydra_cfg = cast(DictConfig, HydraConfig.instance().cfg)  # {"hydra": the job's node}
+        if Path(hydra_cfg.hydra.runtime.output_dir) != Path(run_dir):  # resume=true
+            hydra_cfg = copy.deepcopy(hydra_cfg)
+            with read_write(hydra_cfg.hydra):  # set_config made it read-only
+                hydra_cfg.hydra.runtime.output_dir = str(run_dir)
+        files["hydra.yaml"] = hydra_cfg
         files["overrides.yaml"] = HydraConfig.get().overrides.task
-    out = run_dir / CONFIG_DIR
+    out = run_dir / ".hydra"
     out.mkdir(parents=True, exist_ok=True)
     for name, conf in files.items():
         part = out / f".{name}.part"
