@@ -8,23 +8,28 @@ import os
 from rot import locks
 
 
-def test_without_flock_a_waited_lock_is_a_note_and_a_pool_slot_refused(tmp_path, monkeypatch,
-                                                                        capsys):  # fmt: skip
+def test_without_flock_a_held_or_waited_lock_is_a_note_and_a_pool_slot_refused(
+    tmp_path, monkeypatch, capsys
+):
     import pytest
 
     from rot.errors import UserError
+    from rot.training import resume
 
     def no_flock(f, how):
         raise OSError(errno.ENOLCK, "No locks available")
 
     monkeypatch.setattr(locks.fcntl, "flock", no_flock)
     ran = []
-    with locks.waited(tmp_path / "bc.pt.lock"):
+    with resume.hold(tmp_path / "run"):  # a run dir's lock (held)
         ran.append(1)
-    assert ran == [1]
-    assert capsys.readouterr().err == (
-        f"note: cannot lock {tmp_path / 'bc.pt.lock'} (No locks available): unlocked\n"
-    )
+    with locks.waited(tmp_path / "bc.pt.lock"):
+        ran.append(2)
+    assert ran == [1, 2]
+    assert capsys.readouterr().err.splitlines() == [
+        f"note: cannot lock {tmp_path / 'run' / resume.LOCK_FILE} (No locks available): unlocked",
+        f"note: cannot lock {tmp_path / 'bc.pt.lock'} (No locks available): unlocked",
+    ]
     slot = tmp_path / "slot0"
     with pytest.raises(UserError, match=rf"^cannot lock {slot} \(No locks available\): the "
                                         r"pool's slots need flock; give --pool a folder on a local "

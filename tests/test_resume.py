@@ -239,23 +239,6 @@ def test_a_run_dir_is_held_by_one_run_at_a_time(tmp_path):
     assert not (live / "train.csv").exists()
 
 
-def test_a_lock_on_a_filesystem_without_flock_is_one_note(tmp_path, monkeypatch, capsys):
-    import errno
-
-    from rot import locks
-
-    def no_flock(f, how):
-        raise OSError(errno.ENOLCK, "No locks available")
-
-    monkeypatch.setattr(locks.fcntl, "flock", no_flock)
-    ran = []
-    with resume.hold(tmp_path / "run"):
-        ran.append(1)
-    assert ran == [1]
-    lock = tmp_path / "run" / resume.LOCK_FILE
-    assert capsys.readouterr().err == f"note: cannot lock {lock} (No locks available): unlocked\n"
-
-
 def test_resume_true_holds_the_earlier_run_it_continues(tmp_path):
     from rot.errors import RunDirError
 
