@@ -31,4 +31,4 @@ hydra:
     subdir: ${hydra.job.num}_${hydra:runtime.choices.method}_${task.name}_s${seed}
   job:
     chdir: false
-  output_subdir: null         # the run writes .hydra/ itself once it holds its run dir
+  output_subdir: null         # the run writes .hydra/ itself: once it holds its dir and is built
