@@ -20,14 +20,8 @@ def main(cfg: DictConfig) -> float:
 def train_expert(cfg: DictConfig) -> float:
     from rot import paths
     from rot.training import checkpoint, resume
-    from rot.training.trainer import Trainer
 
-    hydra_cfg = HydraConfig.get()
-    with resume.claimed(cfg, hydra_cfg.runtime.output_dir) as (run_dir, ckpt):
-        print(f"run dir: {run_dir}", flush=True)
-        trainer = Trainer(cfg, run_dir, resume_from=ckpt)
-        resume.save_config(run_dir, cfg)  # built: a resume's checks have passed
-        metrics = trainer.train()
+    trainer, metrics = resume.trained(cfg, HydraConfig.get().runtime.output_dir)
     out = paths.resolve(cfg.expert_path)
     checkpoint.save(out, checkpoint.agent_checkpoint(cfg, trainer.agent, "expert", eval=metrics))
     print(f"expert eval return {metrics['eval/episode_reward']:.1f}; saved to {out}", flush=True)

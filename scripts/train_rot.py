@@ -19,15 +19,10 @@ def main(cfg: DictConfig) -> float:
 def train(cfg: DictConfig) -> float:
     from rot.training import resume
     from rot.training.logger import eval_result
-    from rot.training.trainer import Trainer
 
     hydra_cfg = HydraConfig.get()
     method = hydra_cfg.runtime.choices.get("method")
-    with resume.claimed(cfg, hydra_cfg.runtime.output_dir, method) as (run_dir, ckpt):
-        print(f"run dir: {run_dir}", flush=True)
-        trainer = Trainer(cfg, run_dir, resume_from=ckpt)
-        resume.save_config(run_dir, cfg)  # built: a resume's checks have passed
-        metrics = trainer.train()
+    trainer, metrics = resume.trained(cfg, hydra_cfg.runtime.output_dir, method)
     start = trainer.start_eval
     episodes = int(metrics.get("eval/num_episodes", cfg.num_eval_episodes))
     has_success = cfg.suite.get("has_success", True)

@@ -272,7 +272,7 @@ def test_resume_true_writes_the_config_that_continues_it_in_the_earlier_dir(tmp_
     cfg = OmegaConf.masked_copy(full, [k for k in full if k != "hydra"])
     HydraConfig.instance().set_config(full)
     try:
-        resume.save_config(earlier, cfg)  # what the script does once the resumed run is built
+        resume.save_config(earlier, cfg)  # what trained() does once the resumed run is built
         saved = OmegaConf.load(earlier / ".hydra" / "hydra.yaml").hydra
         assert saved.runtime.output_dir == str(earlier)  # not the command's removed dir
         assert HydraConfig.get().runtime.output_dir == str(fresh)  # the job's own is untouched

@@ -9,12 +9,15 @@ import os
 import shutil
 from collections.abc import Iterator
 from pathlib import Path
-from typing import cast
+from typing import TYPE_CHECKING, cast
 
 from omegaconf import DictConfig, OmegaConf, read_write
 
 from rot.errors import ConfigError, MissingFileError, RunDirError
 from rot.locks import held, holder
+
+if TYPE_CHECKING:
+    from rot.training.trainer import Trainer
 
 RESUME_CHOICES = ("auto", True, False)
 LOG_FILES = ("train.csv", "eval.csv")
@@ -123,11 +126,28 @@ def claimed(
         yield target, checkpoint
 
 
+def trained(
+    cfg: DictConfig, run_dir: str | Path, method: str | None = None
+) -> tuple[Trainer, dict[str, float]]:
+    """A training script's run, start to end: the run dir :func:`claimed`, the
+    :class:`~rot.training.trainer.Trainer` built in it (from its checkpoint where it resumes),
+    the config written once it is built (:func:`save_config`: a resume refused by its checks
+    changes nothing), then trained. ``(trainer, its last eval's metrics)``."""
+    from rot.training.trainer import Trainer
+
+    with claimed(cfg, run_dir, method) as (target, checkpoint):
+        print(f"run dir: {target}", flush=True)
+        trainer = Trainer(cfg, target, resume_from=checkpoint)
+        save_config(target, cfg)
+        return trainer, trainer.train()
+
+
 def save_config(run_dir: Path, cfg: DictConfig) -> None:
     """Write the run's config to ``<run_dir>/.hydra/``, the files Hydra writes at a job's start,
     byte for byte: ``config.yaml`` (``cfg``) and, in a Hydra job, ``hydra.yaml`` and
     ``overrides.yaml``. The scripts that hold their run dir (``train_rot``, ``train_expert``) set
-    ``hydra.output_subdir: null`` and call this inside :func:`claimed` once their run is built:
+    ``hydra.output_subdir: null`` and call this inside :func:`claimed` once their run is built
+    (:func:`trained`):
     a process refused the dir, or a resume refused by its checks, changes nothing in it. With
     ``resume=true`` the earlier run's dir gets the config that continues it (its ``hydra.yaml``
     names that dir as the output dir; the command's own dir is gone). Each file is replaced
