@@ -1,6 +1,7 @@
 """The benchmark scripts that benchmarks/gpu.sh runs still run (tiny settings, CPU): a GPU session
 is 15 minutes and cannot be spent on a script broken by an API change."""
 
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -238,3 +239,71 @@ def test_pick_default_prints_nothing_of_the_rule_until_the_matrix_is_complete(tm
     out = capsys.readouterr().out.splitlines()
     assert out[-1] == "the default by the rule: ln"  # higher on every pair, drops less
     assert [line.split(" | ")[-1] for line in out[2:5]] == ["- |", "pass |", "fail |"]
+
+
+def _targets_csv(path, arms, tasks, seeds, curve):
+    """A tidy CSV: ``curve(arm, task, seed) -> [(frame, dense, value)]`` per run."""
+    rows = ["group,method,suite,task,seed,first_update_frame,frame,dense,success_rate"]
+    for arm in arms:
+        for task in tasks:
+            for seed in seeds:
+                rows += [f"{arm},rot,metaworld,{task},{seed},12000,{f},{int(d)},{v}"
+                         for f, d, v in curve(arm, task, seed)]  # fmt: skip
+    path.write_text("\n".join(rows) + "\n")
+    return str(path)
+
+
+def test_targets_by_hand(tmp_path, capsys):
+    """Issue 27's targets on synthetic runs whose verdicts are known: the matrix's wait until it
+    is complete, then each is met or missed by the numbers."""
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from paper_table import PAPER_TABLE3
+    from targets import SHIPPED, main
+
+    tasks = [*SHIPPED, "extra"]
+
+    def curve(arm, task, seed):
+        if arm == "rot_paper":
+            return [(0, 0, 0.5), (13000, 1, 0.2), (20000, 0, 0.4), (25000, 0, 0.4), (30000, 0, 0.4)]
+        dip = 0.62 - (0.2 if (task, seed) == ("hammer", 2) else 0.1)  # 0.1: met, exactly
+        end = 0.6 if task == "extra" else 0.9  # extra ends below its start: target 3 missed
+        return [(0, 0, 0.62), (13000, 1, dip), (20000, 0, end), (25000, 0, end), (30000, 0, end)]
+
+    matrix = _targets_csv(tmp_path / "m.csv", ["rot", "rot_paper"], tasks, [1, 2], curve)
+    args = [matrix, "--runs", "16", "--frames", "30000", "--reps", "200"]
+    main([*args[:2], "17", *args[3:]])  # one run short of complete
+    rows = capsys.readouterr().out.splitlines()
+    assert rows[2] == ("| 1. handoff | the matrix is partial: rot (16 of 17), rot_paper (16 of 17) "
+                       "| waiting |")  # fmt: skip
+    assert rows[5] == "| 4. paper table | no --table given | waiting |"
+
+    def table_curve(arm, task, seed):  # 0.9 reached at 5000 + half the paper's frames
+        if task == "door_open" and seed < 3:  # 2 of 3 never: the median is '> budget'
+            return [(0, 0, 0.5), (100000, 0, 0.5), (400000, 0, 0.5)]
+        at = 5000 + PAPER_TABLE3[task] // 2
+        return [(0, 0, 0.5), (at, 0, 0.95), (at + 10000, 0, 0.95), (at + 20000, 0, 0.95)]
+
+    table = _targets_csv(tmp_path / "t.csv", ["rot"], list(PAPER_TABLE3), [1, 2, 3], table_curve)
+    run = tmp_path / "make_train"
+    run.mkdir()
+    (run / "eval.csv").write_text("frame,success_rate\n0,0.5\n5000,0.5\n10000,0.8\n")
+    (run / "config.yaml").write_text("seed: 1\nnum_seed_frames: 4000\ntask: {name: drawer_close}\n")
+    main([*args, "--table", table, "--make-train", str(run)])
+    rows = capsys.readouterr().out.splitlines()
+    assert rows[2] == ("| 1. handoff | 1 of 16 runs drop more than 0.1; worst 0.20 (hammer seed 2)"
+                       " | missed |")  # fmt: skip
+    assert rows[3].startswith("| 2. shipped IQM | IQM 0.90 [0.90, 0.90] over 14 runs; rot_paper "
+                              "0.40 |") and rows[3].endswith("| met |")  # fmt: skip
+    assert rows[4] == ("| 3. above start | 7 of 8 tasks above; not: extra (0.60 <= 0.62) | "
+                       "missed |")  # fmt: skip
+    assert rows[5].startswith(
+        "| 4. paper table | 4 of 5 at or below the paper: drawer_close 15000 "
+    )
+    assert "door_open > budget (paper 400000)" in rows[5] and rows[5].endswith("| met |")
+    assert rows[6] == ("| 5. make train | seed 1: start 0.50, lowest 0.50, final 0.80 | met |")
+    dipped = tmp_path / "make_train_2"
+    shutil.copytree(run, dipped)
+    (dipped / "eval.csv").write_text("frame,success_rate\n0,0.5\n5000,0.48\n10000,0.9\n")
+    main([*args, "--make-train", str(run), str(dipped)])
+    rows = capsys.readouterr().out.splitlines()
+    assert rows[6].endswith("seed 1: start 0.50, lowest 0.48, final 0.90 | missed |")

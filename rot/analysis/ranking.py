@@ -359,6 +359,17 @@ def frames_to_target(run: Run, threshold: float = 0.9, count: int = 3) -> float 
     )
 
 
+def median_frames(hits: list[float | None]) -> float:
+    """The median of runs' frames to target (:func:`frames_to_target`), a run that never got
+    there counting as infinitely many: inf when half the runs or more did not get there (with an
+    even count, the mean of the middle two)."""
+    if not hits:
+        raise ValueError("no runs: no median frames to target")
+    keyed = sorted(h if h is not None else np.inf for h in hits)
+    mid = len(keyed) // 2
+    return float(keyed[mid] if len(keyed) % 2 else (keyed[mid - 1] + keyed[mid]) / 2)
+
+
 def best_last3(run: Run) -> float:
     """The best last-3 score over the run's regular evals, each eval after the first update as
     the last of three (the BC policy's evals alone are not a score of the training)."""
@@ -397,11 +408,7 @@ def frames_to_target_markdown(
     for (task, method), group in sorted(groups.items()):
         hits = [frames_to_target(r, threshold, count) for r in group]
         budget = max(int(r.frames[-1]) for r in group)
-        keyed = sorted(h if h is not None else np.inf for h in hits)
-        median = keyed[(len(keyed) - 1) // 2] if len(keyed) % 2 else None
-        if median is None:  # an even count: the mean of the middle two, if both got there
-            a, b = keyed[len(keyed) // 2 - 1], keyed[len(keyed) // 2]
-            median = (a + b) / 2
+        median = median_frames(hits)
         med = f"> {budget}" if not np.isfinite(median) else f"{int(median)}"
         got = [h for h in hits if h is not None]
         span = ""
