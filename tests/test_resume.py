@@ -239,6 +239,24 @@ def test_a_run_dir_is_held_by_one_run_at_a_time(tmp_path):
     assert not (live / "train.csv").exists()
 
 
+def test_a_resume_clears_what_a_killed_save_left(tmp_path):
+    """A kill during a checkpoint write leaves its temporary file; the run's next start, holding
+    the dir, removes it (and the frame dir it was alone in), and keeps every whole checkpoint."""
+    run = tmp_path / "run"
+    ckpts = run / "checkpoints"
+    for frame, files in {"500": ["state.pt"], "1000": ["state.pt.123.tmp"],
+                         "1500": ["state.pt", "state.pt.456.tmp"]}.items():  # fmt: skip
+        (ckpts / frame).mkdir(parents=True)
+        for name in files:
+            (ckpts / frame / name).write_bytes(b"x")
+    os.symlink("1500", ckpts / "last")
+    with resume.claimed(_cfg(), run, "ot") as (run_dir, checkpoint):
+        assert (run_dir, checkpoint) == (run, ckpts / "last")
+        kept = sorted(str(p.relative_to(ckpts)) for p in ckpts.glob("*/*"))
+        assert kept == ["1500/state.pt", "500/state.pt", "last/state.pt"]
+        assert sorted(p.name for p in ckpts.iterdir()) == ["1500", "500", "last"]
+
+
 def test_resume_true_holds_the_earlier_run_it_continues(tmp_path):
     from rot.errors import RunDirError
 

@@ -123,7 +123,22 @@ def claimed(
         target, checkpoint = resolve(cfg, run_dir, method)
         if target != run_dir:
             stack.enter_context(hold(target))
+        if checkpoint is not None:
+            _clear_cut_saves(target)
         yield target, checkpoint
+
+
+def _clear_cut_saves(run_dir: Path) -> None:
+    """Remove what a save cut off by a kill left in ``run_dir``'s checkpoints: its temporary
+    file (``checkpoint.save``'s ``state.pt.<pid>.tmp``), and the frame's dir where it held only
+    that. The dir is held (:func:`hold`), so no save in it is under way."""
+    for frame_dir in (run_dir / "checkpoints").iterdir():
+        if frame_dir.is_symlink() or not frame_dir.is_dir():  # ``last``: one of the frame dirs
+            continue
+        for tmp in frame_dir.glob("*.tmp"):
+            tmp.unlink()
+        if not any(frame_dir.iterdir()):
+            frame_dir.rmdir()
 
 
 def trained(
