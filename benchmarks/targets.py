@@ -9,17 +9,20 @@ The targets (issue 27, "Targets"), as read here:
    included, :func:`rot.analysis.stats.handoff_drop`) of at most 0.1;
 2. **shipped IQM**: the last-3 IQM over the 7 shipped tasks is >= 0.75, and ``rot_paper``'s IQM
    on them lies below its 95% CI (one stratified bootstrap for both);
-3. **above start**: on every matrix task, the mean over seeds of the last-3 score is above the
-   mean of the BC starts (frame-0 evals);
+3. **above start**: on every matrix task, the mean over seeds of the last-3 score is above (a
+   tie is not) the mean of the BC starts (frame-0 evals);
 4. **paper table**: the median frames to 90% (the early stop's rule) is at or below the paper's
-   Table 3 figure on at least 4 of its 5 tasks; a median of runs that mostly never got there is
-   a miss;
+   Table 3 figure on at least 4 of its 5 tasks; where half the runs or more never got there, the
+   median is "> budget", a miss;
 5. **make train**: no eval of ``make train``'s run below its frame-0 eval, and a final eval
    >= 0.8.
 
+The last-3 scores are read at each run's end, as ``pick_default.py`` reads them (the matrix's
+runs end at its 50k frames). The thresholds are compared as the decimals they are (:data:`EPS`).
+
 Targets 1-3 wait for the whole matrix (``--runs`` runs of the arm and of ``rot_paper`` on the
 same pairs, each at ``--frames``), as ``pick_default.py`` does, and show only the counts until
-then; 4 waits for one run per task and seed of ``--table`` at least; 5 for ``--make-train``.
+then; 4 waits for ``--table-seeds`` runs per task; 5 for ``--make-train`` runs that finished.
 """
 
 from __future__ import annotations
@@ -33,7 +36,10 @@ from pick_default import incomplete
 SHIPPED = ("drawer_close", "hammer", "door_open", "bin_picking", "door_unlock", "drawer_open",
            "button_press_topdown")  # fmt: skip
 DROP_MAX, IQM_MIN, TABLE_MIN, MAKE_TRAIN_FINAL = 0.1, 0.75, 4, 0.8
-EPS = 1e-9  # evals are shares of 50 episodes: a drop of exactly 0.1 (0.62 - 0.52) meets 1
+EPS = 1e-9
+"""Below what the targets read (an eval is a share of 50 episodes), above float rounding: a drop
+of exactly 0.1 (0.62 - 0.52) meets target 1, and a last-3 mean equal to the mean start, summed in
+another order, is not above it."""
 
 
 def handoff(runs, arm: str) -> tuple[bool, str]:
@@ -43,7 +49,7 @@ def handoff(runs, arm: str) -> tuple[bool, str]:
     drops = {(r.task, r.seed): stats.handoff_drop(r.frames, r.values, r.first_update_frame)
              for r in runs if r.method == arm}  # fmt: skip
     over = sorted((d, k) for k, d in drops.items() if not d <= DROP_MAX + EPS)  # NaN: over
-    worst, (task, seed) = max((d, k) for k, d in drops.items())
+    (task, seed), worst = max(drops.items(), key=lambda kd: np.inf if np.isnan(kd[1]) else kd[1])
     return not over, (
         f"{len(over)} of {len(drops)} runs drop more than {DROP_MAX:g}; worst {worst:.2f} "
         f"({task} seed {seed})"
@@ -59,7 +65,7 @@ def shipped_iqm(runs, arm: str, reference: str = "rot_paper", reps: int = 2000):
     iqm = stats.iqm_with_ci({arm: last3[arm], reference: last3[reference]}, reps)
     (point, low, high), ref = iqm[arm], iqm[reference][0]
     text = f"IQM {point:.2f} [{low:.2f}, {high:.2f}] over {last3[arm].size} runs; {reference}"
-    return point >= IQM_MIN - EPS and ref < low, f"{text} {ref:.2f}"
+    return point >= IQM_MIN - EPS and ref < low - EPS, f"{text} {ref:.2f}"
 
 
 def above_start(runs, arm: str) -> tuple[bool, str]:
@@ -71,7 +77,7 @@ def above_start(runs, arm: str) -> tuple[bool, str]:
     below = [
         f"{t} ({end:.2f} <= {np.mean(starts[t]):.2f})"
         for t, end in zip(tasks, ends, strict=True)
-        if not end > np.mean(starts[t])
+        if not end > np.mean(starts[t]) + EPS
     ]
     text = f"{len(tasks) - len(below)} of {len(tasks)} tasks above"
     return not below, text + (f"; not: {', '.join(below)}" if below else "")
@@ -92,10 +98,14 @@ def paper_table(runs, arm: str) -> tuple[bool, str]:
     )
 
 
-def make_train(runs) -> tuple[bool, str]:
-    """Target 5: ``(met, what was measured)`` over the given ``make train`` runs."""
+def make_train(runs) -> tuple[bool, str] | str:
+    """Target 5: ``(met, what was measured)`` over the given ``make train`` runs, or why it waits
+    (a run without its frame-0 eval and one after it, or short of its ``num_train_frames``)."""
     parts, met = [], True
     for r in runs:
+        budget = r.config.get("num_train_frames", 0)
+        if len(r.values) < 2 or r.frames[0] != 0 or r.frames[-1] < budget:
+            return f"{r.path}: unfinished (evals up to frame {int(r.frames[-1])} of {budget})"
         start, lowest, final = r.values[0], r.values[1:].min(), r.values[-1]
         ok = r.frames[0] == 0 and lowest >= start - EPS and final >= MAKE_TRAIN_FINAL - EPS
         met &= bool(ok)

@@ -1,6 +1,7 @@
 """The benchmark scripts that benchmarks/gpu.sh runs still run (tiny settings, CPU): a GPU session
 is 15 minutes and cannot be spent on a script broken by an API change."""
 
+import dataclasses
 import shutil
 import subprocess
 import sys
@@ -255,55 +256,87 @@ def _targets_csv(path, arms, tasks, seeds, curve):
 
 def test_targets_by_hand(tmp_path, capsys):
     """Issue 27's targets on synthetic runs whose verdicts are known: the matrix's wait until it
-    is complete, then each is met or missed by the numbers."""
+    is complete, then each is met or missed by the numbers, at their edges."""
     sys.path.insert(0, str(ROOT / "benchmarks"))
     from paper_table import PAPER_TABLE3
-    from targets import SHIPPED, main
+    from targets import SHIPPED, main, shipped_iqm
 
-    tasks = [*SHIPPED, "extra"]
+    from rot.analysis import tidy
+
+    tasks = [*SHIPPED, "extra", "tie"]
 
     def curve(arm, task, seed):
         if arm == "rot_paper":
             return [(0, 0, 0.5), (13000, 1, 0.2), (20000, 0, 0.4), (25000, 0, 0.4), (30000, 0, 0.4)]
-        dip = 0.62 - (0.2 if (task, seed) == ("hammer", 2) else 0.1)  # 0.1: met, exactly
+        start = 0.62
+        dip = start - (0.2 if (task, seed) == ("hammer", 2) else 0.1)  # 0.1: met, exactly
         end = 0.6 if task == "extra" else 0.9  # extra ends below its start: target 3 missed
-        return [(0, 0, 0.62), (13000, 1, dip), (20000, 0, end), (25000, 0, end), (30000, 0, end)]
+        if task == "tie":  # mean start (0.3 + 0.6) / 2 = 0.44999999999999996 in floats
+            start, dip, end = (0.3, 0.3, 0.45) if seed == 1 else (0.6, 0.55, 0.45)
+        return [(0, 0, start), (13000, 1, dip), (20000, 0, end), (25000, 0, end), (30000, 0, end)]
 
     matrix = _targets_csv(tmp_path / "m.csv", ["rot", "rot_paper"], tasks, [1, 2], curve)
-    args = [matrix, "--runs", "16", "--frames", "30000", "--reps", "200"]
-    main([*args[:2], "17", *args[3:]])  # one run short of complete
+    args = [matrix, "--runs", "18", "--frames", "30000", "--reps", "200"]
+    main([*args[:2], "19", *args[3:]])  # one run short of complete
     rows = capsys.readouterr().out.splitlines()
-    assert rows[2] == ("| 1. handoff | the matrix is partial: rot (16 of 17), rot_paper (16 of 17) "
+    assert rows[2] == ("| 1. handoff | the matrix is partial: rot (18 of 19), rot_paper (18 of 19) "
                        "| waiting |")  # fmt: skip
     assert rows[5] == "| 4. paper table | no --table given | waiting |"
 
     def table_curve(arm, task, seed):  # 0.9 reached at 5000 + half the paper's frames
-        if task == "door_open" and seed < 3:  # 2 of 3 never: the median is '> budget'
+        if task == "door_open" and seed < 3:  # 2 of 4 never: the median is '> budget'
             return [(0, 0, 0.5), (100000, 0, 0.5), (400000, 0, 0.5)]
-        at = 5000 + PAPER_TABLE3[task] // 2
+        at = 5000 + PAPER_TABLE3[task] // 2 + (10000 * (seed - 1) if task == "bin_picking" else 0)
+        if task == "hammer":
+            at = PAPER_TABLE3[task]  # exactly the paper's figure: at or below it
         return [(0, 0, 0.5), (at, 0, 0.95), (at + 10000, 0, 0.95), (at + 20000, 0, 0.95)]
 
-    table = _targets_csv(tmp_path / "t.csv", ["rot"], list(PAPER_TABLE3), [1, 2, 3], table_curve)
+    table = _targets_csv(tmp_path / "t.csv", ["rot"], list(PAPER_TABLE3), [1, 2, 3, 4], table_curve)
     run = tmp_path / "make_train"
     run.mkdir()
     (run / "eval.csv").write_text("frame,success_rate\n0,0.5\n5000,0.5\n10000,0.8\n")
-    (run / "config.yaml").write_text("seed: 1\nnum_seed_frames: 4000\ntask: {name: drawer_close}\n")
-    main([*args, "--table", table, "--make-train", str(run)])
+    (run / "config.yaml").write_text(
+        "seed: 1\nnum_seed_frames: 4000\nnum_train_frames: 10000\ntask: {name: drawer_close}\n"
+    )
+    main([*args, "--table", table, "--table-seeds", "5", "--make-train", str(run)])
     rows = capsys.readouterr().out.splitlines()
-    assert rows[2] == ("| 1. handoff | 1 of 16 runs drop more than 0.1; worst 0.20 (hammer seed 2)"
+    assert rows[5] == ("| 4. paper table | runs: drawer_close 4 of 5, hammer 4 of 5, door_open 4 of"
+                       " 5, bin_picking 4 of 5, door_unlock 4 of 5 | waiting |")  # fmt: skip
+    main([*args, "--table", table, "--table-seeds", "4", "--make-train", str(run)])
+    rows = capsys.readouterr().out.splitlines()
+    assert rows[2] == ("| 1. handoff | 2 of 18 runs drop more than 0.1; worst 0.20 (hammer seed 2)"
                        " | missed |")  # fmt: skip
     assert rows[3].startswith("| 2. shipped IQM | IQM 0.90 [0.90, 0.90] over 14 runs; rot_paper "
                               "0.40 |") and rows[3].endswith("| met |")  # fmt: skip
-    assert rows[4] == ("| 3. above start | 7 of 8 tasks above; not: extra (0.60 <= 0.62) | "
-                       "missed |")  # fmt: skip
-    assert rows[5].startswith(
-        "| 4. paper table | 4 of 5 at or below the paper: drawer_close 15000 "
-    )
-    assert "door_open > budget (paper 400000)" in rows[5] and rows[5].endswith("| met |")
+    assert rows[4] == ("| 3. above start | 7 of 9 tasks above; not: extra (0.60 <= 0.62), tie "
+                       "(0.45 <= 0.45) | missed |")  # fmt: skip
+    assert rows[5] == (
+        "| 4. paper table | 4 of 5 at or below the paper: drawer_close 15000 (paper 20000), hammer "
+        "200000 (paper 200000), door_open > budget (paper 400000), bin_picking 370000 (paper "
+        "700000), door_unlock 505000 (paper 1000000) | met |"
+    )  # bin_picking: 4 seeds at 355000-385000, the mean of the middle two
     assert rows[6] == ("| 5. make train | seed 1: start 0.50, lowest 0.50, final 0.80 | met |")
     dipped = tmp_path / "make_train_2"
     shutil.copytree(run, dipped)
     (dipped / "eval.csv").write_text("frame,success_rate\n0,0.5\n5000,0.48\n10000,0.9\n")
+    cut = tmp_path / "make_train_3"  # killed at 5000 frames of 10000
+    shutil.copytree(run, cut)
+    (cut / "eval.csv").write_text("frame,success_rate\n0,0.5\n5000,0.9\n")
     main([*args, "--make-train", str(run), str(dipped)])
     rows = capsys.readouterr().out.splitlines()
     assert rows[6].endswith("seed 1: start 0.50, lowest 0.48, final 0.90 | missed |")
+    main([*args, "--make-train", str(run), str(cut)])
+    rows = capsys.readouterr().out.splitlines()
+    assert rows[6] == (f"| 5. make train | {cut}: unfinished (evals up to frame 5000 of 10000) | "
+                       "waiting |")  # fmt: skip
+    # rot_paper's IQM inside the default's CI: target 2 missed, though the IQM is above 0.75
+    even = [r for r in tidy.load_runs([matrix]) if r.method == "rot"]
+    for r in list(even):
+        if r.seed == 1:
+            r.values = r.values.copy()
+            r.values[2:] = 0.8  # seed 1 ends at 0.8, seed 2 at 0.9
+    twin = [dataclasses.replace(r, method="rot_paper") for r in even]
+    met, text = shipped_iqm([*even, *twin], "rot", reps=200)
+    assert (
+        not met and text.startswith("IQM 0.85 [") and text.endswith("over 14 runs; rot_paper 0.85")
+    )

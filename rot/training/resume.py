@@ -116,7 +116,8 @@ def claimed(
     """:func:`resolve`, with ``run_dir`` held (:func:`hold`) before anything in it is read or
     cleared, and the dir it returns held until the block ends (with ``resume=true``, an earlier
     run's: held too, before it is resumed). The block writes the run's config in it
-    (:func:`save_config`) once the run is built, a resume's checks passed."""
+    (:func:`save_config`) once the run is built, a resume's checks passed. Before it is resumed,
+    what a killed save left in its checkpoints is removed (:func:`_clear_cut_saves`)."""
     run_dir = Path(run_dir)
     with contextlib.ExitStack() as stack:
         stack.enter_context(hold(run_dir))
@@ -136,7 +137,8 @@ def _clear_cut_saves(run_dir: Path) -> None:
         if frame_dir.is_symlink() or not frame_dir.is_dir():  # ``last``: one of the frame dirs
             continue
         for tmp in frame_dir.glob("*.tmp"):
-            tmp.unlink()
+            if tmp.is_file() or tmp.is_symlink():
+                tmp.unlink()
         if not any(frame_dir.iterdir()):
             frame_dir.rmdir()
 
@@ -147,7 +149,7 @@ def trained(
     """A training script's run, start to end: the run dir :func:`claimed`, the
     :class:`~rot.training.trainer.Trainer` built in it (from its checkpoint where it resumes),
     the config written once it is built (:func:`save_config`: a resume refused by its checks
-    changes nothing), then trained. ``(trainer, its last eval's metrics)``."""
+    leaves the config as it was), then trained. ``(trainer, its last eval's metrics)``."""
     from rot.training.trainer import Trainer
 
     with claimed(cfg, run_dir, method) as (target, checkpoint):
@@ -163,7 +165,8 @@ def save_config(run_dir: Path, cfg: DictConfig) -> None:
     ``overrides.yaml``. The scripts that hold their run dir (``train_rot``, ``train_expert``) set
     ``hydra.output_subdir: null`` and call this inside :func:`claimed` once their run is built
     (:func:`trained`):
-    a process refused the dir, or a resume refused by its checks, changes nothing in it. With
+    a process refused the dir changes nothing in it, and a resume refused by its checks nothing
+    but a killed save's leftovers (:func:`claimed`). With
     ``resume=true`` the earlier run's dir gets the config that continues it (its ``hydra.yaml``
     names that dir as the output dir; the command's own dir is gone). Each file is replaced
     whole: a reader (``plot.py``, a study's runner) never sees half of one."""
