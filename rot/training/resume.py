@@ -164,12 +164,11 @@ def save_config(run_dir: Path, cfg: DictConfig) -> None:
     byte for byte: ``config.yaml`` (``cfg``) and, in a Hydra job, ``hydra.yaml`` and
     ``overrides.yaml``. The scripts that hold their run dir (``train_rot``, ``train_expert``) set
     ``hydra.output_subdir: null`` and call this inside :func:`claimed` once their run is built
-    (:func:`trained`):
-    a process refused the dir changes nothing in it, and a resume refused by its checks nothing
-    but a killed save's leftovers (:func:`claimed`). With
-    ``resume=true`` the earlier run's dir gets the config that continues it (its ``hydra.yaml``
-    names that dir as the output dir; the command's own dir is gone). Each file is replaced
-    whole: a reader (``plot.py``, a study's runner) never sees half of one."""
+    (:func:`trained`): a process refused the dir changes nothing in it, and a resume refused by
+    its checks nothing but a killed save's leftovers (:func:`claimed`). With ``resume=true`` the
+    earlier run's dir gets the config that continues it (its ``hydra.yaml`` names that dir as the
+    output dir; the command's own dir is gone). Each file is replaced whole: a reader
+    (``plot.py``, a study's runner) never sees half of one."""
     from hydra.core.hydra_config import HydraConfig
 
     files: dict[str, object] = {"config.yaml": cfg}
