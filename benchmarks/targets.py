@@ -28,6 +28,7 @@ then; 4 waits for ``--table-seeds`` runs per task; 5 for ``--make-train`` runs t
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 import numpy as np
 from paper_table import PAPER_TABLE3
@@ -99,13 +100,17 @@ def paper_table(runs, arm: str) -> tuple[bool, str]:
 
 
 def make_train(runs) -> tuple[bool, str] | str:
-    """Target 5: ``(met, what was measured)`` over the given ``make train`` runs, or why it waits
-    (a run without its frame-0 eval and one after it, or short of its ``num_train_frames``)."""
+    """Target 5: ``(met, what was measured)`` over the given ``make train`` runs, or why it waits:
+    a run without its frame-0 eval and one after it, or one that has not finished as a study's run
+    must (:func:`rot.launch.study.finished`: its ``num_train_frames`` and its final eval)."""
+    from rot.launch.study import finished
+
     parts, met = [], True
     for r in runs:
         budget = r.config.get("num_train_frames", 0)
-        if len(r.values) < 2 or r.frames[0] != 0 or r.frames[-1] < budget:
-            return f"{r.path}: unfinished (evals up to frame {int(r.frames[-1])} of {budget})"
+        if len(r.values) < 2 or r.frames[0] != 0 or not finished(Path(r.path)):
+            last = "without its final eval" if r.frames[-1] >= budget else f"of {budget}"
+            return f"{r.path}: unfinished (evals up to frame {int(r.frames[-1])} {last})"
         start, lowest, final = r.values[0], r.values[1:].min(), r.values[-1]
         ok = r.frames[0] == 0 and lowest >= start - EPS and final >= MAKE_TRAIN_FINAL - EPS
         met &= bool(ok)

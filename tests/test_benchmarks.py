@@ -329,6 +329,19 @@ def test_targets_by_hand(tmp_path, capsys):
     rows = capsys.readouterr().out.splitlines()
     assert rows[6] == (f"| 5. make train | {cut}: unfinished (evals up to frame 5000 of 10000) | "
                        "waiting |")  # fmt: skip
+    # at its budget, but killed before the final eval of 50 episodes that ends a run: it waits
+    no_final = tmp_path / "make_train_4"
+    shutil.copytree(run, no_final)
+    (no_final / "eval.csv").write_text(
+        "frame,success_rate,episode_length,num_episodes\n"
+        "0,0.5,100,50\n5000,0.5,100,10\n10000,0.9,100,10\n"
+    )
+    with (no_final / "config.yaml").open("a") as f:
+        f.write("suite: {action_repeat: 2}\nfinal_eval_episodes: 50\n")
+    main([*args, "--make-train", str(run), str(no_final)])
+    rows = capsys.readouterr().out.splitlines()
+    assert rows[6] == (f"| 5. make train | {no_final}: unfinished (evals up to frame 10000 "
+                       "without its final eval) | waiting |")  # fmt: skip
     # rot_paper's IQM inside the default's CI: target 2 missed, though the IQM is above 0.75
     even = [r for r in tidy.load_runs([matrix]) if r.method == "rot"]
     for r in list(even):
