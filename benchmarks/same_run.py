@@ -108,12 +108,13 @@ CASES: dict[str, tuple[list[str], list[str] | None]] = {
     "ibrl": (["agent.ibrl_act=soft", "agent.ibrl_bootstrap=hard"], None),
     "residual": (["agent.residual_scale=0.2"], None),
     "ensemble": (["agent.num_critics=4", "agent.critic_layer_norm=true"], None),
+    "layernorm": (["agent.critic_layer_norm=true"], None),
     "cal_ql": (["agent.conservative_weight=0.5", "agent.conservative_floor=mc_return"], None),
     "ema": (["agent.eval_actor=ema"], None),
     "utd": (["update_repeat=2"], None),
 }
 # the cases a checkout from before issue 27 cannot run
-ISSUE_27 = ("dense_early_stop", "ibrl", "residual", "ensemble", "cal_ql", "ema", "utd")
+ISSUE_27 = ("dense_early_stop", "ibrl", "residual", "ensemble", "layernorm", "cal_ql", "ema", "utd")
 TIMING = ("time", "fps", "wall", "hour")
 
 
