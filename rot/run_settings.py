@@ -79,7 +79,9 @@ class RunSettings(Settings):
     demo_dir: str = setting("expert_demos", _DEMO_DIR)
     demo_path: str | None = setting(None, _DEMO_PATH)
     cache_dir: str | None = setting(
-        None, "demo pixels rendered from states; null: $ROT_CACHE_DIR or ~/.cache/rot"
+        None,
+        "demo pixels rendered from states; null: $ROT_CACHE_DIR, $XDG_CACHE_HOME/rot or "
+        "~/.cache/rot",
     )
     weights_dir: str = setting("weights", "where BC checkpoints and trained experts are kept")
     bc_checkpoint: str | None = setting(
@@ -276,7 +278,9 @@ class CollectSettings(Settings):
 class EvalSettings(Settings):
     """``scripts/eval.py``: a checkpoint's policy on fresh episodes."""
 
-    checkpoint: str = setting(MISSING, "the checkpoint (bc.pt, snapshot.pt) to evaluate")
+    checkpoint: str = setting(
+        MISSING, "what to evaluate: a bc.pt, or a run's checkpoints/<frame> or checkpoints/last"
+    )
     num_eval_episodes: int = setting(20, "episodes to play", integer(1))
     device: str = setting("auto", "auto, cpu, cuda[:i] or mps", DEVICE)
     seed: int | None = setting(

@@ -9,7 +9,7 @@ import pytest
 from rot.data.demos import DemoError, Demos, ExpertSampler, load_demos, save_demos
 from rot.obs_spec import ObsSpec
 
-SHIPPED = [  # ROT's seven, then the ten more of ADS and TemporalOT (issue 13)
+SHIPPED = [  # ROT's seven, the ten more of ADS and TemporalOT (issue 13), the matrix's drawn three
     "hammer",
     "drawer_close",
     "drawer_open",
@@ -27,6 +27,9 @@ SHIPPED = [  # ROT's seven, then the ten more of ADS and TemporalOT (issue 13)
     "push",
     "stick_push",
     "window_open",
+    "coffee_push",
+    "faucet_close",
+    "plate_slide",
 ]
 
 
