@@ -187,6 +187,20 @@ def test_bootstrap_tables_are_reproducible_and_leave_numpys_rng_alone():
     p1 = stats.probability_of_improvement(scores["a"], scores["b"], reps=300)
     np.random.random(10)
     assert stats.probability_of_improvement(scores["a"], scores["b"], reps=300) == p1
+    # the profile and the curve too: reproducible, and the caller's stream untouched
+    taus = np.linspace(0, 1, 5)
+    for call in (
+        lambda: stats.performance_profile(scores, taus, reps=300),
+        lambda: stats.iqm_curve(np.stack([scores["a"], scores["b"]], -1), reps=300),
+    ):
+        state = np.random.get_state()[1].copy()
+        once = call()
+        assert np.array_equal(np.random.get_state()[1], state)
+        np.random.random(10)
+        again = call()
+        for x, y in zip(once, again, strict=True):
+            for k in x if isinstance(x, dict) else [None]:
+                np.testing.assert_array_equal(x[k] if k else x, y[k] if k else y)
 
 
 def test_paired_comparison_by_hand():

@@ -182,8 +182,8 @@ def performance_profile(
     from rliable import library as rly
 
     scores = {k: np.asarray(v, dtype=np.float64) for k, v in score_dict.items()}
-    np.random.seed(seed)  # rliable's profile bootstrap draws from numpy's global RNG
-    return rly.create_performance_profile(scores, np.asarray(taus), reps=reps)
+    with _seeded_bootstrap(seed):  # rliable's profile bootstrap draws from numpy's global RNG
+        return rly.create_performance_profile(scores, np.asarray(taus), reps=reps)
 
 
 def iqm_curve(
