@@ -13,7 +13,7 @@ def _episode(t, obs_dim=2, start=0.0, rewards=None):
     return Episode(
         features=feats,
         pixels=None,
-        actions=np.full((t, 1), start, np.float32),
+        actions=(start + np.arange(t, dtype=np.float32))[:, None],  # a_t = t, as o_t
         env_rewards=np.zeros(t, np.float32),
         successes=np.zeros(t, bool),
         rewards=np.arange(1, t + 1, dtype=np.float32) if rewards is None else rewards,
@@ -46,6 +46,10 @@ def test_nstep_return_by_hand():
     # every sample: next_obs index = obs + steps, and reward/discount consistent with that
     o, n = batch.obs[:, 0].numpy(), batch.next_obs[:, 0].numpy()
     assert np.all(n - o == np.minimum(3, 5 - o))
+    # the action is the one taken at o_t (a_t = t here), not a neighbour's
+    np.testing.assert_array_equal(batch.action[:, 0].numpy(), o)
+    rb.sample_indices = lambda batch_size: idx
+    np.testing.assert_array_equal(rb.sample(len(idx)).action[:, 0].numpy(), idx)
 
 
 def test_terminal_stops_bootstrap_and_rewards():
@@ -85,7 +89,10 @@ def test_frame_stack_repeats_first_frame():
     np.testing.assert_array_equal(stacked, [[0, 0, 0], [0, 0, 1], [0, 1, 2], [1, 2, 3], [2, 3, 4]])
 
 
-def test_ring_overwrite_invalidates_broken_stacks():
+def test_ring_overwrite_at_episode_bounds_keeps_every_stack_whole():
+    """Episodes that fill the ring exactly: an overwrite breaks no stack (none looks back across
+    it), so nothing is invalidated and every sample is of one episode. A wrap that does break
+    stacks: :func:`test_wrap_mid_episode_invalidates_stale_tail`."""
     rb = ReplayBuffer(10, ObsSpec("pixels", (3, 1, 1), 3), 1, nstep=1, discount=0.99)
 
     def ep(v):
@@ -101,9 +108,8 @@ def test_ring_overwrite_invalidates_broken_stacks():
 
     rb.add_episode(ep(1))  # slots 0-4
     rb.add_episode(ep(2))  # slots 5-9
-    rb.add_episode(ep(3))  # slots 0-4 again; slots 5, 6 of ep 2 stay valid (pos 0, 1)?
-    # slot 5 is ep2's t=0 (looks back 0): valid; slot 6 (t=1) looks back into slot 5: valid;
-    # nothing of ep2 looks back across into ep3 except via slot 5-1=4 which ep2 never reads.
+    rb.add_episode(ep(3))  # slots 0-4 again: ep 2's stacks (slots 5-9) look back only into ep 2
+    np.testing.assert_array_equal(rb.valid, [1, 1, 1, 1, 0] * 2)  # each episode's last slot: no
     for _ in range(5):
         b = rb.sample(256)
         frames = b.obs.numpy().reshape(256, 3, 3)[:, :, 0]
@@ -146,3 +152,26 @@ def test_errors():
         rb.add_episode(ep)
     with pytest.raises(ValueError, match="does not fit"):
         rb.add_episode(_episode(20))
+
+
+def test_a_learned_reward_scores_each_step_of_the_window_with_its_own_action():
+    """``transition_reward`` gets ``(o_k, a_k, o_{k+1})`` for every step k of each n-step window
+    (a_k = k here, as o_k): the return is the window's weighted sum of what it gave back."""
+    rb = ReplayBuffer(100, ObsSpec.features(2), 1, nstep=3, discount=0.5)
+    rb.add_episode(_episode(5))  # obs 0..5, actions 0..4
+    seen = {}
+
+    def spy(obs, action, next_obs):
+        seen.update(obs=obs[:, 0].numpy(), action=action[:, 0].numpy(), nxt=next_obs[:, 0].numpy())
+        return obs[:, 0] * 10  # a reward that names its step
+
+    ret, boot, _ = batch_at(rb, np.array([0, 3]), transition_reward=spy)
+    o, a, n = (seen[k].reshape(2, 3) for k in ("obs", "action", "nxt"))
+    np.testing.assert_array_equal(o[0], [0, 1, 2])
+    np.testing.assert_array_equal(a[0], o[0])
+    np.testing.assert_array_equal(n[0], o[0] + 1)
+    np.testing.assert_array_equal(o[1, :2], [3, 4])  # 2 steps left: the third has weight 0
+    np.testing.assert_array_equal(a[1, :2], o[1, :2])
+    np.testing.assert_array_equal(n[1, :2], o[1, :2] + 1)
+    np.testing.assert_allclose(ret, [0 + 0.5 * 10 + 0.25 * 20, 30 + 0.5 * 40])
+    np.testing.assert_allclose(boot, [0.125, 0.25])
