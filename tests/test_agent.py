@@ -113,6 +113,32 @@ def test_qfilter_lambda_on_constructed_critic():
     assert "bc/q_gap" in m and 0.0 <= float(m["bc/lambda"]) <= 1.0
 
 
+@pytest.mark.parametrize("actor_bias,lam", [(-2.0, 1.0), (2.0, 0.0)])
+def test_qfilter_lambda_through_the_actor_step(actor_bias, lam):
+    """Q = a0 on every state, the frozen BC policy's a0 = tanh(0) = 0 and the actor's
+    a0 = tanh(+-2) = +-0.96 (noise clipped at 0.3 cannot cross 0): the actor step compares the
+    actor's sampled action with the BC policy's, so lambda is exactly 1 below BC and 0 above it,
+    and bc/q_gap = mean Q(pi) - Q(pi_BC) has the actor's sign."""
+    agent = _agent(regularizer=QFilter())
+    agent.load_bc({"encoder": agent.encoder.state_dict(), "actor": agent.actor.state_dict()})
+
+    class Critic(torch.nn.Module):
+        def forward(self, h, a):
+            return a[:, :1], a[:, :1]
+
+    with torch.no_grad():
+        agent.bc_actor.policy[-1].weight.zero_()
+        agent.bc_actor.policy[-1].bias.zero_()
+        agent.actor.policy[-1].weight.zero_()
+        agent.actor.policy[-1].bias.fill_(actor_bias)
+    agent.critic = Critic()
+    h = torch.randn(16, 6)
+    m = agent.update_actor(h, h, _expert(agent), step=0)
+    assert float(m["bc/lambda"]) == lam
+    gap = float(m["bc/q_gap"])
+    assert (gap < -0.6) if lam == 1.0 else (gap > 0.6)
+
+
 def test_linear_schedule_counts_from_the_first_actor_update():
     agent = _agent(regularizer=LinearSchedule(schedule="linear(1.0,0.0,100)"))
     m = agent.update(_batch(agent), _expert(agent), step=50)  # first update: the clock's 0
@@ -163,17 +189,37 @@ def test_save_load_same_actions_and_shape_check():
     obs = np.random.randn(6).astype(np.float32)
     np.testing.assert_array_equal(agent.act(obs, 0, True), other.act(obs, 0, True))
     assert other.bc_actor is not None
+
+    def leaves(tree, path=()):  # every tensor and number of a state dict, by its path
+        if isinstance(tree, dict):
+            for k, v in tree.items():
+                yield from leaves(v, (*path, k))
+        elif isinstance(tree, list | tuple):
+            for i, v in enumerate(tree):
+                yield from leaves(v, (*path, i))
+        else:
+            yield path, tree
+
+    theirs = dict(leaves(other.state_dict()))
+    ours = dict(leaves(state))
+    assert theirs.keys() == ours.keys()  # critic, target, optimizers, BC copy: all of it
+    assert {p[0] for p in ours} >= {"critic", "critic_target", "actor_opt", "critic_opt"}
+    for path, v in ours.items():
+        w = theirs[path]
+        assert torch.equal(v, w) if torch.is_tensor(v) else v == w, path
     with pytest.raises(ValueError, match="observation shape"):
         agent.act(np.zeros(5, np.float32), 0, True)
 
 
 def test_act_exploration():
-    agent = _agent(num_expl_steps=10)
+    agent = _agent(num_expl_steps=10, stddev_schedule=0.1)
     obs = np.zeros(6, np.float32)
     a = np.stack([agent.act(obs, 0, False) for _ in range(50)])
     assert a.shape == (50, 2) and np.abs(a).max() <= 1.0 and a.std() > 0.3  # uniform
-    a = np.stack([agent.act(obs, 100, False) for _ in range(50)])
-    assert a.std() < 0.3  # std 0.1 around the mean
+    a = np.stack([agent.act(obs, 100, False) for _ in range(400)])
+    noise = a - agent.act(obs, 100, True)  # std 0.1 around the mean, on each action dim
+    np.testing.assert_allclose(noise.std(0), agent.settings.stddev_schedule, rtol=0.15)
+    np.testing.assert_allclose(noise.mean(0), 0.0, atol=0.03)
     assert np.array_equal(agent.act(obs, 100, True), agent.act(obs, 100, True))
 
 
