@@ -5,7 +5,7 @@ import copy
 import numpy as np
 import pytest
 import torch
-from tiny import random_batch, random_expert, tiny_agent
+from tiny import assert_same_state, random_batch, random_expert, tiny_agent
 
 from rot.agents import ExpertBatch
 from rot.agents.regularizers import FixedWeight, LinearSchedule, NoRegularizer, QFilter
@@ -189,24 +189,8 @@ def test_save_load_same_actions_and_shape_check():
     obs = np.random.randn(6).astype(np.float32)
     np.testing.assert_array_equal(agent.act(obs, 0, True), other.act(obs, 0, True))
     assert other.bc_actor is not None
-
-    def leaves(tree, path=()):  # every tensor and number of a state dict, by its path
-        if isinstance(tree, dict):
-            for k, v in tree.items():
-                yield from leaves(v, (*path, k))
-        elif isinstance(tree, list | tuple):
-            for i, v in enumerate(tree):
-                yield from leaves(v, (*path, i))
-        else:
-            yield path, tree
-
-    theirs = dict(leaves(other.state_dict()))
-    ours = dict(leaves(state))
-    assert theirs.keys() == ours.keys()  # critic, target, optimizers, BC copy: all of it
-    assert {p[0] for p in ours} >= {"critic", "critic_target", "actor_opt", "critic_opt"}
-    for path, v in ours.items():
-        w = theirs[path]
-        assert torch.equal(v, w) if torch.is_tensor(v) else v == w, path
+    assert_same_state(other.state_dict(), state)  # critic, target, optimizers, BC copy: all
+    assert {"critic", "critic_target", "actor_opt", "critic_opt"} <= set(state)
     with pytest.raises(ValueError, match="observation shape"):
         agent.act(np.zeros(5, np.float32), 0, True)
 

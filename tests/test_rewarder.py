@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 import torch
-from tiny import feature_episode
+from tiny import assert_same_state, feature_episode
 from torch import nn
 
 from rot.errors import CheckpointError, ConfigError
@@ -58,8 +58,10 @@ def test_rewards_match_direct_computation():
     ep = feature_episode(obs)
     rw.relabel(ep, fp, frames=30)
     c = cosine_cost(torch.from_numpy(obs), torch.from_numpy(demos[0]))
-    r = 2.0 * ot_rewards(c, sinkhorn(c, 0.01, 100))
-    np.testing.assert_allclose(2.0 * ep.rewards, r[1:].numpy(), rtol=1e-5)  # r_t earned at o_{t+1}
+    r = ot_rewards(c, sinkhorn(c, 0.01, 100))
+    # stored unscaled (r_t earned at o_{t+1}); the scale multiplies them at sampling time
+    np.testing.assert_allclose(ep.rewards, r[1:].numpy(), rtol=1e-5)
+    assert rw.scale == 2.0
 
 
 def test_target_refresh_cadence_and_cache():
@@ -161,9 +163,10 @@ def test_precision_choices_agree_and_unknown_is_refused():
             plan = pot.bregman.sinkhorn_log(u, u, c, 0.01, numItermax=100, stopThr=0.0)
         ref = -(plan * c).sum(-1)
         scale = np.abs(ref).max()
-        assert np.abs(out["float64"][i] - ref).max() / scale < 1e-6
-        assert np.abs(out["mixed"][i] - ref).max() / scale < 1e-5
-        assert np.abs(out["float32"][i] - ref).max() / scale < 1e-2
+        # measured (2026-12-24): 4e-8, 1.2e-7 and 2e-6 of the largest reward; bounds 5-10x that
+        assert np.abs(out["float64"][i] - ref).max() / scale < 2e-7
+        assert np.abs(out["mixed"][i] - ref).max() / scale < 1e-6
+        assert np.abs(out["float32"][i] - ref).max() / scale < 2e-5
     with pytest.raises(ValueError, match="precision"):
         _rewarder(demos, fp, precision="float16")
 
@@ -209,7 +212,14 @@ def test_every_rewarder_config_builds_through_the_contract(rewarder, cls, uses_d
     metrics = rw.relabel(ep, agent.feature_processor(), frames=21)
     assert ep.rewards.shape == (20,) and np.isfinite(ep.rewards).all()
     assert isinstance(metrics, dict)
-    rw.load_state_dict(rw.state_dict())
+    # its state into a fresh one (the resume path): the same state, the same next rewards
+    fresh = factory.make_rewarder(cfg, Demos(), agent, ObsSpec.features(3), "cpu")
+    fresh.load_state_dict(rw.state_dict())
+    assert_same_state(fresh.state_dict(), rw.state_dict())
+    a, b = feature_episode(_traj(20, 0.3)), feature_episode(_traj(20, 0.3))
+    rw.relabel(a, agent.feature_processor(), frames=42)
+    fresh.relabel(b, agent.feature_processor(), frames=42)
+    np.testing.assert_array_equal(a.rewards, b.rewards)
 
 
 def test_a_target_that_is_not_a_rewarder_is_refused():

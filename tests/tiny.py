@@ -68,3 +68,31 @@ def random_expert(agent, b=16):
     from rot.agents import ExpertBatch
 
     return ExpertBatch(random_batch(agent, b).obs, torch.rand(b, 2) * 2 - 1)
+
+
+def assert_same_state(ours, theirs):
+    """Two state dicts (nested dicts, lists, tensors, arrays, numbers) hold the same keys and
+    equal values, leaf by leaf (each failure names its path)."""
+    import numpy as np
+    import torch
+
+    def leaves(tree, path=()):
+        if isinstance(tree, dict):
+            for k, v in tree.items():
+                yield from leaves(v, (*path, k))
+        elif isinstance(tree, list | tuple):
+            for i, v in enumerate(tree):
+                yield from leaves(v, (*path, i))
+        else:
+            yield path, tree
+
+    a, b = dict(leaves(ours)), dict(leaves(theirs))
+    assert a.keys() == b.keys(), set(a) ^ set(b)
+    for path, v in a.items():
+        w = b[path]
+        if torch.is_tensor(v):
+            assert torch.is_tensor(w) and torch.equal(v, w), path
+        elif isinstance(v, np.ndarray):
+            np.testing.assert_array_equal(v, w, err_msg=str(path))
+        else:
+            assert v == w, path
