@@ -54,7 +54,12 @@ def test_collect_demos_from_trained_expert(expert, tmp_path):
     proc = _run(
         "collect_demos.py", *common, "min_return=1e9", "max_attempts=2", f"demo_path={out}.x"
     )
-    assert proc.returncode != 0 and "0 of 2 cartpole_swingup demos passed" in proc.stderr
+    assert proc.returncode == 1 and "Traceback" not in proc.stderr, proc.stderr[-3000:]
+    assert "error: only 0 of 2 cartpole_swingup demos passed" in proc.stderr
     # an expert of another task is refused
     proc = _run("collect_demos.py", "suite=dmc", "task=walker_walk", f"expert={expert}")
-    assert proc.returncode != 0 and "was trained for task='cartpole_swingup'" in proc.stderr
+    assert proc.returncode == 1 and "Traceback" not in proc.stderr, proc.stderr[-3000:]
+    assert any(
+        line.startswith("error: ") and "was trained for task='cartpole_swingup'" in line
+        for line in proc.stderr.splitlines()
+    )

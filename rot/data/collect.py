@@ -100,7 +100,7 @@ def collect_demos(cfg: DictConfig, out: Path) -> Demos:
         flush=True,
     )
     if len(kept) < cfg.num_demos:
-        raise RuntimeError(
+        raise DemoError(
             f"only {len(kept)} of {cfg.num_demos} {cfg.task.name} demos passed (success, "
             f"min_return={cfg.min_return}) in {cfg.max_attempts} attempts; raise max_attempts "
             f"or lower min_return, or train a better expert"
