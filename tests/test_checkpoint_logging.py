@@ -36,7 +36,7 @@ def test_checkpoint_refuses_pickled_objects_and_garbage(tmp_path):
     torch.save({"something": 1}, tmp_path / "other.pt")
     with pytest.raises(ValueError, match="not a rot checkpoint"):
         checkpoint.load(tmp_path / "other.pt")
-    with pytest.raises(FileNotFoundError):
+    with pytest.raises(FileNotFoundError, match="checkpoint .*missing.pt not found"):
         checkpoint.load(tmp_path / "missing.pt")
 
 

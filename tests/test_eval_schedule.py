@@ -24,7 +24,7 @@ def test_schedule_regular_and_dense_frames():
     assert EvalSchedule(5000).frames_until(12000) == [0, 5000, 10000]  # no dense evals
     # an eval taken late (the frame moved past it) schedules the next one after the scheduled frame
     assert s.next_after(13000) == 14000 and s.next_after(20000) == 25000
-    with pytest.raises(ConfigError):
+    with pytest.raises(ConfigError, match="eval_every_frames must be an integer >= 1, got 0"):
         EvalSchedule(0)
 
 
@@ -44,6 +44,12 @@ def test_first_sustained_by_hand():
     assert first_sustained(frames, values, 0.9, 3, dense, 12000) is None
     assert first_sustained(frames + [30000], values + [0.95], 0.9, 2, dense + [0], 12000) == 25000
     assert first_sustained(frames, [np.nan] * 7, 0.9, 1, dense, 12000) is None  # NaN: never
+    # an eval at the first update's frame (12000) is a BC eval: it counts once with frame 0's
+    at = [0, 12000, 15000, 20000]
+    assert first_sustained(at, [1, 1, 1, 1], 0.9, 3, None, 12000) == 0
+    assert first_sustained(at, [1, 1, 0, 1], 0.9, 3, None, 12000) is None
+    assert first_sustained(at[:3], [1, 1, 1], 0.9, 3, None, 12000) is None  # 2 counted, not 3
+    assert first_sustained(at[:3], [1, 1, 1], 0.9, 3, None, 11999) == 0  # after it: 3 counted
 
 
 def test_early_stop_state_round_trip_and_checks():

@@ -90,7 +90,7 @@ def test_script_refuses_a_tampered_pickle_in_one_line(tmp_path):
 
 
 def test_bad_files(tmp_path):
-    with pytest.raises(FileNotFoundError):
+    with pytest.raises(FileNotFoundError, match="demo pickle .*missing.pkl not found"):
         load_pickle(tmp_path / "missing.pkl")
     (tmp_path / "trunc.pkl").write_bytes(pickle.dumps(_payload()[0])[:100])
     with pytest.raises(ValueError, match="not a readable demo pickle"):

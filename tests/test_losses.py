@@ -62,7 +62,7 @@ def test_bc_losses_and_their_equivalence():
     (g_mse,) = torch.autograd.grad(1.5 * losses.bc_loss(mu, a, "mse", 0.1), mu)
     torch.testing.assert_close(g_nll, g_mse)
     assert nll.item() == pytest.approx(50 * sq + 2 * (math.log(0.1) + 0.5 * math.log(2 * math.pi)))
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="unknown bc loss 'l1'"):
         losses.bc_loss(mu, a, "l1", 0.1)
 
 

@@ -124,11 +124,11 @@ def test_identical_trajectory_gets_best_reward(solve):
 
 @SOLVERS
 def test_bad_arguments(solve):
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="num_iters must be >= 1, got 0"):
         solve(torch.rand(3, 3), num_iters=0)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="epsilon must be > 0, got 0.0"):
         solve(torch.rand(3, 3), epsilon=0.0)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="check_every must be >= 1, got 0"):
         solve(torch.rand(3, 3), check_every=0)
 
 

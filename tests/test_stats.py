@@ -16,7 +16,10 @@ def test_handoff_drop_by_hand():
     # evals after the first update (frame 12000): 0.3, 0.6, 1.0 -> max(0.8 - v) = 0.5
     assert stats.handoff_drop(frames, values, 12000) == pytest.approx(0.5)
     # a run that never falls below its start has a negative drop
-    assert stats.handoff_drop(frames, values + np.array([0, 0, 0, 0.6, 0.3, 0]), 12000) < 0
+    higher = values + np.array([0, 0, 0, 0.6, 0.3, 0])  # 0.8, 0.8, 0.8, 0.9, 0.9, 1.0
+    assert stats.handoff_drop(frames, higher, 12000) == pytest.approx(-0.1)
+    # an eval at the first update's frame is before any update: not part of the drop
+    assert stats.handoff_drop([0, 12000, 12500], [0.8, 0.0, 0.7], 12000) == pytest.approx(0.1)
     assert np.isnan(stats.handoff_drop(frames[1:], values[1:], 12000))  # no BC start
     assert np.isnan(stats.handoff_drop(frames, values, 30000))  # no eval after the update
 

@@ -95,21 +95,25 @@ def test_rewarder_with_mask_and_context_equals_the_pieces():
     obs = _traj(20, 0.1)
     ep = feature_episode(obs)
     metrics = rw.relabel(ep, fp, frames=21)
-    best = int(metrics["ot/demo"])
-    cost = ot.context_cost(
-        ot.cosine_cost(torch.tensor(obs).double(), torch.tensor(demos[best]).double()), 3
-    )
-    masked = cost.masked_fill(~ot.band_mask(21, 21, 4), math.inf).numpy()
-    plan = pot.sinkhorn(
-        np.full(21, 1 / 21),
-        np.full(21, 1 / 21),
-        masked,
-        0.01,
-        method="sinkhorn_log",
-        numItermax=100,
-        stopThr=0.0,
-    )
-    expected = -(plan * cost.numpy()).sum(-1)[1:]
+    by_demo = []  # the pieces, for each demo: context cost, band mask, POT's plan, its rewards
+    for demo in demos:
+        cost = ot.context_cost(
+            ot.cosine_cost(torch.tensor(obs).double(), torch.tensor(demo).double()), 3
+        )
+        masked = cost.masked_fill(~ot.band_mask(21, 21, 4), math.inf).numpy()
+        plan = pot.sinkhorn(
+            np.full(21, 1 / 21),
+            np.full(21, 1 / 21),
+            masked,
+            0.01,
+            method="sinkhorn_log",
+            numItermax=100,
+            stopThr=0.0,
+        )
+        by_demo.append(-(plan * cost.numpy()).sum(-1)[1:])
+    best = int(np.argmax([r.sum() for r in by_demo]))  # the closest demo, chosen by hand
+    assert best == 0 and int(metrics["ot/demo"]) == best  # phase 0.1 is nearer 0.0 than 0.7
+    expected = by_demo[best]
     np.testing.assert_allclose(ep.rewards, expected, rtol=1e-5, atol=1e-7)
     with pytest.raises(ConfigError, match="mask_k"):
         OTRewarder(RewarderContext(demos, fp, ObsSpec.features(3), "cpu"), mask_k=-1)
@@ -225,8 +229,10 @@ def test_exp_squash_by_hand_and_replaces_the_scale():
     torch.testing.assert_close(squashed.squash(raw, 3), 2.0 * torch.exp(3.0 * 21 / 3 * raw))
     ep = feature_episode(_traj(20, 0.2))
     metrics = squashed.relabel(ep, fp, frames=21)
-    best = int(metrics["ot/demo"])
-    expected = (2.0 * torch.exp(3.0 * 21 / 3 * raw[best, 1:])).numpy()
+    by_demo = (2.0 * torch.exp(3.0 * 21 / 3 * raw[:, 1:])).numpy()  # (N, T), squashed by hand
+    best = int(np.argmax(by_demo.sum(1)))  # OTR ranks the demos by their squashed rewards
+    assert best == 0 and int(metrics["ot/demo"]) == best  # phase 0.2 is nearer 0.0 than 0.8
+    expected = by_demo[best]
     np.testing.assert_allclose(ep.rewards, expected, rtol=1e-6)
     assert squashed.replay_scale == 1.0 and metrics["ot/scale"] == 1.0
     with pytest.raises(ConfigError, match="squash"):
