@@ -540,6 +540,22 @@ def test_each_lever_trains_and_resumes_exactly_on_features(
         assert "actor_success_rate" in evals[0]  # the actor alone, the second column
     if lever == "cal_ql":
         assert "conservative_gap" in header
+    actor_updates, critic_updates = (
+        int(opt.state[next(iter(net.parameters()))]["step"])
+        for opt, net in (
+            (ref.agent.actor_opt, ref.agent.actor),
+            (ref.agent.critic_opt, ref.agent.critic),
+        )
+    )
+    if lever == "residual":  # the executed action is BC's plus the scaled offset
+        assert ref.agent.settings.residual_scale == 0.2 and ref.agent.needs_bc_policy
+    if lever == "ensemble":
+        assert ref.agent.critic.num_q == 4
+        assert any(isinstance(m, torch.nn.LayerNorm) for m in ref.agent.critic.q1.modules())
+    if lever == "critic_warmup":  # 126 frames of critic-only updates (one every 4 frames) first
+        assert critic_updates - actor_updates == 126 // 4
+    elif lever != "utd":
+        assert critic_updates == actor_updates
     if lever == "utd":  # updates due at steps 126, 128, .., 376 (frames 252-752): 126, twice
         param = next(iter(ref.agent.critic.parameters()))
         assert int(ref.agent.critic_opt.state[param]["step"]) == 2 * 126
