@@ -108,7 +108,9 @@ def make_train(runs) -> tuple[bool, str] | str:
     parts, met = [], True
     for r in runs:
         budget = r.config.get("num_train_frames", 0)
-        if len(r.values) < 2 or r.frames[0] != 0 or not finished(Path(r.path)):
+        if len(r.values) < 2 or r.frames[0] != 0:
+            return f"{r.path}: no frame-0 eval and one after it"
+        if not finished(Path(r.path)):
             last = "without its final eval" if r.frames[-1] >= budget else f"of {budget}"
             return f"{r.path}: unfinished (evals up to frame {int(r.frames[-1])} {last})"
         start, lowest, final = r.values[0], r.values[1:].min(), r.values[-1]

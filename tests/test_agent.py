@@ -185,7 +185,7 @@ def test_save_load_same_actions_and_shape_check():
     agent.update(_batch(agent), _expert(agent), 0)
     state = agent.state_dict()
     other = _agent()
-    other.load_state_dict(state)
+    other.load_state_dict(copy.deepcopy(state))  # no tensor shared with agent's
     obs = np.random.randn(6).astype(np.float32)
     np.testing.assert_array_equal(agent.act(obs, 0, True), other.act(obs, 0, True))
     assert other.bc_actor is not None

@@ -342,6 +342,12 @@ def test_targets_by_hand(tmp_path, capsys):
     rows = capsys.readouterr().out.splitlines()
     assert rows[6] == (f"| 5. make train | {no_final}: unfinished (evals up to frame 10000 "
                        "without its final eval) | waiting |")  # fmt: skip
+    no_start = tmp_path / "make_train_5"  # its frame-0 eval (the BC start) missing
+    shutil.copytree(run, no_start)
+    (no_start / "eval.csv").write_text("frame,success_rate\n5000,0.5\n10000,0.9\n")
+    main([*args, "--make-train", str(no_start)])
+    rows = capsys.readouterr().out.splitlines()
+    assert rows[6] == f"| 5. make train | {no_start}: no frame-0 eval and one after it | waiting |"
     # rot_paper's IQM inside the default's CI: target 2 missed, though the IQM is above 0.75
     even = [r for r in tidy.load_runs([matrix]) if r.method == "rot"]
     for r in list(even):

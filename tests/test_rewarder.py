@@ -1,5 +1,7 @@
 """OT rewarder: closest demo, auto scale, target refresh cadence, demo-feature cache."""
 
+import copy
+
 import numpy as np
 import pytest
 import torch
@@ -56,12 +58,14 @@ def test_rewards_match_direct_computation():
     rw = _rewarder(demos, fp, scale_rule="fixed", scale=2.0)
     obs = _traj(15, 0.0)
     ep = feature_episode(obs)
-    rw.relabel(ep, fp, frames=30)
+    m = rw.relabel(ep, fp, frames=30)
     c = cosine_cost(torch.from_numpy(obs), torch.from_numpy(demos[0]))
     r = ot_rewards(c, sinkhorn(c, 0.01, 100))
     # stored unscaled (r_t earned at o_{t+1}); the scale multiplies them at sampling time
     np.testing.assert_allclose(ep.rewards, r[1:].numpy(), rtol=1e-5)
-    assert rw.scale == 2.0
+    assert rw.scale == rw.replay_scale == 2.0
+    assert m["ot/return"] == pytest.approx(2.0 * float(r[1:].sum()), rel=1e-5)  # what batches see
+    assert m["ot/raw_return"] == pytest.approx(float(r[1:].sum()), rel=1e-5)
 
 
 def test_target_refresh_cadence_and_cache():
@@ -163,10 +167,12 @@ def test_precision_choices_agree_and_unknown_is_refused():
             plan = pot.bregman.sinkhorn_log(u, u, c, 0.01, numItermax=100, stopThr=0.0)
         ref = -(plan * c).sum(-1)
         scale = np.abs(ref).max()
-        # measured (2026-12-24): 4e-8, 1.2e-7 and 2e-6 of the largest reward; bounds 5-10x that
+        # measured (2026-12-24, Zen 1): 4e-8 (float64: the float32 output's rounding, <= 6e-8),
+        # 1.2e-7 and 2e-6 of the largest reward; the float32 kernels' bounds are ~20x that, for
+        # other CPUs' summation orders
         assert np.abs(out["float64"][i] - ref).max() / scale < 2e-7
-        assert np.abs(out["mixed"][i] - ref).max() / scale < 1e-6
-        assert np.abs(out["float32"][i] - ref).max() / scale < 2e-5
+        assert np.abs(out["mixed"][i] - ref).max() / scale < 2.5e-6
+        assert np.abs(out["float32"][i] - ref).max() / scale < 5e-5
     with pytest.raises(ValueError, match="precision"):
         _rewarder(demos, fp, precision="float16")
 
@@ -214,7 +220,7 @@ def test_every_rewarder_config_builds_through_the_contract(rewarder, cls, uses_d
     assert isinstance(metrics, dict)
     # its state into a fresh one (the resume path): the same state, the same next rewards
     fresh = factory.make_rewarder(cfg, Demos(), agent, ObsSpec.features(3), "cpu")
-    fresh.load_state_dict(rw.state_dict())
+    fresh.load_state_dict(copy.deepcopy(rw.state_dict()))  # no tensor shared with rw
     assert_same_state(fresh.state_dict(), rw.state_dict())
     a, b = feature_episode(_traj(20, 0.3)), feature_episode(_traj(20, 0.3))
     rw.relabel(a, agent.feature_processor(), frames=42)

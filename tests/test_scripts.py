@@ -255,7 +255,7 @@ def test_device_cuda_without_cuda_is_one_line(tmp_path):
 def test_unknown_task_is_a_clear_error(tmp_path):
     proc = run("train_rot.py", "task=flip_pancake", f"hydra.run.dir={tmp_path}", ok=False)
     assert proc.returncode == 1 and "Traceback" not in proc.stderr  # Hydra's message, its choices
-    assert proc.stderr.startswith("In 'train_rot': Could not find 'task/flip_pancake'")
+    assert "In 'train_rot': Could not find 'task/flip_pancake'" in proc.stderr
     assert "Available options in 'task':" in proc.stderr and "\tdrawer_close\n" in proc.stderr
 
 

@@ -196,9 +196,9 @@ def test_bootstrap_tables_are_reproducible_and_leave_numpys_rng_alone():
         lambda: stats.performance_profile(scores, taus, reps=300),
         lambda: stats.iqm_curve(np.stack([scores["a"], scores["b"]], -1), reps=300),
     ):
-        state = np.random.get_state()[1].copy()
+        key, pos = np.random.get_state()[1].copy(), np.random.get_state()[2]
         once = call()
-        assert np.array_equal(np.random.get_state()[1], state)
+        assert np.array_equal(np.random.get_state()[1], key) and np.random.get_state()[2] == pos
         np.random.random(10)
         again = call()
         for x, y in zip(once, again, strict=True):
