@@ -113,8 +113,6 @@ CASES: dict[str, tuple[list[str], list[str] | None]] = {
     "ema": (["agent.eval_actor=ema"], None),
     "utd": (["update_repeat=2"], None),
 }
-# the cases a checkout from before issue 27 cannot run
-ISSUE_27 = ("dense_early_stop", "ibrl", "residual", "ensemble", "layernorm", "cal_ql", "ema", "utd")
 TIMING = ("time", "fps", "wall", "hour")
 
 
