@@ -1,8 +1,12 @@
-"""Learning test (slow, ~10-15 min on 2 cores): ROT improves over its BC start on drawer-close.
+"""Learning test (slow; 48 min on one Zen 1 core): ROT improves over its BC start on drawer-close.
 
 Run with ``make test-slow``. BC from 1 demo, then ROT for 30k frames (features, the default method);
 the claim tested is the paper's: finetuning beats the BC policy it starts from. The BC policy is the
-frame-0 eval of the same run (same 20 eval episodes).
+frame-0 eval of the same run (the same 20 fixed eval episodes). The score is the run's headline
+score, the mean of its last 3 evals >= 2500 frames apart (``last_k_score``: the final eval, 27.5k
+and 25k frames), not its best eval; it must be at least 0.15 above the start (the threshold
+written before the run that calibrated it: 0.45 -> 0.97, benchmarks/results/reproducibility/NOTES.md
+3).
 """
 
 import csv
@@ -11,6 +15,8 @@ import sys
 from pathlib import Path
 
 import pytest
+
+from rot.training.eval_schedule import last_k_score
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -49,6 +55,8 @@ def test_rot_improves_over_bc_on_drawer_close(tmp_path):
     with open(tmp_path / "rot" / "eval.csv") as f:
         rows = list(csv.DictReader(f))
     bc = float(rows[0]["success_rate"])
-    after = [float(r["success_rate"]) for r in rows if int(r["frame"]) > 12000]
-    best = max(after)
-    assert best >= bc + 0.25, f"BC {bc:.2f}, ROT evals after the seed frames {after}"
+    frames = [int(r["frame"]) for r in rows]
+    values = [float(r["success_rate"]) for r in rows]
+    score = last_k_score(frames, values, k=3, min_gap=2500)
+    curve = ", ".join(f"{f}: {v:.2f}" for f, v in zip(frames, values, strict=True))
+    assert score >= bc + 0.15, f"BC {bc:.2f}, ROT last-3 {score:.2f}; evals {curve}"
