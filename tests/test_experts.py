@@ -43,7 +43,8 @@ def expert(tmp_path_factory):
 
 def test_collect_demos_from_trained_expert(expert, tmp_path):
     out = tmp_path / "demos.npz"
-    common = ["suite=dmc", "task=cartpole_swingup", f"expert={expert}", "num_demos=2"]
+    common = ["suite=dmc", "task=cartpole_swingup", f"expert={expert}", "num_demos=2",
+              f"hydra.run.dir={tmp_path / 'run'}"]  # fmt: skip
     proc = _run("collect_demos.py", *common, f"demo_path={out}")
     assert proc.returncode == 0, proc.stderr[-3000:]
     demos = load_demos(out, suite="dmc", task="cartpole_swingup", require_pixels=True)
@@ -57,7 +58,8 @@ def test_collect_demos_from_trained_expert(expert, tmp_path):
     assert proc.returncode == 1 and "Traceback" not in proc.stderr, proc.stderr[-3000:]
     assert "error: only 0 of 2 cartpole_swingup demos passed" in proc.stderr
     # an expert of another task is refused
-    proc = _run("collect_demos.py", "suite=dmc", "task=walker_walk", f"expert={expert}")
+    proc = _run("collect_demos.py", "suite=dmc", "task=walker_walk", f"expert={expert}",
+                f"hydra.run.dir={tmp_path / 'run_walker'}")  # fmt: skip
     assert proc.returncode == 1 and "Traceback" not in proc.stderr, proc.stderr[-3000:]
     assert any(
         line.startswith("error: ") and "was trained for task='cartpole_swingup'" in line

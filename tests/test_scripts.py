@@ -41,6 +41,7 @@ def demo_file(tmp_path_factory):
         "task=drawer_close",
         "num_demos=2",
         f"demo_path={out}",
+        f"hydra.run.dir={out.parent / 'run'}",  # its log, outside the checkout
     )
     assert "wrote 2 demos (63 steps each, success rate " in proc.stdout
     return out
@@ -49,7 +50,7 @@ def demo_file(tmp_path_factory):
 def test_collect_demos_on_an_env_without_success_reports_the_return_only(tmp_path):
     out = tmp_path / "reacher.npz"  # gymnasium's Reacher: a scripted expert, no success signal
     proc = run("collect_demos.py", "suite=gymnasium", "task=reacher", "num_demos=2",
-               f"demo_path={out}")  # fmt: skip
+               f"demo_path={out}", f"hydra.run.dir={tmp_path / 'run'}")  # fmt: skip
     line = proc.stdout.strip().splitlines()[-1]
     assert line.startswith("wrote 2 demos (50 steps each, mean return -") and line.endswith(
         str(out)
