@@ -57,6 +57,6 @@ def test_rot_improves_over_bc_on_drawer_close(tmp_path):
     bc = float(rows[0]["success_rate"])
     frames = [int(r["frame"]) for r in rows]
     values = [float(r["success_rate"]) for r in rows]
-    score = last_k_score(frames, values, k=3, min_gap=2500)
+    score = last_k_score(frames, values)  # the tables' last-3 score
     curve = ", ".join(f"{f}: {v:.2f}" for f, v in zip(frames, values, strict=True))
     assert score >= bc + 0.15, f"BC {bc:.2f}, ROT last-3 {score:.2f}; evals {curve}"
