@@ -473,6 +473,41 @@ def test_run_skips_finished_untidied_runs_and_stops_starting_at_until(tmp_path, 
     assert started == []
 
 
+def test_run_tidy_each_writes_every_finished_run_as_it_ends(tmp_path, monkeypatch, capsys):
+    """With ``tidy_each``, ``evals.csv`` holds a run as soon as its batch ends: the second run
+    finds the first one's rows there while it runs. A failed batch is not tidied."""
+    from rot.launch import study as study_mod
+
+    study = Study.from_dict({**BASE, "tasks": ["drawer_close"], "seeds": [1, 2], "frames": 1000,
+                             "arms": {"rot": ["method=rot"]}})  # fmt: skip
+    out, results = tmp_path / "out", tmp_path / "r"
+    target = results / "s" / "evals.csv"
+    seen = tmp_path / "seen"
+
+    def fake_command(study, arm, tasks, seeds, out, code, launcher):
+        run_dir = out / "sweep" / f"{tasks[0]}_{arm}_s{seeds[0]}"
+        script = (
+            "import pathlib, sys\n"
+            f"t = pathlib.Path({str(target)!r})\n"
+            f"open({str(seen)!r}, 'a').write(f'{seeds[0]}:' + (t.read_text() if t.is_file() "
+            "else '') + '|')\n"
+            "sys.path.insert(0, " + repr(str(Path(__file__).parent)) + ")\n"
+            "from test_study import _finished_run_dir\n"
+            f"_finished_run_dir(pathlib.Path({str(run_dir)!r}), 1000, 1000)\n"
+            f"sys.exit({int(seeds[0] == 2)})\n"  # seed 2's batch fails after writing its run
+        )
+        return [sys.executable, "-c", script]
+
+    monkeypatch.setattr(study_mod, "multirun_command", fake_command)
+    until = study_mod.time.time() + 600  # one run a batch, one after the other
+    failed = study_mod.run(study, out, tmp_path, [], results=results, until=until, tidy_each=True)
+    assert failed == 1
+    first, second = seen.read_text().split("|")[:2]
+    assert first == "1:" and second.startswith("2:group,") and ",drawer_close,1," in second
+    assert study_mod.done_runs(target) == {("rot", "drawer_close", 1)}  # not the failed batch
+    assert "tidied: 1 runs ->" in capsys.readouterr().out
+
+
 def test_run_leaves_alone_a_run_that_another_process_is_writing(tmp_path, monkeypatch, capsys):
     """A run dir held by a live run (an earlier runner's, going on after its runner was stopped)
     is neither started again nor set aside, even when made for another budget; freed, it is."""

@@ -45,6 +45,9 @@ batch after that time (the ones going finish; batches are then one run each): a 
 allocation that ends at a known time stops between runs, not in them (with SLURM, between
 batches).
 
+``run --tidy`` tidies as each run ends (below), so that a study whose ``runs/`` may
+not outlive the session keeps every finished run in a file to commit.
+
 ``missing`` lists those runs; ``tidy`` writes the finished ones into ``evals.csv``, keeping the
 ones already there; ``report`` writes ``table.md`` from it: with ``report:``, ``scripts/plot.py``
 with those options (run in ``benchmarks/results``: ``<name>/evals.csv --out <name>/curves.png
@@ -335,6 +338,7 @@ def run(
     commit: str | None = None,
     threads: int = 1,
     pool: Pool | None = None,
+    tidy_each: bool = False,
 ) -> int:
     """Run the missing runs, batch by batch; returns how many batches failed.
 
@@ -362,7 +366,11 @@ def run(
     single-thread runs share the cores; ``--jobs 1 --threads 2`` gives a long run both of them.
 
     ``pool``: a batch also waits for as many of the pool's slots as it has jobs (:class:`Pool`),
-    held until it ends: runners of other studies on the same pool share them."""
+    held until it ends: runners of other studies on the same pool share them.
+
+    ``tidy_each``: :func:`tidy` after every batch that ends well, so that each finished run is in
+    ``results/<name>/evals.csv`` (a file to commit) as soon as it ends, not only while ``out``
+    lasts: a long study whose ``runs/`` may not outlive a session loses at most its runs going."""
     if threads < 1:
         raise UserError(f"threads must be >= 1, got {threads}")
     if commit is not None:
@@ -403,6 +411,13 @@ def run(
                 print(f"[study {study.name}] FAILED: {what}", flush=True)
             started += n
             print(f"[study {study.name}] {started} of {total} runs through", flush=True)
+            if tidy_each and proc.returncode == 0 and not dry_run:
+                try:
+                    held = tidy(study, out, results)
+                    print(f"[study {study.name}] tidied: {held} runs -> "
+                          f"{results / study.name / 'evals.csv'}", flush=True)  # fmt: skip
+                except UserError as e:  # say it, and go on running the rest
+                    print(f"[study {study.name}] tidy failed: {e}", flush=True)
 
     def reap(room: int) -> None:  # wait until ``room`` slots are free
         while going and free() < room:
@@ -777,6 +792,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--until", default=None, help="run: start no batch after HH:MM (or an ISO date and time)"
     )
+    parser.add_argument(
+        "--tidy", action="store_true",
+        help="run: tidy into the results' evals.csv as each run ends (commit it as you go)",
+    )  # fmt: skip
     args = parser.parse_args(argv)
     if args.all == (args.study is not None) or (args.all and args.command != "report"):
         parser.error("name one study, or report --all")
@@ -805,7 +824,7 @@ def main(argv: list[str] | None = None) -> int:
             pool = Pool(POOL, args.pool) if args.pool is not None else None
             with contextlib.nullcontext() if args.dry_run else one_runner(study, out):
                 failed = run(study, out, code, launcher, args.dry_run, args.results, jobs, until,
-                             commit, args.threads, pool)  # fmt: skip
+                             commit, args.threads, pool, args.tidy)  # fmt: skip
             return 1 if failed else 0
         elif args.command == "tidy":
             n = tidy(study, out, args.results)
