@@ -18,7 +18,7 @@ arms:
     - rewarder.features=observation
     - "rewarder.observation_dims=[8,9]"
     - rewarder.cost=euclidean
-# report (added once the runs are tidied): [--metric, episode_reward, --above-start, --per-task-ci]
+report: [--metric, episode_reward, --above-start, --per-task-ci]
 notes: >-
   Planned (issue 29): run with `git worktree add ../wt_c6150e8 c6150e8 && python -m
   rot.launch.study run gymnasium_reacher_goal --code ../wt_c6150e8 --jobs 2`. The prediction,
