@@ -20,6 +20,7 @@ arms:
     - rewarder.cost=euclidean
 report: [--metric, episode_reward, --above-start, --per-task-ci]
 notes: >-
-  Planned (issue 29): run with `git worktree add ../wt_c6150e8 c6150e8 && python -m
-  rot.launch.study run gymnasium_reacher_goal --code ../wt_c6150e8 --jobs 2`. The prediction,
-  written before any run, is in benchmarks/results/gymnasium_reacher/NOTES.md (11.1.6).
+  Issue 29, run 2026-12-24: `git worktree add ../wt_c6150e8 c6150e8 && python -m
+  rot.launch.study run gymnasium_reacher_goal --code ../wt_c6150e8 --jobs 2 --tidy`. The
+  prediction, written before any run, and the reading are in
+  benchmarks/results/gymnasium_reacher/NOTES.md (11.1.6).
