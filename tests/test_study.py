@@ -425,11 +425,11 @@ def test_a_run_waits_for_a_pool_slot_that_another_runner_holds(tmp_path, monkeyp
     study_mod.Pool.give_back(again)
 
 
-def _finished_run_dir(run_dir: Path, frames: int, last_frame: int) -> None:
+def _finished_run_dir(run_dir: Path, frames: int, last_frame: int, seed: int = 1) -> None:
     """A run directory as train_rot.py leaves it: its config and eval log."""
     (run_dir / ".hydra").mkdir(parents=True)
     (run_dir / ".hydra" / "config.yaml").write_text(
-        f"task: {{name: drawer_close}}\nsuite: {{name: metaworld}}\nseed: 1\n"
+        f"task: {{name: drawer_close}}\nsuite: {{name: metaworld}}\nseed: {seed}\n"
         f"num_train_frames: {frames}\nnum_seed_frames: 250\n"
     )
     (run_dir / "eval.csv").write_text(f"frame,success_rate\n0,0.5\n{last_frame},0.75\n")
@@ -493,19 +493,30 @@ def test_run_tidy_each_writes_every_finished_run_as_it_ends(tmp_path, monkeypatc
             "else '') + '|')\n"
             "sys.path.insert(0, " + repr(str(Path(__file__).parent)) + ")\n"
             "from test_study import _finished_run_dir\n"
-            f"_finished_run_dir(pathlib.Path({str(run_dir)!r}), 1000, 1000)\n"
+            f"_finished_run_dir(pathlib.Path({str(run_dir)!r}), 1000, 1000, {seeds[0]})\n"
             f"sys.exit({int(seeds[0] == 2)})\n"  # seed 2's batch fails after writing its run
         )
         return [sys.executable, "-c", script]
 
     monkeypatch.setattr(study_mod, "multirun_command", fake_command)
-    until = study_mod.time.time() + 600  # one run a batch, one after the other
-    failed = study_mod.run(study, out, tmp_path, [], results=results, until=until, tidy_each=True)
-    assert failed == 1
+    failed = study_mod.run(study, out, tmp_path, [], results=results, tidy_each=True)  # one job:
+    assert failed == 1  # still one run a batch, one after the other
     first, second = seen.read_text().split("|")[:2]
     assert first == "1:" and second.startswith("2:group,") and ",drawer_close,1," in second
     assert study_mod.done_runs(target) == {("rot", "drawer_close", 1)}  # not the failed batch
-    assert "tidied: 1 runs ->" in capsys.readouterr().out
+    assert capsys.readouterr().out.count("tidied: ") == 1
+    # a tidy that fails on something else counts as a failed batch, and the runner goes on
+    target.write_text(  # a tidy CSV of other metrics: the runs' rows do not fit its columns
+        "group,method,suite,task,seed,first_update_frame,frame,other_metric\n"
+        "rot,rot,metaworld,drawer_close,9,250,0,0.5\n"
+    )
+    (out / "sweep" / "drawer_close_rot_s2").rename(out / "sweep" / "old_s2")
+    seen.unlink()
+    study = Study.from_dict({**BASE, "tasks": ["drawer_close"], "seeds": [2, 3], "frames": 1000,
+                             "arms": {"rot": ["method=rot"]}})  # fmt: skip
+    assert study_mod.run(study, out, tmp_path, [], results=results, tidy_each=True) == 2
+    assert seen.read_text().count("|") == 2  # both runs started
+    assert capsys.readouterr().out.count("tidy FAILED: ") == 1  # seed 2's batch failed itself
 
 
 def test_run_leaves_alone_a_run_that_another_process_is_writing(tmp_path, monkeypatch, capsys):

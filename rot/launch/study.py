@@ -368,9 +368,14 @@ def run(
     ``pool``: a batch also waits for as many of the pool's slots as it has jobs (:class:`Pool`),
     held until it ends: runners of other studies on the same pool share them.
 
-    ``tidy_each``: :func:`tidy` after every batch that ends well, so that each finished run is in
-    ``results/<name>/evals.csv`` (a file to commit) as soon as it ends, not only while ``out``
-    lasts: a long study whose ``runs/`` may not outlive a session loses at most its runs going."""
+    ``tidy_each``: each run is a batch of its own (as with ``jobs`` > 1), and :func:`tidy` follows
+    every batch that ends well, so that each finished run is in ``results/<name>/evals.csv`` (a
+    file to commit) as soon as it ends, not only while ``out`` lasts: a study whose ``runs/`` may
+    not outlive a session loses only its runs going (with ``blocks``, also the finished runs of a
+    block not yet whole, as :func:`tidy` writes whole blocks only). A tidy that fails otherwise
+    than on a :class:`UserError` counts as a failed batch; the runs going carry on. The results
+    file has one writer only while no other tidy of the study runs (a second ``--out``, or a
+    ``tidy`` by hand, at the same time)."""
     if threads < 1:
         raise UserError(f"threads must be >= 1, got {threads}")
     if commit is not None:
@@ -413,11 +418,14 @@ def run(
             print(f"[study {study.name}] {started} of {total} runs through", flush=True)
             if tidy_each and proc.returncode == 0 and not dry_run:
                 try:
-                    held = tidy(study, out, results)
-                    print(f"[study {study.name}] tidied: {held} runs -> "
+                    kept = tidy(study, out, results)
+                    print(f"[study {study.name}] tidied: {kept} runs -> "
                           f"{results / study.name / 'evals.csv'}", flush=True)  # fmt: skip
-                except UserError as e:  # say it, and go on running the rest
-                    print(f"[study {study.name}] tidy failed: {e}", flush=True)
+                except UserError as e:  # nothing whole to write yet (``blocks``): go on
+                    print(f"[study {study.name}] not tidied: {e}", flush=True)
+                except Exception as e:  # noqa: BLE001 - the runs going must not lose their runner
+                    failed += 1
+                    print(f"[study {study.name}] tidy FAILED: {type(e).__name__}: {e}", flush=True)
 
     def reap(room: int) -> None:  # wait until ``room`` slots are free
         while going and free() < room:
@@ -426,7 +434,8 @@ def run(
                 time.sleep(0.2)
 
     plan = batches(study, todo)
-    if jobs > 1 or until is not None:  # one run a batch: a slot is refilled as soon as it frees
+    if jobs > 1 or until is not None or tidy_each:  # one run a batch: a slot is refilled as soon
+        # as it frees, and a run is tidied as soon as it ends
         plan = [(arm, [t], [s]) for arm, tasks, seeds in plan for t in tasks for s in seeds]
     for arm, tasks, seeds in plan:
         n = len(seeds) * len(tasks)
