@@ -519,6 +519,49 @@ def test_run_tidy_each_writes_every_finished_run_as_it_ends(tmp_path, monkeypatc
     assert capsys.readouterr().out.count("tidy FAILED: ") == 1  # seed 2's batch failed itself
 
 
+def test_run_only_some_runs_and_the_longest_first(tmp_path, monkeypatch, capsys):
+    """``only`` (``--tasks``, ``--seeds``) runs just those runs and counts only them;
+    ``longest_first`` starts the largest budget first, the YAML's order among equal ones. An
+    unknown task or seed is refused in one line."""
+    from rot.launch import study as study_mod
+
+    study = Study.from_dict({**BASE, "frames": {"drawer_close": 504, "hammer": 1000},
+                             "arms": {"rot": ["method=rot"]}})  # fmt: skip
+    started: list[tuple[str, int]] = []
+
+    def record(study, arm, tasks, seeds, out, code, launcher):
+        started.extend((t, s) for t in tasks for s in seeds)
+        return [sys.executable, "-c", "pass"]
+
+    monkeypatch.setattr(study_mod, "multirun_command", record)
+    out, results = tmp_path / "out", tmp_path / "r"
+    assert study_mod.run(study, out, tmp_path, [], results=results, jobs=2) == 0
+    assert started == [("drawer_close", 1), ("drawer_close", 2), ("hammer", 1), ("hammer", 2)]
+    started.clear()
+    study_mod.run(study, out, tmp_path, [], results=results, jobs=2, longest_first=True)
+    assert started == [("hammer", 1), ("hammer", 2), ("drawer_close", 1), ("drawer_close", 2)]
+    started.clear()
+    capsys.readouterr()
+    only = study_mod.select(study, ["hammer"], [2])
+    study_mod.run(study, out, tmp_path, [], results=results, jobs=2, only=only)
+    assert started == [("hammer", 2)]
+    assert "0 of 1 runs done; 1 to run" in capsys.readouterr().out
+    assert study_mod.select(study, None, None) is None
+    assert len(study_mod.select(study, None, [1])) == 2
+    with pytest.raises(ConfigError, match=r"has no task \['door_open'\]; its tasks"):
+        study_mod.select(study, ["door_open"], None)
+    with pytest.raises(ConfigError, match=r"has no seed \[7\]"):
+        study_mod.select(study, None, [7])
+    import yaml  # the command line: one clear line, nothing run
+
+    path = tmp_path / "s.yaml"
+    path.write_text(yaml.safe_dump({**BASE, "arms": {"rot": ["method=rot"]}}))
+    for option, line in (("--seeds=1,x", "--seeds takes integers, got 'x'"),
+                         ("--tasks=hammer,door", "has no task ['door']")):  # fmt: skip
+        assert study_mod.main(["run", str(path), option, "--dry-run", "--out", str(out)]) == 1
+        assert line in capsys.readouterr().err
+
+
 def test_run_leaves_alone_a_run_that_another_process_is_writing(tmp_path, monkeypatch, capsys):
     """A run dir held by a live run (an earlier runner's, going on after its runner was stopped)
     is neither started again nor set aside, even when made for another budget; freed, it is."""

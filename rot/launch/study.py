@@ -46,7 +46,10 @@ allocation that ends at a known time stops between runs, not in them (with SLURM
 batches).
 
 ``run --tidy`` tidies as each run ends (below), so that a study whose ``runs/`` may
-not outlive the session keeps every finished run in a file to commit.
+not outlive the session keeps every finished run in a file to commit. ``run --tasks a,b --seeds
+1,2`` runs only those of the study's runs (a session too short for all of them, a task first);
+``run --longest-first`` starts the largest budgets first, so that the longest run does not start
+last.
 
 ``missing`` lists those runs; ``tidy`` writes the finished ones into ``evals.csv``, keeping the
 ones already there; ``report`` writes ``table.md`` from it: with ``report:``, ``scripts/plot.py``
@@ -339,6 +342,8 @@ def run(
     threads: int = 1,
     pool: Pool | None = None,
     tidy_each: bool = False,
+    only: set[RunSpec] | None = None,
+    longest_first: bool = False,
 ) -> int:
     """Run the missing runs, batch by batch; returns how many batches failed.
 
@@ -375,13 +380,19 @@ def run(
     block not yet whole, as :func:`tidy` writes whole blocks only). A tidy that fails otherwise
     than on a :class:`UserError` counts as a failed batch; the runs going carry on. The results
     file has one writer only while no other tidy of the study runs (a second ``--out``, or a
-    ``tidy`` by hand, at the same time)."""
+    ``tidy`` by hand, at the same time).
+
+    ``only``: run just these of the study's runs (:func:`select`: ``--tasks``, ``--seeds``).
+    ``longest_first``: start the runs with the largest budget first (stable: the YAML's order
+    among equal budgets), so that with ``jobs`` > 1 the longest run does not start last, which
+    shortens the time to the last run's end (the classic longest-processing-time order)."""
     if threads < 1:
         raise UserError(f"threads must be >= 1, got {threads}")
     if commit is not None:
         check_sweep_commit(out / "sweep", commit, write=not dry_run)
     todo = missing(study, results / study.name / "evals.csv")
-    total = len(study.runs())
+    todo = [r for r in todo if only is None or r in only]
+    total = len(study.runs()) if only is None else len(only)
     elsewhere = {r: who for r in todo if (who := in_use(out / "sweep" / r.name))}
     for r, who in elsewhere.items():  # an earlier runner's run, going on after its runner ended
         print(f"[study {study.name}] {r.name} is going in another process ({who}): not started",
@@ -434,6 +445,8 @@ def run(
                 time.sleep(0.2)
 
     plan = batches(study, todo)
+    if longest_first:  # a batch's runs share a budget (batches() groups them by it)
+        plan.sort(key=lambda b: -budget(study, RunSpec(b[0], b[1][0], b[2][0])))
     if jobs > 1 or until is not None or tidy_each:  # one run a batch: a slot is refilled as soon
         # as it frees, and a run is tidied as soon as it ends
         plan = [(arm, [t], [s]) for arm, tasks, seeds in plan for t in tasks for s in seeds]
@@ -467,6 +480,21 @@ def run(
         going.append((proc, what, slots, n, dirs, t0, slots_held))
     reap(jobs)  # every slot free: all done
     return failed
+
+
+def select(study: Study, tasks: list[str] | None, seeds: list[int] | None) -> set[RunSpec] | None:
+    """The study's runs of ``tasks`` and ``seeds`` (None: all of them); a task or seed the study
+    does not have is a :class:`ConfigError`. None when neither is given."""
+    if tasks is None and seeds is None:
+        return None
+    for name, given, have in (("task", tasks, study.tasks), ("seed", seeds, study.seeds)):
+        unknown = [x for x in given or [] if x not in have]
+        if unknown:
+            raise ConfigError(f"study {study.name} has no {name} {unknown}; its {name}s: {have}")
+    runs = study.runs()
+    return {
+        r for r in runs if (tasks is None or r.task in tasks) and (seeds is None or r.seed in seeds)
+    }
 
 
 def launched(run_dir: Path, since: float) -> bool:
@@ -777,6 +805,13 @@ def report_all(results: Path = RESULTS, to: Path | None = None) -> int:
     return 1 if failed else 0
 
 
+def _seed(text: str) -> int:
+    try:
+        return int(text)
+    except ValueError:
+        raise ConfigError(f"--seeds takes integers, got {text!r}") from None
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         prog="python -m rot.launch.study", description=__doc__.split("\n")[0]
@@ -800,6 +835,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--dry-run", action="store_true", help="print the commands only")
     parser.add_argument(
         "--until", default=None, help="run: start no batch after HH:MM (or an ISO date and time)"
+    )
+    parser.add_argument("--tasks", default=None, help="run: only these tasks (comma-separated)")
+    parser.add_argument("--seeds", default=None, help="run: only these seeds (comma-separated)")
+    parser.add_argument(
+        "--longest-first", action="store_true", help="run: the largest budgets first"
     )
     parser.add_argument(
         "--tidy", action="store_true",
@@ -831,9 +871,15 @@ def main(argv: list[str] | None = None) -> int:
             jobs = args.jobs if args.launcher == "local" else 1  # SLURM: one batch at a time
             until = parse_until(args.until) if args.until else None
             pool = Pool(POOL, args.pool) if args.pool is not None else None
+            only = select(
+                study,
+                args.tasks.split(",") if args.tasks else None,
+                [_seed(x) for x in args.seeds.split(",")] if args.seeds else None,
+            )
             with contextlib.nullcontext() if args.dry_run else one_runner(study, out):
                 failed = run(study, out, code, launcher, args.dry_run, args.results, jobs, until,
-                             commit, args.threads, pool, args.tidy)  # fmt: skip
+                             commit, args.threads, pool, args.tidy, only,
+                             args.longest_first)  # fmt: skip
             return 1 if failed else 0
         elif args.command == "tidy":
             n = tidy(study, out, args.results)
