@@ -560,6 +560,41 @@ def test_run_only_some_runs_and_the_longest_first(tmp_path, monkeypatch, capsys)
                          ("--tasks=hammer,door", "has no task ['door']")):  # fmt: skip
         assert study_mod.main(["run", str(path), option, "--dry-run", "--out", str(out)]) == 1
         assert line in capsys.readouterr().err
+    assert study_mod.main(["run", str(path), "--tasks=", "--dry-run", "--out", str(out)]) == 1
+    assert "has no task ['']" in capsys.readouterr().err  # an empty list is not "all of them"
+    missing_args = ["missing", str(path), "--tasks", "hammer", "--seeds", "2", "--out", str(out)]
+    assert study_mod.main([*missing_args, "--results", str(results)]) == 0
+    got = capsys.readouterr()
+    assert got.out.split() == ["hammer_rot_s2"] and "1 of 1 runs missing" in got.err
+
+
+def test_longest_first_keeps_a_blocks_arms_together_and_tidy_keeps_slurm_arrays(
+    tmp_path, monkeypatch
+):
+    """With ``blocks``, ``longest_first`` moves whole tasks, by their arms' largest budget (an
+    arm's own ``num_train_frames`` would otherwise pull it out of its blocks); with SLURM,
+    ``tidy_each`` keeps a batch one array."""
+    from rot.launch import study as study_mod
+
+    started: list[tuple[str, str, list[int]]] = []
+
+    def record(study, arm, tasks, seeds, out, code, launcher):
+        started.append((arm, tasks[0], list(seeds)))
+        return [sys.executable, "-c", "pass"]
+
+    monkeypatch.setattr(study_mod, "multirun_command", record)
+    arms = {"rot": ["method=rot"], "long": ["method=rot", "num_train_frames=600"]}
+    study = Study.from_dict({**BASE, "frames": {"drawer_close": 504, "hammer": 1000},
+                             "arms": arms, "blocks": 1})  # fmt: skip
+    out, results = tmp_path / "out", tmp_path / "r"
+    study_mod.run(study, out, tmp_path, [], results=results, longest_first=True, dry_run=True)
+    blocks = [("rot", [1]), ("long", [1]), ("rot", [2]), ("long", [2])]
+    assert started == [(a, t, s) for t in ("hammer", "drawer_close") for a, s in blocks]
+    started.clear()
+    plain = Study.from_dict({**BASE, "arms": {"rot": ["method=rot"]}})
+    slurm = ["hydra/launcher=slurm"]
+    study_mod.run(plain, out, tmp_path, slurm, results=results, dry_run=True, tidy_each=True)
+    assert started == [("rot", "drawer_close", [1, 2])] and len(plain.tasks) == 2
 
 
 def test_run_leaves_alone_a_run_that_another_process_is_writing(tmp_path, monkeypatch, capsys):

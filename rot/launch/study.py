@@ -45,8 +45,9 @@ batch after that time (the ones going finish; batches are then one run each): a 
 allocation that ends at a known time stops between runs, not in them (with SLURM, between
 batches).
 
-``run --tidy`` tidies as each run ends (below), so that a study whose ``runs/`` may
-not outlive the session keeps every finished run in a file to commit. ``run --tasks a,b --seeds
+``run --tidy`` tidies as each run ends (below; locally, batches are then one run each; with
+SLURM, as each array ends), so that a study whose ``runs/`` may not outlive the session keeps
+every finished run in a file to commit. ``run --tasks a,b --seeds
 1,2`` runs only those of the study's runs (a session too short for all of them, a task first);
 ``run --longest-first`` starts the largest budgets first, so that the longest run does not start
 last.
@@ -364,8 +365,8 @@ def run(
     left from an earlier session does not count): the sweep callback has then pretrained the BC
     checkpoints they share, so two sweeps never pretrain one, whatever the code of ``--code`` (its
     own lock, :func:`rot.locks.waited`, ``sweep.checkpoint_lock`` before, may be missing from an
-    older one). With one job and no ``until``, a batch is a whole multirun of :func:`batches` (one
-    SLURM array).
+    older one). With one job, no ``until`` and no local ``tidy_each``, a batch is a whole
+    multirun of :func:`batches` (one SLURM array).
 
     ``threads``: torch's threads per job (``OMP_NUM_THREADS``). One by default, so that ``jobs``
     single-thread runs share the cores; ``--jobs 1 --threads 2`` gives a long run both of them.
@@ -373,26 +374,29 @@ def run(
     ``pool``: a batch also waits for as many of the pool's slots as it has jobs (:class:`Pool`),
     held until it ends: runners of other studies on the same pool share them.
 
-    ``tidy_each``: each run is a batch of its own (as with ``jobs`` > 1), and :func:`tidy` follows
-    every batch that ends well, so that each finished run is in ``results/<name>/evals.csv`` (a
-    file to commit) as soon as it ends, not only while ``out`` lasts: a study whose ``runs/`` may
-    not outlive a session loses only its runs going (with ``blocks``, also the finished runs of a
-    block not yet whole, as :func:`tidy` writes whole blocks only). A tidy that fails otherwise
-    than on a :class:`UserError` counts as a failed batch; the runs going carry on. The results
-    file has one writer only while no other tidy of the study runs (a second ``--out``, or a
-    ``tidy`` by hand, at the same time).
+    ``tidy_each``: with a local launcher each run is a batch of its own (as with ``jobs`` > 1;
+    with SLURM a batch stays one array, so the runs still go in parallel), and :func:`tidy`
+    follows every batch that ends well, so that each finished run is in
+    ``results/<name>/evals.csv`` (a file to commit) as soon as it ends, not only while ``out``
+    lasts: a study whose ``runs/`` may not outlive a session loses only its runs going (with
+    ``blocks``, also the finished runs of a block not yet whole, as :func:`tidy` writes whole
+    blocks only; with SLURM, those of the array going). A tidy that fails otherwise than on a
+    :class:`UserError` counts as a failed batch; the runs going carry on. The results file has
+    one writer only while no other tidy of the study runs (a second ``--out``, or a ``tidy`` by
+    hand, at the same time).
 
     ``only``: run just these of the study's runs (:func:`select`: ``--tasks``, ``--seeds``).
     ``longest_first``: start the runs with the largest budget first (stable: the YAML's order
     among equal budgets), so that with ``jobs`` > 1 the longest run does not start last, which
-    shortens the time to the last run's end (the classic longest-processing-time order)."""
+    shortens the time to the last run's end (the classic longest-processing-time order). With
+    ``blocks``, whole tasks move, by their arms' largest budget: a block's arms stay together."""
     if threads < 1:
         raise UserError(f"threads must be >= 1, got {threads}")
     if commit is not None:
         check_sweep_commit(out / "sweep", commit, write=not dry_run)
     todo = missing(study, results / study.name / "evals.csv")
     todo = [r for r in todo if only is None or r in only]
-    total = len(study.runs()) if only is None else len(only)
+    total = len([r for r in study.runs() if only is None or r in only])
     elsewhere = {r: who for r in todo if (who := in_use(out / "sweep" / r.name))}
     for r, who in elsewhere.items():  # an earlier runner's run, going on after its runner ended
         print(f"[study {study.name}] {r.name} is going in another process ({who}): not started",
@@ -446,9 +450,15 @@ def run(
 
     plan = batches(study, todo)
     if longest_first:  # a batch's runs share a budget (batches() groups them by it)
-        plan.sort(key=lambda b: -budget(study, RunSpec(b[0], b[1][0], b[2][0])))
-    if jobs > 1 or until is not None or tidy_each:  # one run a batch: a slot is refilled as soon
-        # as it frees, and a run is tidied as soon as it ends
+
+        def longest(b: tuple[str, list[str], list[int]]) -> int:
+            arms = list(study.arms) if study.blocks is not None else [b[0]]  # blocks: a task's
+            return -max(budget(study, RunSpec(a, b[1][0], b[2][0])) for a in arms)
+
+        plan.sort(key=longest)
+    slurm = "hydra/launcher=slurm" in launcher
+    if jobs > 1 or until is not None or (tidy_each and not slurm):  # one run a batch: a slot is
+        # refilled as soon as it frees, and a run is tidied as soon as it ends
         plan = [(arm, [t], [s]) for arm, tasks, seeds in plan for t in tasks for s in seeds]
     for arm, tasks, seeds in plan:
         n = len(seeds) * len(tasks)
@@ -806,6 +816,7 @@ def report_all(results: Path = RESULTS, to: Path | None = None) -> int:
 
 
 def _seed(text: str) -> int:
+    """A ``--seeds`` item as an integer, or one clear line."""
     try:
         return int(text)
     except ValueError:
@@ -836,8 +847,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--until", default=None, help="run: start no batch after HH:MM (or an ISO date and time)"
     )
-    parser.add_argument("--tasks", default=None, help="run: only these tasks (comma-separated)")
-    parser.add_argument("--seeds", default=None, help="run: only these seeds (comma-separated)")
+    parser.add_argument(
+        "--tasks", default=None, help="run, missing: only these tasks (comma-separated)"
+    )
+    parser.add_argument(
+        "--seeds", default=None, help="run, missing: only these seeds (comma-separated)"
+    )
     parser.add_argument(
         "--longest-first", action="store_true", help="run: the largest budgets first"
     )
@@ -853,13 +868,20 @@ def main(argv: list[str] | None = None) -> int:
             return report_all(args.results, args.to)
         study = Study.load(args.study)
         out = (args.out or REPO_ROOT / "runs" / "bench" / study.name).resolve()
+        only = select(
+            study,
+            args.tasks.split(",") if args.tasks is not None else None,
+            [_seed(x) for x in args.seeds.split(",")] if args.seeds is not None else None,
+        )
         if args.command == "missing":
             todo = missing(study, args.results / study.name / "evals.csv")
+            todo = [r for r in todo if only is None or r in only]
             for r in todo:
                 print(r.name)
             untidied = sum(finished(out / "sweep" / r.name, budget(study, r)) for r in todo)
             more = f" ({untidied} of them finished, not tidied yet)" if untidied else ""
-            print(f"{len(todo)} of {len(study.runs())} runs missing{more}", file=sys.stderr)
+            runs = len(study.runs()) if only is None else len(only)
+            print(f"{len(todo)} of {runs} runs missing{more}", file=sys.stderr)
         elif args.command == "run":
             code = (args.code or REPO_ROOT).resolve()
             commit = check_code(study, code, pinned=args.code is not None)
@@ -871,11 +893,6 @@ def main(argv: list[str] | None = None) -> int:
             jobs = args.jobs if args.launcher == "local" else 1  # SLURM: one batch at a time
             until = parse_until(args.until) if args.until else None
             pool = Pool(POOL, args.pool) if args.pool is not None else None
-            only = select(
-                study,
-                args.tasks.split(",") if args.tasks else None,
-                [_seed(x) for x in args.seeds.split(",")] if args.seeds else None,
-            )
             with contextlib.nullcontext() if args.dry_run else one_runner(study, out):
                 failed = run(study, out, code, launcher, args.dry_run, args.results, jobs, until,
                              commit, args.threads, pool, args.tidy, only,
