@@ -47,10 +47,9 @@ batches).
 
 ``run --tidy`` tidies as each run ends (below; locally, batches are then one run each; with
 SLURM, as each array ends), so that a study whose ``runs/`` may not outlive the session keeps
-every finished run in a file to commit. ``run --tasks a,b --seeds
-1,2`` runs only those of the study's runs (a session too short for all of them, a task first);
-``run --longest-first`` starts the largest budgets first, so that the longest run does not start
-last.
+every finished run in a file to commit. ``run --tasks a,b --seeds 1,2`` runs only those of the
+study's runs (a session too short for all of them, a task first); ``run --longest-first``
+starts the largest budgets first, so that the longest run does not start last.
 
 ``missing`` lists those runs; ``tidy`` writes the finished ones into ``evals.csv``, keeping the
 ones already there; ``report`` writes ``table.md`` from it: with ``report:``, ``scripts/plot.py``
