@@ -48,11 +48,21 @@ RUN = [
 ]
 
 
-def test_interrupted_run_resumes_exactly(tmp_path, monkeypatch):
+@pytest.mark.parametrize(
+    "ring",
+    [
+        [],
+        # 3 episodes of 64 slots: the ring overwrites an episode the checkpoint lists before the
+        # kill, so its file must outlive the overwrite until the next save
+        ["replay_buffer_size=200"],
+    ],
+    ids=["replay_never_full", "replay_overwrites_after_the_checkpoint"],
+)
+def test_interrupted_run_resumes_exactly(tmp_path, monkeypatch, ring):
     ref_dir, run_dir = tmp_path / "ref", tmp_path / "run"
-    Trainer(_cfg(*RUN), ref_dir).train()
+    Trainer(_cfg(*RUN, *ring), ref_dir).train()
 
-    trainer = Trainer(_cfg(*RUN), run_dir)
+    trainer = Trainer(_cfg(*RUN, *ring), run_dir)
     saves, real_save, real_end = [], trainer.save, trainer._end_episode
 
     def save():
@@ -73,9 +83,12 @@ def test_interrupted_run_resumes_exactly(tmp_path, monkeypatch):
     assert len(_rows(run_dir / "train.csv")) > killed_at // 126  # a row past the checkpoint
 
     ckpt = run_dir / "checkpoints" / "last"
-    resumed = Trainer(_cfg(*RUN), run_dir, resume_from=ckpt)
+    if ring:  # the episode after the checkpoint pushed one the checkpoint lists out of the ring
+        assert trainer.store.kept[0][0] > 0
+    resumed = Trainer(_cfg(*RUN, *ring), run_dir, resume_from=ckpt)
     assert resumed.frame == killed_at and resumed.episode == killed_at // 126
-    assert len(resumed.replay) == len(trainer.replay) - 63  # the extra episode is not replayed
+    if not ring:
+        assert len(resumed.replay) == len(trainer.replay) - 63  # the extra one is not replayed
     resumed.train()
     assert _rows(run_dir / "eval.csv") == _rows(ref_dir / "eval.csv")
     assert _rows(run_dir / "train.csv") == _rows(ref_dir / "train.csv")
@@ -153,16 +166,69 @@ def _episode(t, value):
     )
 
 
+def _stems(folder):
+    return sorted(int(p.stem) for p in folder.glob("*.npz") if p.name[0] != ".")
+
+
 def test_episode_store_prunes_what_the_ring_overwrote(tmp_path):
-    store = EpisodeStore(tmp_path, capacity=10)
+    store = EpisodeStore(tmp_path, capacity=10, defer_prune=False)
     for i in range(4):  # 4 slots each: episodes 0.. are overwritten once 3 newer ones exist
         store.add(i, _episode(3, float(i)), head=(4 * i) % 10)
     assert [k[0] for k in store.kept] == [1, 2, 3]
-    assert sorted(p.stem for p in tmp_path.glob("*.npz")) == ["0000001", "0000002", "0000003"]
+    assert _stems(tmp_path) == [1, 2, 3]
     back = store.load(2)
     np.testing.assert_array_equal(back.rewards, np.full(3, 2.0, np.float32))
-    store.drop_after(1)
-    assert sorted(p.stem for p in tmp_path.glob("*.npz")) == ["0000001"]
+    store.keep_only(1)
+    assert _stems(tmp_path) == [1]
+
+
+def test_episode_store_keeps_overwritten_files_until_the_next_save(tmp_path):
+    """The files the last checkpoint lists outlive the ring's overwrite until :meth:`prune`
+    (after the next save), and a resume deletes what its checkpoint does not list."""
+
+    def run(folder, saves):
+        store = EpisodeStore(folder, capacity=10)
+        for i in range(5):  # 4 slots each: 3 pushes 0 out of the ring, 4 pushes 1 out
+            store.add(i, _episode(3, float(i)), head=(4 * i) % 10)
+            if i in saves:
+                saves[i] = store.state_dict()  # a checkpoint ...
+                store.prune()  # ... then what it does not list goes
+        return store
+
+    # killed after episode 4, the last save after episode 2: its replay needs 0 and 1
+    saves = {2: None}
+    store = run(tmp_path / "a", saves)
+    assert [k[0] for k in saves[2]["kept"]] == [0, 1, 2]
+    assert [k[0] for k in store.kept] == [2, 3, 4]
+    assert _stems(tmp_path / "a") == [0, 1, 2, 3, 4]
+    (tmp_path / "a" / ".0000005.tmp.npz").write_bytes(b"")  # a write the kill cut off
+    resumed = EpisodeStore(tmp_path / "a", capacity=10)
+    resumed.load_state_dict(saves[2])
+    resumed.keep_only(2)
+    assert _stems(tmp_path / "a") == [0, 1, 2] and not list((tmp_path / "a").glob(".*"))
+    np.testing.assert_array_equal(resumed.load(0).rewards, np.zeros(3, np.float32))
+
+    # saves after episodes 2 and 4: the second lists 2, 3, 4, so 0 and 1 go
+    saves = {2: None, 4: None}
+    run(tmp_path / "b", saves)
+    assert _stems(tmp_path / "b") == [2, 3, 4]
+
+    # killed after the save of episode 4 was written, before its prune: a resume deletes 0, 1
+    store = run(tmp_path / "c", {2: None})
+    resumed = EpisodeStore(tmp_path / "c", capacity=10)
+    resumed.load_state_dict(store.state_dict())
+    resumed.keep_only(4)
+    assert _stems(tmp_path / "c") == [2, 3, 4]
+
+
+def test_a_missing_episode_file_is_one_clear_error(tmp_path):
+    from rot.errors import MissingFileError
+
+    store = EpisodeStore(tmp_path, capacity=10)
+    store.add(0, _episode(3, 0.0), head=0)
+    store.path(0).unlink()
+    with pytest.raises(MissingFileError, match="episode file the checkpoint lists is missing"):
+        store.load(0)
 
 
 def test_run_dir_resolution(tmp_path):

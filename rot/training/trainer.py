@@ -97,7 +97,11 @@ class Trainer:
             seed=s.seed,
         )
         self.store = (
-            EpisodeStore(self.run_dir / "episodes", s.replay_buffer_size)
+            EpisodeStore(
+                self.run_dir / "episodes",
+                s.replay_buffer_size,
+                defer_prune=s.save_every_frames > 0,  # else only the end's save: none to resume
+            )
             if s.keep_episodes
             else None
         )
@@ -207,7 +211,10 @@ class Trainer:
             expert_rng=self.expert.generator.get_state() if self.expert is not None else None,
             train_env_rng=self.train_env.suite_env.get_rng_state(),
         )
-        return checkpoint.save_run_checkpoint(self.run_dir, self.frame, state)
+        saved = checkpoint.save_run_checkpoint(self.run_dir, self.frame, state)
+        if self.store is not None:  # the new checkpoint lists only the episodes kept now
+            self.store.prune()
+        return saved
 
     def _restore(self, state: dict, where: Path) -> None:
         """Load a :meth:`save` checkpoint and rebuild the replay from the episode files."""
@@ -227,7 +234,7 @@ class Trainer:
         if "early_stop" in state:  # checkpoints before the early stop had none: no streak
             self.early_stop.load_state_dict(state["early_stop"])
         self.store.load_state_dict(state["store"])
-        self.store.drop_after(self.episode - 1)  # written after the checkpoint: replayed anew
+        self.store.keep_only(self.episode - 1)  # the checkpoint's episodes, no others
         self.replay.rebuild_from(self.store)
         self.replay.load_state_dict(state["replay"])
         self.replay.set_discount(self.discount.value)
