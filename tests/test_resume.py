@@ -16,7 +16,7 @@ from tiny import TINY as TINY_BASE
 
 from rot.data.episode import Episode
 from rot.data.episode_store import EpisodeStore
-from rot.training import resume
+from rot.training import checkpoint, resume
 from rot.training.trainer import Trainer
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -52,8 +52,8 @@ RUN = [
     "ring",
     [
         [],
-        # 3 episodes of 64 slots: the ring overwrites an episode the checkpoint lists before the
-        # kill, so its file must outlive the overwrite until the next save
+        # 200 slots, episodes of 64: the episode after the checkpoint overwrites one the
+        # checkpoint lists, so its file must outlive the overwrite until the next save
         ["replay_buffer_size=200"],
     ],
     ids=["replay_never_full", "replay_overwrites_after_the_checkpoint"],
@@ -83,8 +83,9 @@ def test_interrupted_run_resumes_exactly(tmp_path, monkeypatch, ring):
     assert len(_rows(run_dir / "train.csv")) > killed_at // 126  # a row past the checkpoint
 
     ckpt = run_dir / "checkpoints" / "last"
+    listed = [k[0] for k in checkpoint.load(ckpt)["store"]["kept"]]
     if ring:  # the episode after the checkpoint pushed one the checkpoint lists out of the ring
-        assert trainer.store.kept[0][0] > 0
+        assert trainer.store.kept[0][0] > listed[0]
     resumed = Trainer(_cfg(*RUN, *ring), run_dir, resume_from=ckpt)
     assert resumed.frame == killed_at and resumed.episode == killed_at // 126
     if not ring:
@@ -95,6 +96,7 @@ def test_interrupted_run_resumes_exactly(tmp_path, monkeypatch, ring):
     assert sorted(p.name for p in (run_dir / "episodes").glob("*.npz")) == sorted(
         p.name for p in (ref_dir / "episodes").glob("*.npz")
     )
+    assert _stems(run_dir / "episodes") == [k[0] for k in resumed.store.kept]  # no leak
 
 
 def test_resuming_a_finished_run_does_nothing(tmp_path):

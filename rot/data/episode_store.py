@@ -30,7 +30,7 @@ class EpisodeStore:
         capacity: the replay's slot count (an episode of T steps takes T+1 slots).
         defer_prune: keep the files of overwritten episodes until :meth:`prune` (a checkpoint
             saved that no longer lists them). ``False`` deletes them at once: for a run that saves
-            no checkpoint it could resume from before its end.
+            keeps no checkpoint (the trainer always saves, and defers).
     """
 
     def __init__(self, root: str | Path, capacity: int, defer_prune: bool = True) -> None:
@@ -46,7 +46,8 @@ class EpisodeStore:
         return self.root / f"{index:07d}.npz"
 
     def add(self, index: int, episode: Episode, head: int) -> None:
-        """Write episode ``index`` (stored at replay slot ``head``) and prune overwritten ones."""
+        """Write episode ``index`` (stored at replay slot ``head``); the episodes it overwrites
+        in the ring are deleted by the next :meth:`prune`."""
         arrays = {k: getattr(episode, k) for k in FIELDS}
         if episode.pixels is not None:
             arrays["pixels"] = episode.pixels
@@ -76,8 +77,8 @@ class EpisodeStore:
         if not path.is_file():
             raise MissingFileError(
                 f"{path}: an episode file the checkpoint lists is missing, so its replay buffer "
-                f"cannot be rebuilt; start the run again in a new run dir (runs from before "
-                f"this check deleted the files of overwritten episodes before the next save)"
+                f"cannot be rebuilt; start the run again in a new run dir (runs from before the "
+                f"fix of e406cfc deleted the files of overwritten episodes before the next save)"
             )
         with np.load(path, allow_pickle=False) as f:
             missing = [k for k in FIELDS if k not in f.files]

@@ -97,11 +97,7 @@ class Trainer:
             seed=s.seed,
         )
         self.store = (
-            EpisodeStore(
-                self.run_dir / "episodes",
-                s.replay_buffer_size,
-                defer_prune=s.save_every_frames > 0,  # else only the end's save: none to resume
-            )
+            EpisodeStore(self.run_dir / "episodes", s.replay_buffer_size)
             if s.keep_episodes
             else None
         )
