@@ -1,7 +1,8 @@
 """Exclusive file locks (``flock``), in one place: one process at a time writes a run dir or runs
-a study (:func:`held`, refused at once), pretrains a BC checkpoint (:func:`waited`), or holds a
-slot of a runners' pool (:func:`taken`). Where the filesystem has no ``flock`` (some cluster
-mounts), the first two go on unlocked after one note; a pool slot is refused."""
+a study (:func:`held`, refused at once), pretrains a BC checkpoint (:func:`waited`), writes a
+study's results (:func:`waited_folder`), or holds a slot of a runners' pool (:func:`taken`).
+Where the filesystem has no ``flock`` (some cluster mounts), all but the last go on unlocked
+after one note; a pool slot is refused."""
 
 from __future__ import annotations
 
@@ -105,6 +106,24 @@ def waited(lock_file: Path) -> Iterator[None]:
         finally:
             if locked:
                 fcntl.flock(f, fcntl.LOCK_UN)
+
+
+@contextlib.contextmanager
+def waited_folder(folder: Path) -> Iterator[None]:
+    """As :func:`waited`, on the folder itself (made where missing): no lock file is left in it
+    (a study's results folder holds only what is committed). The writers of one file in
+    ``folder`` take turns."""
+    folder.mkdir(parents=True, exist_ok=True)
+    fd = os.open(folder, os.O_RDONLY)
+    try:
+        locked = _locked(fd, fcntl.LOCK_EX, folder)
+        try:
+            yield
+        finally:
+            if locked:
+                fcntl.flock(fd, fcntl.LOCK_UN)
+    finally:
+        os.close(fd)
 
 
 def taken(lock_file: Path) -> int | None:

@@ -25,10 +25,13 @@ def test_without_flock_a_held_or_waited_lock_is_a_note_and_a_pool_slot_refused(
         ran.append(1)
     with locks.waited(tmp_path / "bc.pt.lock"):
         ran.append(2)
-    assert ran == [1, 2]
+    with locks.waited_folder(tmp_path / "results"):  # a study's results folder
+        ran.append(3)
+    assert ran == [1, 2, 3]
     assert capsys.readouterr().err.splitlines() == [
         f"note: cannot lock {tmp_path / 'run' / resume.LOCK_FILE} (No locks available): unlocked",
         f"note: cannot lock {tmp_path / 'bc.pt.lock'} (No locks available): unlocked",
+        f"note: cannot lock {tmp_path / 'results'} (No locks available): unlocked",
     ]
     slot = tmp_path / "slot0"
     with pytest.raises(UserError, match=rf"^cannot lock {slot} \(No locks available\): the "

@@ -713,6 +713,48 @@ def test_tidy_takes_only_runs_at_the_studys_budget_and_code(tmp_path):
         study_mod.tidy(study, tmp_path / "out", results)
 
 
+def test_two_tidies_of_one_study_take_turns_and_keep_each_others_runs(tmp_path):
+    """A tidy waits while another process holds the results folder (a second runner's tidy in
+    its read-merge-replace), then keeps that one's run: no lock file is left in the folder."""
+    import subprocess as sp
+    import time
+
+    from rot.launch import study as study_mod
+
+    study_dict = {**BASE, "tasks": ["drawer_close"], "seeds": [1, 2], "frames": 1000}
+    study = Study.from_dict(study_dict)
+    results = tmp_path / "r"
+    _finished_run_dir(tmp_path / "a" / "sweep" / "drawer_close_rot_s1", 1000, 1000)
+    _finished_run_dir(tmp_path / "b" / "sweep" / "drawer_close_rot_s2", 1000, 1000, seed=2)
+    held, released = tmp_path / "held", tmp_path / "released"
+    # the other runner's tidy of seed 1, slowed down by 1 s inside the lock
+    script = f"""import time
+from pathlib import Path
+from rot.launch import study as s
+from rot.locks import waited_folder
+st = s.Study.from_dict({study_dict!r})
+run = Path({str(tmp_path / "a" / "sweep" / "drawer_close_rot_s1")!r})
+with waited_folder(Path({str(results / "s")!r})):
+    Path({str(held)!r}).touch()
+    time.sleep(1.0)
+    s._tidy_into(st, [run], {{r.name: r for r in st.runs()}}, run.parent,
+                 Path({str(results / "s" / "evals.csv")!r}))
+    Path({str(released)!r}).write_text(repr(time.time()))
+"""
+    other = sp.Popen([sys.executable, "-c", script], cwd=ROOT)
+    deadline = time.time() + 60
+    while not held.exists() and other.poll() is None and time.time() < deadline:
+        time.sleep(0.02)
+    assert held.exists(), "the other tidy never held the folder"
+    assert study_mod.tidy(study, tmp_path / "b", results) == 2  # seed 1's run kept
+    done = time.time()
+    assert other.wait(60) == 0
+    assert float(released.read_text()) <= done  # it waited for the other to end
+    with (results / "s" / "evals.csv").open() as f:
+        assert {r["seed"] for r in csv.DictReader(f)} == {"1", "2"}
+    assert sorted(p.name for p in (results / "s").iterdir()) == ["evals.csv"]
+
+
 def test_run_refuses_a_checkout_or_sweep_of_another_commit(tmp_path):
     """``check_code``: a study with ``code:`` runs only a clean checkout of that commit;
     ``check_sweep_commit``: a sweep folder records its code's commit and refuses another."""

@@ -76,7 +76,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from rot.errors import ConfigError, MissingFileError, UserError
-from rot.locks import held, taken
+from rot.locks import held, taken, waited_folder
 from rot.paths import REPO_ROOT
 from rot.training.resume import in_use
 
@@ -380,9 +380,8 @@ def run(
     lasts: a study whose ``runs/`` may not outlive a session loses only its runs going (with
     ``blocks``, also the finished runs of a block not yet whole, as :func:`tidy` writes whole
     blocks only; with SLURM, those of the array going). A tidy that fails otherwise than on a
-    :class:`UserError` counts as a failed batch; the runs going carry on. The results file has
-    one writer only while no other tidy of the study runs (a second ``--out``, or a ``tidy`` by
-    hand, at the same time).
+    :class:`UserError` counts as a failed batch; the runs going carry on. Two tidies of the
+    study at once (a second ``--out``, or a ``tidy`` by hand) take turns (:func:`tidy`).
 
     ``only``: run just these of the study's runs (:func:`select`: ``--tasks``, ``--seeds``).
     ``longest_first``: start the runs with the largest budget first (stable: the YAML's order
@@ -683,9 +682,9 @@ def tidy(study: Study, out: Path, results: Path = RESULTS) -> int:
     """Write the finished runs (at the study's budget, of its ``code:`` where the sweep folder
     records one) into ``benchmarks/results/<name>/evals.csv``, keeping the runs already there
     whose directories are gone. Returns how many runs the file holds (a group's, task's and
-    seed's rows are one run: a ``split`` directory gives two)."""
-    from rot.analysis import tidy as tidy_mod
-
+    seed's rows are one run: a ``split`` directory gives two). Two tidies of one study (two
+    ``--out`` folders, two runners with ``--tidy``) take turns (:func:`rot.locks.waited_folder`
+    on the results folder), so neither loses the other's runs."""
     specs = {r.name: r for r in study.runs()}
     sweep = out / "sweep"
     if study.code is not None:
@@ -693,6 +692,16 @@ def tidy(study: Study, out: Path, results: Path = RESULTS) -> int:
     dirs = [d for d in sorted(sweep.iterdir()) if d.name in specs] if sweep.is_dir() else []
     dirs = [d for d in dirs if finished(d, budget(study, specs[d.name]))]
     target = results / study.name / "evals.csv"
+    with waited_folder(target.parent):  # read, merge and replace: one tidy at a time
+        return _tidy_into(study, dirs, specs, sweep, target)
+
+
+def _tidy_into(
+    study: Study, dirs: list[Path], specs: dict[str, RunSpec], sweep: Path, target: Path
+) -> int:
+    """:func:`tidy`'s merge of ``dirs`` into ``target``, with the results folder held."""
+    from rot.analysis import tidy as tidy_mod
+
     if study.blocks is not None:  # only whole (task, seed) blocks, with the committed runs
         done = {(specs[d.name].arm, specs[d.name].task, specs[d.name].seed) for d in dirs}
         whole = study.whole_blocks(done | done_runs(target))
