@@ -93,19 +93,26 @@ def held(
 
 
 @contextlib.contextmanager
+def _waited_on(f: IO[str] | int, lock_file: Path) -> Iterator[None]:
+    """Hold an exclusive ``flock`` on the open ``f`` until the block ends, waiting first while
+    another holds it (unlocked after one note where the filesystem has none)."""
+    locked = _locked(f, fcntl.LOCK_EX, lock_file)
+    try:
+        yield
+    finally:
+        if locked:
+            fcntl.flock(f, fcntl.LOCK_UN)
+
+
+@contextlib.contextmanager
 def waited(lock_file: Path) -> Iterator[None]:
     """Hold an exclusive ``flock`` on ``lock_file`` (made where missing) until the block ends,
     waiting first while another process (or block) holds it. Freed by the OS as :func:`held` is;
     on a filesystem without ``flock``, one ``note:`` line and the block runs unlocked (two
     sweeps may then pretrain one checkpoint both: each writes its own temporary file)."""
     lock_file.parent.mkdir(parents=True, exist_ok=True)
-    with open(lock_file, "a") as f:
-        locked = _locked(f, fcntl.LOCK_EX, lock_file)
-        try:
-            yield
-        finally:
-            if locked:
-                fcntl.flock(f, fcntl.LOCK_UN)
+    with open(lock_file, "a") as f, _waited_on(f, lock_file):
+        yield
 
 
 @contextlib.contextmanager
@@ -116,12 +123,8 @@ def waited_folder(folder: Path) -> Iterator[None]:
     folder.mkdir(parents=True, exist_ok=True)
     fd = os.open(folder, os.O_RDONLY)
     try:
-        locked = _locked(fd, fcntl.LOCK_EX, folder)
-        try:
+        with _waited_on(fd, folder):
             yield
-        finally:
-            if locked:
-                fcntl.flock(fd, fcntl.LOCK_UN)
     finally:
         os.close(fd)
 
