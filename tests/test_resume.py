@@ -173,9 +173,10 @@ def _stems(folder):
 
 
 def test_episode_store_prunes_what_the_ring_overwrote(tmp_path):
-    store = EpisodeStore(tmp_path, capacity=10, defer_prune=False)
+    store = EpisodeStore(tmp_path, capacity=10)
     for i in range(4):  # 4 slots each: episodes 0.. are overwritten once 3 newer ones exist
         store.add(i, _episode(3, float(i)), head=(4 * i) % 10)
+    store.prune()  # a save
     assert [k[0] for k in store.kept] == [1, 2, 3]
     assert _stems(tmp_path) == [1, 2, 3]
     back = store.load(2)

@@ -28,16 +28,12 @@ class EpisodeStore:
     Args:
         root: the folder (``<run_dir>/episodes``).
         capacity: the replay's slot count (an episode of T steps takes T+1 slots).
-        defer_prune: keep the files of overwritten episodes until :meth:`prune` (a checkpoint
-            saved that no longer lists them). ``False`` deletes them at once: for a run that saves
-            keeps no checkpoint (the trainer always saves, and defers).
     """
 
-    def __init__(self, root: str | Path, capacity: int, defer_prune: bool = True) -> None:
+    def __init__(self, root: str | Path, capacity: int) -> None:
         self.root = Path(root)
         self.root.mkdir(parents=True, exist_ok=True)
         self.capacity = int(capacity)
-        self.defer_prune = defer_prune
         self.kept: collections.deque[tuple[int, int, int]] = collections.deque()  # idx, head, slots
         self._slots = 0  # total slots of the kept episodes
         self._overwritten: list[int] = []  # out of the ring, files kept for the last checkpoint
@@ -61,8 +57,6 @@ class EpisodeStore:
             old, _, n = self.kept.popleft()
             self._slots -= n
             self._overwritten.append(old)
-        if not self.defer_prune:
-            self.prune()
 
     def prune(self) -> None:
         """Delete the files of the episodes the ring has overwritten. Call it once a checkpoint
